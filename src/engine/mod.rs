@@ -1,0 +1,1 @@
+//! The pole engine (being written).
