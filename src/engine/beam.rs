@@ -1,0 +1,296 @@
+//! The 2D corotational beam element (Crisfield 1991, ch. 7; Battini 2002): the rigid-body motion of the chord is
+//! split off exactly, and a linear Timoshenko element with the exact ("interdependent") interpolation works in the
+//! corotated frame. It is locking-free at any slenderness (the shear flexibility enters as Φ = 12EI/(κGA l0²)) and
+//! handles arbitrary rotations: the nodal rotations are additive scalars in 2D, and the local rotations are
+//! wrapped into (−π, π].
+//!
+//! Element dofs (6): `[x1, y1, θ1, x2, y2, θ2]` — current nodal positions and rotations relative to the reference
+//! configuration. Local deformations `d_l = [u, θ1l, θ2l]`, local forces `f_l = [N, M1, M2] = k_l d_l`.
+//!
+//! Inertia: consistent mass of the linear interpolation of positions and rotations between the nodes,
+//! `ρA l0/6 [[2, 1], [1, 2]]` per translation and `ρI l0/6 [[2, 1], [1, 2]]` for the rotation. With positions
+//! interpolated in the global frame this matrix is constant (no convective terms), exact for the kinetic energy of
+//! that interpolation, and costs nothing extra in the banded system — better than lumping.
+
+use super::section::TubeSection;
+use std::f64::consts::PI;
+
+/// Wraps an angle into (−π, π].
+#[inline]
+pub fn wrap_angle(a: f64) -> f64 {
+    let mut a = a % (2.0 * PI);
+    if a > PI {
+        a -= 2.0 * PI;
+    } else if a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
+}
+
+/// One corotational beam element between two nodes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CorotBeam {
+    /// Node indices.
+    pub nodes: [usize; 2],
+    /// Reference length l0.
+    pub l0: f64,
+    /// Reference chord angle β0.
+    pub beta0: f64,
+    /// Axial stiffness EA/l0.
+    k_axial: f64,
+    /// Local bending stiffness [[k11, k12], [k12, k11]].
+    k11: f64,
+    k12: f64,
+    /// Bending stiffness EI (for curvature from moments).
+    pub ei: f64,
+    /// Outer radius (for the bending strain).
+    pub r_out: f64,
+    /// Mass per length and rotary inertia per length.
+    pub rho_a: f64,
+    pub rho_i: f64,
+}
+
+/// Result of an element evaluation at the current configuration.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BeamEval {
+    /// Global internal force (6).
+    pub ff_int: [f64; 6],
+    /// Local forces [N, M1, M2].
+    pub f_l: [f64; 3],
+    /// Strain energy ½ d_lᵀ k_l d_l.
+    pub energy: f64,
+}
+
+impl CorotBeam {
+    /// An element from its reference nodal positions.
+    pub fn new(nodes: [usize; 2], x1: [f64; 2], x2: [f64; 2], sec: &TubeSection) -> Self {
+        let dx = x2[0] - x1[0];
+        let dy = x2[1] - x1[1];
+        let l0 = dx.hypot(dy);
+        let ei = sec.ei();
+        let phi = 12.0 * ei / (sec.gas() * l0 * l0);
+        let kb = ei / (l0 * (1.0 + phi));
+        Self {
+            nodes,
+            l0,
+            beta0: dy.atan2(dx),
+            k_axial: sec.ea() / l0,
+            k11: kb * (4.0 + phi),
+            k12: kb * (2.0 - phi),
+            ei,
+            r_out: sec.r_out,
+            rho_a: sec.rho_a(),
+            rho_i: sec.rho_i(),
+        }
+    }
+
+    /// Axial stiffness EA/l0 (N/m).
+    pub fn axial_stiffness(&self) -> f64 {
+        self.k_axial
+    }
+
+    /// Element dofs in the global vector (3 per node).
+    #[inline]
+    pub fn dofs(&self) -> [usize; 6] {
+        let a = 3 * self.nodes[0];
+        let b = 3 * self.nodes[1];
+        [a, a + 1, a + 2, b, b + 1, b + 2]
+    }
+
+    #[inline]
+    fn geometry(&self, qe: &[f64; 6]) -> (f64, f64, f64, [f64; 3]) {
+        let dx = qe[3] - qe[0];
+        let dy = qe[4] - qe[1];
+        let l = dx.hypot(dy);
+        let c = dx / l;
+        let s = dy / l;
+        let beta = dy.atan2(dx);
+        // (l² − l0²)/(l + l0) avoids the cancellation of l − l0.
+        let u = (dx * dx + dy * dy - self.l0 * self.l0) / (l + self.l0);
+        let t1 = wrap_angle(qe[2] + self.beta0 - beta);
+        let t2 = wrap_angle(qe[5] + self.beta0 - beta);
+        (l, c, s, [u, t1, t2])
+    }
+
+    #[inline]
+    fn local_forces(&self, d: &[f64; 3]) -> [f64; 3] {
+        [
+            self.k_axial * d[0],
+            self.k11 * d[1] + self.k12 * d[2],
+            self.k12 * d[1] + self.k11 * d[2],
+        ]
+    }
+
+    /// Internal force, local forces and strain energy.
+    pub fn calc_f_int(&self, qe: &[f64; 6]) -> BeamEval {
+        let (l, c, s, d) = self.geometry(qe);
+        let f = self.local_forces(&d);
+        let zl = [s / l, -c / l];
+        // f = r N + (e3 − z/l) M1 + (e6 − z/l) M2, r = [−c, −s, 0, c, s, 0], z = [s, −c, 0, −s, c, 0].
+        let m = f[1] + f[2];
+        let ff_int = [
+            -c * f[0] - zl[0] * m,
+            -s * f[0] - zl[1] * m,
+            f[1],
+            c * f[0] + zl[0] * m,
+            s * f[0] + zl[1] * m,
+            f[2],
+        ];
+        let energy = 0.5 * (d[0] * f[0] + d[1] * f[1] + d[2] * f[2]);
+        BeamEval {
+            ff_int,
+            f_l: f,
+            energy,
+        }
+    }
+
+    /// Internal force and consistent tangent `kk = Bᵀ k_l B + N z zᵀ/l + (M1 + M2)(r zᵀ + z rᵀ)/l²`.
+    pub fn calc_jacobian(&self, qe: &[f64; 6], kk: &mut [[f64; 6]; 6]) -> BeamEval {
+        let (l, c, s, d) = self.geometry(qe);
+        let f = self.local_forces(&d);
+        let r = [-c, -s, 0.0, c, s, 0.0];
+        let z = [s, -c, 0.0, -s, c, 0.0];
+        // B rows: r, e3 − z/l, e6 − z/l.
+        let mut b = [[0.0; 6]; 3];
+        for a in 0..6 {
+            b[0][a] = r[a];
+            b[1][a] = -z[a] / l;
+            b[2][a] = -z[a] / l;
+        }
+        b[1][2] += 1.0;
+        b[2][5] += 1.0;
+        // k_l B
+        let kb = [
+            {
+                let mut row = [0.0; 6];
+                for a in 0..6 {
+                    row[a] = self.k_axial * b[0][a];
+                }
+                row
+            },
+            {
+                let mut row = [0.0; 6];
+                for a in 0..6 {
+                    row[a] = self.k11 * b[1][a] + self.k12 * b[2][a];
+                }
+                row
+            },
+            {
+                let mut row = [0.0; 6];
+                for a in 0..6 {
+                    row[a] = self.k12 * b[1][a] + self.k11 * b[2][a];
+                }
+                row
+            },
+        ];
+        let gn = f[0] / l;
+        let gm = (f[1] + f[2]) / (l * l);
+        for i in 0..6 {
+            for j in 0..6 {
+                kk[i][j] = b[0][i] * kb[0][j]
+                    + b[1][i] * kb[1][j]
+                    + b[2][i] * kb[2][j]
+                    + gn * z[i] * z[j]
+                    + gm * (r[i] * z[j] + z[i] * r[j]);
+            }
+        }
+        let mut ff_int = [0.0; 6];
+        for (i, fi) in ff_int.iter_mut().enumerate() {
+            *fi = b[0][i] * f[0] + b[1][i] * f[1] + b[2][i] * f[2];
+        }
+        let energy = 0.5 * (d[0] * f[0] + d[1] * f[1] + d[2] * f[2]);
+        BeamEval {
+            ff_int,
+            f_l: f,
+            energy,
+        }
+    }
+
+    /// Largest bending strain |κ| R of the element (κ = M/EI at its ends; linear in between).
+    pub fn max_bending_strain(&self, f_l: &[f64; 3]) -> f64 {
+        f_l[1].abs().max(f_l[2].abs()) / self.ei * self.r_out
+    }
+
+    /// Consistent mass coefficients: (diagonal, off-diagonal) for translations and for the rotation.
+    pub fn mass_coefficients(&self) -> ([f64; 2], [f64; 2]) {
+        let mt = self.rho_a * self.l0 / 6.0;
+        let mr = self.rho_i * self.l0 / 6.0;
+        ([2.0 * mt, mt], [2.0 * mr, mr])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sec() -> TubeSection {
+        TubeSection {
+            r_out: 0.021,
+            wall: 0.0025,
+            e: 37.5e9,
+            nu: 0.285,
+            rho: 1887.5,
+        }
+    }
+
+    #[test]
+    fn tangent_matches_finite_differences() {
+        let el = CorotBeam::new([0, 1], [0.1, 0.2], [0.4, 0.35], &sec());
+        // A deformed configuration with large rotations.
+        let qe = [0.12, 0.18, 0.7, 0.33, 0.52, -1.9];
+        let mut kk = [[0.0; 6]; 6];
+        el.calc_jacobian(&qe, &mut kk);
+        let scale = kk.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        for j in 0..6 {
+            let h = 1e-7;
+            let mut qp = qe;
+            let mut qm = qe;
+            qp[j] += h;
+            qm[j] -= h;
+            let fp = el.calc_f_int(&qp).ff_int;
+            let fm = el.calc_f_int(&qm).ff_int;
+            for i in 0..6 {
+                let fd = (fp[i] - fm[i]) / (2.0 * h);
+                assert!(
+                    (fd - kk[i][j]).abs() < 1e-6 * scale,
+                    "K[{i}][{j}] = {} vs FD {fd}",
+                    kk[i][j]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn internal_force_is_gradient_of_energy() {
+        let el = CorotBeam::new([0, 1], [0.0, 0.0], [0.3, 0.0], &sec());
+        let qe = [0.01, -0.02, 0.4, 0.29, 0.08, 0.9];
+        let f = el.calc_f_int(&qe).ff_int;
+        for j in 0..6 {
+            let h = 1e-7;
+            let mut qp = qe;
+            let mut qm = qe;
+            qp[j] += h;
+            qm[j] -= h;
+            let de = (el.calc_f_int(&qp).energy - el.calc_f_int(&qm).energy) / (2.0 * h);
+            assert!((de - f[j]).abs() < 1e-5 * f.iter().fold(1.0f64, |m, v| m.max(v.abs())));
+        }
+    }
+
+    #[test]
+    fn rigid_motion_is_stress_free() {
+        let el = CorotBeam::new([0, 1], [0.0, 0.0], [0.3, 0.0], &sec());
+        // Rotate by 2.5 rad (past π/2) and translate.
+        let a: f64 = 2.5;
+        let qe = [1.0, 2.0, a, 1.0 + 0.3 * a.cos(), 2.0 + 0.3 * a.sin(), a];
+        let ev = el.calc_f_int(&qe);
+        assert!(ev.energy.abs() < 1e-12);
+        assert!(ev.ff_int.iter().all(|v| v.abs() < 1e-4));
+    }
+
+    #[test]
+    fn wrap_angle_range() {
+        assert!((wrap_angle(3.5) - (3.5 - 2.0 * PI)).abs() < 1e-15);
+        assert!((wrap_angle(-3.5) - (2.0 * PI - 3.5)).abs() < 1e-15);
+        assert_eq!(wrap_angle(PI), PI);
+    }
+}

@@ -1,0 +1,50 @@
+//! Typed solver errors: the engine never panics on a failed solve, it reports why.
+
+use super::linsolve::LinsolveError;
+use std::fmt;
+
+/// Why a static or dynamic solve failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolverError {
+    /// Newton did not meet the tolerances within the iteration limit (after all step cuts).
+    NotConverged {
+        time: f64,
+        iterations: usize,
+        residual: f64,
+        increment: f64,
+    },
+    /// The linear system could not be factorised.
+    Linear(LinsolveError),
+    /// A non-finite value appeared in the state.
+    NotFinite { time: f64 },
+    /// The model or the request is not usable.
+    Setup(String),
+}
+
+impl fmt::Display for SolverError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolverError::NotConverged {
+                time,
+                iterations,
+                residual,
+                increment,
+            } => write!(
+                f,
+                "Newton did not converge at t = {time:.6} s after {iterations} iterations \
+                 (scaled residual {residual:.3e}, increment {increment:.3e})"
+            ),
+            SolverError::Linear(e) => write!(f, "linear solve failed: {e}"),
+            SolverError::NotFinite { time } => write!(f, "non-finite state at t = {time:.6} s"),
+            SolverError::Setup(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for SolverError {}
+
+impl From<LinsolveError> for SolverError {
+    fn from(e: LinsolveError) -> Self {
+        SolverError::Linear(e)
+    }
+}
