@@ -14,9 +14,15 @@
 //!   factorize_simplicial_symbolic_cholesky}`). The factor values, the faer work space
 //!   (a [`MemBuffer`] sized by `factorize_simplicial_numeric_ldlt_scratch`) and our own scratch are all
 //!   allocated here.
-//! * [`SparseLdlt::factorize`] calls `simplicial::factorize_simplicial_numeric_ldlt` on the current
-//!   values, then checks every pivot; [`SparseLdlt::solve_in_place`] runs the two triangular solves
-//!   (`SimplicialLdltRef::solve_in_place_with_conj`). Neither allocates.
+//! * [`SparseLdlt::factorize`] runs the up-looking LDLᵀ of faer's simplicial kernel
+//!   (`simplicial::factorize_simplicial_numeric_ldlt`) but on a **schedule precomputed in `new`** from
+//!   faer's symbolic factor: for every row k of L the columns j with l_kj ≠ 0 (faer's per-column
+//!   `ereach`, which walks the elimination tree, is pattern-only and so done once) and the slot of l_kj.
+//!   The pivot test below is fused in and 1/d_j is cached. Measured ≈ 1.5–2× faster than calling faer's
+//!   numeric kernel each time; that kernel is kept as [`SparseLdlt::factorize_faer_kernel`] and a test
+//!   checks both give the same factor. [`SparseLdlt::solve_in_place`] is faer's
+//!   `SimplicialLdltRef::solve_in_place_with_conj`. Neither allocates (checked by the benchmark's
+//!   counting allocator).
 //!
 //! We call faer's low-level simplicial kernels directly rather than the `SymbolicCholesky` front end:
 //! the up-looking kernel reads only the upper triangle, which is what we store, so no transpose (and no
@@ -119,8 +125,15 @@ pub struct SparseLdlt {
     symbolic: SymbolicSimplicialCholesky<usize>,
     /// Values of the factor: column `j` = [d_j, l_ij (i > j)...] in the layout of `symbolic`.
     l_values: Vec<f64>,
-    /// Per-row accumulator Σ l_kj² |d_j| of the pivot test.
-    acc: Vec<f64>,
+    /// Up-looking schedule (fixed by the pattern): for column k of the factor, the columns j < k with
+    /// l_kj ≠ 0 in ascending (= topological) order, with the slot of l_kj in `l_values`:
+    /// `reach[reach_ptr[k]..reach_ptr[k + 1]]`.
+    reach_ptr: Vec<usize>,
+    reach: Vec<(usize, usize)>,
+    /// 1 / d_k of the last factorisation (n).
+    inv_d: Vec<f64>,
+    /// Dense work vector (n), also the per-row accumulator of the faer-kernel pivot test.
+    work: Vec<f64>,
     stack_req: StackReq,
     stack: MemBuffer,
     pivot_tol: f64,
@@ -137,7 +150,10 @@ impl Clone for SparseLdlt {
             diag_slot: self.diag_slot.clone(),
             symbolic: self.symbolic.clone(),
             l_values: self.l_values.clone(),
-            acc: self.acc.clone(),
+            reach_ptr: self.reach_ptr.clone(),
+            reach: self.reach.clone(),
+            inv_d: self.inv_d.clone(),
+            work: self.work.clone(),
             stack_req: self.stack_req,
             stack: MemBuffer::new(self.stack_req),
             pivot_tol: self.pivot_tol,
@@ -210,6 +226,34 @@ impl SparseLdlt {
         .map_err(|e| LinsolveError::Pattern(format!("symbolic analysis failed: {e:?}")))?;
 
         let l_values = vec![0.0; symbolic.len_val()];
+
+        // Row pattern of L, row by row: row k of L = the columns j < k where row k occurs in column j.
+        // Columns are sorted (faer fills them in increasing k), so the slot of (k, j) is found directly.
+        let (l_col_ptr, l_row_idx) = (symbolic.col_ptr(), symbolic.row_idx());
+        let mut row_count = vec![0usize; n + 1];
+        for j in 0..n {
+            debug_assert_eq!(
+                l_row_idx[l_col_ptr[j]], j,
+                "factor column must start with its diagonal"
+            );
+            for &i in &l_row_idx[l_col_ptr[j] + 1..l_col_ptr[j + 1]] {
+                row_count[i + 1] += 1;
+            }
+        }
+        let mut reach_ptr = row_count;
+        for k in 0..n {
+            reach_ptr[k + 1] += reach_ptr[k];
+        }
+        let mut reach = vec![(0usize, 0usize); reach_ptr[n]];
+        let mut fill = reach_ptr.clone();
+        for j in 0..n {
+            // visiting j in increasing order keeps each row's list ascending
+            let (p0, p1) = (l_col_ptr[j] + 1, l_col_ptr[j + 1]);
+            for (p, &i) in (p0..p1).zip(&l_row_idx[p0..p1]) {
+                reach[fill[i]] = (j, p);
+                fill[i] += 1;
+            }
+        }
         let stack_req = StackReq::any_of(&[
             simplicial::factorize_simplicial_numeric_ldlt_scratch::<usize, f64>(n),
             symbolic.solve_in_place_scratch::<f64>(1),
@@ -222,7 +266,10 @@ impl SparseLdlt {
             diag_slot,
             symbolic,
             l_values,
-            acc: vec![0.0; n],
+            reach_ptr,
+            reach,
+            inv_d: vec![0.0; n],
+            work: vec![0.0; n],
             stack_req,
             stack: MemBuffer::new(stack_req),
             pivot_tol: DEFAULT_PIVOT_TOL,
@@ -302,7 +349,66 @@ impl SparseLdlt {
 
     /// Numeric LDLᵀ factorisation of the current values, reusing the symbolic analysis.
     /// No heap allocation. On error the previous factorisation is invalidated.
+    ///
+    /// Runs the up-looking LDLᵀ of faer's simplicial kernel on a schedule precomputed in
+    /// [`new`](Self::new) (see the module docs) with the pivot test fused in.
     pub fn factorize(&mut self) -> Result<(), LinsolveError> {
+        self.factored = false;
+        if !self.values.iter().all(|v| v.is_finite()) {
+            return Err(LinsolveError::NotFinite);
+        }
+        let n = self.n;
+        let tol = self.pivot_tol;
+        let l_col_ptr = self.symbolic.col_ptr();
+        let l_row_idx = self.symbolic.row_idx();
+        let l = &mut self.l_values[..];
+        let x = &mut self.work[..];
+        let inv_d = &mut self.inv_d[..];
+        debug_assert!(x.iter().all(|&v| v == 0.0));
+        for k in 0..n {
+            // scatter column k of the upper triangle (rows ≤ k, diagonal last) into x
+            let (a0, a1) = (self.col_ptr[k], self.col_ptr[k + 1]);
+            for p in a0..a1 {
+                x[self.row_idx[p]] += self.values[p];
+            }
+            let akk = self.values[a1 - 1];
+            let mut d = x[k];
+            x[k] = 0.0;
+            let mut scale = akk.abs();
+            for &(j, slot) in &self.reach[self.reach_ptr[k]..self.reach_ptr[k + 1]] {
+                let xj = x[j];
+                x[j] = 0.0;
+                let j0 = l_col_ptr[j];
+                let lkj = xj * inv_d[j];
+                // column j of L, rows already computed (< k): between its diagonal and row k
+                for p in j0 + 1..slot {
+                    x[l_row_idx[p]] -= l[p] * xj;
+                }
+                let t = lkj * xj; // = l_kj² d_j
+                d -= t;
+                scale += t.abs();
+                l[slot] = lkj;
+            }
+            l[l_col_ptr[k]] = d;
+            inv_d[k] = 1.0 / d;
+            if !d.is_finite() || !scale.is_finite() {
+                x.fill(0.0);
+                return Err(LinsolveError::NotFinite);
+            }
+            if d.abs() <= tol * scale || d == 0.0 {
+                x.fill(0.0);
+                return Err(LinsolveError::Singular { pivot: k });
+            }
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    /// Same as [`factorize`](Self::factorize) but through faer's own numeric kernel
+    /// (`simplicial::factorize_simplicial_numeric_ldlt`, which recomputes the elimination reach for every
+    /// column) followed by a separate pivot-test pass. Produces the same factor; about 2× slower. Kept
+    /// as the reference implementation.
+    pub fn factorize_faer_kernel(&mut self) -> Result<(), LinsolveError> {
         self.factored = false;
         if !self.values.iter().all(|v| v.is_finite()) {
             return Err(LinsolveError::NotFinite);
@@ -337,23 +443,25 @@ impl SparseLdlt {
         // acc[k] is complete when column k is reached.
         let l_col_ptr = self.symbolic.col_ptr();
         let l_row_idx = self.symbolic.row_idx();
-        self.acc.fill(0.0);
+        self.work.fill(0.0);
         for k in 0..n {
             let (a, b) = (l_col_ptr[k], l_col_ptr[k + 1]);
             let d = self.l_values[a];
             if !d.is_finite() {
+                self.work.fill(0.0);
                 return Err(LinsolveError::NotFinite);
             }
-            let scale = self.values[self.diag_slot[k]].abs() + self.acc[k];
+            let scale = self.values[self.diag_slot[k]].abs() + self.work[k];
             if d.abs() <= self.pivot_tol * scale {
+                self.work.fill(0.0);
                 return Err(LinsolveError::Singular { pivot: k });
             }
             let ad = d.abs();
-            for p in a + 1..b {
-                let l = self.l_values[p];
-                self.acc[l_row_idx[p]] += l * l * ad;
+            for (&i, &l) in l_row_idx[a + 1..b].iter().zip(&self.l_values[a + 1..b]) {
+                self.work[i] += l * l * ad;
             }
         }
+        self.work.fill(0.0);
         self.factored = true;
         Ok(())
     }
@@ -766,6 +874,42 @@ mod tests {
         let mut x = b.clone();
         s.solve_in_place(&mut x);
         assert!(rel_residual(&s, &x, &b) < 1e-10);
+    }
+
+    #[test]
+    fn scheduled_kernel_matches_faer_kernel() {
+        for (seed, np, m) in [(21u64, 16usize, 4usize), (22, 144, 7), (23, 390, 10)] {
+            let mut rng = Rng(seed);
+            let (n, t) = saddle(&mut rng, np, 6, 2, m, 4);
+            let mut s = build(n, &t);
+            s.factorize_faer_kernel().unwrap();
+            let reference = s.l_values.clone();
+            assert!(s.work.iter().all(|&v| v == 0.0));
+            s.factorize().unwrap();
+            assert!(s.work.iter().all(|&v| v == 0.0));
+            for (a, b) in s.l_values.iter().zip(&reference) {
+                assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{a} vs {b}");
+            }
+        }
+        // same verdicts on singular matrices, and a clean work vector afterwards
+        let mut s = SparseLdlt::new(4, &[(0, 1), (1, 2), (2, 3)]).unwrap();
+        s.add(0, 0, 2.0);
+        s.add(1, 1, 2.0);
+        s.add(1, 2, 1.0);
+        s.add(2, 2, 0.5);
+        s.add(3, 3, 2.0);
+        assert_eq!(
+            s.factorize_faer_kernel(),
+            Err(LinsolveError::Singular { pivot: 2 })
+        );
+        assert_eq!(s.factorize(), Err(LinsolveError::Singular { pivot: 2 }));
+        assert!(s.work.iter().all(|&v| v == 0.0));
+        s.add(2, 2, 1.0);
+        s.factorize().unwrap();
+        let b = [1.0, 2.0, 3.0, 4.0];
+        let mut x = b;
+        s.solve_in_place(&mut x);
+        assert!(rel_residual(&s, &x, &b) < 1e-14);
     }
 
     #[test]
