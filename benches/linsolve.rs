@@ -43,7 +43,14 @@ impl Problem {
         let nd = 3 * (n_el + 1);
         let mass = nd;
         let lam = nd + 2;
-        Problem { n: lam + 5, nd, tip: 3 * n_el, mass, lam, n_el }
+        Problem {
+            n: lam + 5,
+            nd,
+            tip: 3 * n_el,
+            mass,
+            lam,
+            n_el,
+        }
     }
 
     fn pattern(&self) -> Vec<(usize, usize)> {
@@ -86,10 +93,24 @@ impl Problem {
             let kl = [
                 [a, 0., 0., -a, 0., 0.],
                 [0., 12. * b, 6. * b * l, 0., -12. * b, 6. * b * l],
-                [0., 6. * b * l, 4. * b * l * l, 0., -6. * b * l, 2. * b * l * l],
+                [
+                    0.,
+                    6. * b * l,
+                    4. * b * l * l,
+                    0.,
+                    -6. * b * l,
+                    2. * b * l * l,
+                ],
                 [-a, 0., 0., a, 0., 0.],
                 [0., -12. * b, -6. * b * l, 0., 12. * b, -6. * b * l],
-                [0., 6. * b * l, 2. * b * l * l, 0., -6. * b * l, 4. * b * l * l],
+                [
+                    0.,
+                    6. * b * l,
+                    2. * b * l * l,
+                    0.,
+                    -6. * b * l,
+                    4. * b * l * l,
+                ],
             ];
             let mut r = [[0.0; 6]; 6];
             for k in 0..2 {
@@ -139,7 +160,15 @@ fn main() {
     println!("SparseLdlt factorize + solve (faer 0.24 simplicial LDLᵀ, identity ordering)");
     println!(
         "{:>6} {:>5} {:>8} {:>9} {:>13} {:>11} {:>11} {:>9} {:>7}",
-        "n_el", "n", "nnz(A)", "nnz(L)", "fact+solve µs", "factor µs", "solve µs", "resid", "allocs"
+        "n_el",
+        "n",
+        "nnz(A)",
+        "nnz(L)",
+        "fact+solve µs",
+        "factor µs",
+        "solve µs",
+        "resid",
+        "allocs"
     );
     for n_el in [20usize, 40, 80] {
         let p = Problem::new(n_el);
@@ -151,7 +180,12 @@ fn main() {
         s.solve_in_place(&mut x);
         let mut y = vec![0.0; p.n];
         s.mul_vec(&x, &mut y);
-        let res = y.iter().zip(&b).map(|(y, b)| (y - b).powi(2)).sum::<f64>().sqrt()
+        let res = y
+            .iter()
+            .zip(&b)
+            .map(|(y, b)| (y - b).powi(2))
+            .sum::<f64>()
+            .sqrt()
             / b.iter().map(|b| b * b).sum::<f64>().sqrt();
 
         // values change between factorisations, as in a Newton loop (assembly not timed)
