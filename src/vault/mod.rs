@@ -6,7 +6,7 @@ mod params;
 mod reference;
 mod sim;
 
-pub use body::{Posture, Segment, SEGMENTS};
+pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};
 pub use params::{MotionSource, PoleVelocity, VaultParams};
 pub use reference::{Keyframe, ReferenceVault};
 pub use sim::{LogKind, Outputs, Phase, Vault, N_SHAPE_STATIONS};

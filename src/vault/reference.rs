@@ -1,24 +1,296 @@
-//! PROVISIONAL (owned by the body-model helper): the reference vault keyframes and the COM tables of Eq. (4).
+//! The reference vault of Drücker et al. (2018), sections 2.1 and 2.3: keyframes of the six segment
+//! angles, their Eq. (1) mass centres in the tip frame x2–y2, and the two tables f(φ) and f(h_m,rel) that
+//! Eq. (4) interpolates linearly ("A linear interpolation was performed between the discrete values").
+//!
+//! # File format
+//! Plain comma-separated text, no quoting. Lines that are empty or whose first non-blank character is `#`
+//! are ignored. The first other line is the header and must read (case-insensitive, blanks ignored)
+//!
+//! `name,phi_deg,hrel,theta1_deg,theta2_deg,theta3_deg,theta4_deg,theta5_deg,theta6_deg`
+//!
+//! Every following line is one keyframe: `phi_deg` is the pole chord angle φ (degrees) at which it applies
+//! in the first part of the vault, `hrel` the relative mass height h_m/L at which it applies in the
+//! second part; either may be `-` or empty (the keyframe is then not in that table) but not both. The θ
+//! columns are θ1..θ6 in degrees as defined in [`super::body`]. Within each table the keys must increase
+//! strictly in file order, every number must be finite and each table needs at least two keyframes.
 
+use super::body::{self, Posture};
 use super::VaultError;
+
+/// The expected header columns.
+const COLUMNS: [&str; 9] = [
+    "name",
+    "phi_deg",
+    "hrel",
+    "theta1_deg",
+    "theta2_deg",
+    "theta3_deg",
+    "theta4_deg",
+    "theta5_deg",
+    "theta6_deg",
+];
 
 /// One keyframe of the reference vault.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Keyframe {
+    /// Phase name from the file.
     pub name: String,
+    /// Pole chord angle φ (rad) at which the keyframe applies in the first part, if it belongs to it.
+    pub phi: Option<f64>,
+    /// Relative mass height h_m/L at which the keyframe applies in the second part, if it belongs to it.
+    pub hrel: Option<f64>,
+    /// Segment angles θ1..θ6.
+    pub posture: Posture,
+    /// Mass centre of the posture in x2–y2 (m), Eq. (1), hands at the origin.
+    pub com: [f64; 2],
 }
 
-/// The reference vault.
-#[derive(Clone, Debug, PartialEq, Default)]
+/// The reference vault: keyframes in file order plus the derived COM tables of Eq. (4).
+#[derive(Clone, Debug, PartialEq)]
 pub struct ReferenceVault {
-    pub keyframes: Vec<Keyframe>,
+    keyframes: Vec<Keyframe>,
+    angle_table: Vec<(f64, [f64; 2])>,
+    hrel_table: Vec<(f64, [f64; 2])>,
+}
+
+impl Default for ReferenceVault {
+    /// The built-in reference vault.
+    fn default() -> Self {
+        Self::builtin()
+    }
+}
+
+fn err(line: usize, msg: impl std::fmt::Display) -> VaultError {
+    VaultError::Reference(format!("line {line}: {msg}"))
+}
+
+fn err_col(line: usize, col: usize, msg: impl std::fmt::Display) -> VaultError {
+    VaultError::Reference(format!(
+        "line {line}, column {col} ({}): {msg}",
+        COLUMNS[col - 1]
+    ))
+}
+
+fn parse_number(field: &str, line: usize, col: usize) -> Result<f64, VaultError> {
+    let v: f64 = field
+        .parse()
+        .map_err(|_| err_col(line, col, format!("cannot read '{field}' as a number")))?;
+    if !v.is_finite() {
+        return Err(err_col(line, col, format!("'{field}' is not finite")));
+    }
+    Ok(v)
+}
+
+fn parse_optional(field: &str, line: usize, col: usize) -> Result<Option<f64>, VaultError> {
+    if field.is_empty() || field == "-" {
+        Ok(None)
+    } else {
+        parse_number(field, line, col).map(Some)
+    }
+}
+
+/// Linear interpolation in a table with strictly increasing keys, clamped outside it.
+fn interpolate(table: &[(f64, [f64; 2])], key: f64) -> [f64; 2] {
+    let (first, last) = (table[0], table[table.len() - 1]);
+    if key.is_nan() || key <= first.0 {
+        return first.1;
+    }
+    if key >= last.0 {
+        return last.1;
+    }
+    // first index with table[i].0 > key; 1 <= i <= len-1 here
+    let i = table.partition_point(|e| e.0 <= key);
+    let (k0, a) = table[i - 1];
+    let (k1, b) = table[i];
+    let s = (key - k0) / (k1 - k0);
+    [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]
 }
 
 impl ReferenceVault {
-    pub fn parse(_text: &str) -> Result<Self, VaultError> {
-        Ok(Self::default())
+    /// Parses the keyframe text described in the module documentation. Errors name the line (1-based,
+    /// counting every line of `text`) and, where one field is at fault, the column (1-based) and its name.
+    pub fn parse(text: &str) -> Result<Self, VaultError> {
+        let mut header_seen = false;
+        let mut keyframes = Vec::new();
+        // (key, line) of the previous entry of each table, for the monotonicity message
+        let mut last_phi: Option<(f64, usize)> = None;
+        let mut last_hrel: Option<(f64, usize)> = None;
+
+        for (idx, raw) in text.lines().enumerate() {
+            let line = idx + 1;
+            let trimmed = raw.trim();
+            if trimmed.is_empty() || trimmed.starts_with('#') {
+                continue;
+            }
+            let fields: Vec<&str> = trimmed.split(',').map(str::trim).collect();
+            if fields.len() != COLUMNS.len() {
+                return Err(err(
+                    line,
+                    format!(
+                        "expected {} comma-separated columns, found {}",
+                        COLUMNS.len(),
+                        fields.len()
+                    ),
+                ));
+            }
+            if !header_seen {
+                for (c, (got, want)) in fields.iter().zip(COLUMNS.iter()).enumerate() {
+                    if !got.eq_ignore_ascii_case(want) {
+                        return Err(err_col(
+                            line,
+                            c + 1,
+                            format!("header must name '{want}', found '{got}'"),
+                        ));
+                    }
+                }
+                header_seen = true;
+                continue;
+            }
+
+            let name = fields[0];
+            if name.is_empty() {
+                return Err(err_col(line, 1, "empty keyframe name"));
+            }
+            let phi_deg = parse_optional(fields[1], line, 2)?;
+            let hrel = parse_optional(fields[2], line, 3)?;
+            if phi_deg.is_none() && hrel.is_none() {
+                return Err(err(
+                    line,
+                    format!("keyframe '{name}' has neither phi_deg nor hrel, so no table uses it"),
+                ));
+            }
+            let mut deg = [0.0; 6];
+            for (k, d) in deg.iter_mut().enumerate() {
+                *d = parse_number(fields[3 + k], line, 4 + k)?;
+            }
+            let phi = phi_deg.map(f64::to_radians);
+
+            if let Some(p) = phi_deg {
+                if let Some((prev, prev_line)) = last_phi {
+                    if p <= prev {
+                        return Err(err_col(
+                            line,
+                            2,
+                            format!(
+                                "phi_deg must increase strictly: {p} after {prev} on line {prev_line}"
+                            ),
+                        ));
+                    }
+                }
+                last_phi = Some((p, line));
+            }
+            if let Some(h) = hrel {
+                if let Some((prev, prev_line)) = last_hrel {
+                    if h <= prev {
+                        return Err(err_col(
+                            line,
+                            3,
+                            format!(
+                                "hrel must increase strictly: {h} after {prev} on line {prev_line}"
+                            ),
+                        ));
+                    }
+                }
+                last_hrel = Some((h, line));
+            }
+
+            let posture = Posture::from_degrees(deg);
+            keyframes.push(Keyframe {
+                name: name.to_string(),
+                phi,
+                hrel,
+                posture,
+                com: body::com(&posture),
+            });
+        }
+
+        if !header_seen {
+            return Err(VaultError::Reference(
+                "no header line: expected 'name,phi_deg,hrel,theta1_deg,...,theta6_deg'".into(),
+            ));
+        }
+        let angle_table: Vec<_> = keyframes
+            .iter()
+            .filter_map(|k| k.phi.map(|p| (p, k.com)))
+            .collect();
+        let hrel_table: Vec<_> = keyframes
+            .iter()
+            .filter_map(|k| k.hrel.map(|h| (h, k.com)))
+            .collect();
+        if angle_table.len() < 2 {
+            return Err(VaultError::Reference(format!(
+                "the phi table (column 2, phi_deg) needs at least 2 keyframes, found {}",
+                angle_table.len()
+            )));
+        }
+        if hrel_table.len() < 2 {
+            return Err(VaultError::Reference(format!(
+                "the hrel table (column 3, hrel) needs at least 2 keyframes, found {}",
+                hrel_table.len()
+            )));
+        }
+        Ok(ReferenceVault {
+            keyframes,
+            angle_table,
+            hrel_table,
+        })
     }
+
+    /// The reference vault shipped with the crate, `resources/reference_vault.csv` (see its header for
+    /// where every number comes from).
     pub fn builtin() -> Self {
-        Self::default()
+        Self::parse(include_str!("../../resources/reference_vault.csv"))
+            .expect("built-in resources/reference_vault.csv is valid")
+    }
+
+    /// Reads and parses a keyframe file; errors are prefixed with the path.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, VaultError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| VaultError::Reference(format!("{}: {e}", path.display())))?;
+        Self::parse(&text).map_err(|e| match e {
+            VaultError::Reference(m) => VaultError::Reference(format!("{}: {m}", path.display())),
+            other => other,
+        })
+    }
+
+    /// All keyframes in file order.
+    pub fn keyframes(&self) -> &[Keyframe] {
+        &self.keyframes
+    }
+
+    /// The first-part table (φ in rad, COM in x2–y2 in m), φ strictly increasing.
+    pub fn angle_table(&self) -> &[(f64, [f64; 2])] {
+        &self.angle_table
+    }
+
+    /// The second-part table (h_m,rel, COM in x2–y2 in m), h_m,rel strictly increasing.
+    pub fn hrel_table(&self) -> &[(f64, [f64; 2])] {
+        &self.hrel_table
+    }
+
+    /// Eq. (4), first part: COM in x2–y2 at pole chord angle `phi` (rad), linear between keyframes and
+    /// clamped to the first/last entry outside the table (also for NaN, which gives the first entry).
+    pub fn com_by_angle(&self, phi: f64) -> [f64; 2] {
+        interpolate(&self.angle_table, phi)
+    }
+
+    /// Eq. (4), second part: COM in x2–y2 at relative mass height `hrel` = h_m/L, linear between
+    /// keyframes and clamped outside the table (NaN gives the first entry).
+    pub fn com_by_hrel(&self, hrel: f64) -> [f64; 2] {
+        interpolate(&self.hrel_table, hrel)
+    }
+
+    /// COM in x2–y2 of the first keyframe (the take-off posture), m.
+    pub fn takeoff_com(&self) -> [f64; 2] {
+        self.keyframes[0].com
+    }
+
+    /// Distance (m) between the COM at the end of the φ table and at the start of the h_m,rel table: the
+    /// jump Eq. (4) makes at the switch if the h_m,rel there is at or below the table start. Zero for the
+    /// built-in vault, whose maximum-bend keyframe ends one table and begins the other.
+    pub fn switch_gap(&self) -> f64 {
+        let a = self.angle_table[self.angle_table.len() - 1].1;
+        let b = self.hrel_table[0].1;
+        (a[0] - b[0]).hypot(a[1] - b[1])
     }
 }
