@@ -21,7 +21,12 @@ fn swinging_cantilever(n: usize, rho_inf: f64, v_tip: f64) -> (Model, Dynamics, 
         v0[Model::node_dof(nd, 1)] = v_tip * s * s * (3.0 - s) / 2.0;
         v0[Model::node_dof(nd, 2)] = v_tip * (6.0 * s - 3.0 * s * s) / 2.0 / L;
     }
-    let settings = NewtonSettings { tol: 1e-10, max_iter: 30, max_cuts: 4, length_scale: L };
+    let settings = NewtonSettings {
+        tol: 1e-10,
+        max_iter: 30,
+        max_cuts: 4,
+        length_scale: L,
+    };
     let d = Dynamics::new(&m, 0.0, q0, v0, GenAlpha::new(rho_inf), settings).unwrap();
     (m, d, *nodes.last().unwrap())
 }
@@ -54,17 +59,49 @@ fn numerical_damping_never_adds_energy() {
     let (mut m, mut d, _) = swinging_cantilever(20, 0.8, 12.0);
     let e0 = d.energy.mechanical();
     let mut emax = e0;
-    run(&mut m, &mut d, 1e-3, 2.0, |d| emax = emax.max(d.energy.mechanical()));
+    run(&mut m, &mut d, 1e-3, 2.0, |d| {
+        emax = emax.max(d.energy.mechanical())
+    });
     let e_end = d.energy.mechanical();
     println!("rho_inf = 0.8: E0 = {e0:.4} J, max E = {emax:.4} J, E(2 s) = {e_end:.4} J");
     assert!(emax <= e0 * (1.0 + 1e-9));
     assert!(e_end < e0);
 }
 
-fn tip_at(n: usize, h: f64, t_end: f64) -> [f64; 2] {
-    let (mut m, mut d, tip) = swinging_cantilever(n, 0.9, 12.0);
-    run(&mut m, &mut d, h, t_end, |_| {});
-    [d.state.q[Model::node_dof(tip, 0)], d.state.q[Model::node_dof(tip, 1)]]
+/// Quintic smoothstep: 0 → 1 over `tr` with zero velocity and acceleration at both ends.
+fn smoothstep(t: f64, tr: f64) -> f64 {
+    let s = (t / tr).min(1.0);
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+/// A large-deflection dynamic response: a clamped Table 2 pole, at rest, whose base is moved sideways by 1.5 m
+/// in 0.3 s (smoothly); the tip position at t = 0.4 s (the tip swings through ~30°).
+fn base_excited_tip(n: usize, h: f64) -> [f64; 2] {
+    let sec = table2_section(37.5e9);
+    let (mut m, nodes) = beam(L, n, &sec);
+    let cl = m.clamp(nodes[0]);
+    let (q0, v0) = (m.reference_q(), vec![0.0; m.n_dof()]);
+    let settings = NewtonSettings {
+        tol: 1e-12,
+        max_iter: 30,
+        max_cuts: 4,
+        length_scale: L,
+    };
+    let mut d = Dynamics::new(&m, 0.0, q0, v0, GenAlpha::new(0.9), settings).unwrap();
+    let steps = (0.4 / h).round() as usize;
+    for _ in 0..steps {
+        d.advance(&mut m, h, &mut |m, _, t| {
+            if let Constraint::Fix { value, .. } = &mut m.constraints[cl[1]] {
+                *value = 1.5 * smoothstep(t, 0.3);
+            }
+        })
+        .unwrap();
+    }
+    let tip = *nodes.last().unwrap();
+    [
+        d.state.q[Model::node_dof(tip, 0)],
+        d.state.q[Model::node_dof(tip, 1)],
+    ]
 }
 
 fn order(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
@@ -73,24 +110,36 @@ fn order(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     (e1 / e2).log2()
 }
 
+/// Generalized-α is second order. The order is observed on a 2-element mesh: with finer meshes the unresolved
+/// bending modes (excited by the jump of the jerk at t = 0.3 s) dominate the differences at these step sizes
+/// (4 elements: orders 0.6, 1.2, 2.4 over the same steps), so the asymptotic range lies below 1e-4 s there.
 #[test]
 fn observed_order_in_time_is_two() {
-    let t = 0.3;
-    let r: Vec<[f64; 2]> = [4e-3, 2e-3, 1e-3, 5e-4].iter().map(|&h| tip_at(10, h, t)).collect();
-    let p1 = order(r[0], r[1], r[2]);
-    let p2 = order(r[1], r[2], r[3]);
-    println!("time convergence (tip at t = {t} s, h = 4, 2, 1, 0.5 ms): observed orders {p1:.3}, {p2:.3}");
-    assert!((1.8..2.3).contains(&p2), "observed order {p2}");
+    let r: Vec<[f64; 2]> = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4]
+        .iter()
+        .map(|&h| base_excited_tip(2, h))
+        .collect();
+    let p: Vec<f64> = (0..3).map(|k| order(r[k], r[k + 1], r[k + 2])).collect();
+    println!("time convergence (2 elements, h = 4 ms … 0.25 ms): observed orders {p:.3?}");
+    assert!(
+        p.iter().all(|p| (1.8..2.2).contains(p)),
+        "observed orders {p:?}"
+    );
 }
 
+/// The linear corotational element converges as 1/N² (h = 0.25 ms keeps the time error below the mesh error).
 #[test]
 fn observed_order_in_mesh_size_is_two() {
-    let (t, h) = (0.3, 2.5e-4);
-    let r: Vec<[f64; 2]> = [4, 8, 16, 32].iter().map(|&n| tip_at(n, h, t)).collect();
-    let p1 = order(r[0], r[1], r[2]);
-    let p2 = order(r[1], r[2], r[3]);
-    println!("mesh convergence (tip at t = {t} s, 4, 8, 16, 32 elements): observed orders {p1:.3}, {p2:.3}");
-    assert!((1.7..2.4).contains(&p2), "observed order {p2}");
+    let r: Vec<[f64; 2]> = [4, 8, 16, 32, 64]
+        .iter()
+        .map(|&n| base_excited_tip(n, 2.5e-4))
+        .collect();
+    let p: Vec<f64> = (0..3).map(|k| order(r[k], r[k + 1], r[k + 2])).collect();
+    println!("mesh convergence (4 … 64 elements): observed orders {p:.3?}");
+    assert!(
+        p.iter().all(|p| (1.7..2.5).contains(p)),
+        "observed orders {p:?}"
+    );
 }
 
 /// A pinned pole carrying a point mass through the rotating-frame connector, swinging under gravity: the pin
@@ -108,12 +157,21 @@ fn pinned_support_does_not_drift_and_connector_does_no_work() {
     let tip_pos = m.nodes[tip];
     let pm = polevault::engine::constraint::rotated(psi0, rel);
     let mass = m.add_mass(80.0, [tip_pos[0] + pm[0], tip_pos[1] + pm[1]]);
-    let node_dofs = [Model::node_dof(tip, 0), Model::node_dof(tip, 1), Model::node_dof(tip, 2)];
+    let node_dofs = [
+        Model::node_dof(tip, 0),
+        Model::node_dof(tip, 1),
+        Model::node_dof(tip, 2),
+    ];
     let mass_dofs = [m.mass_dof(mass, 0), m.mass_dof(mass, 1)];
     m.add_constraint(Constraint::connector(node_dofs, mass_dofs, psi0, rel));
     let q0 = m.reference_q();
     let v0 = vec![0.0; m.n_dof()];
-    let settings = NewtonSettings { tol: 1e-10, max_iter: 30, max_cuts: 4, length_scale: L };
+    let settings = NewtonSettings {
+        tol: 1e-10,
+        max_iter: 30,
+        max_cuts: 4,
+        length_scale: L,
+    };
     let mut d = Dynamics::new(&m, 0.0, q0, v0, GenAlpha::new(1.0), settings).unwrap();
     let mut drift = 0.0f64;
     let mut res = 0.0f64;

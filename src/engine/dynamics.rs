@@ -343,8 +343,10 @@ impl Dynamics {
             if !residual.is_finite() {
                 break;
             }
-            // Round-off floor of the residual: ε·EA/l0·L relative to the force scale.
-            let floor = 16.0 * f64::EPSILON * sys.k_max * lscale / fref.max(1e-300);
+            // Round-off floor of the residual: positions carry ε·L, seen through the stiffness EA/l0 and through
+            // the inertia c_a·M (relative to the force scale).
+            let floor =
+                16.0 * f64::EPSILON * (sys.k_max + c_a * sys.m_max) * lscale / fref.max(1e-300);
             if it > 0
                 && increment <= tol * lscale
                 && residual <= tol.max(floor)
