@@ -246,6 +246,80 @@ impl Dynamics {
         Ok(d)
     }
 
+    /// Rebuilds a solver from a saved state and energy record (no initial solve): continuing from it is
+    /// bit-identical to continuing the solver the state was taken from.
+    pub fn from_state(
+        model: &Model,
+        state: State,
+        energy: Energies,
+        total: StepStats,
+        ga: GenAlpha,
+        settings: NewtonSettings,
+    ) -> Result<Self, SolverError> {
+        let n_dof = model.n_dof();
+        let n_lag = model.n_lagrange();
+        if state.q.len() != n_dof
+            || state.v.len() != n_dof
+            || state.a.len() != n_dof
+            || state.acc.len() != n_dof
+            || state.lam.len() != n_lag
+        {
+            return Err(SolverError::Setup(format!("state does not fit the model ({n_dof} dofs, {n_lag} multipliers)")));
+        }
+        let mut sys = System::new(model)?;
+        let info = sys.assemble(model, &state.q, &state.lam, 0.0, 0.0, 1.0, false);
+        Ok(Self {
+            ga,
+            settings,
+            ff_con_prev: sys.ff_con.clone(),
+            rhs: vec![0.0; n_dof + n_lag],
+            mv: vec![0.0; n_dof],
+            sys,
+            start: state.clone(),
+            step_start: state.clone(),
+            state,
+            energy,
+            bending_strain: info.max_bending_strain,
+            total,
+            energy_start: energy,
+            ff_con_start: vec![0.0; n_dof],
+            constraints_start: model.constraints.clone(),
+        })
+    }
+
+    /// Projects the velocities onto the velocity-level constraints `G v = w` with the least change in kinetic
+    /// energy (a perfectly plastic impulsive start): `[M Gᵀ; G 0] [v⁺; μ] = [M v; w]`. `w` has one entry per
+    /// multiplier (−∂g/∂t; zero for scleronomic constraints). Recomputes accelerations and energies.
+    pub fn project_velocities(&mut self, model: &Model, w: &[f64]) -> Result<(), SolverError> {
+        let n_dof = self.sys.n_dof;
+        let zeros = vec![0.0; self.sys.n_lag];
+        self.sys.assemble(model, &self.state.q, &zeros, 0.0, 1.0, 0.0, true);
+        self.sys.mass_times(&self.state.v, &mut self.mv);
+        self.rhs[..n_dof].copy_from_slice(&self.mv);
+        self.rhs[n_dof..].copy_from_slice(w);
+        // Augmented term ρ_a Gᵀ w (the matrix carries ρ_a GᵀG with ρ_a = m_max here).
+        for (k, c) in model.constraints.iter().enumerate() {
+            if c.is_active() {
+                let off = self.sys.lag_offsets[k];
+                let mut g = [0.0; 2];
+                let mut jac = [0.0; 10];
+                c.eval(&self.state.q, &mut g, &mut jac);
+                for (p, (eq, dof)) in c.pattern().into_iter().enumerate() {
+                    self.rhs[dof] += self.sys.m_max * jac[p] * w[off + eq];
+                }
+            }
+        }
+        self.sys.ldlt.factorize()?;
+        self.sys.ldlt.solve_in_place(&mut self.rhs);
+        if self.rhs.iter().any(|v| !v.is_finite()) {
+            return Err(SolverError::NotFinite { time: self.state.t });
+        }
+        self.state.v.copy_from_slice(&self.rhs[..n_dof]);
+        let fresh = Self::new(model, self.state.t, self.state.q.clone(), self.state.v.clone(), self.ga, self.settings)?;
+        *self = Self { total: self.total, ..fresh };
+        Ok(())
+    }
+
     fn book_energies(&mut self, model: &Model, strain: f64) {
         let nb = 3 * model.nodes.len();
         let v = &self.state.v;

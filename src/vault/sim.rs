@@ -1,10 +1,33 @@
-//! PROVISIONAL: the public API of a vault run with a ballistic point mass behind it, so that the FMI layer can be
-//! built in parallel. The lead replaces the body of every method with the pole engine; signatures stay.
+//! One vault (Drücker et al. 2018, sections 2.3–2.4): the pole pinned in the box, the 80 kg point mass held at
+//! the upper tip by the connector, the motion control of Eq. (3)–(4), the connector's failure (release), the
+//! flight under gravity, the paper's initial conditions with the pre-simulated pole velocity, and the outcome
+//! metrics. This is the Rust API that the FMU exposes unchanged.
+//!
+//! Geometry: global x–y at the box, x in the run direction, y up. The pole starts straight at the chord angle
+//! φ0 leaning back towards the vaulter (tip at (−L cos φ0, L sin φ0)); node 0 is the base, node n the tip. The tip
+//! frame x2–y2 has x2 along the pole's tangent at the tip (base → tip) and rotates with the tip node:
+//! ψ = π − φ0 + θ_tip.
 
-use super::{ReferenceVault, VaultError, VaultParams};
+use super::serial::{Reader, Writer};
+use super::{MotionSource, PoleVelocity, ReferenceVault, VaultError, VaultParams};
+use crate::engine::constraint::rotated;
+use crate::engine::{Constraint, Dynamics, Energies, GenAlpha, Model, NewtonSettings, State, StepStats, TubeSection};
 
 /// Number of stations along the pole at which its shape is reported.
 pub const N_SHAPE_STATIONS: usize = 11;
+
+/// Pre-simulation (section 2.4): pole density factor, duration and step.
+const PRESIM_DENSITY_FACTOR: f64 = 1e-6;
+const PRESIM_DURATION: f64 = 0.01;
+const PRESIM_STEP: f64 = 1e-4;
+/// Largest relative position (m) and relative speed (m/s) an external driver may ask of the connector: the
+/// chain of Table 1 is 2.53 m long, and no limb moves the body's centre of mass at 15 m/s relative to the hands.
+const MAX_REL_DISTANCE: f64 = 3.0;
+const MAX_REL_SPEED: f64 = 15.0;
+/// Time constant of the sensor tracking filters (s).
+pub const SENSOR_TIME_CONSTANT: f64 = 0.01;
+/// Crossbar window behind the box for a valid trial (section 3, IAAF).
+const VALID_X: (f64, f64) = (0.0, 0.8);
 
 /// Phase of the vault.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -15,6 +38,17 @@ pub enum Phase {
     RelativeHeight = 2,
     /// Pole released: the mass flies under gravity only.
     Flight = 3,
+}
+
+impl Phase {
+    fn from_u64(v: u64) -> Option<Self> {
+        match v {
+            1 => Some(Self::PoleAngle),
+            2 => Some(Self::RelativeHeight),
+            3 => Some(Self::Flight),
+            _ => None,
+        }
+    }
 }
 
 /// Category of a log message produced while advancing.
@@ -45,14 +79,14 @@ pub struct Outputs {
     pub chord_shortening: f64,
     /// h_m / L, Eq. (3).
     pub h_rel: f64,
-    /// Relative position of the mass in the tip frame x2–y2 actually enforced.
+    /// Relative position of the mass in the tip frame x2–y2 (enforced while connected, measured after).
     pub x_rel: f64,
     pub y_rel: f64,
-    /// Force the connector exerts on the mass (global x, y) and the moment on the pole tip.
+    /// Force the connector exerts on the mass (global x, y) and its moment on the pole tip.
     pub connector_fx: f64,
     pub connector_fy: f64,
     pub connector_moment: f64,
-    /// Reaction force of the planting box on the pole.
+    /// Force of the planting box on the pole.
     pub box_fx: f64,
     pub box_fy: f64,
     pub e_kin_mass: f64,
@@ -65,6 +99,7 @@ pub struct Outputs {
     pub e_residual: f64,
     pub phase: i32,
     pub released: bool,
+    /// Release time (−1 before the release).
     pub release_time: f64,
     /// Running maximum of the mass height since take-off and its x-position.
     pub h_max: f64,
@@ -79,46 +114,298 @@ pub struct Outputs {
     pub shape_y: [f64; N_SHAPE_STATIONS],
 }
 
+/// The pre-simulated initial pole velocity (section 2.4): the cubic fit of the speed along the pole.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoleProfile {
+    /// Nodal speeds of the pre-simulation at its end, from base to tip.
+    pub presim_speed: Vec<f64>,
+    /// Unit directions of the pre-simulated nodal velocities (the profile is not necessarily normal to the
+    /// pole, section 2.4), interleaved x, y.
+    pub direction: Vec<f64>,
+    /// Arc length of the speed maximum, its value, and the tip speed of the pre-simulation.
+    pub s_max: f64,
+    pub v_max: f64,
+    pub v_tip: f64,
+    /// p(s) = c1 s + c2 s² + c3 s³.
+    pub coef: [f64; 3],
+}
+
+impl PoleProfile {
+    /// The fitted speed at arc length s.
+    pub fn speed(&self, s: f64) -> f64 {
+        let [a, b, c] = self.coef;
+        s * (a + s * (b + s * c))
+    }
+}
+
+/// Outcome metrics accumulated during the run.
+#[derive(Clone, Debug, PartialEq)]
+struct Metrics {
+    phase: Phase,
+    release_time: f64,
+    h_max: f64,
+    x_at_h_max: f64,
+    apex_logged: bool,
+    max_short: f64,
+    t_max_short: f64,
+    max_strain: f64,
+    /// Tracking filters of the sensors φ and h_m,rel: [value, rate] each.
+    filter: [[f64; 2]; 2],
+}
+
+/// Sensor readings of Eq. (3) and their rates.
+#[derive(Clone, Copy, Debug)]
+struct Sensor {
+    phi: f64,
+    dphi: f64,
+    hrel: f64,
+    dhrel: f64,
+}
+
+/// External motion input: relative position at `t0` and its rate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct External {
+    rel: [f64; 2],
+    rate: [f64; 2],
+    t0: f64,
+    release: bool,
+}
+
 /// One vault simulation.
 #[derive(Clone, Debug)]
 pub struct Vault {
     params: VaultParams,
-    t: f64,
-    x: [f64; 2],
-    v: [f64; 2],
-    ext: [f64; 4],
-    ext_release: bool,
+    reference: ReferenceVault,
+    model: Model,
+    dynamics: Dynamics,
+    tip: usize,
+    mass_dofs: [usize; 2],
+    pins: [usize; 2],
+    conn: usize,
+    psi0: f64,
+    ext: External,
+    metrics: Metrics,
+    profile: Option<PoleProfile>,
     out: Outputs,
 }
 
+/// The model of section 2: pole, pin, mass and connector. Returns the model and the indices of tip node, mass
+/// dofs, pin constraints and connector.
+fn build_model(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> (Model, usize, [usize; 2], [usize; 2], usize, f64) {
+    let sec = TubeSection {
+        r_out: p.pole_radius,
+        wall: p.pole_thickness,
+        e: p.pole_youngs_modulus,
+        nu: p.pole_poisson,
+        rho: p.pole_density * density_factor,
+    };
+    let (c, s) = (p.pole_angle.cos(), p.pole_angle.sin());
+    let mut m = Model::new(p.gravity);
+    let nodes = m.add_beam([0.0, 0.0], [-p.pole_length * c, p.pole_length * s], p.n_elements, &sec);
+    let tip = *nodes.last().expect("at least two nodes");
+    let pins = m.pin(nodes[0]);
+    let psi0 = std::f64::consts::PI - p.pole_angle;
+    let r = rotated(psi0, rel0);
+    let tp = m.nodes[tip];
+    let mass = m.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
+    let mass_dofs = [m.mass_dof(mass, 0), m.mass_dof(mass, 1)];
+    let node_dofs = [Model::node_dof(tip, 0), Model::node_dof(tip, 1), Model::node_dof(tip, 2)];
+    let conn = m.add_constraint(Constraint::connector(node_dofs, mass_dofs, psi0, rel0));
+    (m, tip, mass_dofs, pins, conn, psi0)
+}
+
+fn settings(p: &VaultParams) -> NewtonSettings {
+    NewtonSettings { tol: p.tolerance, max_iter: 25, max_cuts: 6, length_scale: p.pole_length }
+}
+
+fn solver_err(e: crate::engine::SolverError, t: f64) -> VaultError {
+    VaultError::Solver { time: t, msg: e.to_string() }
+}
+
+/// Pole angle φ (Eq. 3) and its rate from the tip position and velocity.
+fn pole_angle(x: f64, y: f64, vx: f64, vy: f64) -> (f64, f64) {
+    let r2 = x * x + y * y;
+    let r = r2.sqrt();
+    let phi = (y / r).clamp(-1.0, 1.0).asin();
+    // d/dt asin(y/r) = (ẏ r² − y (x ẋ + y ẏ)) / (r³ cos φ) = sign(−x)·(... ) handled via atan2 form:
+    // φ = atan2(y, |x|) ⇒ φ̇ = (|x| ẏ − y d|x|/dt) / r².
+    let ax = x.abs();
+    let dax = if x < 0.0 { -vx } else { vx };
+    (phi, (ax * vy - y * dax) / r2)
+}
+
 impl Vault {
-    /// Builds the initial state of a vault (section 2.4).
+    /// Builds the initial state of a vault (section 2.4): pole straight at `pole_angle`, base pinned, the mass
+    /// at the reference take-off position in x2–y2 with the take-off velocity, and the pole either at rest or
+    /// with the pre-simulated velocity profile.
     pub fn new(params: VaultParams, reference: ReferenceVault) -> Result<Self, VaultError> {
         params.validate()?;
-        let _ = reference;
-        let v = [
-            params.takeoff_speed * params.takeoff_angle.cos(),
-            params.takeoff_speed * params.takeoff_angle.sin(),
-        ];
-        let mut s = Self {
+        let rel0 = reference.takeoff_com();
+        let v0 = [params.takeoff_speed * params.takeoff_angle.cos(), params.takeoff_speed * params.takeoff_angle.sin()];
+        let profile = match params.pole_velocity {
+            PoleVelocity::AtRest => None,
+            PoleVelocity::Presimulated => Some(Self::presimulate(&params, rel0, v0)?),
+        };
+        let (model, tip, mass_dofs, pins, conn, psi0) = build_model(&params, 1.0, rel0);
+        let q0 = model.reference_q();
+        let mut vel = vec![0.0; model.n_dof()];
+        if let Some(pr) = &profile {
+            Self::apply_profile(&model, &params, pr, &mut vel);
+        }
+        vel[mass_dofs[0]] = v0[0];
+        vel[mass_dofs[1]] = v0[1];
+        let ga = GenAlpha::new(params.rho_inf);
+        let mut dynamics = Dynamics::new(&model, 0.0, q0, vel, ga, settings(&params)).map_err(|e| solver_err(e, 0.0))?;
+        // The connector takes up the mass at take-off: project onto G v = 0 (an impulsive, plastic start; with
+        // the pre-simulated profile the correction is small).
+        let w = vec![0.0; model.n_lagrange()];
+        dynamics.project_velocities(&model, &w).map_err(|e| solver_err(e, 0.0))?;
+        let y0 = dynamics.state.q[mass_dofs[1]];
+        let x0 = dynamics.state.q[mass_dofs[0]];
+        let mut v = Self {
             params,
-            t: 0.0,
-            x: [-3.0, 1.2],
-            v,
-            ext: [0.0; 4],
-            ext_release: false,
+            reference,
+            model,
+            dynamics,
+            tip,
+            mass_dofs,
+            pins,
+            conn,
+            psi0,
+            ext: External { rel: rel0, rate: [0.0; 2], t0: 0.0, release: false },
+            metrics: Metrics {
+                phase: Phase::PoleAngle,
+                release_time: -1.0,
+                h_max: y0,
+                x_at_h_max: x0,
+                apex_logged: false,
+                max_short: 0.0,
+                t_max_short: 0.0,
+                max_strain: 0.0,
+                filter: [[0.0; 2]; 2],
+            },
+            profile,
             out: Outputs::default(),
         };
-        s.update_outputs();
-        Ok(s)
+        let z = v.raw_sensor();
+        v.metrics.filter = [[z.phi, z.dphi], [z.hrel, z.dhrel]];
+        v.update_outputs();
+        Ok(v)
+    }
+
+    /// The pre-simulation of section 2.4: pole density reduced by six orders of magnitude, only the mass
+    /// velocity given, run for 0.01 s (the oscillations decay); the nodal speeds are fitted by a cubic p(s) with
+    /// p(0) = 0, p(L) = tip speed, and the position and value of the maximum matched (p(s_m) = v_m, p′(s_m) = 0).
+    fn presimulate(p: &VaultParams, rel0: [f64; 2], v0: [f64; 2]) -> Result<PoleProfile, VaultError> {
+        let (mut model, _tip, mass_dofs, _, _, _) = build_model(p, PRESIM_DENSITY_FACTOR, rel0);
+        let mut vel = vec![0.0; model.n_dof()];
+        vel[mass_dofs[0]] = v0[0];
+        vel[mass_dofs[1]] = v0[1];
+        let ga = GenAlpha::new(p.rho_inf);
+        let mut d = Dynamics::new(&model, 0.0, model.reference_q(), vel, ga, settings(p))
+            .map_err(|e| solver_err(e, 0.0))?;
+        d.project_velocities(&model, &vec![0.0; model.n_lagrange()]).map_err(|e| solver_err(e, 0.0))?;
+        let steps = (PRESIM_DURATION / PRESIM_STEP).round() as usize;
+        for _ in 0..steps {
+            d.advance(&mut model, PRESIM_STEP, &mut |_, _, _| {}).map_err(|e| {
+                VaultError::Solver { time: d.state.t, msg: format!("pre-simulation: {e}") }
+            })?;
+        }
+        let n = model.nodes.len();
+        let ds = p.pole_length / (n - 1) as f64;
+        let speed: Vec<f64> = (0..n).map(|i| d.state.v[3 * i].hypot(d.state.v[3 * i + 1])).collect();
+        let (i_max, &v_max) = speed
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .expect("nodes");
+        let v_tip = speed[n - 1];
+        let l = p.pole_length;
+        let s_max = i_max as f64 * ds;
+        let coef = if i_max > 0 && i_max < n - 1 {
+            // [s_m, s_m², s_m³; 1, 2 s_m, 3 s_m²; L, L², L³] c = [v_m, 0, v_tip].
+            solve3(
+                [[s_max, s_max * s_max, s_max.powi(3)], [1.0, 2.0 * s_max, 3.0 * s_max * s_max], [l, l * l, l.powi(3)]],
+                [v_max, 0.0, v_tip],
+            )
+        } else {
+            // The maximum sits at an end: least-squares cubic through the origin.
+            let mut ata = [[0.0; 3]; 3];
+            let mut atb = [0.0; 3];
+            for (i, &v) in speed.iter().enumerate() {
+                let s = i as f64 * ds;
+                let row = [s, s * s, s * s * s];
+                for a in 0..3 {
+                    atb[a] += row[a] * v;
+                    for b in 0..3 {
+                        ata[a][b] += row[a] * row[b];
+                    }
+                }
+            }
+            solve3(ata, atb)
+        };
+        let mut direction = vec![0.0; 2 * n];
+        for i in 0..n {
+            let (vx, vy) = (d.state.v[3 * i], d.state.v[3 * i + 1]);
+            let sp = vx.hypot(vy);
+            if sp > 0.0 {
+                direction[2 * i] = vx / sp;
+                direction[2 * i + 1] = vy / sp;
+            }
+        }
+        Ok(PoleProfile { presim_speed: speed, direction, s_max, v_max, v_tip, coef })
+    }
+
+    /// Initial pole velocities from the profile: speed p(s) along the pre-simulation's direction at each node;
+    /// nodal rotation rates from the tangent's rate (central differences of the velocity along the pole).
+    fn apply_profile(model: &Model, p: &VaultParams, pr: &PoleProfile, vel: &mut [f64]) {
+        let n = model.nodes.len();
+        let ds = p.pole_length / (n - 1) as f64;
+        for i in 0..n {
+            let sp = pr.speed(i as f64 * ds);
+            vel[3 * i] = sp * pr.direction[2 * i];
+            vel[3 * i + 1] = sp * pr.direction[2 * i + 1];
+        }
+        let (c, s) = (p.pole_angle.cos(), p.pole_angle.sin());
+        for i in 0..n {
+            let (a, b) = if i == 0 { (0, 1) } else if i == n - 1 { (n - 2, n - 1) } else { (i - 1, i + 1) };
+            let h = (b - a) as f64 * ds;
+            let dv = [(vel[3 * b] - vel[3 * a]) / h, (vel[3 * b + 1] - vel[3 * a + 1]) / h];
+            // θ̇ = t × dv/ds with t = (−c, s).
+            vel[3 * i + 2] = -c * dv[1] - s * dv[0];
+        }
     }
 
     pub fn params(&self) -> &VaultParams {
         &self.params
     }
 
+    pub fn reference(&self) -> &ReferenceVault {
+        &self.reference
+    }
+
+    /// The pre-simulated pole profile (None when the pole starts at rest).
+    pub fn pole_profile(&self) -> Option<&PoleProfile> {
+        self.profile.as_ref()
+    }
+
     pub fn time(&self) -> f64 {
-        self.t
+        self.dynamics.state.t
+    }
+
+    /// The engine's state (positions, velocities, multipliers).
+    pub fn state(&self) -> &State {
+        &self.dynamics.state
+    }
+
+    /// The engine's energy record.
+    pub fn energies(&self) -> &Energies {
+        &self.dynamics.energy
+    }
+
+    /// Solver counters of the whole run.
+    pub fn solver_stats(&self) -> StepStats {
+        self.dynamics.total
     }
 
     /// Sets the external relative motion (used when `motion_source` is External): position (x_rel, y_rel) in the
@@ -132,90 +419,483 @@ impl Vault {
         dy_rel: f64,
         release: bool,
     ) -> Result<(), VaultError> {
-        for (name, v) in [
-            ("x_rel", x_rel),
-            ("y_rel", y_rel),
-            ("der(x_rel)", dx_rel),
-            ("der(y_rel)", dy_rel),
-        ] {
+        for (name, v) in [("x_rel", x_rel), ("y_rel", y_rel), ("der(x_rel)", dx_rel), ("der(y_rel)", dy_rel)] {
             if !v.is_finite() {
-                return Err(VaultError::InvalidInput {
-                    name,
-                    msg: format!("not finite: {v}"),
-                });
+                return Err(VaultError::InvalidInput { name, msg: format!("not finite: {v}") });
             }
         }
-        self.ext = [x_rel, y_rel, dx_rel, dy_rel];
-        self.ext_release = release;
+        let d = x_rel.hypot(y_rel);
+        if d > MAX_REL_DISTANCE {
+            return Err(VaultError::InvalidInput {
+                name: "x_rel",
+                msg: format!(
+                    "relative position ({x_rel}, {y_rel}) is {d:.3} m from the hands, more than the body allows ({MAX_REL_DISTANCE} m)"
+                ),
+            });
+        }
+        self.ext = External { rel: [x_rel, y_rel], rate: [dx_rel, dy_rel], t0: self.time(), release };
         Ok(())
     }
 
     /// Advances to `t_end` in internal steps of at most `params.time_step`. On error the state is exactly as
     /// before the call.
-    pub fn advance(
-        &mut self,
-        t_end: f64,
-        log: &mut dyn FnMut(LogKind, &str),
-    ) -> Result<(), VaultError> {
-        if !(t_end.is_finite() && t_end >= self.t) {
-            return Err(VaultError::InvalidInput {
-                name: "t_end",
-                msg: format!("{t_end} is before {}", self.t),
-            });
+    pub fn advance(&mut self, t_end: f64, log: &mut dyn FnMut(LogKind, &str)) -> Result<(), VaultError> {
+        let t0 = self.time();
+        if !(t_end.is_finite() && t_end >= t0) {
+            return Err(VaultError::InvalidInput { name: "t_end", msg: format!("{t_end} is before the time {t0}") });
         }
-        let g = self.params.gravity;
-        let h = t_end - self.t;
-        self.x[0] += self.v[0] * h;
-        self.x[1] += self.v[1] * h - 0.5 * g * h * h;
-        self.v[1] -= g * h;
-        self.t = t_end;
-        log(LogKind::Solver, "ballistic step");
-        self.update_outputs();
+        if self.params.motion_source == MotionSource::External && self.metrics.phase != Phase::Flight {
+            // The driver's motion over the whole call must be one the connector can follow.
+            let dt = t_end - t0;
+            let target = [self.ext.rel[0] + self.ext.rate[0] * (t_end - self.ext.t0), self.ext.rel[1] + self.ext.rate[1] * (t_end - self.ext.t0)];
+            let cur = [self.out.x_rel, self.out.y_rel];
+            let jump = (target[0] - cur[0]).hypot(target[1] - cur[1]);
+            if dt > 0.0 && jump > MAX_REL_SPEED * dt {
+                return Err(VaultError::InvalidInput {
+                    name: "x_rel",
+                    msg: format!(
+                        "the relative position moves {jump:.3} m in {dt} s (from ({:.3}, {:.3}) to ({:.3}, {:.3})): faster than {MAX_REL_SPEED} m/s, the connector cannot follow",
+                        cur[0], cur[1], target[0], target[1]
+                    ),
+                });
+            }
+        }
+        let backup = self.clone();
+        match self.advance_inner(t_end, log) {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                *self = backup;
+                Err(e)
+            }
+        }
+    }
+
+    fn advance_inner(&mut self, t_end: f64, log: &mut dyn FnMut(LogKind, &str)) -> Result<(), VaultError> {
+        let dt = self.params.time_step;
+        let eps = 1e-9 * dt;
+        while self.time() < t_end - eps {
+            let t = self.time();
+            let h = dt.min(t_end - t);
+            let sensor = self.sensor(h);
+            self.control_events(&sensor, h, log);
+            let Self { params, reference, model, dynamics, conn, ext, metrics, .. } = self;
+            let conn = *conn;
+            let phase = metrics.phase;
+            let mut prescribe = |m: &mut Model, _: &State, t_new: f64| {
+                let dt = t_new - t;
+                let rel = match (phase, params.motion_source) {
+                    (Phase::Flight, _) => return,
+                    (_, MotionSource::External) => {
+                        [ext.rel[0] + ext.rate[0] * (t_new - ext.t0), ext.rel[1] + ext.rate[1] * (t_new - ext.t0)]
+                    }
+                    (Phase::PoleAngle, MotionSource::Reference) => reference.com_by_angle(sensor.phi + sensor.dphi * dt),
+                    (Phase::RelativeHeight, MotionSource::Reference) => {
+                        reference.com_by_hrel(sensor.hrel + sensor.dhrel * dt)
+                    }
+                };
+                if let Constraint::Connector { rel: r, .. } = &mut m.constraints[conn] {
+                    *r = rel;
+                }
+            };
+            let stats = dynamics.advance(model, h, &mut prescribe).map_err(|e| solver_err(e, t))?;
+            if stats.cuts > 0 {
+                log(
+                    LogKind::Solver,
+                    &format!("t = {:.6} s: step of {h:.3e} s cut {} times, {} Newton iterations", t, stats.cuts, stats.iterations),
+                );
+            }
+            self.update_outputs();
+        }
         Ok(())
+    }
+
+    /// The connector's raw sensor readings (Eq. 3): φ from the tip position, h_m,rel from the mass height, and
+    /// their rates from the velocities.
+    fn raw_sensor(&self) -> Sensor {
+        let st = &self.dynamics.state;
+        let l = self.params.pole_length;
+        let d = Model::node_dof(self.tip, 0);
+        let (phi, dphi) = pole_angle(st.q[d], st.q[d + 1], st.v[d], st.v[d + 1]);
+        Sensor { phi, dphi, hrel: st.q[self.mass_dofs[1]] / l, dhrel: st.v[self.mass_dofs[1]] / l }
+    }
+
+    /// The sensors at the start of a step of size h, for the extrapolation of Eq. (3) to its end. The tip of
+    /// the pole vibrates at high frequency, and feeding that straight into the 80 kg relative motion closes an
+    /// unstable loop (the connector force then excites the pole harder). Like a real sensor, each reading goes
+    /// through a critically damped second-order tracking filter (time constant [`SENSOR_TIME_CONSTANT`],
+    /// integrated implicitly), whose ramp lag 2τ is compensated: estimate = value + rate·2τ.
+    fn sensor(&mut self, h: f64) -> Sensor {
+        let z = self.raw_sensor();
+        let w = 1.0 / SENSOR_TIME_CONSTANT;
+        let det = (1.0 + w * h).powi(2);
+        let step = |f: &mut [f64; 2], z: f64| {
+            let (x, v) = (f[0], f[1]);
+            let r = v + h * w * w * z;
+            f[0] = ((1.0 + 2.0 * w * h) * x + h * r) / det;
+            f[1] = (-h * w * w * x + r) / det;
+        };
+        let [fp, fh] = &mut self.metrics.filter;
+        step(fp, z.phi);
+        step(fh, z.hrel);
+        let lag = 2.0 * SENSOR_TIME_CONSTANT;
+        Sensor { phi: fp[0] + lag * fp[1], dphi: fp[1], hrel: fh[0] + lag * fh[1], dhrel: fh[1] }
+    }
+
+    /// Phase switch (Eq. 4, one way) and release at the start of a step of size h.
+    fn control_events(&mut self, sensor: &Sensor, h: f64, log: &mut dyn FnMut(LogKind, &str)) {
+        let t = self.time();
+        let Sensor { phi, dphi, hrel, .. } = *sensor;
+        if self.metrics.phase == Phase::PoleAngle
+            && self.params.motion_source == MotionSource::Reference
+            && phi + dphi * h > self.params.switch_angle
+        {
+            self.metrics.phase = Phase::RelativeHeight;
+            log(
+                LogKind::Events,
+                &format!("t = {t:.4} s: pole angle {:.2}° passes the switch angle, control by h_m,rel = {hrel:.4}", phi.to_degrees()),
+            );
+        }
+        let release = match self.params.motion_source {
+            MotionSource::Reference => self.metrics.phase == Phase::RelativeHeight && hrel >= self.params.release_hrel,
+            MotionSource::External => self.ext.release && self.metrics.phase != Phase::Flight,
+        };
+        if release {
+            self.metrics.phase = Phase::Flight;
+            self.metrics.release_time = t;
+            self.dynamics.release(&mut self.model, self.conn);
+            let st = &self.dynamics.state;
+            log(
+                LogKind::Events,
+                &format!(
+                    "t = {t:.4} s: pole released at h_m,rel = {hrel:.4}, mass at ({:.3}, {:.3}) m moving ({:.3}, {:.3}) m/s",
+                    st.q[self.mass_dofs[0]], st.q[self.mass_dofs[1]], st.v[self.mass_dofs[0]], st.v[self.mass_dofs[1]]
+                ),
+            );
+        }
+        if self.metrics.phase == Phase::Flight && !self.metrics.apex_logged && self.dynamics.state.v[self.mass_dofs[1]] < 0.0 {
+            self.metrics.apex_logged = true;
+            log(
+                LogKind::Events,
+                &format!("t = {t:.4} s: h_max = {:.4} m at x = {:.4} m", self.metrics.h_max, self.metrics.x_at_h_max),
+            );
+        }
     }
 
     pub fn outputs(&self) -> &Outputs {
         &self.out
     }
 
-    /// Self-contained binary form of the whole state (parameters included).
+    /// Whether the vault has released and passed its apex (nothing more to learn).
+    pub fn finished(&self) -> bool {
+        self.metrics.apex_logged
+    }
+
+    fn update_outputs(&mut self) {
+        let st = &self.dynamics.state;
+        let l = self.params.pole_length;
+        let d = Model::node_dof(self.tip, 0);
+        let (tx, ty) = (st.q[d], st.q[d + 1]);
+        let [mx, my] = [st.q[self.mass_dofs[0]], st.q[self.mass_dofs[1]]];
+        let chord = tx.hypot(ty);
+        let (phi, _) = pole_angle(tx, ty, 0.0, 0.0);
+        let m = &mut self.metrics;
+        if my > m.h_max {
+            m.h_max = my;
+            m.x_at_h_max = mx;
+        }
+        let short = 1.0 - chord / l;
+        if short > m.max_short {
+            m.max_short = short;
+            m.t_max_short = st.t;
+        }
+        m.max_strain = m.max_strain.max(self.dynamics.bending_strain);
+        // Relative position in x2–y2: R(ψ)ᵀ (p_m − p_tip).
+        let psi = self.psi0 + st.q[d + 2];
+        let (s, c) = psi.sin_cos();
+        let (dx, dy) = (mx - tx, my - ty);
+        let lam_c = self.dynamics.constraint_multipliers(&self.model, self.conn);
+        let (lc0, lc1) = (lam_c[0], lam_c[1]);
+        let rr = rotated(psi, [c * dx + s * dy, -s * dx + c * dy]);
+        let lam_p = [
+            self.dynamics.constraint_multipliers(&self.model, self.pins[0])[0],
+            self.dynamics.constraint_multipliers(&self.model, self.pins[1])[0],
+        ];
+        let e = &self.dynamics.energy;
+        let o = &mut self.out;
+        o.time = st.t;
+        o.mass_x = mx;
+        o.mass_y = my;
+        o.mass_vx = st.v[self.mass_dofs[0]];
+        o.mass_vy = st.v[self.mass_dofs[1]];
+        o.mass_ax = st.acc[self.mass_dofs[0]];
+        o.mass_ay = st.acc[self.mass_dofs[1]];
+        o.tip_x = tx;
+        o.tip_y = ty;
+        o.chord_angle = phi;
+        o.chord_length = chord;
+        o.chord_shortening = short;
+        o.h_rel = my / l;
+        o.x_rel = c * dx + s * dy;
+        o.y_rel = -s * dx + c * dy;
+        // Constraint force on the system is −Gᵀλ: on the mass −λ; on the tip rotation −λ·∂g/∂θ = −λ·(−dR/dψ r).
+        o.connector_fx = -lc0;
+        o.connector_fy = -lc1;
+        o.connector_moment = -(lc0 * rr[1] - lc1 * rr[0]);
+        o.box_fx = -lam_p[0];
+        o.box_fy = -lam_p[1];
+        o.e_kin_mass = e.kinetic_masses;
+        o.e_kin_pole = e.kinetic_beams;
+        o.e_strain = e.strain;
+        o.e_pot = e.potential;
+        o.w_connector = e.work_constraints;
+        o.e_residual = e.residual();
+        o.phase = m.phase as i32;
+        o.released = m.phase == Phase::Flight;
+        o.release_time = m.release_time;
+        o.h_max = m.h_max;
+        o.x_at_h_max = m.x_at_h_max;
+        o.valid = (VALID_X.0..=VALID_X.1).contains(&m.x_at_h_max);
+        o.max_chord_shortening = m.max_short;
+        o.time_max_chord_shortening = m.t_max_short;
+        o.max_bending_strain = m.max_strain;
+        let n_el = self.model.elements.len();
+        for k in 0..N_SHAPE_STATIONS {
+            let x = k as f64 / (N_SHAPE_STATIONS - 1) as f64 * n_el as f64;
+            let i = (x.floor() as usize).min(n_el - 1);
+            let f = x - i as f64;
+            o.shape_x[k] = (1.0 - f) * st.q[3 * i] + f * st.q[3 * (i + 1)];
+            o.shape_y[k] = (1.0 - f) * st.q[3 * i + 1] + f * st.q[3 * (i + 1) + 1];
+        }
+    }
+
+    /// Runs to `t_end` (or until the apex after release when `stop_at_apex`) and returns the outputs every
+    /// `dt_out` (including the start).
+    pub fn run(&mut self, t_end: f64, dt_out: f64, stop_at_apex: bool) -> Result<Vec<Outputs>, VaultError> {
+        let mut hist = vec![self.out.clone()];
+        let n = (t_end / dt_out).round() as usize;
+        for k in 1..=n {
+            self.advance(k as f64 * dt_out, &mut |_, _| {})?;
+            hist.push(self.out.clone());
+            if stop_at_apex && self.finished() {
+                break;
+            }
+        }
+        Ok(hist)
+    }
+
+    /// Self-contained binary form of the whole state (parameters included; not the reference vault).
     pub fn serialize(&self, out: &mut Vec<u8>) {
-        for v in [self.t, self.x[0], self.x[1], self.v[0], self.v[1]] {
-            out.extend_from_slice(&v.to_le_bytes());
+        let mut w = Writer::new(out);
+        w.u64(STATE_VERSION);
+        let p = &self.params;
+        for v in [
+            p.pole_length,
+            p.pole_radius,
+            p.pole_thickness,
+            p.pole_density,
+            p.pole_poisson,
+            p.pole_youngs_modulus,
+        ] {
+            w.f64(v);
+        }
+        w.u64(p.n_elements as u64);
+        for v in [p.vaulter_mass, p.takeoff_speed, p.takeoff_angle, p.pole_angle] {
+            w.f64(v);
+        }
+        w.u64(p.motion_source as u64);
+        for v in [p.switch_angle, p.release_hrel, p.gravity] {
+            w.f64(v);
+        }
+        w.u64(p.pole_velocity as u64);
+        for v in [p.time_step, p.rho_inf, p.tolerance] {
+            w.f64(v);
+        }
+        let st = &self.dynamics.state;
+        w.f64(st.t);
+        for v in [&st.q, &st.v, &st.a, &st.acc, &st.lam] {
+            w.f64s(v);
+        }
+        let e = &self.dynamics.energy;
+        for v in [e.kinetic_beams, e.kinetic_masses, e.strain, e.potential, e.work_constraints, e.initial] {
+            w.f64(v);
+        }
+        let tot = self.dynamics.total;
+        for v in [tot.steps, tot.iterations, tot.cuts] {
+            w.u64(v as u64);
+        }
+        if let Constraint::Connector { rel, active, .. } = self.model.constraints[self.conn] {
+            w.f64(rel[0]);
+            w.f64(rel[1]);
+            w.bool(active);
+        }
+        let x = &self.ext;
+        for v in [x.rel[0], x.rel[1], x.rate[0], x.rate[1], x.t0] {
+            w.f64(v);
+        }
+        w.bool(x.release);
+        let m = &self.metrics;
+        w.u64(m.phase as u64);
+        for v in [m.release_time, m.h_max, m.x_at_h_max] {
+            w.f64(v);
+        }
+        w.bool(m.apex_logged);
+        for v in [m.max_short, m.t_max_short, m.max_strain] {
+            w.f64(v);
+        }
+        for v in m.filter.iter().flatten() {
+            w.f64(*v);
+        }
+        match &self.profile {
+            None => w.bool(false),
+            Some(pr) => {
+                w.bool(true);
+                w.f64s(&pr.presim_speed);
+                w.f64s(&pr.direction);
+                for v in [pr.s_max, pr.v_max, pr.v_tip, pr.coef[0], pr.coef[1], pr.coef[2]] {
+                    w.f64(v);
+                }
+            }
         }
     }
 
     /// Inverse of [`serialize`](Self::serialize); `reference` is the reference vault the state was run with.
     pub fn deserialize(bytes: &[u8], reference: ReferenceVault) -> Result<Self, VaultError> {
-        if bytes.len() != 40 {
-            return Err(VaultError::State(format!(
-                "expected 40 bytes, got {}",
-                bytes.len()
-            )));
+        let mut r = Reader::new(bytes);
+        let version = r.u64("version")?;
+        if version != STATE_VERSION {
+            return Err(VaultError::State(format!("state version {version}, this build reads {STATE_VERSION}")));
         }
-        let f = |i: usize| f64::from_le_bytes(bytes[8 * i..8 * i + 8].try_into().unwrap());
-        let mut s = Self::new(VaultParams::default(), reference)?;
-        s.t = f(0);
-        s.x = [f(1), f(2)];
-        s.v = [f(3), f(4)];
-        s.update_outputs();
-        Ok(s)
+        let mut p = VaultParams {
+            pole_length: r.f64("pole_length")?,
+            pole_radius: r.f64("pole_radius")?,
+            pole_thickness: r.f64("pole_thickness")?,
+            pole_density: r.f64("pole_density")?,
+            pole_poisson: r.f64("pole_poisson")?,
+            pole_youngs_modulus: r.f64("pole_youngs_modulus")?,
+            n_elements: r.u64("n_elements")? as usize,
+            ..VaultParams::default()
+        };
+        p.vaulter_mass = r.f64("vaulter_mass")?;
+        p.takeoff_speed = r.f64("takeoff_speed")?;
+        p.takeoff_angle = r.f64("takeoff_angle")?;
+        p.pole_angle = r.f64("pole_angle")?;
+        p.motion_source = MotionSource::from_i32(r.u64("motion_source")? as i32)
+            .ok_or_else(|| VaultError::State("invalid motion source".into()))?;
+        p.switch_angle = r.f64("switch_angle")?;
+        p.release_hrel = r.f64("release_hrel")?;
+        p.gravity = r.f64("gravity")?;
+        p.pole_velocity = PoleVelocity::from_i32(r.u64("pole_velocity")? as i32)
+            .ok_or_else(|| VaultError::State("invalid pole velocity option".into()))?;
+        p.time_step = r.f64("time_step")?;
+        p.rho_inf = r.f64("rho_inf")?;
+        p.tolerance = r.f64("tolerance")?;
+        p.validate().map_err(|e| VaultError::State(format!("parameters: {e}")))?;
+        let rel0 = reference.takeoff_com();
+        let (mut model, tip, mass_dofs, pins, conn, psi0) = build_model(&p, 1.0, rel0);
+        let (nd, nl) = (model.n_dof(), model.n_lagrange());
+        let t = r.f64("time")?;
+        let state = State {
+            t,
+            q: r.f64s("q", nd)?,
+            v: r.f64s("v", nd)?,
+            a: r.f64s("a", nd)?,
+            acc: r.f64s("acc", nd)?,
+            lam: r.f64s("lambda", nl)?,
+        };
+        let energy = Energies {
+            kinetic_beams: r.f64("energy")?,
+            kinetic_masses: r.f64("energy")?,
+            strain: r.f64("energy")?,
+            potential: r.f64("energy")?,
+            work_constraints: r.f64("energy")?,
+            initial: r.f64("energy")?,
+        };
+        let total = StepStats {
+            steps: r.u64("stats")? as usize,
+            iterations: r.u64("stats")? as usize,
+            cuts: r.u64("stats")? as usize,
+        };
+        let rel = [r.f64("connector")?, r.f64("connector")?];
+        let active = r.bool("connector")?;
+        if let Constraint::Connector { rel: cr, active: ca, .. } = &mut model.constraints[conn] {
+            *cr = rel;
+            *ca = active;
+        }
+        let ext = External {
+            rel: [r.f64("external")?, r.f64("external")?],
+            rate: [r.f64("external")?, r.f64("external")?],
+            t0: r.f64("external")?,
+            release: r.bool("external")?,
+        };
+        let metrics = Metrics {
+            phase: Phase::from_u64(r.u64("phase")?).ok_or_else(|| VaultError::State("invalid phase".into()))?,
+            release_time: r.f64("metrics")?,
+            h_max: r.f64("metrics")?,
+            x_at_h_max: r.f64("metrics")?,
+            apex_logged: r.bool("metrics")?,
+            max_short: r.f64("metrics")?,
+            t_max_short: r.f64("metrics")?,
+            max_strain: r.f64("metrics")?,
+            filter: [[r.f64("filter")?, r.f64("filter")?], [r.f64("filter")?, r.f64("filter")?]],
+        };
+        let profile = if r.bool("profile")? {
+            let presim_speed = r.f64s("profile", model.nodes.len())?;
+            let direction = r.f64s("profile", 2 * model.nodes.len())?;
+            Some(PoleProfile {
+                presim_speed,
+                direction,
+                s_max: r.f64("profile")?,
+                v_max: r.f64("profile")?,
+                v_tip: r.f64("profile")?,
+                coef: [r.f64("profile")?, r.f64("profile")?, r.f64("profile")?],
+            })
+        } else {
+            None
+        };
+        r.finish()?;
+        let all_finite = state.q.iter().chain(&state.v).chain(&state.a).chain(&state.acc).chain(&state.lam).all(|v| v.is_finite());
+        if !all_finite || !t.is_finite() {
+            return Err(VaultError::State("non-finite values in the state".into()));
+        }
+        let dynamics = Dynamics::from_state(&model, state, energy, total, GenAlpha::new(p.rho_inf), settings(&p))
+            .map_err(|e| VaultError::State(e.to_string()))?;
+        let mut v = Self {
+            params: p,
+            reference,
+            model,
+            dynamics,
+            tip,
+            mass_dofs,
+            pins,
+            conn,
+            psi0,
+            ext,
+            metrics,
+            profile,
+            out: Outputs::default(),
+        };
+        // The running metrics are restored, so recomputing the outputs from the configuration changes none.
+        v.update_outputs();
+        Ok(v)
     }
+}
 
-    fn update_outputs(&mut self) {
-        let o = &mut self.out;
-        o.time = self.t;
-        o.mass_x = self.x[0];
-        o.mass_y = self.x[1];
-        o.mass_vx = self.v[0];
-        o.mass_vy = self.v[1];
-        o.mass_ay = -self.params.gravity;
-        o.phase = 3;
-        o.released = true;
-        if self.x[1] > o.h_max {
-            o.h_max = self.x[1];
-            o.x_at_h_max = self.x[0];
+const STATE_VERSION: u64 = 1;
+
+/// Solves a 3×3 system by Cramer's rule.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for i in 0..3 {
+            m[i][k] = b[i];
         }
-        o.valid = (0.0..=0.8).contains(&o.x_at_h_max);
+        *xk = det(m) / d;
     }
+    x
 }
