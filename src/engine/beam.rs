@@ -1,8 +1,8 @@
 //! The 2D corotational beam element (Crisfield 1991, ch. 7; Battini 2002): the rigid-body motion of the chord is
 //! split off exactly, and a linear Timoshenko element with the exact ("interdependent") interpolation works in the
 //! corotated frame. It is locking-free at any slenderness (the shear flexibility enters as Φ = 12EI/(κGA l0²)) and
-//! handles arbitrary rotations: the nodal rotations are additive scalars in 2D, and the local rotations are
-//! wrapped into (−π, π].
+//! handles arbitrary rotations: the nodal rotations are additive scalars in 2D, and the chord angle is unwrapped
+//! next to the nodes' mean rotation, so the local rotations are continuous.
 //!
 //! Element dofs (6): `[x1, y1, θ1, x2, y2, θ2]` — current nodal positions and rotations relative to the reference
 //! configuration. Local deformations `d_l = [u, θ1l, θ2l]`, local forces `f_l = [N, M1, M2] = k_l d_l`.
@@ -104,11 +104,16 @@ impl CorotBeam {
         let l = dx.hypot(dy);
         let c = dx / l;
         let s = dy / l;
-        let beta = dy.atan2(dx);
+        // The chord angle, unwrapped next to the nodes' mean rotation: local rotations stay continuous through
+        // any number of turns, and a 2π jump of one nodal rotation costs strain energy (wrapping the local
+        // rotations instead would make such a jump free, and a Newton iterate on a pole with little rotary
+        // inertia can fall into it).
+        let beta_ref = self.beta0 + 0.5 * (qe[2] + qe[5]);
+        let beta = beta_ref + wrap_angle(dy.atan2(dx) - beta_ref);
         // (l² − l0²)/(l + l0) avoids the cancellation of l − l0.
         let u = (dx * dx + dy * dy - self.l0 * self.l0) / (l + self.l0);
-        let t1 = wrap_angle(qe[2] + self.beta0 - beta);
-        let t2 = wrap_angle(qe[5] + self.beta0 - beta);
+        let t1 = qe[2] + self.beta0 - beta;
+        let t2 = qe[5] + self.beta0 - beta;
         (l, c, s, [u, t1, t2])
     }
 

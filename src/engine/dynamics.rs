@@ -414,6 +414,9 @@ impl Dynamics {
                 rhs[i] = -sys.rr[i];
             }
             residual = rmax / fref.max(1e-300);
+            if std::env::var("NEWTON_DEBUG").is_ok() {
+                eprintln!("it {it} residual {residual:.3e} increment {increment:.3e} gmax {gmax:.3e} fref {fref:.3e}");
+            }
             if !residual.is_finite() {
                 break;
             }
@@ -532,6 +535,27 @@ impl Dynamics {
         self.total.iterations += stats.iterations;
         self.total.cuts += stats.cuts;
         Ok(stats)
+    }
+
+    /// Advances only the point masses, exactly (free flight under gravity: q += v h − ½ g h², v −= g h), with the
+    /// beams held where they are. For masses that no constraint holds any more, whose motion then no longer
+    /// depends on the beams. Energies are booked as usual (the beams' terms stay constant).
+    pub fn advance_free_masses(&mut self, model: &Model, h: f64) {
+        let g = model.gravity;
+        let first = 3 * model.nodes.len();
+        let st = &mut self.state;
+        for d in first..self.sys.n_dof {
+            let is_y = (d - first) % 2 == 1;
+            let a = if is_y { -g } else { 0.0 };
+            st.q[d] += h * st.v[d] + 0.5 * h * h * a;
+            st.v[d] += h * a;
+            st.acc[d] = a;
+            st.a[d] = a;
+        }
+        st.t += h;
+        self.total.steps += 1;
+        let strain = self.energy.strain;
+        self.book_energies(model, strain);
     }
 
     /// Force that constraint `k` exerts on the system (−Gᵀλ restricted to its equations), i.e. the multipliers

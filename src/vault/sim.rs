@@ -478,6 +478,13 @@ impl Vault {
             let h = dt.min(t_end - t);
             let sensor = self.sensor(h);
             self.control_events(&sensor, h, log);
+            if self.metrics.phase == Phase::Flight {
+                // After the release only the mass is followed (as in the paper's Fig. 7): its flight is exact,
+                // and the pole is left where it was released.
+                self.dynamics.advance_free_masses(&self.model, h);
+                self.update_outputs();
+                continue;
+            }
             let Self { params, reference, model, dynamics, conn, ext, metrics, .. } = self;
             let conn = *conn;
             let phase = metrics.phase;
