@@ -372,10 +372,9 @@ impl Dynamics {
         let bh2 = beta * h * h;
         let c_a = (1.0 - am) / ((1.0 - af) * bh2);
         let c_k = 1.0 / c_a;
-        // Predictor: q̈_{n+1} = q̈_n.
+        // Predictor: constant velocity (robust where a dof has almost no mass and a huge acceleration).
         for i in 0..n_dof {
-            let a_new = (s0.acc[i] - am * s0.a[i]) / (1.0 - am);
-            state.q[i] = s0.q[i] + h * s0.v[i] + h * h * (0.5 - beta) * s0.a[i] + bh2 * a_new;
+            state.q[i] = s0.q[i] + h * s0.v[i];
         }
         let tol = settings.tol;
         let lscale = settings.length_scale;

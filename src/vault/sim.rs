@@ -26,6 +26,8 @@ const MAX_REL_DISTANCE: f64 = 3.0;
 const MAX_REL_SPEED: f64 = 15.0;
 /// Time constant of the sensor tracking filters (s).
 pub const SENSOR_TIME_CONSTANT: f64 = 0.01;
+/// Smallest h_m,rel range over which the second part of the reference vault is laid (see `control_events`).
+const MIN_HREL_SPAN: f64 = 0.05;
 /// Crossbar window behind the box for a valid trial (section 3, IAAF).
 const VALID_X: (f64, f64) = (0.0, 0.8);
 
@@ -151,6 +153,16 @@ struct Metrics {
     max_strain: f64,
     /// Tracking filters of the sensors φ and h_m,rel: [value, rate] each.
     filter: [[f64; 2]; 2],
+    /// Affine map h_m,rel → table h_m,rel of the second part: [h at the switch, table start, scale].
+    hrel_map: [f64; 3],
+}
+
+impl Metrics {
+    /// The h_m,rel at which the second-part table is read.
+    fn table_hrel(&self, hrel: f64) -> f64 {
+        let [h_switch, h_table, scale] = self.hrel_map;
+        h_table + (hrel - h_switch) * scale
+    }
 }
 
 /// Sensor readings of Eq. (3) and their rates.
@@ -283,6 +295,7 @@ impl Vault {
                 t_max_short: 0.0,
                 max_strain: 0.0,
                 filter: [[0.0; 2]; 2],
+                hrel_map: [0.0, 0.0, 1.0],
             },
             profile,
             out: Outputs::default(),
@@ -497,7 +510,7 @@ impl Vault {
                     }
                     (Phase::PoleAngle, MotionSource::Reference) => reference.com_by_angle(sensor.phi + sensor.dphi * dt),
                     (Phase::RelativeHeight, MotionSource::Reference) => {
-                        reference.com_by_hrel(sensor.hrel + sensor.dhrel * dt)
+                        reference.com_by_hrel(metrics.table_hrel(sensor.hrel + sensor.dhrel * dt))
                     }
                 };
                 if let Constraint::Connector { rel: r, .. } = &mut m.constraints[conn] {
@@ -557,6 +570,14 @@ impl Vault {
             && phi + dphi * h > self.params.switch_angle
         {
             self.metrics.phase = Phase::RelativeHeight;
+            // The second part of the reference vault (maximum bend → release) is laid over the h_m,rel that
+            // this vault actually has left, from the switch to the release value: the relative motion is
+            // continuous at the switch (whatever h_m,rel a pole of this stiffness reaches there), and the
+            // release keyframe is reached when the connector fails.
+            let table = self.reference.hrel_table();
+            let (h0, h1) = (table[0].0, table[table.len() - 1].0);
+            let span = (self.params.release_hrel - hrel).max(MIN_HREL_SPAN);
+            self.metrics.hrel_map = [hrel, h0, (h1 - h0) / span];
             log(
                 LogKind::Events,
                 &format!("t = {t:.4} s: pole angle {:.2}° passes the switch angle, control by h_m,rel = {hrel:.4}", phi.to_degrees()),
@@ -749,7 +770,7 @@ impl Vault {
         for v in [m.max_short, m.t_max_short, m.max_strain] {
             w.f64(v);
         }
-        for v in m.filter.iter().flatten() {
+        for v in m.filter.iter().flatten().chain(&m.hrel_map) {
             w.f64(*v);
         }
         match &self.profile {
@@ -844,6 +865,7 @@ impl Vault {
             t_max_short: r.f64("metrics")?,
             max_strain: r.f64("metrics")?,
             filter: [[r.f64("filter")?, r.f64("filter")?], [r.f64("filter")?, r.f64("filter")?]],
+            hrel_map: [r.f64("hrel map")?, r.f64("hrel map")?, r.f64("hrel map")?],
         };
         let profile = if r.bool("profile")? {
             let presim_speed = r.f64s("profile", model.nodes.len())?;
