@@ -151,7 +151,7 @@ struct Metrics {
     max_short: f64,
     t_max_short: f64,
     max_strain: f64,
-    /// Tracking filters of the sensors φ and h_m,rel: [value, rate] each.
+    /// Tracking filter of the sensor φ: [[value, rate], [time, value of the last reading]].
     filter: [[f64; 2]; 2],
     /// Affine map h_m,rel → table h_m,rel of the second part: [h at the switch, table start, scale].
     hrel_map: [f64; 3],
@@ -301,7 +301,9 @@ impl Vault {
             out: Outputs::default(),
         };
         let z = v.raw_sensor();
-        v.metrics.filter = [[z.phi, z.dphi], [z.hrel, z.dhrel]];
+        // Start on the steady state of a ramp with the initial rate (estimate = reading).
+        let lag = 2.0 * SENSOR_TIME_CONSTANT;
+        v.metrics.filter = [[z.phi - lag * z.dphi, z.dphi], [0.0, z.phi]];
         v.update_outputs();
         Ok(v)
     }
@@ -488,9 +490,9 @@ impl Vault {
         let eps = 1e-9 * dt;
         while self.time() < t_end - eps {
             let t = self.time();
-            let h = dt.min(t_end - t);
-            let sensor = self.sensor(h);
-            self.control_events(&sensor, h, log);
+            let sensor = self.sensor();
+            self.control_events(&sensor, log);
+            let h = self.event_step(&sensor, dt.min(t_end - t));
             if self.metrics.phase == Phase::Flight {
                 // After the release only the mass is followed (as in the paper's Fig. 7): its flight is exact,
                 // and the pole is left where it was released.
@@ -539,35 +541,66 @@ impl Vault {
         Sensor { phi, dphi, hrel: st.q[self.mass_dofs[1]] / l, dhrel: st.v[self.mass_dofs[1]] / l }
     }
 
-    /// The sensors at the start of a step of size h, for the extrapolation of Eq. (3) to its end. The tip of
-    /// the pole vibrates at high frequency, and feeding that straight into the 80 kg relative motion closes an
-    /// unstable loop (the connector force then excites the pole harder). Like a real sensor, each reading goes
-    /// through a critically damped second-order tracking filter (time constant [`SENSOR_TIME_CONSTANT`],
-    /// integrated implicitly), whose ramp lag 2τ is compensated: estimate = value + rate·2τ.
-    fn sensor(&mut self, h: f64) -> Sensor {
+    /// The sensors at the start of a step, for the extrapolation of Eq. (3) to its end. The tip of the pole
+    /// vibrates at high frequency, and feeding φ straight into the 80 kg relative motion closes an unstable loop
+    /// (the connector force then excites the pole harder). Like a real sensor, φ goes through a critically
+    /// damped second-order tracking filter (time constant [`SENSOR_TIME_CONSTANT`], solved exactly for the
+    /// readings joined linearly), whose ramp lag 2τ is compensated: estimate = value + rate·2τ.
+    /// h_m,rel comes from the heavy mass, whose motion is smooth: it is used as measured.
+    fn sensor(&mut self) -> Sensor {
         let z = self.raw_sensor();
-        let w = 1.0 / SENSOR_TIME_CONSTANT;
-        let det = (1.0 + w * h).powi(2);
-        let step = |f: &mut [f64; 2], z: f64| {
-            let (x, v) = (f[0], f[1]);
-            let r = v + h * w * w * z;
-            f[0] = ((1.0 + 2.0 * w * h) * x + h * r) / det;
-            f[1] = (-h * w * w * x + r) / det;
-        };
-        let [fp, fh] = &mut self.metrics.filter;
-        step(fp, z.phi);
-        step(fh, z.hrel);
+        let t = self.time();
+        let f = &mut self.metrics.filter;
+        let h = t - f[1][0];
+        if h > 0.0 {
+            // Exact response over the interval to the readings joined linearly (first-order hold): relative
+            // to the ramp's steady state (lag 2s/ω, rate s) the deviation decays by exp(A h), with
+            // exp(A h) = e^{−ωh} [[1 + ωh, h], [−ω²h, 1 − ωh]].
+            let w = 1.0 / SENSOR_TIME_CONSTANT;
+            let (z0, z1) = (f[1][1], z.phi);
+            let slope = (z1 - z0) / h;
+            let e0 = f[0][0] - (z0 - 2.0 * slope / w);
+            let d0 = f[0][1] - slope;
+            let k = (-w * h).exp();
+            let e1 = k * ((1.0 + w * h) * e0 + h * d0);
+            let d1 = k * (-w * w * h * e0 + (1.0 - w * h) * d0);
+            f[0][0] = z1 - 2.0 * slope / w + e1;
+            f[0][1] = slope + d1;
+            f[1] = [t, z1];
+        }
         let lag = 2.0 * SENSOR_TIME_CONSTANT;
-        Sensor { phi: fp[0] + lag * fp[1], dphi: fp[1], hrel: fh[0] + lag * fh[1], dhrel: fh[1] }
+        Sensor { phi: f[0][0] + lag * f[0][1], dphi: f[0][1], hrel: z.hrel, dhrel: z.dhrel }
+    }
+
+    /// Shortens a step so that it ends where the pole angle reaches the switch angle or h_m,rel the release
+    /// value (linear extrapolation): events then happen at their time, not at the next multiple of the step
+    /// (a release 1 ms late changes h_max by ~2 cm, the connector's power being ~15 kW).
+    fn event_step(&self, s: &Sensor, h: f64) -> f64 {
+        let h_min = 1e-3 * h;
+        let p = &self.params;
+        let cross = |x: f64, dx: f64, target: f64| {
+            if dx > 0.0 && x < target && x + dx * h > target {
+                ((target - x) / dx).max(h_min)
+            } else {
+                h
+            }
+        };
+        match (self.metrics.phase, p.motion_source) {
+            (Phase::PoleAngle, MotionSource::Reference) => cross(s.phi, s.dphi, p.switch_angle),
+            (Phase::RelativeHeight, MotionSource::Reference) => cross(s.hrel, s.dhrel, p.release_hrel),
+            _ => h,
+        }
     }
 
     /// Phase switch (Eq. 4, one way) and release at the start of a step of size h.
-    fn control_events(&mut self, sensor: &Sensor, h: f64, log: &mut dyn FnMut(LogKind, &str)) {
+    fn control_events(&mut self, sensor: &Sensor, log: &mut dyn FnMut(LogKind, &str)) {
         let t = self.time();
-        let Sensor { phi, dphi, hrel, .. } = *sensor;
+        let Sensor { phi, dphi, hrel, dhrel } = *sensor;
+        // An event is due when the quantity is at its threshold up to 1e-3 of a step's change.
+        let tol = 1e-3 * self.params.time_step;
         if self.metrics.phase == Phase::PoleAngle
             && self.params.motion_source == MotionSource::Reference
-            && phi + dphi * h > self.params.switch_angle
+            && phi + dphi.max(0.0) * tol >= self.params.switch_angle
         {
             self.metrics.phase = Phase::RelativeHeight;
             // The second part of the reference vault (maximum bend → release) is laid over the h_m,rel that
@@ -584,7 +617,9 @@ impl Vault {
             );
         }
         let release = match self.params.motion_source {
-            MotionSource::Reference => self.metrics.phase == Phase::RelativeHeight && hrel >= self.params.release_hrel,
+            MotionSource::Reference => {
+                self.metrics.phase == Phase::RelativeHeight && hrel + dhrel.max(0.0) * tol >= self.params.release_hrel
+            }
             MotionSource::External => self.ext.release && self.metrics.phase != Phase::Flight,
         };
         if release {
