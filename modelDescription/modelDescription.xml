@@ -1,0 +1,518 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{c62b7ea2-1bb6-49ca-b6ae-9ef85b18c43a}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="PoleVault" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000.0"/>
+    </Unit>
+    <Unit name="cm">
+      <BaseUnit m="1" factor="0.01"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m2">
+      <BaseUnit kg="1" m="3" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="GPa" factor="1e-9"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="1">
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="MotionSource" description="Where the vaulter&apos;s relative motion in the tip frame x2-y2 comes from">
+      <Enumeration>
+        <Item name="reference" value="1" description="The built-in reference vault: f(phi), then f(h_m,rel) (Eq. 4)"/>
+        <Item name="external" value="2" description="The inputs input.x_rel, input.y_rel and input.release"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="PoleVelocity" description="How the pole starts moving">
+      <Enumeration>
+        <Item name="presimulated" value="1" description="Cubic velocity profile fitted to a pre-simulation with the pole density reduced by 1e-6"/>
+        <Item name="at_rest" value="2" description="Pole at rest; only the vaulter&apos;s mass has the take-off velocity"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: illegal call sequences, invalid arguments, failed initialisation (status fmi2Error / fmi2Fatal)."/>
+    <Category name="logStatusWarning" description="Warnings and discarded steps (status fmi2Warning / fmi2Discard), e.g. a missing resource file."/>
+    <Category name="logEvents" description="Vault events: phase switch, pole release, maximum height."/>
+    <Category name="logSolver" description="Solver statistics: Newton iterations, step cuts."/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="2.5" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="pole.length" valueReference="1" description="Pole length L" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="4.2"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="pole.radius" valueReference="2" description="Outer radius R of the pole tube" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.021"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="pole.thickness" valueReference="3" description="Wall thickness t of the pole tube" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0025"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="pole.density" valueReference="4" description="Density of the pole material" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="1887.5"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="pole.poisson" valueReference="5" description="Poisson&apos;s ratio of the pole material" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.285"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="pole.E" valueReference="6" description="Young&apos;s modulus E of the pole material" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" displayUnit="GPa" start="37500000000.0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="pole.nElements" valueReference="7" description="Number of beam elements along the pole" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="2" max="1000" start="40"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="pole.initialAngle" valueReference="8" description="Chord angle of the pole above the horizontal at take-off (start of the simulation)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.5235987755982988"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="pole.initialVelocity" valueReference="9" description="Initial pole velocity: pre-simulated profile or pole at rest" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="PoleVelocity" start="1"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="vaulter.mass" valueReference="10" description="Point mass of the vaulter" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="80.0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="vaulter.takeoffSpeed" valueReference="11" description="Take-off speed v0 of the vaulter&apos;s mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" start="8.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="vaulter.takeoffAngle" valueReference="12" description="Take-off angle of the mass velocity above the horizontal" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.3141592653589793"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="vaulter.motionSource" valueReference="13" description="Source of the vaulter&apos;s relative motion: the built-in reference vault or the inputs" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="MotionSource" start="1"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="control.switchAngle" valueReference="14" description="Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="1.0471975511965976"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="control.releaseHeight" valueReference="15" description="Relative height h_m,rel = h_m / L at which the vaulter releases the pole" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="gravity" valueReference="16" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="solver.timeStep" valueReference="17" description="Internal solver time step (upper bound; the solver may cut it)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.001"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="solver.rhoInf" valueReference="18" description="Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="1.0" start="0.905"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="solver.tolerance" valueReference="19" description="Relative Newton tolerance on the scaled residual and increment" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1e-8"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="pole.EI" valueReference="100" description="Bending stiffness EI of the pole cross-section" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="N.m2"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="pole.flexNumber" valueReference="101" description="Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="cm"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="pole.bucklingLoad" valueReference="102" description="Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="input.x_rel" valueReference="200" description="Vaulter&apos;s mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="input.y_rel" valueReference="201" description="Vaulter&apos;s mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="input.release" valueReference="202" description="true: the vaulter releases the pole at the start of the next step (used when vaulter.motionSource = external)" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="mass.x" valueReference="300" description="Horizontal position of the vaulter&apos;s mass (global frame, origin at the planting box)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="mass.y" valueReference="301" description="Height of the vaulter&apos;s mass above the ground" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="mass.vx" valueReference="302" description="Horizontal velocity of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="mass.vy" valueReference="303" description="Vertical velocity of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="mass.ax" valueReference="304" description="Horizontal acceleration of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="mass.ay" valueReference="305" description="Vertical acceleration of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="tip.x" valueReference="306" description="Horizontal position of the pole tip" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="tip.y" valueReference="307" description="Height of the pole tip" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="pole.chordAngle" valueReference="308" description="Chord angle phi of the pole above the horizontal (Eq. 3)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="pole.chordLength" valueReference="309" description="Distance from the pole&apos;s box end to its tip" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="pole.chordShortening" valueReference="310" description="Relative chord shortening 1 - chord / L" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="vaulter.hRel" valueReference="311" description="Relative height h_m,rel = h_m / L of the vaulter&apos;s mass (Eq. 3)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="vaulter.x_rel" valueReference="312" description="Enforced position of the mass along the tip-frame axis x2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="vaulter.y_rel" valueReference="313" description="Enforced position of the mass along the tip-frame axis y2" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="connector.fx" valueReference="314" description="Horizontal force the connector exerts on the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="connector.fy" valueReference="315" description="Vertical force the connector exerts on the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="connector.moment" valueReference="316" description="Moment the connector exerts on the pole tip" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="box.fx" valueReference="317" description="Horizontal reaction force of the planting box on the pole" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="box.fy" valueReference="318" description="Vertical reaction force of the planting box on the pole" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="energy.kineticMass" valueReference="319" description="Kinetic energy of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="energy.kineticPole" valueReference="320" description="Kinetic energy of the pole" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="energy.strain" valueReference="321" description="Strain energy stored in the pole" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="energy.potential" valueReference="322" description="Potential energy of mass and pole in the gravity field" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="energy.connectorWork" valueReference="323" description="Work done on the system by the connector (the vaulter&apos;s muscles) since the start" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="energy.residual" valueReference="324" description="Energy balance residual: (kinetic + strain + potential) - initial - connector work" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="vault.phase" valueReference="325" description="Phase of the vault: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="vault.released" valueReference="326" description="true once the vaulter has released the pole" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="vault.releaseTime" valueReference="327" description="Time of the pole release (0 before it)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="vault.hMax" valueReference="328" description="Running maximum of the mass height since take-off" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="vault.xAtHMax" valueReference="329" description="Horizontal position of the mass where its running maximum height was reached" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="vault.valid" valueReference="330" description="Valid trial: the maximum height is reached 0 to 0.8 m behind the box" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="pole.maxChordShortening" valueReference="331" description="Largest relative chord shortening seen so far" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="pole.timeMaxChordShortening" valueReference="332" description="Time of the largest chord shortening" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="pole.maxBendingStrain" valueReference="333" description="Largest bending strain |kappa| R seen so far" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="pole.shape.x[1]" valueReference="400" description="Global x of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="pole.shape.x[2]" valueReference="401" description="Global x of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="pole.shape.x[3]" valueReference="402" description="Global x of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="pole.shape.x[4]" valueReference="403" description="Global x of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="pole.shape.x[5]" valueReference="404" description="Global x of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="pole.shape.x[6]" valueReference="405" description="Global x of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="pole.shape.x[7]" valueReference="406" description="Global x of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="pole.shape.x[8]" valueReference="407" description="Global x of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="pole.shape.x[9]" valueReference="408" description="Global x of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="pole.shape.x[10]" valueReference="409" description="Global x of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="pole.shape.x[11]" valueReference="410" description="Global x of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="pole.shape.y[1]" valueReference="420" description="Global y of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="pole.shape.y[2]" valueReference="421" description="Global y of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="pole.shape.y[3]" valueReference="422" description="Global y of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="pole.shape.y[4]" valueReference="423" description="Global y of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="pole.shape.y[5]" valueReference="424" description="Global y of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="pole.shape.y[6]" valueReference="425" description="Global y of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="pole.shape.y[7]" valueReference="426" description="Global y of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="pole.shape.y[8]" valueReference="427" description="Global y of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="pole.shape.y[9]" valueReference="428" description="Global y of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="pole.shape.y[10]" valueReference="429" description="Global y of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="pole.shape.y[11]" valueReference="430" description="Global y of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

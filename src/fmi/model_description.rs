@@ -1,0 +1,320 @@
+//! `modelDescription.xml`, generated from the variable table with quick-xml. The committed
+//! `modelDescription/modelDescription.xml` must equal [`model_description_xml`] byte for byte (tested), so the
+//! table is the one source of truth.
+
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+
+use super::variables::{
+    Causality, Initial, Start, VarType, Variable, ENUMERATIONS, GUID, LOG_CATEGORIES,
+    MODEL_IDENTIFIER, MODEL_NAME, UNITS, VARIABLES,
+};
+
+/// DefaultExperiment: start, stop (covers the flight to h_max) and output step.
+pub const DEFAULT_START_TIME: f64 = 0.0;
+pub const DEFAULT_STOP_TIME: f64 = 2.5;
+pub const DEFAULT_STEP_SIZE: f64 = 0.01;
+
+/// A real number as xs:double, shortest form that reads back to the same bits.
+fn real(x: f64) -> String {
+    format!("{x:?}")
+}
+
+struct Xml(Writer<Vec<u8>>);
+
+impl Xml {
+    fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
+        let mut e = BytesStart::new(name);
+        for (k, v) in attrs {
+            e.push_attribute((*k, v.as_str()));
+        }
+        self.0.write_event(Event::Start(e)).expect("write to Vec");
+    }
+    fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
+        let mut e = BytesStart::new(name);
+        for (k, v) in attrs {
+            e.push_attribute((*k, v.as_str()));
+        }
+        self.0.write_event(Event::Empty(e)).expect("write to Vec");
+    }
+    fn close(&mut self, name: &str) {
+        self.0
+            .write_event(Event::End(BytesEnd::new(name)))
+            .expect("write to Vec");
+    }
+}
+
+fn a(k: &'static str, v: impl Into<String>) -> (&'static str, String) {
+    (k, v.into())
+}
+
+fn scalar_variable(x: &mut Xml, v: &Variable) {
+    let mut attrs = vec![
+        a("name", v.name),
+        a("valueReference", v.vr.to_string()),
+        a("description", v.description),
+        a("causality", v.causality.name()),
+        a("variability", v.variability.name()),
+    ];
+    if let Some(i) = v.initial {
+        attrs.push(a("initial", i.name()));
+    }
+    x.open("ScalarVariable", &attrs);
+    let mut t = Vec::new();
+    let int_bound = |b: f64| (b as i32).to_string();
+    let (elem, bound): (&str, &dyn Fn(f64) -> String) = match v.ty {
+        VarType::Real => ("Real", &real),
+        VarType::Integer => ("Integer", &int_bound),
+        VarType::Boolean => ("Boolean", &int_bound),
+        VarType::Enumeration(declared) => {
+            t.push(a("declaredType", declared));
+            ("Enumeration", &int_bound)
+        }
+    };
+    if let Some(u) = v.unit {
+        t.push(a("unit", u));
+    }
+    if let Some(d) = v.display_unit {
+        t.push(a("displayUnit", d));
+    }
+    if let Some(m) = v.min {
+        t.push(a("min", bound(m)));
+    }
+    if let Some(m) = v.max {
+        t.push(a("max", bound(m)));
+    }
+    match v.start() {
+        Some(Start::Real(s)) => t.push(a("start", real(s))),
+        Some(Start::Integer(s)) => t.push(a("start", s.to_string())),
+        Some(Start::Boolean(s)) => t.push(a("start", if s { "true" } else { "false" })),
+        None => {}
+    }
+    x.empty(elem, &t);
+    x.close("ScalarVariable");
+}
+
+/// The model description of this FMU.
+pub fn model_description_xml() -> String {
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .expect("write to Vec");
+
+    x.open(
+        "fmiModelDescription",
+        &[
+            a("fmiVersion", "2.0"),
+            a("modelName", MODEL_NAME),
+            a("guid", GUID),
+            a(
+                "description",
+                "Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, \
+                 Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass \
+                 vaulter whose relative motion at the pole tip follows the reference vault or external inputs",
+            ),
+            a("version", env!("CARGO_PKG_VERSION")),
+            a("license", env!("CARGO_PKG_LICENSE")),
+            a(
+                "generationTool",
+                concat!(
+                    "polevault ",
+                    env!("CARGO_PKG_VERSION"),
+                    " (Rust; generated from src/fmi/variables.rs)"
+                ),
+            ),
+            a("variableNamingConvention", "structured"),
+            a("numberOfEventIndicators", "0"),
+        ],
+    );
+
+    x.empty(
+        "CoSimulation",
+        &[
+            a("modelIdentifier", MODEL_IDENTIFIER),
+            a("needsExecutionTool", "false"),
+            a("canHandleVariableCommunicationStepSize", "true"),
+            a("canInterpolateInputs", "true"),
+            a("maxOutputDerivativeOrder", "1"),
+            a("canRunAsynchronuously", "false"),
+            a("canBeInstantiatedOnlyOncePerProcess", "false"),
+            a("canNotUseMemoryManagementFunctions", "true"),
+            a("canGetAndSetFMUstate", "true"),
+            a("canSerializeFMUstate", "true"),
+            a("providesDirectionalDerivative", "false"),
+        ],
+    );
+
+    x.open("UnitDefinitions", &[]);
+    for u in UNITS {
+        x.open("Unit", &[a("name", u.name)]);
+        let mut base = Vec::new();
+        for (k, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
+            if e != 0 {
+                base.push(a(k, e.to_string()));
+            }
+        }
+        if u.factor != 1.0 {
+            base.push(a("factor", real(u.factor)));
+        }
+        if !base.is_empty() {
+            x.empty("BaseUnit", &base);
+        }
+        for (name, factor) in u.display {
+            x.empty(
+                "DisplayUnit",
+                &[a("name", *name), a("factor", real(*factor))],
+            );
+        }
+        x.close("Unit");
+    }
+    x.close("UnitDefinitions");
+
+    x.open("TypeDefinitions", &[]);
+    for (name, description, items) in ENUMERATIONS {
+        x.open(
+            "SimpleType",
+            &[a("name", *name), a("description", *description)],
+        );
+        x.open("Enumeration", &[]);
+        for (item, value, desc) in *items {
+            x.empty(
+                "Item",
+                &[
+                    a("name", *item),
+                    a("value", value.to_string()),
+                    a("description", *desc),
+                ],
+            );
+        }
+        x.close("Enumeration");
+        x.close("SimpleType");
+    }
+    x.close("TypeDefinitions");
+
+    x.open("LogCategories", &[]);
+    for (cat, desc) in LOG_CATEGORIES {
+        x.empty("Category", &[a("name", cat.name()), a("description", desc)]);
+    }
+    x.close("LogCategories");
+
+    x.empty(
+        "DefaultExperiment",
+        &[
+            a("startTime", real(DEFAULT_START_TIME)),
+            a("stopTime", real(DEFAULT_STOP_TIME)),
+            a("stepSize", real(DEFAULT_STEP_SIZE)),
+        ],
+    );
+
+    x.open("ModelVariables", &[]);
+    for (i, v) in VARIABLES.iter().enumerate() {
+        x.0.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(
+            " index {} ",
+            i + 1
+        ))))
+        .expect("write to Vec");
+        scalar_variable(&mut x, v);
+    }
+    x.close("ModelVariables");
+
+    // ModelStructure: Outputs = all outputs; InitialUnknowns = outputs with initial calculated (all of them)
+    // plus calculated parameters, in ModelVariables order. Dependencies are omitted (= all knowns).
+    let index = |pred: &dyn Fn(&Variable) -> bool| -> Vec<usize> {
+        VARIABLES
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| pred(v))
+            .map(|(i, _)| i + 1)
+            .collect()
+    };
+    let outputs = index(&|v| v.causality == Causality::Output);
+    let initial_unknowns = index(&|v| {
+        (v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
+            || v.causality == Causality::CalculatedParameter
+    });
+    x.open("ModelStructure", &[]);
+    x.open("Outputs", &[]);
+    for i in outputs {
+        x.empty("Unknown", &[a("index", i.to_string())]);
+    }
+    x.close("Outputs");
+    x.open("InitialUnknowns", &[]);
+    for i in initial_unknowns {
+        x.empty("Unknown", &[a("index", i.to_string())]);
+    }
+    x.close("InitialUnknowns");
+    x.close("ModelStructure");
+
+    x.close("fmiModelDescription");
+    let mut s = String::from_utf8(x.0.into_inner()).expect("UTF-8");
+    s.push('\n');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed file is the generated one. Regenerate it with
+    /// `POLEVAULT_WRITE_MODEL_DESCRIPTION=1 cargo test --lib committed_model_description`.
+    #[test]
+    fn committed_model_description_is_generated() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/modelDescription/modelDescription.xml"
+        );
+        let xml = model_description_xml();
+        if std::env::var_os("POLEVAULT_WRITE_MODEL_DESCRIPTION").is_some() {
+            std::fs::write(path, &xml).unwrap();
+        }
+        let committed = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            committed == xml,
+            "modelDescription/modelDescription.xml differs from model_description_xml(); regenerate it with \
+             POLEVAULT_WRITE_MODEL_DESCRIPTION=1 cargo test --lib committed_model_description"
+        );
+    }
+
+    #[test]
+    fn parses_back_with_the_table() {
+        use quick_xml::events::Event;
+        use quick_xml::Reader;
+        let xml = model_description_xml();
+        let mut r = Reader::from_str(&xml);
+        let mut names = Vec::new();
+        let mut outputs = 0;
+        let mut in_outputs = false;
+        loop {
+            match r.read_event().unwrap() {
+                Event::Eof => break,
+                Event::Start(e) | Event::Empty(e) => {
+                    let n = e.name();
+                    if n.as_ref() == b"ScalarVariable" {
+                        let name = e
+                            .try_get_attribute("name")
+                            .unwrap()
+                            .unwrap()
+                            .unescape_value()
+                            .unwrap()
+                            .into_owned();
+                        names.push(name);
+                    } else if n.as_ref() == b"Outputs" {
+                        in_outputs = true;
+                    } else if n.as_ref() == b"Unknown" && in_outputs {
+                        outputs += 1;
+                    }
+                }
+                Event::End(e) if e.name().as_ref() == b"Outputs" => in_outputs = false,
+                _ => {}
+            }
+        }
+        let table: Vec<_> = VARIABLES.iter().map(|v| v.name.to_owned()).collect();
+        assert_eq!(names, table);
+        assert_eq!(
+            outputs,
+            VARIABLES
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+                .count()
+        );
+    }
+}

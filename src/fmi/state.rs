@@ -1,0 +1,446 @@
+//! The FMU state of an instance ([`ModelState`]: everything fmi2GetFMUstate captures) and its self-contained
+//! serialized form.
+//!
+//! Serialized layout (all integers little-endian):
+//!
+//! | bytes | content |
+//! |---|---|
+//! | 8 | magic `PVFMUST\0` |
+//! | 4 | format version ([`FORMAT_VERSION`]) |
+//! | 4 | length g of the GUID |
+//! | g | the GUID ([`super::variables::GUID`]) |
+//! | 8 | length n of the payload |
+//! | 8 | FNV-1a 64 checksum of the payload |
+//! | n | payload: state-machine state, parameters, inputs and input derivatives, times, then the vault's own bytes |
+//!
+//! Logging settings are not part of the state.
+
+use super::variables::{Inputs, GUID};
+use crate::vault::{MotionSource, PoleVelocity, ReferenceVault, Vault, VaultParams};
+
+/// The state of the instance state machine of FMI 2.0 Co-Simulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MachineState {
+    Instantiated = 0,
+    InitializationMode = 1,
+    StepComplete = 2,
+    StepInProgress = 3,
+    StepFailed = 4,
+    StepCanceled = 5,
+    Terminated = 6,
+    Error = 7,
+    Fatal = 8,
+}
+
+impl MachineState {
+    pub const ALL: [MachineState; 9] = [
+        MachineState::Instantiated,
+        MachineState::InitializationMode,
+        MachineState::StepComplete,
+        MachineState::StepInProgress,
+        MachineState::StepFailed,
+        MachineState::StepCanceled,
+        MachineState::Terminated,
+        MachineState::Error,
+        MachineState::Fatal,
+    ];
+
+    /// The bit of this state in a mask of allowed states.
+    pub const fn bit(self) -> u32 {
+        1 << self as u32
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            MachineState::Instantiated => "instantiated",
+            MachineState::InitializationMode => "initializationMode",
+            MachineState::StepComplete => "stepComplete",
+            MachineState::StepInProgress => "stepInProgress",
+            MachineState::StepFailed => "stepFailed",
+            MachineState::StepCanceled => "stepCanceled",
+            MachineState::Terminated => "terminated",
+            MachineState::Error => "error",
+            MachineState::Fatal => "fatal",
+        }
+    }
+
+    fn from_u8(v: u8) -> Option<Self> {
+        Self::ALL.get(v as usize).copied()
+    }
+}
+
+/// Everything an FMU state holds: the state machine, the parameters, the inputs, the times and the vault.
+#[derive(Clone, Debug)]
+pub struct ModelState {
+    pub machine: MachineState,
+    pub params: VaultParams,
+    pub inputs: Inputs,
+    /// startTime of fmi2SetupExperiment: the FMU time at which the vault's own time is 0.
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// The FMU time (the communication point the last successful step ended at).
+    pub time: f64,
+    pub last_successful_time: f64,
+    /// Answer of fmi2GetBooleanStatus(fmi2Terminated).
+    pub terminate_requested: bool,
+    /// Built by fmi2ExitInitializationMode.
+    pub vault: Option<Vault>,
+}
+
+impl ModelState {
+    /// The state of a freshly instantiated FMU.
+    pub fn fresh() -> Self {
+        Self {
+            machine: MachineState::Instantiated,
+            params: VaultParams::default(),
+            inputs: Inputs::default(),
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            terminate_requested: false,
+            vault: None,
+        }
+    }
+}
+
+const MAGIC: &[u8; 8] = b"PVFMUST\0";
+/// Version of the serialized layout; bump it whenever the payload changes.
+pub const FORMAT_VERSION: u32 = 1;
+
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+struct Writer(Vec<u8>);
+
+impl Writer {
+    fn u8(&mut self, v: u8) {
+        self.0.push(v);
+    }
+    fn bool(&mut self, v: bool) {
+        self.u8(u8::from(v));
+    }
+    fn u32(&mut self, v: u32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn i32(&mut self, v: i32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f64(&mut self, v: f64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+        let end = self
+            .pos
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or_else(|| {
+                format!(
+                    "truncated: {what} needs {n} bytes at offset {}, only {} left",
+                    self.pos,
+                    self.bytes.len() - self.pos
+                )
+            })?;
+        let s = &self.bytes[self.pos..end];
+        self.pos = end;
+        Ok(s)
+    }
+    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+        let mut a = [0u8; N];
+        a.copy_from_slice(self.take(N, what)?);
+        Ok(a)
+    }
+    fn u8(&mut self, what: &str) -> Result<u8, String> {
+        Ok(self.array::<1>(what)?[0])
+    }
+    fn bool(&mut self, what: &str) -> Result<bool, String> {
+        match self.u8(what)? {
+            0 => Ok(false),
+            1 => Ok(true),
+            v => Err(format!("{what}: {v} is not a boolean")),
+        }
+    }
+    fn u32(&mut self, what: &str) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.array(what)?))
+    }
+    fn i32(&mut self, what: &str) -> Result<i32, String> {
+        Ok(i32::from_le_bytes(self.array(what)?))
+    }
+    fn u64(&mut self, what: &str) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.array(what)?))
+    }
+    fn f64(&mut self, what: &str) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.array(what)?))
+    }
+    fn len(&mut self, what: &str) -> Result<usize, String> {
+        let v = self.u64(what)?;
+        usize::try_from(v).map_err(|_| format!("{what}: length {v} is too large"))
+    }
+}
+
+fn write_params(w: &mut Writer, p: &VaultParams) {
+    for v in [
+        p.pole_length,
+        p.pole_radius,
+        p.pole_thickness,
+        p.pole_density,
+        p.pole_poisson,
+        p.pole_youngs_modulus,
+    ] {
+        w.f64(v);
+    }
+    w.u64(p.n_elements as u64);
+    for v in [
+        p.vaulter_mass,
+        p.takeoff_speed,
+        p.takeoff_angle,
+        p.pole_angle,
+    ] {
+        w.f64(v);
+    }
+    w.i32(p.motion_source as i32);
+    for v in [p.switch_angle, p.release_hrel, p.gravity] {
+        w.f64(v);
+    }
+    w.i32(p.pole_velocity as i32);
+    for v in [p.time_step, p.rho_inf, p.tolerance] {
+        w.f64(v);
+    }
+}
+
+fn read_params(r: &mut Reader) -> Result<VaultParams, String> {
+    let mut p = VaultParams {
+        pole_length: r.f64("pole.length")?,
+        pole_radius: r.f64("pole.radius")?,
+        pole_thickness: r.f64("pole.thickness")?,
+        pole_density: r.f64("pole.density")?,
+        pole_poisson: r.f64("pole.poisson")?,
+        pole_youngs_modulus: r.f64("pole.E")?,
+        ..VaultParams::default()
+    };
+    p.n_elements = r.len("pole.nElements")?;
+    p.vaulter_mass = r.f64("vaulter.mass")?;
+    p.takeoff_speed = r.f64("vaulter.takeoffSpeed")?;
+    p.takeoff_angle = r.f64("vaulter.takeoffAngle")?;
+    p.pole_angle = r.f64("pole.initialAngle")?;
+    let ms = r.i32("vaulter.motionSource")?;
+    p.motion_source = MotionSource::from_i32(ms)
+        .ok_or_else(|| format!("vaulter.motionSource: {ms} is not an item"))?;
+    p.switch_angle = r.f64("control.switchAngle")?;
+    p.release_hrel = r.f64("control.releaseHeight")?;
+    p.gravity = r.f64("gravity")?;
+    let pv = r.i32("pole.initialVelocity")?;
+    p.pole_velocity = PoleVelocity::from_i32(pv)
+        .ok_or_else(|| format!("pole.initialVelocity: {pv} is not an item"))?;
+    p.time_step = r.f64("solver.timeStep")?;
+    p.rho_inf = r.f64("solver.rhoInf")?;
+    p.tolerance = r.f64("solver.tolerance")?;
+    Ok(p)
+}
+
+/// The self-contained serialized form of `s`.
+pub fn serialize(s: &ModelState) -> Vec<u8> {
+    let mut w = Writer(Vec::new());
+    w.u8(s.machine as u8);
+    write_params(&mut w, &s.params);
+    let i = &s.inputs;
+    for v in [i.x_rel, i.y_rel, i.dx_rel, i.dy_rel] {
+        w.f64(v);
+    }
+    w.bool(i.release);
+    w.f64(s.start_time);
+    w.bool(s.stop_time.is_some());
+    w.f64(s.stop_time.unwrap_or(0.0));
+    w.f64(s.time);
+    w.f64(s.last_successful_time);
+    w.bool(s.terminate_requested);
+    match &s.vault {
+        Some(v) => {
+            let mut bytes = Vec::new();
+            v.serialize(&mut bytes);
+            w.bool(true);
+            w.u64(bytes.len() as u64);
+            w.0.extend_from_slice(&bytes);
+        }
+        None => w.bool(false),
+    }
+    let payload = w.0;
+
+    let mut h = Writer(Vec::with_capacity(payload.len() + 64));
+    h.0.extend_from_slice(MAGIC);
+    h.u32(FORMAT_VERSION);
+    h.u32(GUID.len() as u32);
+    h.0.extend_from_slice(GUID.as_bytes());
+    h.u64(payload.len() as u64);
+    h.u64(fnv1a64(&payload));
+    h.0.extend_from_slice(&payload);
+    h.0
+}
+
+/// Inverse of [`serialize`]; every malformed, truncated or foreign buffer is an error naming what is wrong.
+pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelState, String> {
+    let mut r = Reader { bytes, pos: 0 };
+    if r.take(MAGIC.len(), "magic")? != MAGIC {
+        return Err("not a PoleVault FMU state (wrong magic)".into());
+    }
+    let version = r.u32("format version")?;
+    if version != FORMAT_VERSION {
+        return Err(format!(
+            "format version {version}, this FMU reads version {FORMAT_VERSION}"
+        ));
+    }
+    let glen = r.u32("GUID length")? as usize;
+    let guid = r.take(glen, "GUID")?;
+    if guid != GUID.as_bytes() {
+        return Err(format!(
+            "state of another FMU (GUID {}, this FMU is {GUID})",
+            String::from_utf8_lossy(guid)
+        ));
+    }
+    let plen = r.len("payload length")?;
+    let checksum = r.u64("checksum")?;
+    let payload = r.take(plen, "payload")?;
+    if r.pos != bytes.len() {
+        return Err(format!(
+            "{} bytes after the end of the state",
+            bytes.len() - r.pos
+        ));
+    }
+    if fnv1a64(payload) != checksum {
+        return Err("checksum mismatch: the state is corrupted".into());
+    }
+
+    let mut r = Reader {
+        bytes: payload,
+        pos: 0,
+    };
+    let m = r.u8("state-machine state")?;
+    let machine = MachineState::from_u8(m)
+        .filter(|s| {
+            !matches!(
+                s,
+                MachineState::Fatal | MachineState::StepInProgress | MachineState::StepCanceled
+            )
+        })
+        .ok_or_else(|| format!("{m} is not a state an FMU state can be taken in"))?;
+    let params = read_params(&mut r)?;
+    let inputs = Inputs {
+        x_rel: r.f64("input.x_rel")?,
+        y_rel: r.f64("input.y_rel")?,
+        dx_rel: r.f64("der(input.x_rel)")?,
+        dy_rel: r.f64("der(input.y_rel)")?,
+        release: r.bool("input.release")?,
+    };
+    let start_time = r.f64("start time")?;
+    let has_stop = r.bool("stop time defined")?;
+    let stop = r.f64("stop time")?;
+    let time = r.f64("time")?;
+    let last_successful_time = r.f64("last successful time")?;
+    let terminate_requested = r.bool("terminated")?;
+    let vault = if r.bool("vault present")? {
+        let n = r.len("vault length")?;
+        let vb = r.take(n, "vault")?;
+        Some(Vault::deserialize(vb, reference.clone()).map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
+    if r.pos != payload.len() {
+        return Err(format!(
+            "{} unread bytes at the end of the payload",
+            payload.len() - r.pos
+        ));
+    }
+    let needs_vault = matches!(
+        machine,
+        MachineState::StepComplete | MachineState::StepFailed | MachineState::Terminated
+    );
+    if needs_vault && vault.is_none() {
+        return Err(format!("state {} without a vault", machine.name()));
+    }
+    Ok(ModelState {
+        machine,
+        params,
+        inputs,
+        start_time,
+        stop_time: has_stop.then_some(stop),
+        time,
+        last_successful_time,
+        terminate_requested,
+        vault,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> ModelState {
+        let mut s = ModelState::fresh();
+        s.machine = MachineState::StepComplete;
+        s.params.pole_youngs_modulus = 36.52e9;
+        s.params.motion_source = MotionSource::External;
+        s.inputs.x_rel = 0.25;
+        s.inputs.dy_rel = -1.5;
+        s.inputs.release = true;
+        s.stop_time = Some(2.5);
+        s.time = 0.1;
+        s.last_successful_time = 0.1;
+        let mut v = Vault::new(s.params.clone(), ReferenceVault::builtin()).unwrap();
+        v.advance(0.1, &mut |_, _| {}).unwrap();
+        s.vault = Some(v);
+        s
+    }
+
+    #[test]
+    fn round_trip() {
+        let s = sample();
+        let b = serialize(&s);
+        let t = deserialize(&b, &ReferenceVault::builtin()).unwrap();
+        assert_eq!(t.machine, s.machine);
+        assert_eq!(t.params, s.params);
+        assert_eq!(t.inputs, s.inputs);
+        assert_eq!(t.stop_time, s.stop_time);
+        assert_eq!(t.time.to_bits(), s.time.to_bits());
+        assert_eq!(serialize(&t), b);
+    }
+
+    #[test]
+    fn rejects_damaged_buffers() {
+        let b = serialize(&sample());
+        let r = ReferenceVault::builtin();
+        for n in [0, 7, 8, 20, b.len() - 1] {
+            assert!(deserialize(&b[..n], &r).is_err(), "truncated to {n}");
+        }
+        let mut longer = b.clone();
+        longer.push(0);
+        assert!(deserialize(&longer, &r).is_err());
+        let mut flipped = b.clone();
+        let last = flipped.len() - 1;
+        flipped[last] ^= 1;
+        assert!(deserialize(&flipped, &r).unwrap_err().contains("checksum"));
+        let mut foreign = b.clone();
+        foreign[20] ^= 0x20; // inside the GUID
+        assert!(deserialize(&foreign, &r).unwrap_err().contains("GUID"));
+        let mut version = b.clone();
+        version[8] = 9;
+        assert!(deserialize(&version, &r).unwrap_err().contains("version"));
+        assert!(deserialize(b"PVFMUST\0garbage", &r).is_err());
+    }
+}

@@ -1,0 +1,902 @@
+//! THE variable table of the FMU: every scalar variable with its value reference, type, causality,
+//! variability, initial, unit, description and how it is read and written. `modelDescription.xml` is generated
+//! from this table (see [`super::model_description`]) and the instance reads and writes through it, so the two
+//! cannot drift apart.
+//!
+//! Value references are grouped: parameters 1–99, calculated parameters 100–199, inputs 200–299, outputs 300–399,
+//! the pole shape 400–499. They are unique across all types and sorted in table order.
+
+use crate::vault::{MotionSource, Outputs, PoleVelocity, VaultError, VaultParams};
+
+/// The GUID of this FMU; fmi2Instantiate refuses any other. Change it whenever the variable table changes in a
+/// way that breaks value references.
+pub const GUID: &str = "{c62b7ea2-1bb6-49ca-b6ae-9ef85b18c43a}";
+
+/// The model identifier: the name of the shared library and the prefix-free function names.
+pub const MODEL_IDENTIFIER: &str = "PoleVault";
+
+/// The model name in modelDescription.xml.
+pub const MODEL_NAME: &str = "PoleVault";
+
+/// The log categories the FMU declares and filters by (fmi2SetDebugLogging).
+pub const LOG_CATEGORIES: [(LogCategory, &str); 4] = [
+    (
+        LogCategory::StatusError,
+        "Errors: illegal call sequences, invalid arguments, failed initialisation (status fmi2Error / fmi2Fatal).",
+    ),
+    (
+        LogCategory::StatusWarning,
+        "Warnings and discarded steps (status fmi2Warning / fmi2Discard), e.g. a missing resource file.",
+    ),
+    (
+        LogCategory::Events,
+        "Vault events: phase switch, pole release, maximum height.",
+    ),
+    (
+        LogCategory::Solver,
+        "Solver statistics: Newton iterations, step cuts.",
+    ),
+];
+
+/// A log category of [`LOG_CATEGORIES`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LogCategory {
+    StatusError = 0,
+    StatusWarning = 1,
+    Events = 2,
+    Solver = 3,
+}
+
+impl LogCategory {
+    pub fn name(self) -> &'static str {
+        match self {
+            LogCategory::StatusError => "logStatusError",
+            LogCategory::StatusWarning => "logStatusWarning",
+            LogCategory::Events => "logEvents",
+            LogCategory::Solver => "logSolver",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        LOG_CATEGORIES
+            .iter()
+            .map(|(c, _)| *c)
+            .find(|c| c.name() == name)
+    }
+}
+
+/// A unit of UnitDefinitions: name, SI base-unit exponents (kg, m, s, rad), factor, display units
+/// (name, factor, offset).
+pub struct UnitDef {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub rad: i32,
+    pub factor: f64,
+    pub display: &'static [(&'static str, f64)],
+}
+
+const fn unit(name: &'static str, kg: i32, m: i32, s: i32) -> UnitDef {
+    UnitDef {
+        name,
+        kg,
+        m,
+        s,
+        rad: 0,
+        factor: 1.0,
+        display: &[],
+    }
+}
+
+/// Every unit a variable uses; the test checks that each is used and each used one is here.
+pub const UNITS: &[UnitDef] = &[
+    UnitDef {
+        display: &[("mm", 1000.0)],
+        ..unit("m", 0, 1, 0)
+    },
+    UnitDef {
+        factor: 0.01,
+        ..unit("cm", 0, 1, 0)
+    },
+    unit("s", 0, 0, 1),
+    unit("kg", 1, 0, 0),
+    unit("m/s", 0, 1, -1),
+    unit("m/s2", 0, 1, -2),
+    unit("kg/m3", 1, -3, 0),
+    unit("N", 1, 1, -2),
+    unit("N.m", 1, 2, -2),
+    unit("N.m2", 1, 3, -2),
+    UnitDef {
+        display: &[("GPa", 1e-9)],
+        ..unit("Pa", 1, -1, -2)
+    },
+    unit("J", 1, 2, -2),
+    UnitDef {
+        rad: 1,
+        display: &[("deg", 57.29577951308232)],
+        ..unit("rad", 0, 0, 0)
+    },
+    unit("1", 0, 0, 0),
+];
+
+/// An item of an Enumeration type: name, value, description.
+pub type EnumItem = (&'static str, i32, &'static str);
+
+/// The Enumeration types of TypeDefinitions; the values are those of the Rust enums.
+pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
+    (
+        "MotionSource",
+        "Where the vaulter's relative motion in the tip frame x2-y2 comes from",
+        &[
+            (
+                "reference",
+                MotionSource::Reference as i32,
+                "The built-in reference vault: f(phi), then f(h_m,rel) (Eq. 4)",
+            ),
+            (
+                "external",
+                MotionSource::External as i32,
+                "The inputs input.x_rel, input.y_rel and input.release",
+            ),
+        ],
+    ),
+    (
+        "PoleVelocity",
+        "How the pole starts moving",
+        &[
+            (
+                "presimulated",
+                PoleVelocity::Presimulated as i32,
+                "Cubic velocity profile fitted to a pre-simulation with the pole density reduced by 1e-6",
+            ),
+            (
+                "at_rest",
+                PoleVelocity::AtRest as i32,
+                "Pole at rest; only the vaulter's mass has the take-off velocity",
+            ),
+        ],
+    ),
+];
+
+/// The type of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    /// Accessed with fmi2Get/SetInteger; the name is the declaredType of [`ENUMERATIONS`].
+    Enumeration(&'static str),
+}
+
+impl VarType {
+    /// The fmi2Get/Set function family of this type.
+    pub fn access_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer | VarType::Enumeration(_) => "Integer",
+            VarType::Boolean => "Boolean",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+}
+
+impl Causality {
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+impl Variability {
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Calculated,
+}
+
+impl Initial {
+    pub fn name(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// The calculated parameters, derived from [`VaultParams`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Calculated {
+    /// EI in N·m².
+    pub bending_stiffness: f64,
+    /// Simulated flex test deflection in cm.
+    pub flex_number: f64,
+    /// Euler buckling load (pinned–pinned) in N.
+    pub buckling_load: f64,
+}
+
+impl Calculated {
+    pub fn of(p: &VaultParams) -> Result<Self, VaultError> {
+        provisional_calculated::compute(p)
+    }
+}
+
+/// PROVISIONAL — LEAD: SWAP. Stand-ins for `VaultParams::bending_stiffness()`, `VaultParams::buckling_load()`
+/// and `VaultParams::flex_number()` until the vault provides them; replace the body of `compute` with calls to
+/// those three methods and delete the rest of this module.
+mod provisional_calculated {
+    use super::Calculated;
+    use crate::vault::{VaultError, VaultParams};
+    use std::f64::consts::PI;
+
+    /// Mid-span load of the flex test in N (50 lb).
+    const FLEX_LOAD: f64 = 222.7;
+
+    pub(super) fn compute(p: &VaultParams) -> Result<Calculated, VaultError> {
+        let r = p.pole_radius;
+        let ri = p.pole_radius - p.pole_thickness;
+        let ei = p.pole_youngs_modulus * PI / 4.0 * (r.powi(4) - ri.powi(4));
+        let l = p.pole_length;
+        Ok(Calculated {
+            bending_stiffness: ei,
+            flex_number: FLEX_LOAD * l.powi(3) / (48.0 * ei) * 100.0,
+            buckling_load: PI * PI * ei / (l * l),
+        })
+    }
+}
+
+/// Which input a variable is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputSlot {
+    XRel,
+    YRel,
+    Release,
+}
+
+/// The inputs of the FMU and the time derivatives of the real ones (fmi2SetRealInputDerivatives, order 1).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Inputs {
+    pub x_rel: f64,
+    pub y_rel: f64,
+    pub dx_rel: f64,
+    pub dy_rel: f64,
+    pub release: bool,
+}
+
+/// How a variable is read and written.
+#[derive(Clone, Copy)]
+pub enum Binding {
+    /// A real field of [`VaultParams`] (`field` is its Rust name, as [`VaultError::InvalidParameter`] names it).
+    ParamReal {
+        field: &'static str,
+        get: fn(&VaultParams) -> f64,
+        set: fn(&mut VaultParams, f64),
+    },
+    /// An integer or enumeration field of [`VaultParams`]; `set` rejects values that have no meaning.
+    ParamInt {
+        field: &'static str,
+        get: fn(&VaultParams) -> i32,
+        set: fn(&mut VaultParams, i32) -> Result<(), String>,
+    },
+    Calculated(fn(&Calculated) -> f64),
+    Input(InputSlot),
+    OutReal(fn(&Outputs) -> f64),
+    OutInt(fn(&Outputs) -> i32),
+    OutBool(fn(&Outputs) -> bool),
+}
+
+/// A start value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// One scalar variable.
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// `None`: the attribute is omitted (inputs, whose only legal initial is the default).
+    pub initial: Option<Initial>,
+    pub unit: Option<&'static str>,
+    pub display_unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: &'static str,
+    pub binding: Binding,
+}
+
+impl Variable {
+    /// The start value: parameters from [`VaultParams::default`], inputs from [`Inputs::default`]; `None` for
+    /// calculated variables.
+    pub fn start(&self) -> Option<Start> {
+        let p = VaultParams::default();
+        let i = Inputs::default();
+        match self.binding {
+            Binding::ParamReal { get, .. } => Some(Start::Real(get(&p))),
+            Binding::ParamInt { get, .. } => Some(Start::Integer(get(&p))),
+            Binding::Input(InputSlot::XRel) => Some(Start::Real(i.x_rel)),
+            Binding::Input(InputSlot::YRel) => Some(Start::Real(i.y_rel)),
+            Binding::Input(InputSlot::Release) => Some(Start::Boolean(i.release)),
+            Binding::Calculated(_)
+            | Binding::OutReal(_)
+            | Binding::OutInt(_)
+            | Binding::OutBool(_) => None,
+        }
+    }
+
+    /// The Rust field of [`VaultParams`] this parameter sets.
+    pub fn param_field(&self) -> Option<&'static str> {
+        match self.binding {
+            Binding::ParamReal { field, .. } | Binding::ParamInt { field, .. } => Some(field),
+            _ => None,
+        }
+    }
+}
+
+/// The variable with value reference `vr`.
+pub fn by_vr(vr: u32) -> Option<&'static Variable> {
+    VARIABLES
+        .binary_search_by_key(&vr, |v| v.vr)
+        .ok()
+        .map(|i| &VARIABLES[i])
+}
+
+/// The variable with this name.
+pub fn by_name(name: &str) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.name == name)
+}
+
+/// The FMI variable that sets the [`VaultParams`] field `field`.
+pub fn by_param_field(field: &str) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.param_field() == Some(field))
+}
+
+/// Value references of the outputs whose first derivative fmi2GetRealOutputDerivatives provides, with the
+/// derivative.
+pub fn output_derivative(vr: u32, out: &Outputs) -> Option<f64> {
+    match by_vr(vr)?.name {
+        "mass.x" => Some(out.mass_vx),
+        "mass.y" => Some(out.mass_vy),
+        "mass.vx" => Some(out.mass_ax),
+        "mass.vy" => Some(out.mass_ay),
+        _ => None,
+    }
+}
+
+fn set_n_elements(p: &mut VaultParams, v: i32) -> Result<(), String> {
+    if v < 0 {
+        return Err(format!("{v} is negative"));
+    }
+    p.n_elements = v as usize;
+    Ok(())
+}
+
+fn set_motion_source(p: &mut VaultParams, v: i32) -> Result<(), String> {
+    p.motion_source = MotionSource::from_i32(v).ok_or_else(|| {
+        format!("{v} is not an item of MotionSource (1 = reference, 2 = external)")
+    })?;
+    Ok(())
+}
+
+fn set_pole_velocity(p: &mut VaultParams, v: i32) -> Result<(), String> {
+    p.pole_velocity = PoleVelocity::from_i32(v).ok_or_else(|| {
+        format!("{v} is not an item of PoleVelocity (1 = presimulated, 2 = at_rest)")
+    })?;
+    Ok(())
+}
+
+macro_rules! param_real {
+    ($vr:expr, $name:expr, $field:ident, $unit:expr, $display:expr, $min:expr, $max:expr, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            unit: Some($unit),
+            display_unit: $display,
+            min: $min,
+            max: $max,
+            description: $desc,
+            binding: Binding::ParamReal {
+                field: stringify!($field),
+                get: |p| p.$field,
+                set: |p, v| p.$field = v,
+            },
+        }
+    };
+}
+
+macro_rules! calculated {
+    ($vr:expr, $name:expr, $field:ident, $unit:expr, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Real,
+            causality: Causality::CalculatedParameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Calculated),
+            unit: Some($unit),
+            display_unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::Calculated(|c| c.$field),
+        }
+    };
+}
+
+macro_rules! out {
+    ($vr:expr, $name:expr, Real, $variability:ident, $unit:expr, $display:expr, $field:ident, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Real,
+            causality: Causality::Output,
+            variability: Variability::$variability,
+            initial: Some(Initial::Calculated),
+            unit: Some($unit),
+            display_unit: $display,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::OutReal(|o| o.$field),
+        }
+    };
+    ($vr:expr, $name:expr, Integer, $field:ident, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Integer,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: Some(Initial::Calculated),
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::OutInt(|o| o.$field),
+        }
+    };
+    ($vr:expr, $name:expr, Boolean, $field:ident, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Boolean,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: Some(Initial::Calculated),
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::OutBool(|o| o.$field),
+        }
+    };
+}
+
+macro_rules! shape {
+    ($vr:expr, $axis:literal, $field:ident, $i:literal, $n:literal) => {
+        Variable {
+            name: concat!("pole.shape.", $axis, "[", $n, "]"),
+            vr: $vr + $i,
+            ty: VarType::Real,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            unit: Some("m"),
+            display_unit: None,
+            min: None,
+            max: None,
+            description: concat!(
+                "Global ",
+                $axis,
+                " of pole station ",
+                $n,
+                " of 11, equally spaced along the pole from the box (1) to the tip (11)"
+            ),
+            binding: Binding::OutReal(|o| o.$field[$i]),
+        }
+    };
+}
+
+const DEG: Option<&str> = Some("deg");
+
+/// The variables, sorted by value reference.
+pub static VARIABLES: &[Variable] = &[
+    // ---- parameters: pole ----
+    param_real!(1, "pole.length", pole_length, "m", None, None, None, "Pole length L"),
+    param_real!(2, "pole.radius", pole_radius, "m", Some("mm"), None, None, "Outer radius R of the pole tube"),
+    param_real!(3, "pole.thickness", pole_thickness, "m", Some("mm"), None, None, "Wall thickness t of the pole tube"),
+    param_real!(4, "pole.density", pole_density, "kg/m3", None, None, None, "Density of the pole material"),
+    param_real!(5, "pole.poisson", pole_poisson, "1", None, None, None, "Poisson's ratio of the pole material"),
+    param_real!(6, "pole.E", pole_youngs_modulus, "Pa", Some("GPa"), None, None, "Young's modulus E of the pole material"),
+    Variable {
+        name: "pole.nElements",
+        vr: 7,
+        ty: VarType::Integer,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        unit: None,
+        display_unit: None,
+        min: Some(2.0),
+        max: Some(1000.0),
+        description: "Number of beam elements along the pole",
+        binding: Binding::ParamInt {
+            field: "n_elements",
+            get: |p| i32::try_from(p.n_elements).unwrap_or(i32::MAX),
+            set: set_n_elements,
+        },
+    },
+    param_real!(8, "pole.initialAngle", pole_angle, "rad", DEG, None, None, "Chord angle of the pole above the horizontal at take-off (start of the simulation)"),
+    Variable {
+        name: "pole.initialVelocity",
+        vr: 9,
+        ty: VarType::Enumeration("PoleVelocity"),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "Initial pole velocity: pre-simulated profile or pole at rest",
+        binding: Binding::ParamInt {
+            field: "pole_velocity",
+            get: |p| p.pole_velocity as i32,
+            set: set_pole_velocity,
+        },
+    },
+    // ---- parameters: vaulter and control ----
+    param_real!(10, "vaulter.mass", vaulter_mass, "kg", None, None, None, "Point mass of the vaulter"),
+    param_real!(11, "vaulter.takeoffSpeed", takeoff_speed, "m/s", None, Some(0.0), None, "Take-off speed v0 of the vaulter's mass"),
+    param_real!(12, "vaulter.takeoffAngle", takeoff_angle, "rad", DEG, None, None, "Take-off angle of the mass velocity above the horizontal"),
+    Variable {
+        name: "vaulter.motionSource",
+        vr: 13,
+        ty: VarType::Enumeration("MotionSource"),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "Source of the vaulter's relative motion: the built-in reference vault or the inputs",
+        binding: Binding::ParamInt {
+            field: "motion_source",
+            get: |p| p.motion_source as i32,
+            set: set_motion_source,
+        },
+    },
+    param_real!(14, "control.switchAngle", switch_angle, "rad", DEG, None, None, "Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)"),
+    param_real!(15, "control.releaseHeight", release_hrel, "1", None, None, None, "Relative height h_m,rel = h_m / L at which the vaulter releases the pole"),
+    param_real!(16, "gravity", gravity, "m/s2", None, Some(0.0), None, "Gravitational acceleration"),
+    // ---- parameters: solver ----
+    param_real!(17, "solver.timeStep", time_step, "s", None, None, None, "Internal solver time step (upper bound; the solver may cut it)"),
+    param_real!(18, "solver.rhoInf", rho_inf, "1", None, Some(0.0), Some(1.0), "Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)"),
+    param_real!(19, "solver.tolerance", tolerance, "1", None, None, None, "Relative Newton tolerance on the scaled residual and increment"),
+    // ---- calculated parameters ----
+    calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole cross-section"),
+    calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)"),
+    calculated!(102, "pole.bucklingLoad", buckling_load, "N", "Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole"),
+    // ---- inputs ----
+    Variable {
+        name: "input.x_rel",
+        vr: 200,
+        ty: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        unit: Some("m"),
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "Vaulter's mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)",
+        binding: Binding::Input(InputSlot::XRel),
+    },
+    Variable {
+        name: "input.y_rel",
+        vr: 201,
+        ty: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        unit: Some("m"),
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "Vaulter's mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)",
+        binding: Binding::Input(InputSlot::YRel),
+    },
+    Variable {
+        name: "input.release",
+        vr: 202,
+        ty: VarType::Boolean,
+        causality: Causality::Input,
+        variability: Variability::Discrete,
+        initial: None,
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "true: the vaulter releases the pole at the start of the next step (used when vaulter.motionSource = external)",
+        binding: Binding::Input(InputSlot::Release),
+    },
+    // ---- outputs ----
+    out!(300, "mass.x", Real, Continuous, "m", None, mass_x, "Horizontal position of the vaulter's mass (global frame, origin at the planting box)"),
+    out!(301, "mass.y", Real, Continuous, "m", None, mass_y, "Height of the vaulter's mass above the ground"),
+    out!(302, "mass.vx", Real, Continuous, "m/s", None, mass_vx, "Horizontal velocity of the vaulter's mass"),
+    out!(303, "mass.vy", Real, Continuous, "m/s", None, mass_vy, "Vertical velocity of the vaulter's mass"),
+    out!(304, "mass.ax", Real, Continuous, "m/s2", None, mass_ax, "Horizontal acceleration of the vaulter's mass"),
+    out!(305, "mass.ay", Real, Continuous, "m/s2", None, mass_ay, "Vertical acceleration of the vaulter's mass"),
+    out!(306, "tip.x", Real, Continuous, "m", None, tip_x, "Horizontal position of the pole tip"),
+    out!(307, "tip.y", Real, Continuous, "m", None, tip_y, "Height of the pole tip"),
+    out!(308, "pole.chordAngle", Real, Continuous, "rad", DEG, chord_angle, "Chord angle phi of the pole above the horizontal (Eq. 3)"),
+    out!(309, "pole.chordLength", Real, Continuous, "m", None, chord_length, "Distance from the pole's box end to its tip"),
+    out!(310, "pole.chordShortening", Real, Continuous, "1", None, chord_shortening, "Relative chord shortening 1 - chord / L"),
+    out!(311, "vaulter.hRel", Real, Continuous, "1", None, h_rel, "Relative height h_m,rel = h_m / L of the vaulter's mass (Eq. 3)"),
+    out!(312, "vaulter.x_rel", Real, Continuous, "m", None, x_rel, "Enforced position of the mass along the tip-frame axis x2"),
+    out!(313, "vaulter.y_rel", Real, Continuous, "m", None, y_rel, "Enforced position of the mass along the tip-frame axis y2"),
+    out!(314, "connector.fx", Real, Continuous, "N", None, connector_fx, "Horizontal force the connector exerts on the vaulter's mass"),
+    out!(315, "connector.fy", Real, Continuous, "N", None, connector_fy, "Vertical force the connector exerts on the vaulter's mass"),
+    out!(316, "connector.moment", Real, Continuous, "N.m", None, connector_moment, "Moment the connector exerts on the pole tip"),
+    out!(317, "box.fx", Real, Continuous, "N", None, box_fx, "Horizontal reaction force of the planting box on the pole"),
+    out!(318, "box.fy", Real, Continuous, "N", None, box_fy, "Vertical reaction force of the planting box on the pole"),
+    out!(319, "energy.kineticMass", Real, Continuous, "J", None, e_kin_mass, "Kinetic energy of the vaulter's mass"),
+    out!(320, "energy.kineticPole", Real, Continuous, "J", None, e_kin_pole, "Kinetic energy of the pole"),
+    out!(321, "energy.strain", Real, Continuous, "J", None, e_strain, "Strain energy stored in the pole"),
+    out!(322, "energy.potential", Real, Continuous, "J", None, e_pot, "Potential energy of mass and pole in the gravity field"),
+    out!(323, "energy.connectorWork", Real, Continuous, "J", None, w_connector, "Work done on the system by the connector (the vaulter's muscles) since the start"),
+    out!(324, "energy.residual", Real, Continuous, "J", None, e_residual, "Energy balance residual: (kinetic + strain + potential) - initial - connector work"),
+    out!(325, "vault.phase", Integer, phase, "Phase of the vault: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight"),
+    out!(326, "vault.released", Boolean, released, "true once the vaulter has released the pole"),
+    out!(327, "vault.releaseTime", Real, Discrete, "s", None, release_time, "Time of the pole release (0 before it)"),
+    out!(328, "vault.hMax", Real, Continuous, "m", None, h_max, "Running maximum of the mass height since take-off"),
+    out!(329, "vault.xAtHMax", Real, Continuous, "m", None, x_at_h_max, "Horizontal position of the mass where its running maximum height was reached"),
+    out!(330, "vault.valid", Boolean, valid, "Valid trial: the maximum height is reached 0 to 0.8 m behind the box"),
+    out!(331, "pole.maxChordShortening", Real, Continuous, "1", None, max_chord_shortening, "Largest relative chord shortening seen so far"),
+    out!(332, "pole.timeMaxChordShortening", Real, Continuous, "s", None, time_max_chord_shortening, "Time of the largest chord shortening"),
+    out!(333, "pole.maxBendingStrain", Real, Continuous, "1", None, max_bending_strain, "Largest bending strain |kappa| R seen so far"),
+    // ---- outputs: pole shape ----
+    shape!(400, "x", shape_x, 0, "1"),
+    shape!(400, "x", shape_x, 1, "2"),
+    shape!(400, "x", shape_x, 2, "3"),
+    shape!(400, "x", shape_x, 3, "4"),
+    shape!(400, "x", shape_x, 4, "5"),
+    shape!(400, "x", shape_x, 5, "6"),
+    shape!(400, "x", shape_x, 6, "7"),
+    shape!(400, "x", shape_x, 7, "8"),
+    shape!(400, "x", shape_x, 8, "9"),
+    shape!(400, "x", shape_x, 9, "10"),
+    shape!(400, "x", shape_x, 10, "11"),
+    shape!(420, "y", shape_y, 0, "1"),
+    shape!(420, "y", shape_y, 1, "2"),
+    shape!(420, "y", shape_y, 2, "3"),
+    shape!(420, "y", shape_y, 3, "4"),
+    shape!(420, "y", shape_y, 4, "5"),
+    shape!(420, "y", shape_y, 5, "6"),
+    shape!(420, "y", shape_y, 6, "7"),
+    shape!(420, "y", shape_y, 7, "8"),
+    shape!(420, "y", shape_y, 8, "9"),
+    shape!(420, "y", shape_y, 9, "10"),
+    shape!(420, "y", shape_y, 10, "11"),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vault::N_SHAPE_STATIONS;
+    use std::collections::HashSet;
+
+    #[test]
+    fn sorted_unique_value_references_and_names() {
+        for w in VARIABLES.windows(2) {
+            assert!(w[0].vr < w[1].vr, "{} / {}", w[0].name, w[1].name);
+        }
+        let names: HashSet<_> = VARIABLES.iter().map(|v| v.name).collect();
+        assert_eq!(names.len(), VARIABLES.len());
+        for v in VARIABLES {
+            assert_eq!(by_vr(v.vr).unwrap().name, v.name);
+            assert_eq!(by_name(v.name).unwrap().vr, v.vr);
+            assert!(!v.description.is_empty(), "{}", v.name);
+        }
+    }
+
+    #[test]
+    fn legal_combinations_and_bindings() {
+        for v in VARIABLES {
+            match v.causality {
+                Causality::Parameter => {
+                    assert!(matches!(
+                        v.variability,
+                        Variability::Fixed | Variability::Tunable
+                    ));
+                    assert_eq!(v.initial, Some(Initial::Exact), "{}", v.name);
+                    assert!(v.start().is_some());
+                    assert!(v.param_field().is_some());
+                }
+                Causality::CalculatedParameter => {
+                    assert!(matches!(
+                        v.variability,
+                        Variability::Fixed | Variability::Tunable
+                    ));
+                    assert_eq!(v.initial, Some(Initial::Calculated));
+                    assert!(v.start().is_none());
+                    assert!(matches!(v.binding, Binding::Calculated(_)));
+                }
+                Causality::Input => {
+                    assert!(v.initial.is_none());
+                    assert!(v.start().is_some());
+                    assert!(matches!(v.binding, Binding::Input(_)));
+                }
+                Causality::Output => {
+                    assert_eq!(v.initial, Some(Initial::Calculated));
+                    assert!(v.start().is_none());
+                }
+            }
+            if v.ty != VarType::Real {
+                assert_ne!(v.variability, Variability::Continuous, "{}", v.name);
+                assert!(v.unit.is_none());
+            } else {
+                assert!(v.unit.is_some(), "{} has no unit", v.name);
+            }
+            let type_ok = matches!(
+                (v.ty, v.binding),
+                (VarType::Real, Binding::ParamReal { .. })
+                    | (VarType::Real, Binding::Calculated(_))
+                    | (VarType::Real, Binding::OutReal(_))
+                    | (
+                        VarType::Real,
+                        Binding::Input(InputSlot::XRel | InputSlot::YRel)
+                    )
+                    | (VarType::Boolean, Binding::Input(InputSlot::Release))
+                    | (VarType::Boolean, Binding::OutBool(_))
+                    | (VarType::Integer, Binding::OutInt(_))
+                    | (
+                        VarType::Integer | VarType::Enumeration(_),
+                        Binding::ParamInt { .. }
+                    )
+            );
+            assert!(type_ok, "{}: type and binding disagree", v.name);
+        }
+    }
+
+    #[test]
+    fn every_params_field_is_a_variable() {
+        let fields = [
+            "pole_length",
+            "pole_radius",
+            "pole_thickness",
+            "pole_density",
+            "pole_poisson",
+            "pole_youngs_modulus",
+            "n_elements",
+            "vaulter_mass",
+            "takeoff_speed",
+            "takeoff_angle",
+            "pole_angle",
+            "motion_source",
+            "switch_angle",
+            "release_hrel",
+            "gravity",
+            "pole_velocity",
+            "time_step",
+            "rho_inf",
+            "tolerance",
+        ];
+        let mapped: Vec<_> = VARIABLES.iter().filter_map(|v| v.param_field()).collect();
+        assert_eq!(mapped.len(), fields.len());
+        for f in fields {
+            assert!(by_param_field(f).is_some(), "{f}");
+        }
+        // A setter writes exactly its own field, and getter and setter agree.
+        for v in VARIABLES {
+            let mut p = VaultParams::default();
+            match v.binding {
+                Binding::ParamReal { get, set, .. } => {
+                    set(&mut p, 0.123);
+                    assert_eq!(get(&p), 0.123);
+                }
+                Binding::ParamInt { get, set, .. } => {
+                    let x = if v.ty == VarType::Integer { 17 } else { 2 };
+                    set(&mut p, x).unwrap();
+                    assert_eq!(get(&p), x);
+                }
+                _ => continue,
+            }
+            let changed = VARIABLES
+                .iter()
+                .filter(|w| match w.binding {
+                    Binding::ParamReal { get, .. } => {
+                        get(&p).to_bits() != get(&VaultParams::default()).to_bits()
+                    }
+                    Binding::ParamInt { get, .. } => get(&p) != get(&VaultParams::default()),
+                    _ => false,
+                })
+                .count();
+            assert_eq!(changed, 1, "{}", v.name);
+        }
+    }
+
+    #[test]
+    fn units_declared_and_used() {
+        let declared: HashSet<_> = UNITS.iter().map(|u| u.name).collect();
+        let used: HashSet<_> = VARIABLES.iter().filter_map(|v| v.unit).collect();
+        assert_eq!(declared, used);
+        for v in VARIABLES {
+            if let Some(d) = v.display_unit {
+                let u = UNITS.iter().find(|u| Some(u.name) == v.unit).unwrap();
+                assert!(u.display.iter().any(|(n, _)| *n == d), "{}", v.name);
+            }
+        }
+    }
+
+    #[test]
+    fn enumerations_match_rust_enums() {
+        for (name, _, items) in ENUMERATIONS {
+            for (_, value, _) in *items {
+                match *name {
+                    "MotionSource" => assert!(MotionSource::from_i32(*value).is_some()),
+                    "PoleVelocity" => assert!(PoleVelocity::from_i32(*value).is_some()),
+                    _ => panic!("unknown enumeration {name}"),
+                }
+            }
+        }
+        assert!(MotionSource::from_i32(3).is_none());
+        assert!(PoleVelocity::from_i32(0).is_none());
+    }
+
+    #[test]
+    fn shape_stations() {
+        assert_eq!(N_SHAPE_STATIONS, 11);
+        assert_eq!(by_vr(410).unwrap().name, "pole.shape.x[11]");
+        assert_eq!(by_vr(420).unwrap().name, "pole.shape.y[1]");
+    }
+
+    #[test]
+    fn provisional_calculated_parameters_match_the_paper() {
+        let c = Calculated::of(&VaultParams::default()).unwrap();
+        assert!((c.bending_stiffness - 2278.0).abs() < 1.0, "{c:?}");
+        assert!((c.flex_number - 15.09).abs() < 0.01, "{c:?}");
+        assert!((c.buckling_load - 1275.0).abs() < 1.0, "{c:?}");
+    }
+}
