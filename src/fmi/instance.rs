@@ -1250,6 +1250,91 @@ mod tests {
         assert!(rec.0.lock().unwrap().last().unwrap().2.contains("9999"));
     }
 
+    fn initialized(rec: &Recorder) -> Instance {
+        let mut i = new(rec);
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        i
+    }
+
+    /// A vault that cannot advance: the provisional vault refuses a target before its own time, which a start
+    /// time moved behind the FMU's back produces. The real engine fails on non-convergence; the FMU's handling
+    /// is the same.
+    #[test]
+    fn a_failed_step_is_discarded_and_recoverable() {
+        let rec = Recorder::default();
+        let mut i = initialized(&rec);
+        assert_eq!(i.do_step(0.0, 0.01, true), Status::Ok);
+        let mut saved: StateHandle = std::ptr::null_mut();
+        assert_eq!(i.get_fmu_state(Ok(&mut saved)), Status::Ok);
+        let mut y0 = [0.0];
+        assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y0)), Status::Ok);
+
+        i.model.start_time = 1.0; // target = 0.02 - 1.0 < vault time
+        assert_eq!(i.do_step(0.01, 0.01, true), Status::Discard);
+        assert_eq!(i.machine_state(), MachineState::StepFailed);
+        let last = rec.0.lock().unwrap().last().unwrap().clone();
+        assert_eq!(last.0, Status::Discard);
+        assert_eq!(last.1, "logStatusWarning");
+        assert!(
+            last.2.starts_with("fmi2DoStep: step from 0.01 s"),
+            "{}",
+            last.2
+        );
+
+        let mut t = 0.0;
+        assert_eq!(
+            i.get_real_status(LAST_SUCCESSFUL_TIME, Ok(&mut t)),
+            Status::Ok
+        );
+        assert_eq!(t, 0.01);
+        let mut term = 0;
+        assert_eq!(i.get_boolean_status(TERMINATED, Ok(&mut term)), Status::Ok);
+        assert_eq!(term, 1);
+        // The state is that of the start of the step.
+        let mut y1 = [0.0];
+        assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y1)), Status::Ok);
+        assert_eq!(y1[0].to_bits(), y0[0].to_bits());
+        // No DoStep from stepFailed; restoring a state recovers.
+        let mut j = new(&rec);
+        j.model = i.model.clone();
+        assert_eq!(j.do_step(0.01, 0.01, true), Status::Error);
+        assert_eq!(i.set_fmu_state(saved), Status::Ok);
+        assert_eq!(i.machine_state(), MachineState::StepComplete);
+        assert_eq!(i.do_step(0.01, 0.01, true), Status::Ok);
+        assert_eq!(i.get_boolean_status(TERMINATED, Ok(&mut term)), Status::Ok);
+        assert_eq!(term, 0);
+        // fmi2Terminate is allowed after a discarded step.
+        i.model.start_time = 5.0;
+        assert_eq!(i.do_step(0.02, 0.01, true), Status::Discard);
+        assert_eq!(i.terminate(), Status::Ok);
+    }
+
+    #[test]
+    fn outputs_in_initialization_mode_and_parameter_errors_name_the_variable() {
+        let rec = Recorder::default();
+        let mut i = new(&rec);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        let mut y = [0.0];
+        assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y)), Status::Ok);
+        // Thicker wall than radius: the preview vault and fmi2ExitInitializationMode refuse it.
+        assert_eq!(i.set_real(Ok(&[3]), Ok(&[0.05])), Status::Ok);
+        assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y)), Status::Error);
+        let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
+        assert!(msg.contains("pole.thickness (vr 3)"), "{msg}");
+        assert_eq!(i.machine_state(), MachineState::Error);
+        assert_eq!(i.reset(), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.set_integer(Ok(&[7]), Ok(&[1])), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Error);
+        let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
+        assert!(
+            msg.starts_with("fmi2ExitInitializationMode: parameter pole.nElements (vr 7)"),
+            "{msg}"
+        );
+    }
+
     #[test]
     fn calculated_parameters_follow_the_parameters() {
         let rec = Recorder::default();
