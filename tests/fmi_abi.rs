@@ -46,6 +46,14 @@ unsafe extern "C" fn record(
 
 type Fixed =
     unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
+type Variadic = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
 
 fn callbacks(sink: &Sink) -> fmi2CallbackFunctions {
     // SAFETY: the FMU never passes variadic arguments (see `record`), so the fixed-parameter function is
