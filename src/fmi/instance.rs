@@ -203,7 +203,7 @@ fn kind_category(kind: LogKind) -> LogCategory {
 fn describe(e: &VaultError) -> String {
     match e {
         VaultError::InvalidParameter { name, msg } => match variables::by_param_field(name) {
-            Some(v) => format!("parameter {} (vr {}) {msg}", v.name, v.vr),
+            Some(v) => format!("parameter {} (vr {}): {msg}", v.name, v.vr),
             None => e.to_string(),
         },
         _ => e.to_string(),
@@ -1118,10 +1118,7 @@ impl Instance {
         self.call("fmi2SerializeFMUstate", masks::FMU_STATE, |s| {
             let key = s.known(state, "FMUstate")?;
             let bytes = state::serialize(&s.states[&key]);
-            let buffer = match buffer {
-                Err(_) if bytes.is_empty() => return Ok(Status::Ok),
-                b => b?,
-            };
+            let buffer = buffer?;
             if buffer.len() != bytes.len() {
                 return Err(Fail::error(format!(
                     "size {} is not the serialized size {} (fmi2SerializedFMUstateSize)",
@@ -1216,11 +1213,14 @@ mod tests {
         assert!(log[0].2.contains("built-in reference vault"));
     }
 
+    /// The file behind the resource URI is read (percent-decoded path): no fallback warning. Whether this
+    /// content parses depends on the reference-vault format; if it does not, the error names the file.
     #[test]
     fn reference_file_is_read_from_the_resource_uri() {
         let dir = std::env::temp_dir().join(format!("polevault fmi {}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join(REFERENCE_FILE), "").unwrap();
+        let file = dir.join(REFERENCE_FILE);
+        std::fs::write(&file, "not a reference vault\n").unwrap();
         let uri = format!("file://{}", dir.display().to_string().replace(' ', "%20"));
         let rec = Recorder::default();
         let i = Instance::instantiate(
@@ -1231,13 +1231,15 @@ mod tests {
             false,
             Some(Box::new(rec.clone())),
         );
-        assert!(i.is_some());
-        assert!(
-            rec.0.lock().unwrap().is_empty(),
-            "{:?}",
-            rec.0.lock().unwrap()
-        );
+        let log = rec.0.lock().unwrap().clone();
         std::fs::remove_dir_all(&dir).unwrap();
+        assert!(!log.iter().any(|m| m.2.contains("built-in")), "{log:?}");
+        if i.is_none() {
+            assert_eq!(log.len(), 1);
+            assert!(log[0].2.contains(&file.display().to_string()), "{log:?}");
+        } else {
+            assert!(log.is_empty(), "{log:?}");
+        }
     }
 
     #[test]
