@@ -174,6 +174,11 @@ impl Log {
         Self { logger, enabled }
     }
 
+    /// Whether a message of `category` reaches the logger (to skip formatting it otherwise).
+    fn is_enabled(&self, category: LogCategory) -> bool {
+        self.logger.is_some() && self.enabled[category as usize]
+    }
+
     fn emit(&self, status: Status, category: LogCategory, msg: &str) {
         if let Some(l) = &self.logger {
             if self.enabled[category as usize] {
@@ -936,7 +941,10 @@ impl Instance {
                     vault.set_external_input(i.x_rel, i.y_rel, i.dx_rel, i.dy_rel, i.release)?;
                 }
                 vault.advance(target, &mut |kind, msg| {
-                    log.emit(Status::Ok, kind_category(kind), &format!("fmi2DoStep: {msg}"))
+                    let cat = kind_category(kind);
+                    if log.is_enabled(cat) {
+                        log.emit(Status::Ok, cat, &format!("fmi2DoStep: {msg}"));
+                    }
                 })
             })();
             match result {
