@@ -13,8 +13,12 @@ fn main() {
             json = true;
             continue;
         }
-        let (k, v) = a.split_once('=').unwrap_or_else(|| panic!("argument {a}: expected key=value"));
-        let x: f64 = v.parse().unwrap_or_else(|_| panic!("argument {a}: not a number"));
+        let (k, v) = a
+            .split_once('=')
+            .unwrap_or_else(|| panic!("argument {a}: expected key=value"));
+        let x: f64 = v
+            .parse()
+            .unwrap_or_else(|_| panic!("argument {a}: not a number"));
         match k {
             "E" => p.pole_youngs_modulus = x,
             "n" => p.n_elements = x as usize,
@@ -23,7 +27,13 @@ fn main() {
             "release" => p.release_hrel = x,
             "angle" => p.pole_angle = x.to_radians(),
             "speed" => p.takeoff_speed = x,
-            "at_rest" => p.pole_velocity = if x != 0.0 { polevault::vault::PoleVelocity::AtRest } else { p.pole_velocity },
+            "at_rest" => {
+                p.pole_velocity = if x != 0.0 {
+                    polevault::vault::PoleVelocity::AtRest
+                } else {
+                    p.pole_velocity
+                }
+            }
             "t_end" => t_end = x,
             "external" => p.motion_source = polevault::vault::MotionSource::External,
             _ => panic!("unknown key {k}"),
@@ -37,10 +47,14 @@ fn main() {
         }
     };
     let mut k = 0;
-    let dt_print: f64 = std::env::var("DTP").ok().and_then(|s| s.parse().ok()).unwrap_or(0.01);
+    let dt_print: f64 = std::env::var("DTP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.01);
     while v.time() < t_end - 1e-9 {
         k += 1;
-        v.advance((k as f64 * dt_print).min(t_end), &mut log).expect("advance");
+        v.advance((k as f64 * dt_print).min(t_end), &mut log)
+            .expect("advance");
         if !json && (k % 10 == 0 || std::env::var("EVERY").is_ok()) {
             let o = v.outputs();
             println!(

@@ -850,7 +850,8 @@ fn a_run_reads_parameters_inputs_and_outputs() {
     ]);
     assert_eq!(v[0], 9.0);
     assert!((v[1] - 2278.0).abs() < 1.0);
-    assert!((v[2] - 15.09).abs() < 0.01);
+    // The simulated (nonlinear) flex test: 15 ± 0.5 cm, linear theory 15.09 cm.
+    assert!((v[2] - 15.0).abs() < 0.5, "{}", v[2]);
     let mut n = [0];
     // SAFETY: arrays of one element.
     unsafe {
@@ -1293,8 +1294,9 @@ fn external_inputs_are_accepted() {
     let f = Fmu::new();
     assert_eq!(f.set_integer(vr("vaulter.motionSource"), 2), Status::Ok);
     f.init();
-    assert_eq!(f.set_real(vr("input.x_rel"), 0.1), Status::Ok);
-    assert_eq!(f.set_real(vr("input.y_rel"), -1.0), Status::Ok);
+    // Close to the reference take-off position (−1.041, 0.310) m, which the vault starts from.
+    assert_eq!(f.set_real(vr("input.x_rel"), -1.03), Status::Ok);
+    assert_eq!(f.set_real(vr("input.y_rel"), 0.30), Status::Ok);
     // SAFETY: arrays of two elements.
     unsafe {
         let vrs = [vr("input.x_rel"), vr("input.y_rel")];
@@ -1316,6 +1318,6 @@ fn external_inputs_are_accepted() {
     assert_eq!(f.step(0.0, 0.01), Status::Ok, "{}", f.last());
     assert_eq!(
         f.get_reals(&[vr("input.x_rel"), vr("input.y_rel")]),
-        vec![0.1, -1.0]
+        vec![-1.03, 0.30]
     );
 }

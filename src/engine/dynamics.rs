@@ -264,7 +264,9 @@ impl Dynamics {
             || state.acc.len() != n_dof
             || state.lam.len() != n_lag
         {
-            return Err(SolverError::Setup(format!("state does not fit the model ({n_dof} dofs, {n_lag} multipliers)")));
+            return Err(SolverError::Setup(format!(
+                "state does not fit the model ({n_dof} dofs, {n_lag} multipliers)"
+            )));
         }
         let mut sys = System::new(model)?;
         let info = sys.assemble(model, &state.q, &state.lam, 0.0, 0.0, 1.0, false);
@@ -293,7 +295,8 @@ impl Dynamics {
     pub fn project_velocities(&mut self, model: &Model, w: &[f64]) -> Result<(), SolverError> {
         let n_dof = self.sys.n_dof;
         let zeros = vec![0.0; self.sys.n_lag];
-        self.sys.assemble(model, &self.state.q, &zeros, 0.0, 1.0, 0.0, true);
+        self.sys
+            .assemble(model, &self.state.q, &zeros, 0.0, 1.0, 0.0, true);
         self.sys.mass_times(&self.state.v, &mut self.mv);
         self.rhs[..n_dof].copy_from_slice(&self.mv);
         self.rhs[n_dof..].copy_from_slice(w);
@@ -315,8 +318,18 @@ impl Dynamics {
             return Err(SolverError::NotFinite { time: self.state.t });
         }
         self.state.v.copy_from_slice(&self.rhs[..n_dof]);
-        let fresh = Self::new(model, self.state.t, self.state.q.clone(), self.state.v.clone(), self.ga, self.settings)?;
-        *self = Self { total: self.total, ..fresh };
+        let fresh = Self::new(
+            model,
+            self.state.t,
+            self.state.q.clone(),
+            self.state.v.clone(),
+            self.ga,
+            self.settings,
+        )?;
+        *self = Self {
+            total: self.total,
+            ..fresh
+        };
         Ok(())
     }
 

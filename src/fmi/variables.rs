@@ -246,30 +246,10 @@ pub struct Calculated {
 
 impl Calculated {
     pub fn of(p: &VaultParams) -> Result<Self, VaultError> {
-        provisional_calculated::compute(p)
-    }
-}
-
-/// PROVISIONAL — LEAD: SWAP. Stand-ins for `VaultParams::bending_stiffness()`, `VaultParams::buckling_load()`
-/// and `VaultParams::flex_number()` until the vault provides them; replace the body of `compute` with calls to
-/// those three methods and delete the rest of this module.
-mod provisional_calculated {
-    use super::Calculated;
-    use crate::vault::{VaultError, VaultParams};
-    use std::f64::consts::PI;
-
-    /// Mid-span load of the flex test in N (50 lb).
-    const FLEX_LOAD: f64 = 222.7;
-
-    pub(super) fn compute(p: &VaultParams) -> Result<Calculated, VaultError> {
-        let r = p.pole_radius;
-        let ri = p.pole_radius - p.pole_thickness;
-        let ei = p.pole_youngs_modulus * PI / 4.0 * (r.powi(4) - ri.powi(4));
-        let l = p.pole_length;
-        Ok(Calculated {
-            bending_stiffness: ei,
-            flex_number: FLEX_LOAD * l.powi(3) / (48.0 * ei) * 100.0,
-            buckling_load: PI * PI * ei / (l * l),
+        Ok(Self {
+            bending_stiffness: p.bending_stiffness(),
+            flex_number: p.flex_number()?,
+            buckling_load: p.buckling_load(),
         })
     }
 }
@@ -893,10 +873,11 @@ mod tests {
     }
 
     #[test]
-    fn provisional_calculated_parameters_match_the_paper() {
+    fn calculated_parameters_match_the_paper() {
         let c = Calculated::of(&VaultParams::default()).unwrap();
         assert!((c.bending_stiffness - 2278.0).abs() < 1.0, "{c:?}");
-        assert!((c.flex_number - 15.09).abs() < 0.01, "{c:?}");
+        // Nonlinear flex test: 15 ± 0.5 cm (linear theory 15.09 cm).
+        assert!((c.flex_number - 15.0).abs() < 0.5, "{c:?}");
         assert!((c.buckling_load - 1275.0).abs() < 1.0, "{c:?}");
     }
 }

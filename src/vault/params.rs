@@ -202,3 +202,66 @@ impl VaultParams {
         Ok(())
     }
 }
+
+/// Mass hung at mid-span in the flex test (section 2.2: 22.7 kg, 50 lb) and the gravity it is weighed with.
+pub const FLEX_TEST_MASS: f64 = 22.7;
+pub const FLEX_TEST_GRAVITY: f64 = 9.81;
+
+impl VaultParams {
+    /// The pole's cross-section and material.
+    pub fn section(&self) -> crate::engine::TubeSection {
+        crate::engine::TubeSection {
+            r_out: self.pole_radius,
+            wall: self.pole_thickness,
+            e: self.pole_youngs_modulus,
+            nu: self.pole_poisson,
+            rho: self.pole_density,
+        }
+    }
+
+    /// Bending stiffness EI (N·m²), the paper's EI_eff.
+    pub fn bending_stiffness(&self) -> f64 {
+        self.section().ei()
+    }
+
+    /// Euler buckling load of the pinned–pinned pole π²EI/L² (N).
+    pub fn buckling_load(&self) -> f64 {
+        std::f64::consts::PI.powi(2) * self.bending_stiffness() / self.pole_length.powi(2)
+    }
+
+    /// The simulated flex test (section 2.2): the pole pin-supported at both ends (one end free to slide),
+    /// 22.7 kg at mid-span, no self-weight; the nonlinear static mid-span deflection in cm is the flex number.
+    pub fn flex_number(&self) -> Result<f64, VaultError> {
+        use crate::engine::{Constraint, Model, NewtonSettings, Statics};
+        self.validate()?;
+        let n = 2 * self.n_elements.div_ceil(2).max(10);
+        let l = self.pole_length;
+        let mut m = Model::new(0.0);
+        let nodes = m.add_beam([0.0, 0.0], [l, 0.0], n, &self.section());
+        m.pin(nodes[0]);
+        m.add_constraint(Constraint::fix(Model::node_dof(nodes[n], 1), 0.0));
+        m.loads.push((
+            Model::node_dof(nodes[n / 2], 1),
+            -FLEX_TEST_MASS * FLEX_TEST_GRAVITY,
+        ));
+        let settings = NewtonSettings {
+            tol: 1e-10,
+            max_iter: 40,
+            max_cuts: 0,
+            length_scale: l,
+        };
+        let err = |e: crate::engine::SolverError| VaultError::Solver {
+            time: 0.0,
+            msg: format!("flex test: {e}"),
+        };
+        let mut st = Statics::new(&m, settings).map_err(err)?;
+        let mut q = m.reference_q();
+        let mut lam = vec![0.0; m.n_lagrange()];
+        const STEPS: usize = 4;
+        for k in 1..=STEPS {
+            st.solve(&m, &mut q, &mut lam, k as f64 / STEPS as f64)
+                .map_err(err)?;
+        }
+        Ok(-q[Model::node_dof(nodes[n / 2], 1)] * 100.0)
+    }
+}

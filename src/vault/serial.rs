@@ -54,28 +54,39 @@ impl<'a> Reader<'a> {
         Ok(s)
     }
     pub fn f64(&mut self, what: &str) -> Result<f64, VaultError> {
-        Ok(f64::from_le_bytes(self.take(8, what)?.try_into().expect("8 bytes")))
+        Ok(f64::from_le_bytes(
+            self.take(8, what)?.try_into().expect("8 bytes"),
+        ))
     }
     pub fn u64(&mut self, what: &str) -> Result<u64, VaultError> {
-        Ok(u64::from_le_bytes(self.take(8, what)?.try_into().expect("8 bytes")))
+        Ok(u64::from_le_bytes(
+            self.take(8, what)?.try_into().expect("8 bytes"),
+        ))
     }
     pub fn bool(&mut self, what: &str) -> Result<bool, VaultError> {
         match self.take(1, what)?[0] {
             0 => Ok(false),
             1 => Ok(true),
-            b => Err(VaultError::State(format!("{what}: invalid boolean byte {b}"))),
+            b => Err(VaultError::State(format!(
+                "{what}: invalid boolean byte {b}"
+            ))),
         }
     }
     pub fn f64s(&mut self, what: &str, expect: usize) -> Result<Vec<f64>, VaultError> {
         let n = self.u64(what)? as usize;
         if n != expect {
-            return Err(VaultError::State(format!("{what}: expected {expect} values, found {n}")));
+            return Err(VaultError::State(format!(
+                "{what}: expected {expect} values, found {n}"
+            )));
         }
         (0..n).map(|_| self.f64(what)).collect()
     }
     pub fn finish(&self) -> Result<(), VaultError> {
         if self.pos != self.data.len() {
-            return Err(VaultError::State(format!("{} trailing bytes", self.data.len() - self.pos)));
+            return Err(VaultError::State(format!(
+                "{} trailing bytes",
+                self.data.len() - self.pos
+            )));
         }
         Ok(())
     }

@@ -11,7 +11,9 @@
 use super::serial::{Reader, Writer};
 use super::{MotionSource, PoleVelocity, ReferenceVault, VaultError, VaultParams};
 use crate::engine::constraint::rotated;
-use crate::engine::{Constraint, Dynamics, Energies, GenAlpha, Model, NewtonSettings, State, StepStats, TubeSection};
+use crate::engine::{
+    Constraint, Dynamics, Energies, GenAlpha, Model, NewtonSettings, State, StepStats, TubeSection,
+};
 
 /// Number of stations along the pole at which its shape is reported.
 pub const N_SHAPE_STATIONS: usize = 11;
@@ -203,7 +205,11 @@ pub struct Vault {
 
 /// The model of section 2: pole, pin, mass and connector. Returns the model and the indices of tip node, mass
 /// dofs, pin constraints and connector.
-fn build_model(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> (Model, usize, [usize; 2], [usize; 2], usize, f64) {
+fn build_model(
+    p: &VaultParams,
+    density_factor: f64,
+    rel0: [f64; 2],
+) -> (Model, usize, [usize; 2], [usize; 2], usize, f64) {
     let sec = TubeSection {
         r_out: p.pole_radius,
         wall: p.pole_thickness,
@@ -213,7 +219,12 @@ fn build_model(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> (Model, 
     };
     let (c, s) = (p.pole_angle.cos(), p.pole_angle.sin());
     let mut m = Model::new(p.gravity);
-    let nodes = m.add_beam([0.0, 0.0], [-p.pole_length * c, p.pole_length * s], p.n_elements, &sec);
+    let nodes = m.add_beam(
+        [0.0, 0.0],
+        [-p.pole_length * c, p.pole_length * s],
+        p.n_elements,
+        &sec,
+    );
     let tip = *nodes.last().expect("at least two nodes");
     let pins = m.pin(nodes[0]);
     let psi0 = std::f64::consts::PI - p.pole_angle;
@@ -221,17 +232,29 @@ fn build_model(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> (Model, 
     let tp = m.nodes[tip];
     let mass = m.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
     let mass_dofs = [m.mass_dof(mass, 0), m.mass_dof(mass, 1)];
-    let node_dofs = [Model::node_dof(tip, 0), Model::node_dof(tip, 1), Model::node_dof(tip, 2)];
+    let node_dofs = [
+        Model::node_dof(tip, 0),
+        Model::node_dof(tip, 1),
+        Model::node_dof(tip, 2),
+    ];
     let conn = m.add_constraint(Constraint::connector(node_dofs, mass_dofs, psi0, rel0));
     (m, tip, mass_dofs, pins, conn, psi0)
 }
 
 fn settings(p: &VaultParams) -> NewtonSettings {
-    NewtonSettings { tol: p.tolerance, max_iter: 25, max_cuts: 6, length_scale: p.pole_length }
+    NewtonSettings {
+        tol: p.tolerance,
+        max_iter: 25,
+        max_cuts: 6,
+        length_scale: p.pole_length,
+    }
 }
 
 fn solver_err(e: crate::engine::SolverError, t: f64) -> VaultError {
-    VaultError::Solver { time: t, msg: e.to_string() }
+    VaultError::Solver {
+        time: t,
+        msg: e.to_string(),
+    }
 }
 
 /// Pole angle φ (Eq. 3) and its rate from the tip position and velocity.
@@ -253,7 +276,10 @@ impl Vault {
     pub fn new(params: VaultParams, reference: ReferenceVault) -> Result<Self, VaultError> {
         params.validate()?;
         let rel0 = reference.takeoff_com();
-        let v0 = [params.takeoff_speed * params.takeoff_angle.cos(), params.takeoff_speed * params.takeoff_angle.sin()];
+        let v0 = [
+            params.takeoff_speed * params.takeoff_angle.cos(),
+            params.takeoff_speed * params.takeoff_angle.sin(),
+        ];
         let profile = match params.pole_velocity {
             PoleVelocity::AtRest => None,
             PoleVelocity::Presimulated => Some(Self::presimulate(&params, rel0, v0)?),
@@ -267,11 +293,14 @@ impl Vault {
         vel[mass_dofs[0]] = v0[0];
         vel[mass_dofs[1]] = v0[1];
         let ga = GenAlpha::new(params.rho_inf);
-        let mut dynamics = Dynamics::new(&model, 0.0, q0, vel, ga, settings(&params)).map_err(|e| solver_err(e, 0.0))?;
+        let mut dynamics = Dynamics::new(&model, 0.0, q0, vel, ga, settings(&params))
+            .map_err(|e| solver_err(e, 0.0))?;
         // The connector takes up the mass at take-off: project onto G v = 0 (an impulsive, plastic start; with
         // the pre-simulated profile the correction is small).
         let w = vec![0.0; model.n_lagrange()];
-        dynamics.project_velocities(&model, &w).map_err(|e| solver_err(e, 0.0))?;
+        dynamics
+            .project_velocities(&model, &w)
+            .map_err(|e| solver_err(e, 0.0))?;
         let y0 = dynamics.state.q[mass_dofs[1]];
         let x0 = dynamics.state.q[mass_dofs[0]];
         let mut v = Self {
@@ -284,7 +313,12 @@ impl Vault {
             pins,
             conn,
             psi0,
-            ext: External { rel: rel0, rate: [0.0; 2], t0: 0.0, release: false },
+            ext: External {
+                rel: rel0,
+                rate: [0.0; 2],
+                t0: 0.0,
+                release: false,
+            },
             metrics: Metrics {
                 phase: Phase::PoleAngle,
                 release_time: -1.0,
@@ -311,7 +345,11 @@ impl Vault {
     /// The pre-simulation of section 2.4: pole density reduced by six orders of magnitude, only the mass
     /// velocity given, run for 0.01 s (the oscillations decay); the nodal speeds are fitted by a cubic p(s) with
     /// p(0) = 0, p(L) = tip speed, and the position and value of the maximum matched (p(s_m) = v_m, p′(s_m) = 0).
-    fn presimulate(p: &VaultParams, rel0: [f64; 2], v0: [f64; 2]) -> Result<PoleProfile, VaultError> {
+    fn presimulate(
+        p: &VaultParams,
+        rel0: [f64; 2],
+        v0: [f64; 2],
+    ) -> Result<PoleProfile, VaultError> {
         let (mut model, _tip, mass_dofs, _, _, _) = build_model(p, PRESIM_DENSITY_FACTOR, rel0);
         let mut vel = vec![0.0; model.n_dof()];
         vel[mass_dofs[0]] = v0[0];
@@ -319,16 +357,21 @@ impl Vault {
         let ga = GenAlpha::new(p.rho_inf);
         let mut d = Dynamics::new(&model, 0.0, model.reference_q(), vel, ga, settings(p))
             .map_err(|e| solver_err(e, 0.0))?;
-        d.project_velocities(&model, &vec![0.0; model.n_lagrange()]).map_err(|e| solver_err(e, 0.0))?;
+        d.project_velocities(&model, &vec![0.0; model.n_lagrange()])
+            .map_err(|e| solver_err(e, 0.0))?;
         let steps = (PRESIM_DURATION / PRESIM_STEP).round() as usize;
         for _ in 0..steps {
-            d.advance(&mut model, PRESIM_STEP, &mut |_, _, _| {}).map_err(|e| {
-                VaultError::Solver { time: d.state.t, msg: format!("pre-simulation: {e}") }
-            })?;
+            d.advance(&mut model, PRESIM_STEP, &mut |_, _, _| {})
+                .map_err(|e| VaultError::Solver {
+                    time: d.state.t,
+                    msg: format!("pre-simulation: {e}"),
+                })?;
         }
         let n = model.nodes.len();
         let ds = p.pole_length / (n - 1) as f64;
-        let speed: Vec<f64> = (0..n).map(|i| d.state.v[3 * i].hypot(d.state.v[3 * i + 1])).collect();
+        let speed: Vec<f64> = (0..n)
+            .map(|i| d.state.v[3 * i].hypot(d.state.v[3 * i + 1]))
+            .collect();
         let (i_max, &v_max) = speed
             .iter()
             .enumerate()
@@ -340,7 +383,11 @@ impl Vault {
         let coef = if i_max > 0 && i_max < n - 1 {
             // [s_m, s_m², s_m³; 1, 2 s_m, 3 s_m²; L, L², L³] c = [v_m, 0, v_tip].
             solve3(
-                [[s_max, s_max * s_max, s_max.powi(3)], [1.0, 2.0 * s_max, 3.0 * s_max * s_max], [l, l * l, l.powi(3)]],
+                [
+                    [s_max, s_max * s_max, s_max.powi(3)],
+                    [1.0, 2.0 * s_max, 3.0 * s_max * s_max],
+                    [l, l * l, l.powi(3)],
+                ],
                 [v_max, 0.0, v_tip],
             )
         } else {
@@ -368,7 +415,14 @@ impl Vault {
                 direction[2 * i + 1] = vy / sp;
             }
         }
-        Ok(PoleProfile { presim_speed: speed, direction, s_max, v_max, v_tip, coef })
+        Ok(PoleProfile {
+            presim_speed: speed,
+            direction,
+            s_max,
+            v_max,
+            v_tip,
+            coef,
+        })
     }
 
     /// Initial pole velocities from the profile: speed p(s) along the pre-simulation's direction at each node;
@@ -383,9 +437,18 @@ impl Vault {
         }
         let (c, s) = (p.pole_angle.cos(), p.pole_angle.sin());
         for i in 0..n {
-            let (a, b) = if i == 0 { (0, 1) } else if i == n - 1 { (n - 2, n - 1) } else { (i - 1, i + 1) };
+            let (a, b) = if i == 0 {
+                (0, 1)
+            } else if i == n - 1 {
+                (n - 2, n - 1)
+            } else {
+                (i - 1, i + 1)
+            };
             let h = (b - a) as f64 * ds;
-            let dv = [(vel[3 * b] - vel[3 * a]) / h, (vel[3 * b + 1] - vel[3 * a + 1]) / h];
+            let dv = [
+                (vel[3 * b] - vel[3 * a]) / h,
+                (vel[3 * b + 1] - vel[3 * a + 1]) / h,
+            ];
             // θ̇ = t × dv/ds with t = (−c, s).
             vel[3 * i + 2] = -c * dv[1] - s * dv[0];
         }
@@ -434,9 +497,17 @@ impl Vault {
         dy_rel: f64,
         release: bool,
     ) -> Result<(), VaultError> {
-        for (name, v) in [("x_rel", x_rel), ("y_rel", y_rel), ("der(x_rel)", dx_rel), ("der(y_rel)", dy_rel)] {
+        for (name, v) in [
+            ("x_rel", x_rel),
+            ("y_rel", y_rel),
+            ("der(x_rel)", dx_rel),
+            ("der(y_rel)", dy_rel),
+        ] {
             if !v.is_finite() {
-                return Err(VaultError::InvalidInput { name, msg: format!("not finite: {v}") });
+                return Err(VaultError::InvalidInput {
+                    name,
+                    msg: format!("not finite: {v}"),
+                });
             }
         }
         let d = x_rel.hypot(y_rel);
@@ -448,21 +519,38 @@ impl Vault {
                 ),
             });
         }
-        self.ext = External { rel: [x_rel, y_rel], rate: [dx_rel, dy_rel], t0: self.time(), release };
+        self.ext = External {
+            rel: [x_rel, y_rel],
+            rate: [dx_rel, dy_rel],
+            t0: self.time(),
+            release,
+        };
         Ok(())
     }
 
     /// Advances to `t_end` in internal steps of at most `params.time_step`. On error the state is exactly as
     /// before the call.
-    pub fn advance(&mut self, t_end: f64, log: &mut dyn FnMut(LogKind, &str)) -> Result<(), VaultError> {
+    pub fn advance(
+        &mut self,
+        t_end: f64,
+        log: &mut dyn FnMut(LogKind, &str),
+    ) -> Result<(), VaultError> {
         let t0 = self.time();
         if !(t_end.is_finite() && t_end >= t0) {
-            return Err(VaultError::InvalidInput { name: "t_end", msg: format!("{t_end} is before the time {t0}") });
+            return Err(VaultError::InvalidInput {
+                name: "t_end",
+                msg: format!("{t_end} is before the time {t0}"),
+            });
         }
-        if self.params.motion_source == MotionSource::External && self.metrics.phase != Phase::Flight {
+        if self.params.motion_source == MotionSource::External
+            && self.metrics.phase != Phase::Flight
+        {
             // The driver's motion over the whole call must be one the connector can follow.
             let dt = t_end - t0;
-            let target = [self.ext.rel[0] + self.ext.rate[0] * (t_end - self.ext.t0), self.ext.rel[1] + self.ext.rate[1] * (t_end - self.ext.t0)];
+            let target = [
+                self.ext.rel[0] + self.ext.rate[0] * (t_end - self.ext.t0),
+                self.ext.rel[1] + self.ext.rate[1] * (t_end - self.ext.t0),
+            ];
             let cur = [self.out.x_rel, self.out.y_rel];
             let jump = (target[0] - cur[0]).hypot(target[1] - cur[1]);
             if dt > 0.0 && jump > MAX_REL_SPEED * dt {
@@ -477,7 +565,19 @@ impl Vault {
         }
         let backup = self.clone();
         match self.advance_inner(t_end, log) {
-            Ok(()) => Ok(()),
+            Ok(()) => {
+                let (a, b) = (backup.dynamics.total, self.dynamics.total);
+                log(
+                    LogKind::Solver,
+                    &format!(
+                        "t = {t0:.6} → {t_end:.6} s: {} steps, {} Newton iterations, {} step cuts",
+                        b.steps - a.steps,
+                        b.iterations - a.iterations,
+                        b.cuts - a.cuts
+                    ),
+                );
+                Ok(())
+            }
             Err(e) => {
                 *self = backup;
                 Err(e)
@@ -485,7 +585,11 @@ impl Vault {
         }
     }
 
-    fn advance_inner(&mut self, t_end: f64, log: &mut dyn FnMut(LogKind, &str)) -> Result<(), VaultError> {
+    fn advance_inner(
+        &mut self,
+        t_end: f64,
+        log: &mut dyn FnMut(LogKind, &str),
+    ) -> Result<(), VaultError> {
         let dt = self.params.time_step;
         let eps = 1e-9 * dt;
         while self.time() < t_end - eps {
@@ -500,17 +604,29 @@ impl Vault {
                 self.update_outputs();
                 continue;
             }
-            let Self { params, reference, model, dynamics, conn, ext, metrics, .. } = self;
+            let Self {
+                params,
+                reference,
+                model,
+                dynamics,
+                conn,
+                ext,
+                metrics,
+                ..
+            } = self;
             let conn = *conn;
             let phase = metrics.phase;
             let mut prescribe = |m: &mut Model, _: &State, t_new: f64| {
                 let dt = t_new - t;
                 let rel = match (phase, params.motion_source) {
                     (Phase::Flight, _) => return,
-                    (_, MotionSource::External) => {
-                        [ext.rel[0] + ext.rate[0] * (t_new - ext.t0), ext.rel[1] + ext.rate[1] * (t_new - ext.t0)]
+                    (_, MotionSource::External) => [
+                        ext.rel[0] + ext.rate[0] * (t_new - ext.t0),
+                        ext.rel[1] + ext.rate[1] * (t_new - ext.t0),
+                    ],
+                    (Phase::PoleAngle, MotionSource::Reference) => {
+                        reference.com_by_angle(sensor.phi + sensor.dphi * dt)
                     }
-                    (Phase::PoleAngle, MotionSource::Reference) => reference.com_by_angle(sensor.phi + sensor.dphi * dt),
                     (Phase::RelativeHeight, MotionSource::Reference) => {
                         reference.com_by_hrel(metrics.table_hrel(sensor.hrel + sensor.dhrel * dt))
                     }
@@ -519,11 +635,16 @@ impl Vault {
                     *r = rel;
                 }
             };
-            let stats = dynamics.advance(model, h, &mut prescribe).map_err(|e| solver_err(e, t))?;
+            let stats = dynamics
+                .advance(model, h, &mut prescribe)
+                .map_err(|e| solver_err(e, t))?;
             if stats.cuts > 0 {
                 log(
                     LogKind::Solver,
-                    &format!("t = {:.6} s: step of {h:.3e} s cut {} times, {} Newton iterations", t, stats.cuts, stats.iterations),
+                    &format!(
+                        "t = {:.6} s: step of {h:.3e} s cut {} times, {} Newton iterations",
+                        t, stats.cuts, stats.iterations
+                    ),
                 );
             }
             self.update_outputs();
@@ -538,7 +659,12 @@ impl Vault {
         let l = self.params.pole_length;
         let d = Model::node_dof(self.tip, 0);
         let (phi, dphi) = pole_angle(st.q[d], st.q[d + 1], st.v[d], st.v[d + 1]);
-        Sensor { phi, dphi, hrel: st.q[self.mass_dofs[1]] / l, dhrel: st.v[self.mass_dofs[1]] / l }
+        Sensor {
+            phi,
+            dphi,
+            hrel: st.q[self.mass_dofs[1]] / l,
+            dhrel: st.v[self.mass_dofs[1]] / l,
+        }
     }
 
     /// The sensors at the start of a step, for the extrapolation of Eq. (3) to its end. The tip of the pole
@@ -569,7 +695,12 @@ impl Vault {
             f[1] = [t, z1];
         }
         let lag = 2.0 * SENSOR_TIME_CONSTANT;
-        Sensor { phi: f[0][0] + lag * f[0][1], dphi: f[0][1], hrel: z.hrel, dhrel: z.dhrel }
+        Sensor {
+            phi: f[0][0] + lag * f[0][1],
+            dphi: f[0][1],
+            hrel: z.hrel,
+            dhrel: z.dhrel,
+        }
     }
 
     /// Shortens a step so that it ends where the pole angle reaches the switch angle or h_m,rel the release
@@ -587,7 +718,9 @@ impl Vault {
         };
         match (self.metrics.phase, p.motion_source) {
             (Phase::PoleAngle, MotionSource::Reference) => cross(s.phi, s.dphi, p.switch_angle),
-            (Phase::RelativeHeight, MotionSource::Reference) => cross(s.hrel, s.dhrel, p.release_hrel),
+            (Phase::RelativeHeight, MotionSource::Reference) => {
+                cross(s.hrel, s.dhrel, p.release_hrel)
+            }
             _ => h,
         }
     }
@@ -595,7 +728,12 @@ impl Vault {
     /// Phase switch (Eq. 4, one way) and release at the start of a step of size h.
     fn control_events(&mut self, sensor: &Sensor, log: &mut dyn FnMut(LogKind, &str)) {
         let t = self.time();
-        let Sensor { phi, dphi, hrel, dhrel } = *sensor;
+        let Sensor {
+            phi,
+            dphi,
+            hrel,
+            dhrel,
+        } = *sensor;
         // An event is due when the quantity is at its threshold up to 1e-3 of a step's change.
         let tol = 1e-3 * self.params.time_step;
         if self.metrics.phase == Phase::PoleAngle
@@ -618,7 +756,8 @@ impl Vault {
         }
         let release = match self.params.motion_source {
             MotionSource::Reference => {
-                self.metrics.phase == Phase::RelativeHeight && hrel + dhrel.max(0.0) * tol >= self.params.release_hrel
+                self.metrics.phase == Phase::RelativeHeight
+                    && hrel + dhrel.max(0.0) * tol >= self.params.release_hrel
             }
             MotionSource::External => self.ext.release && self.metrics.phase != Phase::Flight,
         };
@@ -635,11 +774,17 @@ impl Vault {
                 ),
             );
         }
-        if self.metrics.phase == Phase::Flight && !self.metrics.apex_logged && self.dynamics.state.v[self.mass_dofs[1]] < 0.0 {
+        if self.metrics.phase == Phase::Flight
+            && !self.metrics.apex_logged
+            && self.dynamics.state.v[self.mass_dofs[1]] < 0.0
+        {
             self.metrics.apex_logged = true;
             log(
                 LogKind::Events,
-                &format!("t = {t:.4} s: h_max = {:.4} m at x = {:.4} m", self.metrics.h_max, self.metrics.x_at_h_max),
+                &format!(
+                    "t = {t:.4} s: h_max = {:.4} m at x = {:.4} m",
+                    self.metrics.h_max, self.metrics.x_at_h_max
+                ),
             );
         }
     }
@@ -680,8 +825,10 @@ impl Vault {
         let (lc0, lc1) = (lam_c[0], lam_c[1]);
         let rr = rotated(psi, [c * dx + s * dy, -s * dx + c * dy]);
         let lam_p = [
-            self.dynamics.constraint_multipliers(&self.model, self.pins[0])[0],
-            self.dynamics.constraint_multipliers(&self.model, self.pins[1])[0],
+            self.dynamics
+                .constraint_multipliers(&self.model, self.pins[0])[0],
+            self.dynamics
+                .constraint_multipliers(&self.model, self.pins[1])[0],
         ];
         let e = &self.dynamics.energy;
         let o = &mut self.out;
@@ -733,7 +880,12 @@ impl Vault {
 
     /// Runs to `t_end` (or until the apex after release when `stop_at_apex`) and returns the outputs every
     /// `dt_out` (including the start).
-    pub fn run(&mut self, t_end: f64, dt_out: f64, stop_at_apex: bool) -> Result<Vec<Outputs>, VaultError> {
+    pub fn run(
+        &mut self,
+        t_end: f64,
+        dt_out: f64,
+        stop_at_apex: bool,
+    ) -> Result<Vec<Outputs>, VaultError> {
         let mut hist = vec![self.out.clone()];
         let n = (t_end / dt_out).round() as usize;
         for k in 1..=n {
@@ -762,7 +914,12 @@ impl Vault {
             w.f64(v);
         }
         w.u64(p.n_elements as u64);
-        for v in [p.vaulter_mass, p.takeoff_speed, p.takeoff_angle, p.pole_angle] {
+        for v in [
+            p.vaulter_mass,
+            p.takeoff_speed,
+            p.takeoff_angle,
+            p.pole_angle,
+        ] {
             w.f64(v);
         }
         w.u64(p.motion_source as u64);
@@ -779,7 +936,14 @@ impl Vault {
             w.f64s(v);
         }
         let e = &self.dynamics.energy;
-        for v in [e.kinetic_beams, e.kinetic_masses, e.strain, e.potential, e.work_constraints, e.initial] {
+        for v in [
+            e.kinetic_beams,
+            e.kinetic_masses,
+            e.strain,
+            e.potential,
+            e.work_constraints,
+            e.initial,
+        ] {
             w.f64(v);
         }
         let tot = self.dynamics.total;
@@ -814,7 +978,9 @@ impl Vault {
                 w.bool(true);
                 w.f64s(&pr.presim_speed);
                 w.f64s(&pr.direction);
-                for v in [pr.s_max, pr.v_max, pr.v_tip, pr.coef[0], pr.coef[1], pr.coef[2]] {
+                for v in [
+                    pr.s_max, pr.v_max, pr.v_tip, pr.coef[0], pr.coef[1], pr.coef[2],
+                ] {
                     w.f64(v);
                 }
             }
@@ -826,7 +992,9 @@ impl Vault {
         let mut r = Reader::new(bytes);
         let version = r.u64("version")?;
         if version != STATE_VERSION {
-            return Err(VaultError::State(format!("state version {version}, this build reads {STATE_VERSION}")));
+            return Err(VaultError::State(format!(
+                "state version {version}, this build reads {STATE_VERSION}"
+            )));
         }
         let mut p = VaultParams {
             pole_length: r.f64("pole_length")?,
@@ -852,7 +1020,8 @@ impl Vault {
         p.time_step = r.f64("time_step")?;
         p.rho_inf = r.f64("rho_inf")?;
         p.tolerance = r.f64("tolerance")?;
-        p.validate().map_err(|e| VaultError::State(format!("parameters: {e}")))?;
+        p.validate()
+            .map_err(|e| VaultError::State(format!("parameters: {e}")))?;
         let rel0 = reference.takeoff_com();
         let (mut model, tip, mass_dofs, pins, conn, psi0) = build_model(&p, 1.0, rel0);
         let (nd, nl) = (model.n_dof(), model.n_lagrange());
@@ -880,7 +1049,12 @@ impl Vault {
         };
         let rel = [r.f64("connector")?, r.f64("connector")?];
         let active = r.bool("connector")?;
-        if let Constraint::Connector { rel: cr, active: ca, .. } = &mut model.constraints[conn] {
+        if let Constraint::Connector {
+            rel: cr,
+            active: ca,
+            ..
+        } = &mut model.constraints[conn]
+        {
             *cr = rel;
             *ca = active;
         }
@@ -891,7 +1065,8 @@ impl Vault {
             release: r.bool("external")?,
         };
         let metrics = Metrics {
-            phase: Phase::from_u64(r.u64("phase")?).ok_or_else(|| VaultError::State("invalid phase".into()))?,
+            phase: Phase::from_u64(r.u64("phase")?)
+                .ok_or_else(|| VaultError::State("invalid phase".into()))?,
             release_time: r.f64("metrics")?,
             h_max: r.f64("metrics")?,
             x_at_h_max: r.f64("metrics")?,
@@ -899,7 +1074,10 @@ impl Vault {
             max_short: r.f64("metrics")?,
             t_max_short: r.f64("metrics")?,
             max_strain: r.f64("metrics")?,
-            filter: [[r.f64("filter")?, r.f64("filter")?], [r.f64("filter")?, r.f64("filter")?]],
+            filter: [
+                [r.f64("filter")?, r.f64("filter")?],
+                [r.f64("filter")?, r.f64("filter")?],
+            ],
             hrel_map: [r.f64("hrel map")?, r.f64("hrel map")?, r.f64("hrel map")?],
         };
         let profile = if r.bool("profile")? {
@@ -917,12 +1095,26 @@ impl Vault {
             None
         };
         r.finish()?;
-        let all_finite = state.q.iter().chain(&state.v).chain(&state.a).chain(&state.acc).chain(&state.lam).all(|v| v.is_finite());
+        let all_finite = state
+            .q
+            .iter()
+            .chain(&state.v)
+            .chain(&state.a)
+            .chain(&state.acc)
+            .chain(&state.lam)
+            .all(|v| v.is_finite());
         if !all_finite || !t.is_finite() {
             return Err(VaultError::State("non-finite values in the state".into()));
         }
-        let dynamics = Dynamics::from_state(&model, state, energy, total, GenAlpha::new(p.rho_inf), settings(&p))
-            .map_err(|e| VaultError::State(e.to_string()))?;
+        let dynamics = Dynamics::from_state(
+            &model,
+            state,
+            energy,
+            total,
+            GenAlpha::new(p.rho_inf),
+            settings(&p),
+        )
+        .map_err(|e| VaultError::State(e.to_string()))?;
         let mut v = Self {
             params: p,
             reference,
@@ -949,7 +1141,8 @@ const STATE_VERSION: u64 = 1;
 /// Solves a 3×3 system by Cramer's rule.
 fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
     let det = |m: [[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let d = det(a);
