@@ -60,6 +60,12 @@
         <Item name="at_rest" value="2" description="Pole at rest; only the vaulter&apos;s mass has the take-off velocity"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="Interpolation" description="How the reference COM tables f(phi), f(h_m,rel) are interpolated between keyframes">
+      <Enumeration>
+        <Item name="linear" value="1" description="Straight lines between keyframes, as in the paper (the relative velocity jumps at keyframes)"/>
+        <Item name="monotone_cubic" value="2" description="C1 monotone cubic (Fritsch-Carlson) through the same keyframes"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: illegal call sequences, invalid arguments, failed initialisation (status fmi2Error / fmi2Fatal)."/>
@@ -130,273 +136,276 @@
       <Real unit="1" start="1.0"/>
     </ScalarVariable>
     <!-- index 16 -->
+    <ScalarVariable name="control.interpolation" valueReference="20" description="Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Interpolation" start="2"/>
+    </ScalarVariable>
+    <!-- index 17 -->
     <ScalarVariable name="gravity" valueReference="16" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 18 -->
     <ScalarVariable name="solver.timeStep" valueReference="17" description="Internal solver time step (upper bound; the solver may cut it)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.001"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 19 -->
     <ScalarVariable name="solver.rhoInf" valueReference="18" description="Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="1.0" start="0.905"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 20 -->
     <ScalarVariable name="solver.tolerance" valueReference="19" description="Relative Newton tolerance on the scaled residual and increment" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1e-8"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 21 -->
     <ScalarVariable name="pole.EI" valueReference="100" description="Bending stiffness EI of the pole cross-section" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N.m2"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 22 -->
     <ScalarVariable name="pole.flexNumber" valueReference="101" description="Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="cm"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 23 -->
     <ScalarVariable name="pole.bucklingLoad" valueReference="102" description="Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 24 -->
     <ScalarVariable name="input.x_rel" valueReference="200" description="Vaulter&apos;s mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 25 -->
     <ScalarVariable name="input.y_rel" valueReference="201" description="Vaulter&apos;s mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 26 -->
     <ScalarVariable name="input.release" valueReference="202" description="true: the vaulter releases the pole at the start of the next step (used when vaulter.motionSource = external)" causality="input" variability="discrete">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 27 -->
     <ScalarVariable name="mass.x" valueReference="300" description="Horizontal position of the vaulter&apos;s mass (global frame, origin at the planting box)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 28 -->
     <ScalarVariable name="mass.y" valueReference="301" description="Height of the vaulter&apos;s mass above the ground" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 29 -->
     <ScalarVariable name="mass.vx" valueReference="302" description="Horizontal velocity of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 30 -->
     <ScalarVariable name="mass.vy" valueReference="303" description="Vertical velocity of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 31 -->
     <ScalarVariable name="mass.ax" valueReference="304" description="Horizontal acceleration of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 32 -->
     <ScalarVariable name="mass.ay" valueReference="305" description="Vertical acceleration of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 33 -->
     <ScalarVariable name="tip.x" valueReference="306" description="Horizontal position of the pole tip" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 34 -->
     <ScalarVariable name="tip.y" valueReference="307" description="Height of the pole tip" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 35 -->
     <ScalarVariable name="pole.chordAngle" valueReference="308" description="Chord angle phi of the pole above the horizontal (Eq. 3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 36 -->
     <ScalarVariable name="pole.chordLength" valueReference="309" description="Distance from the pole&apos;s box end to its tip" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 37 -->
     <ScalarVariable name="pole.chordShortening" valueReference="310" description="Relative chord shortening 1 - chord / L" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 38 -->
     <ScalarVariable name="vaulter.hRel" valueReference="311" description="Relative height h_m,rel = h_m / L of the vaulter&apos;s mass (Eq. 3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 39 -->
     <ScalarVariable name="vaulter.x_rel" valueReference="312" description="Enforced position of the mass along the tip-frame axis x2" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 40 -->
     <ScalarVariable name="vaulter.y_rel" valueReference="313" description="Enforced position of the mass along the tip-frame axis y2" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 41 -->
     <ScalarVariable name="connector.fx" valueReference="314" description="Horizontal force the connector exerts on the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 42 -->
     <ScalarVariable name="connector.fy" valueReference="315" description="Vertical force the connector exerts on the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 42 -->
+    <!-- index 43 -->
     <ScalarVariable name="connector.moment" valueReference="316" description="Moment the connector exerts on the pole tip" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 43 -->
+    <!-- index 44 -->
     <ScalarVariable name="box.fx" valueReference="317" description="Horizontal reaction force of the planting box on the pole" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 44 -->
+    <!-- index 45 -->
     <ScalarVariable name="box.fy" valueReference="318" description="Vertical reaction force of the planting box on the pole" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 45 -->
+    <!-- index 46 -->
     <ScalarVariable name="energy.kineticMass" valueReference="319" description="Kinetic energy of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 46 -->
+    <!-- index 47 -->
     <ScalarVariable name="energy.kineticPole" valueReference="320" description="Kinetic energy of the pole" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 47 -->
+    <!-- index 48 -->
     <ScalarVariable name="energy.strain" valueReference="321" description="Strain energy stored in the pole" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 48 -->
+    <!-- index 49 -->
     <ScalarVariable name="energy.potential" valueReference="322" description="Potential energy of mass and pole in the gravity field" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 50 -->
     <ScalarVariable name="energy.connectorWork" valueReference="323" description="Work done on the system by the connector (the vaulter&apos;s muscles) since the start" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 51 -->
     <ScalarVariable name="energy.residual" valueReference="324" description="Energy balance residual: (kinetic + strain + potential) - initial - connector work" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 52 -->
     <ScalarVariable name="vault.phase" valueReference="325" description="Phase of the vault: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 53 -->
     <ScalarVariable name="vault.released" valueReference="326" description="true once the vaulter has released the pole" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 54 -->
     <ScalarVariable name="vault.releaseTime" valueReference="327" description="Time of the pole release (0 before it)" causality="output" variability="discrete" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 55 -->
     <ScalarVariable name="vault.hMax" valueReference="328" description="Running maximum of the mass height since take-off" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 56 -->
     <ScalarVariable name="vault.xAtHMax" valueReference="329" description="Horizontal position of the mass where its running maximum height was reached" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 57 -->
     <ScalarVariable name="vault.valid" valueReference="330" description="Valid trial: the maximum height is reached 0 to 0.8 m behind the box" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 58 -->
     <ScalarVariable name="pole.maxChordShortening" valueReference="331" description="Largest relative chord shortening seen so far" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 59 -->
     <ScalarVariable name="pole.timeMaxChordShortening" valueReference="332" description="Time of the largest chord shortening" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 60 -->
     <ScalarVariable name="pole.maxBendingStrain" valueReference="333" description="Largest bending strain |kappa| R seen so far" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 61 -->
     <ScalarVariable name="pole.shape.x[1]" valueReference="400" description="Global x of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 62 -->
     <ScalarVariable name="pole.shape.x[2]" valueReference="401" description="Global x of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 62 -->
+    <!-- index 63 -->
     <ScalarVariable name="pole.shape.x[3]" valueReference="402" description="Global x of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 63 -->
+    <!-- index 64 -->
     <ScalarVariable name="pole.shape.x[4]" valueReference="403" description="Global x of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 64 -->
+    <!-- index 65 -->
     <ScalarVariable name="pole.shape.x[5]" valueReference="404" description="Global x of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 65 -->
+    <!-- index 66 -->
     <ScalarVariable name="pole.shape.x[6]" valueReference="405" description="Global x of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 66 -->
+    <!-- index 67 -->
     <ScalarVariable name="pole.shape.x[7]" valueReference="406" description="Global x of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 67 -->
+    <!-- index 68 -->
     <ScalarVariable name="pole.shape.x[8]" valueReference="407" description="Global x of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 68 -->
+    <!-- index 69 -->
     <ScalarVariable name="pole.shape.x[9]" valueReference="408" description="Global x of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 69 -->
+    <!-- index 70 -->
     <ScalarVariable name="pole.shape.x[10]" valueReference="409" description="Global x of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 70 -->
+    <!-- index 71 -->
     <ScalarVariable name="pole.shape.x[11]" valueReference="410" description="Global x of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 71 -->
+    <!-- index 72 -->
     <ScalarVariable name="pole.shape.y[1]" valueReference="420" description="Global y of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 72 -->
+    <!-- index 73 -->
     <ScalarVariable name="pole.shape.y[2]" valueReference="421" description="Global y of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 73 -->
+    <!-- index 74 -->
     <ScalarVariable name="pole.shape.y[3]" valueReference="422" description="Global y of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 74 -->
+    <!-- index 75 -->
     <ScalarVariable name="pole.shape.y[4]" valueReference="423" description="Global y of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 75 -->
+    <!-- index 76 -->
     <ScalarVariable name="pole.shape.y[5]" valueReference="424" description="Global y of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 76 -->
+    <!-- index 77 -->
     <ScalarVariable name="pole.shape.y[6]" valueReference="425" description="Global y of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 77 -->
+    <!-- index 78 -->
     <ScalarVariable name="pole.shape.y[7]" valueReference="426" description="Global y of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 78 -->
+    <!-- index 79 -->
     <ScalarVariable name="pole.shape.y[8]" valueReference="427" description="Global y of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 79 -->
+    <!-- index 80 -->
     <ScalarVariable name="pole.shape.y[9]" valueReference="428" description="Global y of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 80 -->
+    <!-- index 81 -->
     <ScalarVariable name="pole.shape.y[10]" valueReference="429" description="Global y of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 81 -->
+    <!-- index 82 -->
     <ScalarVariable name="pole.shape.y[11]" valueReference="430" description="Global y of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
@@ -452,12 +461,12 @@
       <Unknown index="79"/>
       <Unknown index="80"/>
       <Unknown index="81"/>
+      <Unknown index="82"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="20"/>
       <Unknown index="21"/>
       <Unknown index="22"/>
-      <Unknown index="26"/>
+      <Unknown index="23"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
@@ -513,6 +522,7 @@
       <Unknown index="79"/>
       <Unknown index="80"/>
       <Unknown index="81"/>
+      <Unknown index="82"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -6,7 +6,7 @@
 //! Value references are grouped: parameters 1–99, calculated parameters 100–199, inputs 200–299, outputs 300–399,
 //! the pole shape 400–499. They are unique across all types and sorted in table order.
 
-use crate::vault::{MotionSource, Outputs, PoleVelocity, VaultError, VaultParams};
+use crate::vault::{Interpolation, MotionSource, Outputs, PoleVelocity, VaultError, VaultParams};
 
 /// The GUID of this FMU; fmi2Instantiate refuses any other. Change it whenever the variable table changes in a
 /// way that breaks value references.
@@ -154,6 +154,22 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
                 "at_rest",
                 PoleVelocity::AtRest as i32,
                 "Pole at rest; only the vaulter's mass has the take-off velocity",
+            ),
+        ],
+    ),
+    (
+        "Interpolation",
+        "How the reference COM tables f(phi), f(h_m,rel) are interpolated between keyframes",
+        &[
+            (
+                "linear",
+                Interpolation::Linear as i32,
+                "Straight lines between keyframes, as in the paper (the relative velocity jumps at keyframes)",
+            ),
+            (
+                "monotone_cubic",
+                Interpolation::MonotoneCubic as i32,
+                "C1 monotone cubic (Fritsch-Carlson) through the same keyframes",
             ),
         ],
     ),
@@ -392,6 +408,13 @@ fn set_motion_source(p: &mut VaultParams, v: i32) -> Result<(), String> {
     Ok(())
 }
 
+fn set_interpolation(p: &mut VaultParams, v: i32) -> Result<(), String> {
+    p.interpolation = Interpolation::from_i32(v).ok_or_else(|| {
+        format!("{v} is not an item of Interpolation (1 = linear, 2 = monotone_cubic)")
+    })?;
+    Ok(())
+}
+
 fn set_pole_velocity(p: &mut VaultParams, v: i32) -> Result<(), String> {
     p.pole_velocity = PoleVelocity::from_i32(v).ok_or_else(|| {
         format!("{v} is not an item of PoleVelocity (1 = presimulated, 2 = at_rest)")
@@ -589,6 +612,24 @@ pub static VARIABLES: &[Variable] = &[
     },
     param_real!(14, "control.switchAngle", switch_angle, "rad", DEG, None, None, "Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)"),
     param_real!(15, "control.releaseHeight", release_hrel, "1", None, None, None, "Relative height h_m,rel = h_m / L at which the vaulter releases the pole"),
+    Variable {
+        name: "control.interpolation",
+        vr: 20,
+        ty: VarType::Enumeration("Interpolation"),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic",
+        binding: Binding::ParamInt {
+            field: "interpolation",
+            get: |p| p.interpolation as i32,
+            set: set_interpolation,
+        },
+    },
     param_real!(16, "gravity", gravity, "m/s2", None, Some(0.0), None, "Gravitational acceleration"),
     // ---- parameters: solver ----
     param_real!(17, "solver.timeStep", time_step, "s", None, None, None, "Internal solver time step (upper bound; the solver may cut it)"),
@@ -857,6 +898,7 @@ mod tests {
                 match *name {
                     "MotionSource" => assert!(MotionSource::from_i32(*value).is_some()),
                     "PoleVelocity" => assert!(PoleVelocity::from_i32(*value).is_some()),
+                    "Interpolation" => assert!(Interpolation::from_i32(*value).is_some()),
                     _ => panic!("unknown enumeration {name}"),
                 }
             }

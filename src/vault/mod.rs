@@ -9,7 +9,7 @@ mod sim;
 
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};
 pub use params::{MotionSource, PoleVelocity, VaultParams};
-pub use reference::{Keyframe, ReferenceVault};
+pub use reference::{Interpolation, Keyframe, ReferenceVault};
 pub use sim::{
     LogKind, Outputs, Phase, PoleProfile, Vault, N_SHAPE_STATIONS, SENSOR_TIME_CONSTANT,
 };

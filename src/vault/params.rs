@@ -1,7 +1,7 @@
 //! The parameter set of one vault: pole, vaulter, control, initial conditions and solver settings.
 //! Defaults are the paper's (Drücker et al. 2018, Tables 2 and 3, Eq. 4, section 2.4).
 
-use super::VaultError;
+use super::{Interpolation, VaultError};
 
 /// Where the vaulter's relative motion (position of the mass in the tip frame x2–y2) comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,6 +72,10 @@ pub struct VaultParams {
     pub switch_angle: f64,
     /// h_m,rel = h_m / L at which the connector fails and the vaulter releases the pole.
     pub release_hrel: f64,
+    /// How the reference COM tables f(φ), f(h_m,rel) are interpolated between keyframes. The paper
+    /// interpolates linearly; the default monotone cubic removes the jumps of the prescribed relative velocity
+    /// at the keyframes (with linear tables they cost ~20 J of the energy balance to numerical damping).
+    pub interpolation: Interpolation,
     /// Gravitational acceleration (section 2.4: 9.81 m/s²).
     pub gravity: f64,
     /// Initial pole velocity option.
@@ -101,6 +105,7 @@ impl Default for VaultParams {
             motion_source: MotionSource::Reference,
             switch_angle: 60f64.to_radians(),
             release_hrel: 1.0,
+            interpolation: Interpolation::MonotoneCubic,
             gravity: 9.81,
             pole_velocity: PoleVelocity::Presimulated,
             time_step: 1e-3,

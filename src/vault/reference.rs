@@ -90,7 +90,27 @@ fn parse_optional(field: &str, line: usize, col: usize) -> Result<Option<f64>, V
 }
 
 /// Linear interpolation in a table with strictly increasing keys, clamped outside it.
-fn interpolate(table: &[(f64, [f64; 2])], key: f64) -> [f64; 2] {
+/// How the COM tables are interpolated between keyframes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Straight lines between keyframes, as in the paper. The prescribed relative velocity jumps at every
+    /// keyframe; each jump is an impulse that the pole absorbs as high-frequency vibration.
+    Linear = 1,
+    /// C¹ monotone cubic (Fritsch–Carlson) through the same keyframes: no velocity jumps, no overshoot.
+    MonotoneCubic = 2,
+}
+
+impl Interpolation {
+    pub fn from_i32(v: i32) -> Option<Self> {
+        match v {
+            1 => Some(Self::Linear),
+            2 => Some(Self::MonotoneCubic),
+            _ => None,
+        }
+    }
+}
+
+fn interpolate(table: &[(f64, [f64; 2])], key: f64, mode: Interpolation) -> [f64; 2] {
     let (first, last) = (table[0], table[table.len() - 1]);
     if key.is_nan() || key <= first.0 {
         return first.1;
@@ -103,7 +123,35 @@ fn interpolate(table: &[(f64, [f64; 2])], key: f64) -> [f64; 2] {
     let (k0, a) = table[i - 1];
     let (k1, b) = table[i];
     let s = (key - k0) / (k1 - k0);
-    [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]
+    if mode == Interpolation::Linear {
+        return [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])];
+    }
+    // Fritsch–Carlson monotone cubic Hermite: slopes are harmonic means of the neighbouring secants (zero at
+    // the ends and at local extrema), so the curve is C¹, passes through every keyframe and never overshoots.
+    let n = table.len();
+    let secant = |j: usize, c: usize| (table[j + 1].1[c] - table[j].1[c]) / (table[j + 1].0 - table[j].0);
+    let slope = |j: usize, c: usize| -> f64 {
+        if j == 0 || j == n - 1 {
+            return 0.0;
+        }
+        let (s0, s1) = (secant(j - 1, c), secant(j, c));
+        if s0 * s1 <= 0.0 {
+            0.0
+        } else {
+            2.0 * s0 * s1 / (s0 + s1)
+        }
+    };
+    let h = k1 - k0;
+    let (s2, s3) = (s * s, s * s * s);
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = s3 - 2.0 * s2 + s;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = s3 - s2;
+    let mut out = [0.0; 2];
+    for (c, o) in out.iter_mut().enumerate() {
+        *o = h00 * a[c] + h10 * h * slope(i - 1, c) + h01 * b[c] + h11 * h * slope(i, c);
+    }
+    out
 }
 
 impl ReferenceVault {
@@ -271,13 +319,23 @@ impl ReferenceVault {
     /// Eq. (4), first part: COM in x2–y2 at pole chord angle `phi` (rad), linear between keyframes and
     /// clamped to the first/last entry outside the table (also for NaN, which gives the first entry).
     pub fn com_by_angle(&self, phi: f64) -> [f64; 2] {
-        interpolate(&self.angle_table, phi)
+        interpolate(&self.angle_table, phi, Interpolation::Linear)
+    }
+
+    /// [`com_by_angle`](Self::com_by_angle) with a choice of interpolation.
+    pub fn com_by_angle_with(&self, phi: f64, mode: Interpolation) -> [f64; 2] {
+        interpolate(&self.angle_table, phi, mode)
+    }
+
+    /// [`com_by_hrel`](Self::com_by_hrel) with a choice of interpolation.
+    pub fn com_by_hrel_with(&self, hrel: f64, mode: Interpolation) -> [f64; 2] {
+        interpolate(&self.hrel_table, hrel, mode)
     }
 
     /// Eq. (4), second part: COM in x2–y2 at relative mass height `hrel` = h_m/L, linear between
     /// keyframes and clamped outside the table (NaN gives the first entry).
     pub fn com_by_hrel(&self, hrel: f64) -> [f64; 2] {
-        interpolate(&self.hrel_table, hrel)
+        interpolate(&self.hrel_table, hrel, Interpolation::Linear)
     }
 
     /// COM in x2–y2 of the first keyframe (the take-off posture), m.

@@ -9,7 +9,7 @@
 //! ψ = π − φ0 + θ_tip.
 
 use super::serial::{Reader, Writer};
-use super::{MotionSource, PoleVelocity, ReferenceVault, VaultError, VaultParams};
+use super::{Interpolation, MotionSource, PoleVelocity, ReferenceVault, VaultError, VaultParams};
 use crate::engine::constraint::rotated;
 use crate::engine::{
     Constraint, Dynamics, Energies, GenAlpha, Model, NewtonSettings, State, StepStats, TubeSection,
@@ -628,7 +628,7 @@ impl Vault {
                         reference.com_by_angle(sensor.phi + sensor.dphi * dt)
                     }
                     (Phase::RelativeHeight, MotionSource::Reference) => {
-                        reference.com_by_hrel(metrics.table_hrel(sensor.hrel + sensor.dhrel * dt))
+                        reference.com_by_hrel_with(metrics.table_hrel(sensor.hrel + sensor.dhrel * dt), params.interpolation)
                     }
                 };
                 if let Constraint::Connector { rel: r, .. } = &mut m.constraints[conn] {
@@ -926,6 +926,7 @@ impl Vault {
         for v in [p.switch_angle, p.release_hrel, p.gravity] {
             w.f64(v);
         }
+        w.u64(p.interpolation as u64);
         w.u64(p.pole_velocity as u64);
         for v in [p.time_step, p.rho_inf, p.tolerance] {
             w.f64(v);
@@ -1015,6 +1016,8 @@ impl Vault {
         p.switch_angle = r.f64("switch_angle")?;
         p.release_hrel = r.f64("release_hrel")?;
         p.gravity = r.f64("gravity")?;
+        p.interpolation = Interpolation::from_i32(r.u64("interpolation")? as i32)
+            .ok_or_else(|| VaultError::State("invalid interpolation".into()))?;
         p.pole_velocity = PoleVelocity::from_i32(r.u64("pole_velocity")? as i32)
             .ok_or_else(|| VaultError::State("invalid pole velocity option".into()))?;
         p.time_step = r.f64("time_step")?;
