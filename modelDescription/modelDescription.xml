@@ -133,7 +133,7 @@
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="control.releaseHeight" valueReference="15" description="Relative height h_m,rel = h_m / L at which the vaulter releases the pole" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" start="1.1"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="control.interpolation" valueReference="20" description="Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" causality="parameter" variability="fixed" initial="exact">

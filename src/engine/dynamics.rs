@@ -426,9 +426,6 @@ impl Dynamics {
                 rhs[i] = -sys.rr[i];
             }
             residual = rmax / fref.max(1e-300);
-            if std::env::var("NEWTON_DEBUG").is_ok() {
-                eprintln!("it {it} residual {residual:.3e} increment {increment:.3e} gmax {gmax:.3e} fref {fref:.3e}");
-            }
             if !residual.is_finite() {
                 break;
             }

@@ -70,7 +70,8 @@ pub struct VaultParams {
     pub motion_source: MotionSource,
     /// Pole angle φ at which the control switches from f(φ) to f(h_m,rel) (Eq. 4: 60°).
     pub switch_angle: f64,
-    /// h_m,rel = h_m / L at which the connector fails and the vaulter releases the pole.
+    /// h_m,rel = h_m / L at which the connector fails and the vaulter releases the pole (section 2.3: "when the
+    /// pole was completely recovered").
     pub release_hrel: f64,
     /// How the reference COM tables f(φ), f(h_m,rel) are interpolated between keyframes. The paper
     /// interpolates linearly; the default monotone cubic removes the jumps of the prescribed relative velocity
@@ -101,10 +102,15 @@ impl Default for VaultParams {
             vaulter_mass: 80.0,
             takeoff_speed: 8.0,
             takeoff_angle: 18f64.to_radians(),
+            // With the reference take-off posture (COM at (−1.041, 0.310) m in x2–y2) a straight pole at 30°
+            // puts the top hand at 2.10 m and the COM at 1.31 m, inside the 1.2–1.4 m measured at take-off.
             pole_angle: 30f64.to_radians(),
             motion_source: MotionSource::Reference,
             switch_angle: 60f64.to_radians(),
-            release_hrel: 1.0,
+            // The largest value that every pole of the paper's sweep (E = 30–45 GPa) reaches promptly with the
+            // reference vault (at 1.2 the 45 GPa pole releases only after 1.6 s, at 1.25 no pole does); the
+            // Table 2 pole then releases with its chord 8 % short.
+            release_hrel: 1.1,
             interpolation: Interpolation::MonotoneCubic,
             gravity: 9.81,
             pole_velocity: PoleVelocity::Presimulated,
