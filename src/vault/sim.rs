@@ -28,6 +28,8 @@ const MAX_REL_DISTANCE: f64 = 3.0;
 const MAX_REL_SPEED: f64 = 15.0;
 /// Time constant of the sensor tracking filters (s).
 pub const SENSOR_TIME_CONSTANT: f64 = 0.01;
+/// Fraction of a step within which an event is taken at the step's start or end (see `event_step`).
+const EVENT_SNAP: f64 = 0.1;
 /// Smallest h_m,rel range over which the second part of the reference vault is laid (see `control_events`).
 const MIN_HREL_SPAN: f64 = 0.05;
 /// Crossbar window behind the box for a valid trial (section 3, IAAF).
@@ -118,27 +120,33 @@ pub struct Outputs {
     pub shape_y: [f64; N_SHAPE_STATIONS],
 }
 
-/// The pre-simulated initial pole velocity (section 2.4): the cubic fit of the speed along the pole.
+/// The pre-simulated initial pole velocity (section 2.4): a cubic along the pole for each velocity component
+/// (the profile "has velocity components in the horizontal and vertical directions and is not necessarily
+/// perpendicular to the pole"), v(s) = c1 s + c2 s² + c3 s³, meeting the paper's four conditions on the speed:
+/// zero at the base; the pre-simulation's tip velocity; the position s_m and the value of the maximum (the
+/// velocity at s_m equals the pre-simulation's and v′(s_m) = 0, so |v| is stationary there).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PoleProfile {
     /// Nodal speeds of the pre-simulation at its end, from base to tip.
     pub presim_speed: Vec<f64>,
-    /// Unit directions of the pre-simulated nodal velocities (the profile is not necessarily normal to the
-    /// pole, section 2.4), interleaved x, y.
-    pub direction: Vec<f64>,
     /// Arc length of the speed maximum, its value, and the tip speed of the pre-simulation.
     pub s_max: f64,
     pub v_max: f64,
     pub v_tip: f64,
-    /// p(s) = c1 s + c2 s² + c3 s³.
-    pub coef: [f64; 3],
+    /// Cubic coefficients of v_x(s) and v_y(s).
+    pub coef: [[f64; 3]; 2],
 }
 
 impl PoleProfile {
+    /// The fitted velocity at arc length s.
+    pub fn velocity(&self, s: f64) -> [f64; 2] {
+        self.coef.map(|[a, b, c]| s * (a + s * (b + s * c)))
+    }
+
     /// The fitted speed at arc length s.
     pub fn speed(&self, s: f64) -> f64 {
-        let [a, b, c] = self.coef;
-        s * (a + s * (b + s * c))
+        let [vx, vy] = self.velocity(s);
+        vx.hypot(vy)
     }
 }
 
@@ -372,68 +380,50 @@ impl Vault {
         let speed: Vec<f64> = (0..n)
             .map(|i| d.state.v[3 * i].hypot(d.state.v[3 * i + 1]))
             .collect();
-        let (i_max, &v_max) = speed
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .expect("nodes");
+        // The maximum of the profile (Fig. 6): the largest interior local maximum of the nodal speeds (the tip,
+        // carried by the mass, can be faster still; that is condition 2, not 3–4). None: the end nodes.
+        let (i_max, v_max) = (1..n - 1)
+            .filter(|&i| speed[i] >= speed[i - 1] && speed[i] >= speed[i + 1])
+            .map(|i| (i, speed[i]))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((n - 1, speed[n - 1]));
         let v_tip = speed[n - 1];
         let l = p.pole_length;
         let s_max = i_max as f64 * ds;
-        let coef = if i_max > 0 && i_max < n - 1 {
-            // [s_m, s_m², s_m³; 1, 2 s_m, 3 s_m²; L, L², L³] c = [v_m, 0, v_tip].
-            solve3(
-                [
-                    [s_max, s_max * s_max, s_max.powi(3)],
-                    [1.0, 2.0 * s_max, 3.0 * s_max * s_max],
-                    [l, l * l, l.powi(3)],
-                ],
-                [v_max, 0.0, v_tip],
-            )
-        } else {
-            // The maximum sits at an end: least-squares cubic through the origin.
-            let mut ata = [[0.0; 3]; 3];
-            let mut atb = [0.0; 3];
-            for (i, &v) in speed.iter().enumerate() {
-                let s = i as f64 * ds;
-                let row = [s, s * s, s * s * s];
-                for a in 0..3 {
-                    atb[a] += row[a] * v;
-                    for b in 0..3 {
-                        ata[a][b] += row[a] * row[b];
-                    }
-                }
+        let vel_of = |i: usize| [d.state.v[3 * i], d.state.v[3 * i + 1]];
+        let coef = [0, 1].map(|c| {
+            let (vm, vt) = (vel_of(i_max)[c], vel_of(n - 1)[c]);
+            if i_max < n - 1 {
+                // [s_m, s_m², s_m³; 1, 2 s_m, 3 s_m²; L, L², L³] c = [v_m, 0, v_tip].
+                solve3(
+                    [
+                        [s_max, s_max * s_max, s_max.powi(3)],
+                        [1.0, 2.0 * s_max, 3.0 * s_max * s_max],
+                        [l, l * l, l.powi(3)],
+                    ],
+                    [vm, 0.0, vt],
+                )
+            } else {
+                // No interior maximum: the tip velocity with zero slope there.
+                solve3([[l, l * l, l.powi(3)], [1.0, 2.0 * l, 3.0 * l * l], [0.5 * l, 0.25 * l * l, 0.125 * l.powi(3)]], [
+                    vt,
+                    0.0,
+                    vel_of((n - 1) / 2)[c],
+                ])
             }
-            solve3(ata, atb)
-        };
-        let mut direction = vec![0.0; 2 * n];
-        for i in 0..n {
-            let (vx, vy) = (d.state.v[3 * i], d.state.v[3 * i + 1]);
-            let sp = vx.hypot(vy);
-            if sp > 0.0 {
-                direction[2 * i] = vx / sp;
-                direction[2 * i + 1] = vy / sp;
-            }
-        }
-        Ok(PoleProfile {
-            presim_speed: speed,
-            direction,
-            s_max,
-            v_max,
-            v_tip,
-            coef,
-        })
+        });
+        Ok(PoleProfile { presim_speed: speed, s_max, v_max, v_tip, coef })
     }
 
-    /// Initial pole velocities from the profile: speed p(s) along the pre-simulation's direction at each node;
-    /// nodal rotation rates from the tangent's rate (central differences of the velocity along the pole).
+    /// Initial pole velocities from the profile at the nodes; nodal rotation rates from the tangent's rate
+    /// (central differences of the velocity along the pole).
     fn apply_profile(model: &Model, p: &VaultParams, pr: &PoleProfile, vel: &mut [f64]) {
         let n = model.nodes.len();
         let ds = p.pole_length / (n - 1) as f64;
         for i in 0..n {
-            let sp = pr.speed(i as f64 * ds);
-            vel[3 * i] = sp * pr.direction[2 * i];
-            vel[3 * i + 1] = sp * pr.direction[2 * i + 1];
+            let [vx, vy] = pr.velocity(i as f64 * ds);
+            vel[3 * i] = vx;
+            vel[3 * i + 1] = vy;
         }
         let (c, s) = (p.pole_angle.cos(), p.pole_angle.sin());
         for i in 0..n {
@@ -594,9 +584,13 @@ impl Vault {
         let eps = 1e-9 * dt;
         while self.time() < t_end - eps {
             let t = self.time();
+            // Equal steps of at most `time_step` to the end of the call (no sliver at the end: the
+            // generalized-α recursions want neighbouring steps of similar size).
+            let remaining = t_end - t;
+            let h = remaining / (remaining / dt - 1e-9).ceil().max(1.0);
             let sensor = self.sensor();
-            self.control_events(&sensor, log);
-            let h = self.event_step(&sensor, dt.min(t_end - t));
+            self.control_events(&sensor, h, log);
+            let h = self.event_step(&sensor, h);
             if self.metrics.phase == Phase::Flight {
                 // After the release only the mass is followed (as in the paper's Fig. 7): its flight is exact,
                 // and the pole is left where it was released.
@@ -705,28 +699,28 @@ impl Vault {
 
     /// Shortens a step so that it ends where the pole angle reaches the switch angle or h_m,rel the release
     /// value (linear extrapolation): events then happen at their time, not at the next multiple of the step
-    /// (a release 1 ms late changes h_max by ~2 cm, the connector's power being ~15 kW).
+    /// (a release 1 ms late changes h_max by ~2 cm, the connector's power being ~15 kW). An event within
+    /// [`EVENT_SNAP`] of either end of the step is taken at that end, so no step is shorter than that fraction.
     fn event_step(&self, s: &Sensor, h: f64) -> f64 {
-        let h_min = 1e-3 * h;
         let p = &self.params;
         let cross = |x: f64, dx: f64, target: f64| {
-            if dx > 0.0 && x < target && x + dx * h > target {
-                ((target - x) / dx).max(h_min)
-            } else {
-                h
+            if dx > 0.0 && x < target {
+                let theta = (target - x) / (dx * h);
+                if (EVENT_SNAP..=1.0 - EVENT_SNAP).contains(&theta) {
+                    return theta * h;
+                }
             }
+            h
         };
         match (self.metrics.phase, p.motion_source) {
             (Phase::PoleAngle, MotionSource::Reference) => cross(s.phi, s.dphi, p.switch_angle),
-            (Phase::RelativeHeight, MotionSource::Reference) => {
-                cross(s.hrel, s.dhrel, p.release_hrel)
-            }
+            (Phase::RelativeHeight, MotionSource::Reference) => cross(s.hrel, s.dhrel, p.release_hrel),
             _ => h,
         }
     }
 
     /// Phase switch (Eq. 4, one way) and release at the start of a step of size h.
-    fn control_events(&mut self, sensor: &Sensor, log: &mut dyn FnMut(LogKind, &str)) {
+    fn control_events(&mut self, sensor: &Sensor, h: f64, log: &mut dyn FnMut(LogKind, &str)) {
         let t = self.time();
         let Sensor {
             phi,
@@ -734,8 +728,8 @@ impl Vault {
             hrel,
             dhrel,
         } = *sensor;
-        // An event is due when the quantity is at its threshold up to 1e-3 of a step's change.
-        let tol = 1e-3 * self.params.time_step;
+        // An event is due when the quantity reaches its threshold within EVENT_SNAP of the coming step.
+        let tol = EVENT_SNAP * h;
         if self.metrics.phase == Phase::PoleAngle
             && self.params.motion_source == MotionSource::Reference
             && phi + dphi.max(0.0) * tol >= self.params.switch_angle
@@ -978,11 +972,8 @@ impl Vault {
             Some(pr) => {
                 w.bool(true);
                 w.f64s(&pr.presim_speed);
-                w.f64s(&pr.direction);
-                for v in [
-                    pr.s_max, pr.v_max, pr.v_tip, pr.coef[0], pr.coef[1], pr.coef[2],
-                ] {
-                    w.f64(v);
+                for v in [pr.s_max, pr.v_max, pr.v_tip].iter().chain(pr.coef.iter().flatten()) {
+                    w.f64(*v);
                 }
             }
         }
@@ -1085,15 +1076,12 @@ impl Vault {
         };
         let profile = if r.bool("profile")? {
             let presim_speed = r.f64s("profile", model.nodes.len())?;
-            let direction = r.f64s("profile", 2 * model.nodes.len())?;
-            Some(PoleProfile {
-                presim_speed,
-                direction,
-                s_max: r.f64("profile")?,
-                v_max: r.f64("profile")?,
-                v_tip: r.f64("profile")?,
-                coef: [r.f64("profile")?, r.f64("profile")?, r.f64("profile")?],
-            })
+            let (s_max, v_max, v_tip) = (r.f64("profile")?, r.f64("profile")?, r.f64("profile")?);
+            let mut coef = [[0.0; 3]; 2];
+            for v in coef.iter_mut().flatten() {
+                *v = r.f64("profile")?;
+            }
+            Some(PoleProfile { presim_speed, s_max, v_max, v_tip, coef })
         } else {
             None
         };
