@@ -35,6 +35,8 @@ fn main() {
                 }
             }
             "t_end" => t_end = x,
+            "tol" => p.tolerance = x,
+            "v0" => p.takeoff_speed = x,
             "external" => p.motion_source = polevault::vault::MotionSource::External,
             _ => panic!("unknown key {k}"),
         }

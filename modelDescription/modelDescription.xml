@@ -136,24 +136,24 @@
       <Real unit="1" start="1.1"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="control.interpolation" valueReference="20" description="Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Interpolation" start="2"/>
-    </ScalarVariable>
-    <!-- index 17 -->
     <ScalarVariable name="gravity" valueReference="16" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 17 -->
     <ScalarVariable name="solver.timeStep" valueReference="17" description="Internal solver time step (upper bound; the solver may cut it)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.001"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 18 -->
     <ScalarVariable name="solver.rhoInf" valueReference="18" description="Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.0" max="1.0" start="0.905"/>
+      <Real unit="1" min="0.0" max="1.0" start="0.8"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 19 -->
     <ScalarVariable name="solver.tolerance" valueReference="19" description="Relative Newton tolerance on the scaled residual and increment" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1e-8"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="control.interpolation" valueReference="20" description="Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Interpolation" start="2"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="pole.EI" valueReference="100" description="Bending stiffness EI of the pole cross-section" causality="calculatedParameter" variability="fixed" initial="calculated">

@@ -612,6 +612,11 @@ pub static VARIABLES: &[Variable] = &[
     },
     param_real!(14, "control.switchAngle", switch_angle, "rad", DEG, None, None, "Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)"),
     param_real!(15, "control.releaseHeight", release_hrel, "1", None, None, None, "Relative height h_m,rel = h_m / L at which the vaulter releases the pole"),
+    param_real!(16, "gravity", gravity, "m/s2", None, Some(0.0), None, "Gravitational acceleration"),
+    // ---- parameters: solver ----
+    param_real!(17, "solver.timeStep", time_step, "s", None, None, None, "Internal solver time step (upper bound; the solver may cut it)"),
+    param_real!(18, "solver.rhoInf", rho_inf, "1", None, Some(0.0), Some(1.0), "Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)"),
+    param_real!(19, "solver.tolerance", tolerance, "1", None, None, None, "Relative Newton tolerance on the scaled residual and increment"),
     Variable {
         name: "control.interpolation",
         vr: 20,
@@ -630,11 +635,6 @@ pub static VARIABLES: &[Variable] = &[
             set: set_interpolation,
         },
     },
-    param_real!(16, "gravity", gravity, "m/s2", None, Some(0.0), None, "Gravitational acceleration"),
-    // ---- parameters: solver ----
-    param_real!(17, "solver.timeStep", time_step, "s", None, None, None, "Internal solver time step (upper bound; the solver may cut it)"),
-    param_real!(18, "solver.rhoInf", rho_inf, "1", None, Some(0.0), Some(1.0), "Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)"),
-    param_real!(19, "solver.tolerance", tolerance, "1", None, None, None, "Relative Newton tolerance on the scaled residual and increment"),
     // ---- calculated parameters ----
     calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole cross-section"),
     calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)"),
@@ -843,6 +843,7 @@ mod tests {
             "time_step",
             "rho_inf",
             "tolerance",
+            "interpolation",
         ];
         let mapped: Vec<_> = VARIABLES.iter().filter_map(|v| v.param_field()).collect();
         assert_eq!(mapped.len(), fields.len());
@@ -858,7 +859,12 @@ mod tests {
                     assert_eq!(get(&p), 0.123);
                 }
                 Binding::ParamInt { get, set, .. } => {
-                    let x = if v.ty == VarType::Integer { 17 } else { 2 };
+                    // An Integer, or the enumeration item that is not the default.
+                    let x = if v.ty == VarType::Integer {
+                        17
+                    } else {
+                        3 - get(&p)
+                    };
                     set(&mut p, x).unwrap();
                     assert_eq!(get(&p), x);
                 }

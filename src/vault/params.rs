@@ -115,8 +115,11 @@ impl Default for VaultParams {
             gravity: 9.81,
             pole_velocity: PoleVelocity::Presimulated,
             time_step: 1e-3,
-            // ABAQUS implicit default HHT α = −0.05 has ρ∞ = (1 + α)/(1 − α) ≈ 0.905.
-            rho_inf: 0.905,
+            // ABAQUS' implicit default (HHT α = −0.05) corresponds to ρ∞ = (1 + α)/(1 − α) ≈ 0.905. With it the
+            // pole's connector-driven vibration is damped so little that h_max moves by ±1.5 cm with the step
+            // size; ρ∞ = 0.8 gives h_max converged in the step to a few mm and still closes the energy balance
+            // within 0.1 % of the take-off energy (README, "Numerics").
+            rho_inf: 0.8,
             tolerance: 1e-8,
         }
     }

@@ -129,7 +129,8 @@ fn interpolate(table: &[(f64, [f64; 2])], key: f64, mode: Interpolation) -> [f64
     // Fritsch–Carlson monotone cubic Hermite: slopes are harmonic means of the neighbouring secants (zero at
     // the ends and at local extrema), so the curve is C¹, passes through every keyframe and never overshoots.
     let n = table.len();
-    let secant = |j: usize, c: usize| (table[j + 1].1[c] - table[j].1[c]) / (table[j + 1].0 - table[j].0);
+    let secant =
+        |j: usize, c: usize| (table[j + 1].1[c] - table[j].1[c]) / (table[j + 1].0 - table[j].0);
     let slope = |j: usize, c: usize| -> f64 {
         if j == 0 || j == n - 1 {
             return 0.0;

@@ -405,14 +405,23 @@ impl Vault {
                 )
             } else {
                 // No interior maximum: the tip velocity with zero slope there.
-                solve3([[l, l * l, l.powi(3)], [1.0, 2.0 * l, 3.0 * l * l], [0.5 * l, 0.25 * l * l, 0.125 * l.powi(3)]], [
-                    vt,
-                    0.0,
-                    vel_of((n - 1) / 2)[c],
-                ])
+                solve3(
+                    [
+                        [l, l * l, l.powi(3)],
+                        [1.0, 2.0 * l, 3.0 * l * l],
+                        [0.5 * l, 0.25 * l * l, 0.125 * l.powi(3)],
+                    ],
+                    [vt, 0.0, vel_of((n - 1) / 2)[c]],
+                )
             }
         });
-        Ok(PoleProfile { presim_speed: speed, s_max, v_max, v_tip, coef })
+        Ok(PoleProfile {
+            presim_speed: speed,
+            s_max,
+            v_max,
+            v_tip,
+            coef,
+        })
     }
 
     /// Initial pole velocities from the profile at the nodes; nodal rotation rates from the tangent's rate
@@ -621,9 +630,10 @@ impl Vault {
                     (Phase::PoleAngle, MotionSource::Reference) => {
                         reference.com_by_angle(sensor.phi + sensor.dphi * dt)
                     }
-                    (Phase::RelativeHeight, MotionSource::Reference) => {
-                        reference.com_by_hrel_with(metrics.table_hrel(sensor.hrel + sensor.dhrel * dt), params.interpolation)
-                    }
+                    (Phase::RelativeHeight, MotionSource::Reference) => reference.com_by_hrel_with(
+                        metrics.table_hrel(sensor.hrel + sensor.dhrel * dt),
+                        params.interpolation,
+                    ),
                 };
                 if let Constraint::Connector { rel: r, .. } = &mut m.constraints[conn] {
                     *r = rel;
@@ -714,7 +724,9 @@ impl Vault {
         };
         match (self.metrics.phase, p.motion_source) {
             (Phase::PoleAngle, MotionSource::Reference) => cross(s.phi, s.dphi, p.switch_angle),
-            (Phase::RelativeHeight, MotionSource::Reference) => cross(s.hrel, s.dhrel, p.release_hrel),
+            (Phase::RelativeHeight, MotionSource::Reference) => {
+                cross(s.hrel, s.dhrel, p.release_hrel)
+            }
             _ => h,
         }
     }
@@ -972,7 +984,10 @@ impl Vault {
             Some(pr) => {
                 w.bool(true);
                 w.f64s(&pr.presim_speed);
-                for v in [pr.s_max, pr.v_max, pr.v_tip].iter().chain(pr.coef.iter().flatten()) {
+                for v in [pr.s_max, pr.v_max, pr.v_tip]
+                    .iter()
+                    .chain(pr.coef.iter().flatten())
+                {
                     w.f64(*v);
                 }
             }
@@ -1081,7 +1096,13 @@ impl Vault {
             for v in coef.iter_mut().flatten() {
                 *v = r.f64("profile")?;
             }
-            Some(PoleProfile { presim_speed, s_max, v_max, v_tip, coef })
+            Some(PoleProfile {
+                presim_speed,
+                s_max,
+                v_max,
+                v_tip,
+                coef,
+            })
         } else {
             None
         };
