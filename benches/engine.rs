@@ -1,1 +1,208 @@
-fn main() {}
+//! Engine and vault benchmarks: µs per Newton iteration (assembly + factorisation + solve) and per time step at
+//! 20, 40 and 80 elements, heap allocations per step, and wall times of whole vaults through the Rust API.
+//! Run with `cargo bench --bench engine`.
+
+use polevault::vault::{ReferenceVault, Vault, VaultParams};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::hint::black_box;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// Counts heap allocations.
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+// SAFETY: forwards to the system allocator; the counter has no effect on the memory handed out.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same layout contract as the caller's.
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        // SAFETY: p was allocated by System with layout l.
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: p was allocated by System with layout l.
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn vault_to_apex(p: VaultParams) -> Vault {
+    let mut v = Vault::new(p, ReferenceVault::builtin()).expect("vault");
+    let mut k = 0;
+    while !v.finished() && k < 300 {
+        k += 1;
+        v.advance(k as f64 * 0.01, &mut |_, _| {}).expect("advance");
+    }
+    v
+}
+
+fn main() {
+    println!("engine, vault state at t = 0.3 s (pole bent), E = 37.5 GPa, time step 1 ms:");
+    println!(
+        "{:>9} {:>9} {:>16} {:>14} {:>16} {:>14} {:>10} {:>12}",
+        "elements",
+        "unknowns",
+        "µs/Newton iter",
+        "(assembly",
+        "factor+solve)",
+        "µs/time step",
+        "iter/step",
+        "allocs/step"
+    );
+    for n in [20, 40, 80] {
+        let p = VaultParams {
+            n_elements: n,
+            ..VaultParams::default()
+        };
+        let dt = p.time_step;
+        let mut v = Vault::new(p, ReferenceVault::builtin()).expect("vault");
+        v.advance(0.3, &mut |_, _| {}).expect("advance");
+        let (model, dynamics) = v.engine();
+        let (model, dynamics) = (model.clone(), dynamics.clone());
+        // One Newton iteration: assemble matrix and residual, factorise, solve.
+        let mut sys = dynamics.sys.clone();
+        let mut rhs = vec![0.0; sys.n_dof + sys.n_lag];
+        let reps = 20_000;
+        let mut times = vec![];
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            for _ in 0..reps {
+                sys.assemble(
+                    &model,
+                    &dynamics.state.q,
+                    &dynamics.state.lam,
+                    0.0,
+                    1.0,
+                    3e-7,
+                    true,
+                );
+                rhs.copy_from_slice(&sys.rr);
+                sys.ldlt.factorize().expect("factorize");
+                sys.ldlt.solve_in_place(black_box(&mut rhs));
+            }
+            times.push(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
+        }
+        let per_iter = median(times);
+        let mut ta = vec![];
+        let mut tf = vec![];
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            for _ in 0..reps {
+                sys.assemble(
+                    &model,
+                    &dynamics.state.q,
+                    &dynamics.state.lam,
+                    0.0,
+                    1.0,
+                    3e-7,
+                    true,
+                );
+            }
+            ta.push(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
+            let t0 = Instant::now();
+            for _ in 0..reps {
+                sys.ldlt.factorize().expect("factorize");
+                sys.ldlt.solve_in_place(black_box(&mut rhs));
+            }
+            tf.push(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
+        }
+        let (t_asm, t_fac) = (median(ta), median(tf));
+        // Whole time steps (no motion control: the connector is held where it is).
+        let steps = 300;
+        let mut times = vec![];
+        let mut iters = 0;
+        let mut allocs = 0;
+        for _ in 0..5 {
+            let (mut m, mut d) = (model.clone(), dynamics.clone());
+            let a0 = ALLOCS.load(Ordering::Relaxed);
+            let t0 = Instant::now();
+            for _ in 0..steps {
+                iters += d
+                    .advance(&mut m, dt, &mut |_, _, _| {})
+                    .expect("step")
+                    .iterations;
+            }
+            times.push(t0.elapsed().as_secs_f64() / steps as f64 * 1e6);
+            allocs = ALLOCS.load(Ordering::Relaxed) - a0;
+        }
+        println!(
+            "{n:>9} {:>9} {per_iter:>16.2} {t_asm:>14.2} {t_fac:>16.2} {:>14.2} {:>10.2} {:>12.2}",
+            sys.n_dof + sys.n_lag,
+            median(times),
+            iters as f64 / (5 * steps) as f64,
+            allocs as f64 / steps as f64
+        );
+    }
+
+    println!();
+    println!(
+        "whole vaults through the Rust API (take-off to the apex, including the pre-simulation):"
+    );
+    let mut times = vec![];
+    let mut last = None;
+    for _ in 0..7 {
+        let t0 = Instant::now();
+        let v = vault_to_apex(VaultParams::default());
+        times.push(t0.elapsed().as_secs_f64() * 1e3);
+        last = Some(v);
+    }
+    let v = last.unwrap();
+    println!(
+        "  reference vault (40 elements, 1 ms): median {:.1} ms over 7 runs ({} steps, {} Newton iterations; h_max {:.4} m)",
+        median(times),
+        v.solver_stats().steps,
+        v.solver_stats().iterations,
+        v.outputs().h_max
+    );
+    let mut tn = vec![];
+    for _ in 0..7 {
+        let t0 = Instant::now();
+        black_box(Vault::new(VaultParams::default(), ReferenceVault::builtin()).expect("vault"));
+        tn.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    println!(
+        "  of which the set-up (pre-simulation, initial solves): median {:.1} ms",
+        median(tn)
+    );
+    let t0 = Instant::now();
+    let es: Vec<f64> = (0..16).map(|k| 30e9 + k as f64 * 1e9).collect();
+    let results: Vec<f64> = std::thread::scope(|s| {
+        let chunks: Vec<_> = es
+            .chunks(8)
+            .map(|c| {
+                s.spawn(move || {
+                    c.iter()
+                        .map(|&e| {
+                            vault_to_apex(VaultParams {
+                                pole_youngs_modulus: e,
+                                ..VaultParams::default()
+                            })
+                            .outputs()
+                            .h_max
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        chunks
+            .into_iter()
+            .flat_map(|h| h.join().expect("thread"))
+            .collect()
+    });
+    println!(
+        "  16-point stiffness sweep E = 30…45 GPa on 2 threads: {:.0} ms (h_max {:.3}…{:.3} m)",
+        t0.elapsed().as_secs_f64() * 1e3,
+        results[0],
+        results[15]
+    );
+}

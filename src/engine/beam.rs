@@ -101,7 +101,8 @@ impl CorotBeam {
     fn geometry(&self, qe: &[f64; 6]) -> (f64, f64, f64, [f64; 3]) {
         let dx = qe[3] - qe[0];
         let dy = qe[4] - qe[1];
-        let l = dx.hypot(dy);
+        // No overflow concern at beam scales: sqrt is several times cheaper than hypot.
+        let l = (dx * dx + dy * dy).sqrt();
         let c = dx / l;
         let s = dy / l;
         // The chord angle, unwrapped next to the nodes' mean rotation: local rotations stay continuous through
@@ -149,59 +150,46 @@ impl CorotBeam {
         }
     }
 
-    /// Internal force and consistent tangent `kk = Bᵀ k_l B + N z zᵀ/l + (M1 + M2)(r zᵀ + z rᵀ)/l²`.
+    /// Internal force and consistent tangent `kk = Bᵀ k_l B + N z zᵀ/l + (M1 + M2)(r zᵀ + z rᵀ)/l²`, with
+    /// B rows r, e3 − z/l, e6 − z/l (r = [−c, −s, 0, c, s, 0], z = [s, −c, 0, −s, c, 0]).
     pub fn calc_jacobian(&self, qe: &[f64; 6], kk: &mut [[f64; 6]; 6]) -> BeamEval {
         let (l, c, s, d) = self.geometry(qe);
         let f = self.local_forces(&d);
         let r = [-c, -s, 0.0, c, s, 0.0];
         let z = [s, -c, 0.0, -s, c, 0.0];
-        // B rows: r, e3 − z/l, e6 − z/l.
-        let mut b = [[0.0; 6]; 3];
+        let il = 1.0 / l;
+        // Bending rows of B: b1 = e3 − z/l, b2 = e6 − z/l.
+        let mut b1 = [0.0; 6];
+        let mut b2 = [0.0; 6];
         for a in 0..6 {
-            b[0][a] = r[a];
-            b[1][a] = -z[a] / l;
-            b[2][a] = -z[a] / l;
+            b1[a] = -z[a] * il;
+            b2[a] = -z[a] * il;
         }
-        b[1][2] += 1.0;
-        b[2][5] += 1.0;
-        // k_l B
-        let kb = [
-            {
-                let mut row = [0.0; 6];
-                for a in 0..6 {
-                    row[a] = self.k_axial * b[0][a];
-                }
-                row
-            },
-            {
-                let mut row = [0.0; 6];
-                for a in 0..6 {
-                    row[a] = self.k11 * b[1][a] + self.k12 * b[2][a];
-                }
-                row
-            },
-            {
-                let mut row = [0.0; 6];
-                for a in 0..6 {
-                    row[a] = self.k12 * b[1][a] + self.k11 * b[2][a];
-                }
-                row
-            },
-        ];
-        let gn = f[0] / l;
-        let gm = (f[1] + f[2]) / (l * l);
+        b1[2] += 1.0;
+        b2[5] += 1.0;
+        let (ka, k11, k12) = (self.k_axial, self.k11, self.k12);
+        let gn = f[0] * il;
+        let gm = (f[1] + f[2]) * il * il;
         for i in 0..6 {
-            for j in 0..6 {
-                kk[i][j] = b[0][i] * kb[0][j]
-                    + b[1][i] * kb[1][j]
-                    + b[2][i] * kb[2][j]
+            // Row i of Bᵀ k_l: [ka r_i, k11 b1_i + k12 b2_i, k12 b1_i + k11 b2_i].
+            let (u0, u1, u2) = (
+                ka * r[i],
+                k11 * b1[i] + k12 * b2[i],
+                k12 * b1[i] + k11 * b2[i],
+            );
+            for j in i..6 {
+                let v = u0 * r[j]
+                    + u1 * b1[j]
+                    + u2 * b2[j]
                     + gn * z[i] * z[j]
                     + gm * (r[i] * z[j] + z[i] * r[j]);
+                kk[i][j] = v;
+                kk[j][i] = v;
             }
         }
         let mut ff_int = [0.0; 6];
         for (i, fi) in ff_int.iter_mut().enumerate() {
-            *fi = b[0][i] * f[0] + b[1][i] * f[1] + b[2][i] * f[2];
+            *fi = r[i] * f[0] + b1[i] * f[1] + b2[i] * f[2];
         }
         let energy = 0.5 * (d[0] * f[0] + d[1] * f[1] + d[2] * f[2]);
         BeamEval {

@@ -264,8 +264,9 @@ impl System {
                 let s = &self.el_slots[e];
                 let mut k = 0;
                 for a in 0..6 {
-                    for b in a..6 {
-                        vals[s[k]] += c_k * self.kk_el[a][b];
+                    let row = &self.kk_el[a];
+                    for &v in &row[a..] {
+                        vals[s[k]] += c_k * v;
                         k += 1;
                     }
                 }

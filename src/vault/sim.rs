@@ -480,6 +480,11 @@ impl Vault {
         &self.dynamics.energy
     }
 
+    /// The engine behind the vault (model and dynamic solver), for diagnostics and benchmarks.
+    pub fn engine(&self) -> (&Model, &Dynamics) {
+        (&self.model, &self.dynamics)
+    }
+
     /// Solver counters of the whole run.
     pub fn solver_stats(&self) -> StepStats {
         self.dynamics.total
