@@ -192,3 +192,29 @@ fn pinned_support_does_not_drift_and_connector_does_no_work() {
     assert!(res < 1e-3 * 80.0 * 9.81 * drop);
     assert!(d.energy.work_constraints.abs() < 1e-3 * 80.0 * 9.81 * drop);
 }
+
+/// A step that cannot converge (one Newton iteration allowed, no cuts) returns a typed error and leaves the
+/// state, the energies and the model exactly as they were.
+#[test]
+fn failed_step_restores_everything() {
+    let (mut m, mut d, _) = swinging_cantilever(10, 0.9, 12.0);
+    d.advance(&mut m, 1e-3, &mut |_, _, _| {}).unwrap();
+    let (state, energy, constraints) = (d.state.clone(), d.energy, m.constraints.clone());
+    d.settings.max_iter = 1;
+    d.settings.max_cuts = 2;
+    let err = d
+        .advance(&mut m, 5e-2, &mut |m, _, t| {
+            if let Constraint::Fix { value, .. } = &mut m.constraints[0] {
+                *value = t;
+            }
+        })
+        .unwrap_err();
+    assert!(matches!(err, polevault::engine::SolverError::NotConverged { .. }), "{err}");
+    assert!(err.to_string().contains("did not converge"));
+    assert_eq!(d.state, state);
+    assert_eq!(d.energy, energy);
+    assert_eq!(m.constraints, constraints);
+    // And it carries on from there once allowed to iterate.
+    d.settings.max_iter = 25;
+    d.advance(&mut m, 1e-3, &mut |_, _, _| {}).unwrap();
+}
