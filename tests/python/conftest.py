@@ -1,0 +1,86 @@
+"""Builds PoleVault.fmu once per session (or takes POLEVAULT_FMU) and provides it to the tests."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCRIPTS = ROOT / "scripts"
+for p in (str(SCRIPTS), str(pathlib.Path(__file__).resolve().parent)):
+    if p not in sys.path:
+        sys.path.insert(0, p)
+
+import polevault_fmu as pf  # noqa: E402
+
+
+def build_fmu() -> pathlib.Path:
+    env = os.environ.get("POLEVAULT_FMU")
+    if env:
+        path = pathlib.Path(env)
+        if not path.is_file():
+            pytest.exit(f"POLEVAULT_FMU={env} does not exist", returncode=2)
+        return path
+    cmd = ["cargo", "run", "--release", "-p", "fmu-pack"]
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.exit(
+            f"`{' '.join(cmd)}` failed (exit {r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-6000:]}", returncode=2
+        )
+    return ROOT / "target" / "fmu" / "PoleVault.fmu"
+
+
+@pytest.fixture(scope="session")
+def fmu_path() -> str:
+    return str(build_fmu())
+
+
+@pytest.fixture(scope="session")
+def fmu_dir(fmu_path) -> str:
+    return pf.extract(fmu_path)
+
+
+@pytest.fixture(scope="session")
+def model(fmu_dir) -> pf.Model:
+    return pf.Model.read(fmu_dir)
+
+
+@pytest.fixture(scope="session")
+def step_size(model) -> float:
+    de = model.md.defaultExperiment
+    return float(de.stepSize) if de is not None and de.stepSize is not None else 0.01
+
+
+@pytest.fixture(scope="session")
+def stop_time(model) -> float:
+    return float(model.md.defaultExperiment.stopTime)
+
+
+@pytest.fixture(scope="session")
+def reference_run(fmu_dir, model) -> pf.Run:
+    """The default experiment through fmpy.simulate_fmu, every output recorded."""
+    return pf.simulate(fmu_dir, model=model)
+
+
+@pytest.fixture
+def slaves(fmu_dir, model):
+    """A factory of low-level instances; all are freed after the test."""
+    made = []
+
+    def make(**kwargs):
+        from helpers import Slave
+
+        s = Slave(fmu_dir, model, **kwargs)
+        made.append(s)
+        return s
+
+    yield make
+    for s in made:
+        try:
+            s.free()
+        except Exception:
+            pass

@@ -1,0 +1,180 @@
+"""The scripts of the main job: run_reference.py, sweep.py (on Dask) and fig8.py."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+
+import pytest
+
+import polevault_fmu as pf
+import sweep
+from conftest import ROOT, SCRIPTS
+
+MIN_PNG = 10_000  # bytes: a real plot, not an empty canvas
+
+
+def _png_ok(path):
+    assert os.path.isfile(path), f"{path} was not written"
+    with open(path, "rb") as f:
+        head = f.read(8)
+    assert head == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
+    assert os.path.getsize(path) > MIN_PNG, f"{path} is only {os.path.getsize(path)} bytes"
+
+
+def _run(script, *args, timeout=1200):
+    env = dict(os.environ, MPLBACKEND="Agg")
+    p = subprocess.run([sys.executable, str(SCRIPTS / script), *args], cwd=ROOT, capture_output=True, text=True,
+                       timeout=timeout, env=env)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-5000:]
+    return p.stdout
+
+
+def test_grid_parsing():
+    assert sweep.parse_grid("pole.E=30e9:45e9:16")[1][0] == 30e9
+    name, vals = sweep.parse_grid("pole.E=30e9:45e9:16")
+    assert name == "pole.E" and len(vals) == 16 and vals[-1] == 45e9
+    assert vals[1] == pytest.approx(31e9)
+    assert sweep.parse_grid("n=10,20") == ("n", [10, 20])
+    assert sweep.parse_grid("x=1.5") == ("x", [1.5])
+    cases = sweep.grid_cases([("a", [1, 2]), ("b", [3.0, 4.0, 5.0])], fixed={"c": 7})
+    assert len(cases) == 6 and cases[0] == {"c": 7, "a": 1, "b": 3.0}
+    for bad in ("pole.E", "=1", "x=1:2", "x=1:2:0", "x="):
+        with pytest.raises(ValueError):
+            sweep.parse_grid(bad)
+
+
+def test_cases_csv(tmp_path):
+    p = tmp_path / "cases.csv"
+    p.write_text("pole.E,vaulter.m\n30e9,80\n35e9,75.5\n")
+    assert sweep.read_cases(str(p)) == [{"pole.E": 30e9, "vaulter.m": 80}, {"pole.E": 35e9, "vaulter.m": 75.5}]
+
+
+def test_run_reference_prints_the_headline_and_writes_results(fmu_path, tmp_path, model):
+    out = tmp_path / "results"
+    text = _run("run_reference.py", fmu_path, "--out", str(out))
+    for label in ("h_max", "x at h_max", "valid", "release time", "max chord shortening", "energy residual",
+                  "wall time"):
+        assert label in text, text
+    hist = out / "history.csv"
+    assert hist.is_file()
+    lines = hist.read_text().splitlines()
+    header = lines[0].split(",")
+    assert header[0] == "time"
+    for v in model.of_causality("output"):
+        assert v.name in header
+    assert len(lines) > 50
+    for png in ("fig7_vault.png", "fig9_velocity.png", "energy.png"):
+        _png_ok(out / png)
+
+
+@pytest.fixture(scope="module")
+def small_sweep(fmu_path, model, tmp_path_factory):
+    e = model.name("E")
+    e0 = float(model.variable(e).start)
+    cases = [{e: 0.9 * e0}, {e: e0}, {e: 1.1 * e0}]
+    rows = sweep.run_sweep(fmu_path, cases, n_workers=2, progress=False)
+    path = tmp_path_factory.mktemp("sweep") / "sweep.csv"
+    columns = sweep.write_results(rows, str(path))
+    return cases, rows, str(path), columns
+
+
+def test_sweep_csv_has_the_stated_columns(small_sweep, model):
+    cases, rows, path, columns = small_sweep
+    e = model.name("E")
+    assert columns == ["case", e, "status", *pf.HEADLINE, "EI", "wall_time", "message"]
+    back = sweep.read_results(path)
+    assert [r["case"] for r in back] == [0, 1, 2]
+    assert all(r["status"] == "ok" for r in back), [r["message"] for r in back]
+
+
+def test_sweep_values_are_identical_to_single_runs(small_sweep, fmu_dir, model):
+    from fmpy import simulate_fmu
+
+    cases, rows, path, _ = small_sweep
+    back = sweep.read_results(path)
+    for case, row, csv_row in zip(cases, rows, back):
+        single = simulate_fmu(fmu_dir, start_values=case, output=model.names(pf.HEADLINE + ["EI"]))
+        for role in ("h_max", "x_at_h_max", "release_time", "max_chord_shortening", "EI"):
+            name = model.name(role, required=False)
+            if name is None:
+                continue
+            expected = float(single[name][-1])
+            assert row[role] == expected, role
+            assert csv_row[role] == expected, role
+        valid = bool(single[model.name("valid")][-1])
+        assert row["valid"] is valid and csv_row["valid"] is valid
+        residual = model.name("e_residual", required=False)
+        if residual is not None:
+            assert row["e_residual"] == float(max(abs(single[residual])))
+
+
+def test_a_failed_case_is_reported_and_does_not_stop_the_sweep(fmu_path, model):
+    e = model.name("E")
+    e0 = float(model.variable(e).start)
+    rows = sweep.run_sweep(fmu_path, [{e: e0}, {e: -1.0}, {e: 1.05 * e0}], n_workers=2, progress=False)
+    assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
+    msg = rows[1]["message"]
+    assert e in msg or "young" in msg.lower(), msg
+    assert "[ERROR]" in msg, f"the FMU's own message should be reported: {msg}"
+    assert math.isnan(rows[1]["h_max"])
+
+
+def test_serial_executor_gives_the_same_rows(small_sweep, fmu_path):
+    cases, rows, _, _ = small_sweep
+    serial = sweep.run_sweep(fmu_path, cases, executor="serial", progress=False)
+    strip = lambda r: {k: v for k, v in r.items() if k != "wall_time"}  # noqa: E731
+    assert [strip(r) for r in serial] == [strip(r) for r in rows]
+
+
+def test_sweep_command_line(fmu_path, model, tmp_path):
+    e = model.name("E")
+    out = tmp_path / "s.csv"
+    text = _run("sweep.py", fmu_path, "--grid", f"{e}=34e9:36e9:2", "--out", str(out), "--no-progress")
+    assert "2 cases" in text
+    rows = sweep.read_results(str(out))
+    assert [r[e] for r in rows] == [34e9, 36e9]
+
+
+def test_unknown_parameter_is_refused_before_running(fmu_path):
+    with pytest.raises(KeyError):
+        sweep.run_sweep(fmu_path, [{"no.such.parameter": 1.0}], executor="serial", progress=False)
+
+
+@pytest.fixture(scope="module")
+def fig8(fmu_path, tmp_path_factory):
+    out = tmp_path_factory.mktemp("fig8")
+    text = _run("fig8.py", fmu_path, "--out", str(out), "--no-progress")
+    return text, out
+
+
+def test_fig8_writes_csv_and_png_and_prints_the_best_trial(fig8, model):
+    text, out = fig8
+    rows = sweep.read_results(str(out / "fig8.csv"))
+    e = model.name("E")
+    assert len(rows) == 16
+    assert rows[0][e] == 30e9 and rows[-1][e] == 45e9
+    assert all(r["status"] == "ok" for r in rows), [r["message"] for r in rows if r["status"] != "ok"]
+    assert rows[0]["EI"] == pytest.approx(1822.42, abs=0.01)
+    assert rows[-1]["EI"] == pytest.approx(2733.63, abs=0.01)
+    _png_ok(out / "fig8.png")
+    import fig8 as fig8_script
+
+    best = fig8_script.best_valid(rows)
+    if best is None:
+        assert "No valid trial" in text
+    else:
+        assert f"Best valid trial: {e} = {best[e] / 1e9:.2f} GPa" in text, text
+        assert f"h_max = {best['h_max']:.4f} m" in text, text
+
+
+def test_fig8_trend_h_max_rises_with_stiffness_across_valid_trials(fig8):
+    """Issue 3's central result: across the valid trials h_max rises with EI."""
+    _, out = fig8
+    rows = [r for r in sweep.read_results(str(out / "fig8.csv")) if r["status"] == "ok"]
+    valid = [r for r in rows if r["valid"]]
+    assert len(valid) >= 2, "fewer than two valid trials"
+    h = [r["h_max"] for r in sorted(valid, key=lambda r: r["EI"])]
+    assert h[-1] > h[0], h

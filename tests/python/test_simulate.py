@@ -1,0 +1,88 @@
+"""fmpy.simulate_fmu on the default experiment, and the same vault through the Rust API."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+import polevault_fmu as pf
+from conftest import ROOT
+
+TOL = 1e-9
+
+
+def close(a: float, b: float, tol: float = TOL) -> bool:
+    return abs(a - b) <= tol * max(1.0, abs(b))
+
+
+def test_default_experiment_runs(reference_run, model, stop_time):
+    r = reference_run.result
+    assert r["time"][0] == 0.0
+    assert math.isclose(r["time"][-1], stop_time, rel_tol=1e-9)
+    for v in model.of_causality("output"):
+        if v.type == "Real":
+            assert np.all(np.isfinite(r[v.name])), f"{v.name} is not finite"
+    assert not [str(x) for x in reference_run.log.records if x.status >= 2]
+
+
+def test_default_experiment_covers_the_flight_to_h_max(reference_run, model):
+    r = reference_run.result
+    released = r[model.name("released")]
+    assert released[-1], "the vaulter has not released the pole by the stop time"
+    vy = r[model.name("mass_vy")]
+    assert vy[-1] < 0, "the mass is still rising at the stop time: h_max is not reached"
+    h = r[model.name("h_max")]
+    assert np.all(np.diff(h) >= 0), "h_max is a running maximum"
+    y = r[model.name("mass_y")]
+    assert h[-1] == pytest.approx(np.max(y), abs=0.05)
+
+
+def test_headline_matches_the_rust_api(reference_run, model):
+    example = ROOT / "examples" / "vault.rs"
+    if not example.is_file():
+        pytest.skip("examples/vault.rs does not exist yet (the lead's Rust example `vault -- --json`)")
+    cmd = ["cargo", "run", "--release", "--quiet", "--example", "vault", "--", "--json"]
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=1800)
+    assert p.returncode == 0, p.stderr[-4000:]
+    text = p.stdout.strip()
+    start = text.find("{")
+    assert start >= 0, f"no JSON object in the output of {' '.join(cmd)}: {text[:500]}"
+    rust = json.loads(text[start:])
+    fmu = pf.headline(reference_run, model)
+    assert close(fmu["h_max"], float(rust["h_max"])), (fmu["h_max"], rust["h_max"])
+    assert bool(fmu["valid"]) == bool(rust["valid"])
+    assert close(fmu["release_time"], float(rust["release_time"])), (fmu["release_time"], rust["release_time"])
+    if "x_at_h_max" in rust:
+        assert close(fmu["x_at_h_max"], float(rust["x_at_h_max"]))
+
+
+def test_simulate_fmu_with_changed_parameter_changes_the_vault(fmu_dir, model, reference_run):
+    e = model.name("E")
+    e0 = float(model.variable(e).start)
+    run = pf.simulate(fmu_dir, model=model, start_values={e: 0.9 * e0}, output=model.names(["h_max", "EI"]))
+    ei = model.name("EI", required=False)
+    if ei is not None:
+        assert run.final(ei) == pytest.approx(0.9 * reference_run.final(ei), rel=1e-12)
+    assert run.final(model.name("h_max")) != reference_run.final(model.name("h_max"))
+
+
+def test_simulate_is_deterministic(fmu_dir, model, reference_run):
+    names = model.names(["h_max", "x_at_h_max", "release_time"])
+    again = pf.simulate(fmu_dir, model=model, output=names)
+    for n in names:
+        assert again.final(n) == reference_run.final(n)
+
+
+def test_resources_are_found_from_a_uri_that_needs_escaping(fmu_dir, model, reference_run, tmp_path):
+    import shutil
+
+    odd = tmp_path / "a dir with spaces %20 and ü"
+    shutil.copytree(fmu_dir, odd)
+    names = model.names(["h_max", "release_time"])
+    run = pf.simulate(str(odd), model=model, output=names)
+    for n in names:
+        assert run.final(n) == reference_run.final(n)
