@@ -84,6 +84,7 @@ def main(argv=None) -> int:
     e_name = model.name("E")
     cases = stiffness_cases(model, a.e_min, a.e_max, a.points)
     t0 = time.perf_counter()
+    timing: dict = {}
     rows = sweep.run_sweep(
         a.fmu,
         cases,
@@ -91,6 +92,7 @@ def main(argv=None) -> int:
         n_workers=a.workers,
         progress=not a.no_progress,
         executor="serial" if a.serial else "dask",
+        timing=timing,
     )
     wall = time.perf_counter() - t0
     os.makedirs(a.out, exist_ok=True)
@@ -99,7 +101,10 @@ def main(argv=None) -> int:
     sweep.write_results(rows, csv_path)
     plot(rows, e_name, png_path)
 
-    print(f"Stiffness study: {len(rows)} values of {e_name} in {wall:.2f} s (wall, including the Dask start-up)")
+    print(
+        f"Stiffness study: {len(rows)} values of {e_name} in {wall:.2f} s wall: {timing['startup']:.2f} s cluster "
+        f"start-up, {timing['compute']:.2f} s running the cases"
+    )
     print(f"  {'E (GPa)':>8} {'EI (N m2)':>10} {'h_max (m)':>10} {'x (m)':>8}  trial")
     for r in rows:
         if r["status"] != "ok":

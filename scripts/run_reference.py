@@ -72,8 +72,12 @@ def plot_vault(result, model, path: str, n_instants: int = 9) -> None:
     mx, my = _col(result, model, "mass_x"), _col(result, model, "mass_y")
     stations = [(xn, yn) for xn, yn in model.shape_names() if xn in result.dtype.names and yn in result.dtype.names]
     rel = _release_index(result, model)
-    last = rel if rel is not None else len(t) - 1
+    # the pole phase, from take-off to release (the whole run if there is no pole phase to show)
+    last = rel if rel is not None and rel >= n_instants else len(t) - 1
     picks = np.unique(np.linspace(0, last, n_instants).round().astype(int))
+    # the trajectory up to h_max and then while the mass is above the ground (the FMU has no landing mat)
+    ymax_i = int(np.argmax(my))
+    shown = (np.arange(len(t)) <= ymax_i) | (my >= 0.0)
 
     fig, ax = plt.subplots(figsize=(7, 7))
     cmap = plt.get_cmap("viridis")
@@ -85,7 +89,7 @@ def plot_vault(result, model, path: str, n_instants: int = 9) -> None:
             ax.plot(px, py, "-", color=c, lw=2.5, solid_capstyle="round")
             ax.plot([px[-1], mx[i]], [py[-1], my[i]], ":", color=c, lw=1)
         ax.plot(mx[i], my[i], "o", color=c, ms=9, mec="k", label=f"t = {t[i]:.2f} s")
-    ax.plot(mx, my, "k--", lw=1, label="mass trajectory")
+    ax.plot(mx[shown], my[shown], "k--", lw=1, label="mass trajectory")
     hmax = _col(result, model, "h_max")
     xh = _col(result, model, "x_at_h_max")
     if hmax is not None and xh is not None:
@@ -97,7 +101,7 @@ def plot_vault(result, model, path: str, n_instants: int = 9) -> None:
     ax.set_ylabel("y (m)")
     ax.set_title("Reference vault: pole shapes and the vaulter's mass (cf. Fig. 7)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="upper left")
+    ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

@@ -144,14 +144,21 @@ def run_sweep(
     stop_time: float | None = None,
     client=None,
     executor: str = "dask",
+    timing: dict | None = None,
 ) -> list[dict]:
     """Runs every case and returns the rows ordered by case index. executor='dask' (default) uses `client`, a
-    Client of `scheduler`, or a LocalCluster of `n_workers` processes; executor='serial' runs in this process."""
+    Client of `scheduler`, or a LocalCluster of `n_workers` processes; executor='serial' runs in this process.
+    `timing`, if given, receives 'startup' (cluster start, s) and 'compute' (scatter, tasks and gather, s)."""
+    timing = timing if timing is not None else {}
+    t_start = time.perf_counter()
     with open(fmu_path, "rb") as f:
         data = f.read()
     check_parameters(pf.Model.read(fmu_path), cases)
     if executor == "serial":
+        timing["startup"] = 0.0
+        t0 = time.perf_counter()
         rows = [run_case(data, c, i, stop_time) for i, c in _progress(list(enumerate(cases)), len(cases), progress)]
+        timing["compute"] = time.perf_counter() - t0
         return rows
     if executor != "dask":
         raise ValueError(f"unknown executor {executor!r}")
@@ -173,6 +180,8 @@ def run_sweep(
                 n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
             )
             client = own_client = Client(own_cluster)
+    timing["startup"] = time.perf_counter() - t_start
+    t0 = time.perf_counter()
     try:
         blob = client.scatter(data, broadcast=True)
         futures = [
@@ -190,6 +199,7 @@ def run_sweep(
                     {"case": i, **cases[i], "status": "failed", "message": f"task failed: {type(e).__name__}: {e}"}
                 )
         rows.sort(key=lambda r: r["case"])
+        timing["compute"] = time.perf_counter() - t0
         return rows
     finally:
         if own_client is not None:
@@ -275,6 +285,7 @@ def main(argv=None) -> int:
         ap.error("nothing to sweep: give --grid or --cases")
 
     t0 = time.perf_counter()
+    timing: dict = {}
     rows = run_sweep(
         a.fmu,
         cases,
@@ -283,15 +294,22 @@ def main(argv=None) -> int:
         progress=not a.no_progress,
         stop_time=a.stop_time,
         executor="serial" if a.serial else "dask",
+        timing=timing,
     )
     wall = time.perf_counter() - t0
     write_results(rows, a.out)
     failed = [r for r in rows if r["status"] != "ok"]
-    print(f"{len(rows)} cases in {wall:.2f} s, {len(failed)} failed; results in {a.out}")
+    print(
+        f"{len(rows)} cases in {wall:.2f} s ({timing['startup']:.2f} s cluster start-up, "
+        f"{timing['compute']:.2f} s running the cases), {len(failed)} failed; results in {a.out}"
+    )
     for r in failed:
         print(f"  case {r['case']} failed: {r['message']}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Run through the importable module `sweep`, not `__main__`, so that the tasks pickle cleanly for the workers.
+    import sweep as _sweep
+
+    sys.exit(_sweep.main())

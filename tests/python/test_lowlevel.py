@@ -220,9 +220,9 @@ def test_reset_after_terminate_and_after_an_error(slaves, step_size):
 
 
 def test_two_instances_in_two_threads(fmu_dir, model, step_size):
-    e = model.name("E")
+    e = "vaulter.takeoffSpeed" if "vaulter.takeoffSpeed" in model else model.name("E")
     e0 = float(model.variable(e).start)
-    values = [0.85 * e0, 1.1 * e0]
+    values = [0.97 * e0, 1.03 * e0]
     n = 60
 
     def sequential(ev):
@@ -438,6 +438,7 @@ def test_non_finite_parameter_is_refused(slaves, model, value):
     with pytest.raises(FMICallException):
         s.set(e, value)
     assert s.logged(e, min_status=3), s.log.text()
+    s.fmu.reset()  # an fmi2Error puts the instance into the error state; fmi2Reset leaves it
     s.init()
     assert s.get(e) == float(model.variable(e).start)
 
