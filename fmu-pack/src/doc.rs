@@ -20,45 +20,68 @@ pub fn escape(s: &str) -> String {
     out
 }
 
-const CAPABILITY_NOTES: [(&str, &str); 10] = [
+/// (attribute, meaning when true or a number > 0, meaning when false or 0).
+const CAPABILITY_NOTES: [(&str, &str, &str); 10] = [
     (
         "canHandleVariableCommunicationStepSize",
         "any communication step; fmi2DoStep subdivides it into internal solver steps",
+        "the communication step must stay constant",
     ),
     (
         "canInterpolateInputs",
         "inputs vary linearly inside a communication step (fmi2SetRealInputDerivatives)",
+        "inputs are held constant over a communication step",
     ),
     (
         "maxOutputDerivativeOrder",
         "highest order fmi2GetRealOutputDerivatives answers",
+        "fmi2GetRealOutputDerivatives is not supported",
     ),
     (
         "canRunAsynchronuously",
-        "fmi2DoStep always completes before it returns",
+        "fmi2DoStep may return fmi2Pending",
+        "fmi2DoStep always completes before it returns; fmi2CancelStep returns fmi2Error",
     ),
     (
         "canBeInstantiatedOnlyOncePerProcess",
+        "only one instance per process",
         "instances are independent and may run in different threads",
     ),
     (
         "canNotUseMemoryManagementFunctions",
-        "memory comes from Rust's allocator",
+        "memory comes from the FMU's own allocator, not the callbacks",
+        "memory comes from the callbacks' allocateMemory / freeMemory",
     ),
     (
         "canGetAndSetFMUstate",
         "fmi2GetFMUstate / fmi2SetFMUstate / fmi2FreeFMUstate",
+        "FMU states are not supported",
     ),
     (
         "canSerializeFMUstate",
         "self-contained byte form, restorable in a new instance or another process",
+        "FMU states cannot be serialized",
     ),
     (
         "providesDirectionalDerivative",
         "fmi2GetDirectionalDerivative",
+        "fmi2GetDirectionalDerivative returns fmi2Error",
     ),
-    ("needsExecutionTool", "the FMU is self-contained"),
+    (
+        "needsExecutionTool",
+        "needs its authoring tool at run time",
+        "the FMU is self-contained",
+    ),
 ];
+
+fn capability_note(key: &str, value: &str) -> &'static str {
+    let on = !matches!(value.trim(), "false" | "0" | "");
+    CAPABILITY_NOTES
+        .iter()
+        .find(|(k, _, _)| *k == key)
+        .map(|(_, t, f)| if on { *t } else { *f })
+        .unwrap_or("")
+}
 
 fn variable_row(out: &mut String, v: &Variable) {
     let ty = if v.declared_type.is_empty() {
@@ -182,11 +205,7 @@ from the FMU's inputs instead, for an external musculoskeletal model or controll
             if key == "modelIdentifier" {
                 continue;
             }
-            let note = CAPABILITY_NOTES
-                .iter()
-                .find(|(k, _)| *k == key)
-                .map(|(_, n)| *n)
-                .unwrap_or("");
+            let note = capability_note(key, value);
             let _ = writeln!(
                 h,
                 "<tr><td><code>{}</code></td><td>{}</td><td>{}</td></tr>",
@@ -354,6 +373,23 @@ mod tests {
         assert!(page.contains("Drücker"));
         assert!(page.starts_with("<!DOCTYPE html>"));
         assert!(page.trim_end().ends_with("</html>"));
+    }
+
+    #[test]
+    fn capability_notes_follow_the_value() {
+        assert_eq!(
+            capability_note("providesDirectionalDerivative", "false"),
+            "fmi2GetDirectionalDerivative returns fmi2Error"
+        );
+        assert_eq!(
+            capability_note("canGetAndSetFMUstate", "true"),
+            "fmi2GetFMUstate / fmi2SetFMUstate / fmi2FreeFMUstate"
+        );
+        assert_eq!(
+            capability_note("maxOutputDerivativeOrder", "0"),
+            "fmi2GetRealOutputDerivatives is not supported"
+        );
+        assert_eq!(capability_note("unknownAttribute", "true"), "");
     }
 
     #[test]
