@@ -132,7 +132,8 @@ def _progress(iterable, total: int, enabled: bool):
         return iterable
     from tqdm import tqdm
 
-    return tqdm(iterable, total=total, desc="cases", unit="case", file=sys.stderr)
+    # disable=None: a bar on a terminal, nothing in a log file
+    return tqdm(iterable, total=total, desc="cases", unit="case", file=sys.stderr, disable=None)
 
 
 def run_sweep(

@@ -115,17 +115,31 @@ def test_serialized_state_into_an_initialized_instance_with_other_parameters(sla
 
 
 def test_simulate_fmu_continues_from_a_serialized_state(fmu_dir, model, slaves, step_size, stop_time):
-    """fmpy's own restart path: simulate_fmu(fmu_state=bytes) sets the state right after instantiation."""
-    names = model.names(["h_max", "x_at_h_max", "mass_x", "mass_y"])
-    full = simulate_fmu(fmu_dir, model_description=model.md, output=names)
+    """fmpy's own restart path: simulate_fmu(fmu_state=bytes) sets the state right after instantiation and goes on
+    without initializing. It must continue exactly as the instance the state came from does on the same
+    communication points (fmpy's grid t0 + k*h)."""
+    from fmpy.simulation import isclose
+
+    names = model.names(["h_max", "x_at_h_max", "mass_x", "mass_y", "release_time"])
     s = slaves().init(stop_time=stop_time)
     n = 40
-    s.run(n, step_size)
+    for k in range(n):  # fmpy's grid of the full run
+        t, t_next = k * step_size, (k + 1) * step_size
+        s.fmu.doStep(t, t_next - t)
+    t0 = n * step_size
     blob = _serialize(s)
-    t0 = full["time"][n]
-    rest = simulate_fmu(fmu_dir, model_description=model.md, output=names, fmu_state=blob, start_time=t0)
+    rest = simulate_fmu(fmu_dir, model_description=model.md, output=names, fmu_state=blob, start_time=t0,
+                        stop_time=stop_time)
+    time, k = t0, 0
+    while not (time > stop_time or isclose(time, stop_time)):
+        t_next = t0 + (k + 1) * step_size
+        if t_next > stop_time and not isclose(t_next, stop_time):
+            t_next = stop_time
+        s.fmu.doStep(time, t_next - time)
+        time, k = t_next, k + 1
+    assert rest["time"][-1] == time
     for name in names:
-        assert rest[name][-1] == full[name][-1], name
+        assert bits([rest[name][-1]]) == bits([s.get(name)]), name
 
 
 def test_serialized_state_continues_bit_identically_in_another_process(fmu_dir, model, slaves, step_size, tmp_path):
@@ -490,8 +504,9 @@ def test_out_of_range_parameter_is_refused_with_its_name(slaves, model):
 def _discarding_instance(slaves, model, how):
     """An initialized instance and a (t, h) whose fmi2DoStep the engine cannot do."""
     if how == "huge_time_step":
-        s = slaves().init({model.name("time_step"): 1.0})
-        return s, 0.25
+        # internal steps of up to 10 s over a 2 s communication step: Newton fails even after the step cuts
+        s = slaves().init({model.name("time_step"): 10.0})
+        return s, 2.0
     s = _external(slaves, model)
     s.set(model.name("x_rel_in"), s.get(model.name("x_rel")) + 100.0)  # a jump the connector cannot follow
     return s, 0.01
@@ -532,7 +547,7 @@ def test_simulate_fmu_stops_cleanly_at_a_discard(fmu_dir, model):
     import polevault_fmu as pf
 
     try:
-        run = pf.simulate(fmu_dir, model=model, start_values={model.name("time_step"): 1.0}, output_interval=0.25,
+        run = pf.simulate(fmu_dir, model=model, start_values={model.name("time_step"): 10.0}, output_interval=2.0,
                           output=model.names(["h_max"]))
     except FMICallException as e:
         assert e.status == fmi2Discard

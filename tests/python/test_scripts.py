@@ -170,11 +170,13 @@ def test_fig8_writes_csv_and_png_and_prints_the_best_trial(fig8, model):
         assert f"h_max = {best['h_max']:.4f} m" in text, text
 
 
-def test_fig8_trend_h_max_rises_with_stiffness_across_valid_trials(fig8):
-    """Issue 3's central result: across the valid trials h_max rises with EI."""
+def test_fig8_trend_h_max_rises_with_stiffness_and_a_too_stiff_pole_fails(fig8):
+    """Issue 3's central result: across the valid trials h_max rises with EI, and a pole that is too stiff fails
+    (the mass reaches its maximum height before the box, x < 0)."""
     _, out = fig8
-    rows = [r for r in sweep.read_results(str(out / "fig8.csv")) if r["status"] == "ok"]
+    rows = sorted((r for r in sweep.read_results(str(out / "fig8.csv")) if r["status"] == "ok"), key=lambda r: r["EI"])
     valid = [r for r in rows if r["valid"]]
     assert len(valid) >= 2, "fewer than two valid trials"
-    h = [r["h_max"] for r in sorted(valid, key=lambda r: r["EI"])]
+    h = [r["h_max"] for r in valid]
     assert h[-1] > h[0], h
+    assert rows[-1]["x_at_h_max"] < 0.0 and not rows[-1]["valid"], rows[-1]
