@@ -174,6 +174,11 @@ impl Log {
         Self { logger, enabled }
     }
 
+    /// Whether a message of `category` reaches the logger (to skip formatting it otherwise).
+    fn is_enabled(&self, category: LogCategory) -> bool {
+        self.logger.is_some() && self.enabled[category as usize]
+    }
+
     fn emit(&self, status: Status, category: LogCategory, msg: &str) {
         if let Some(l) = &self.logger {
             if self.enabled[category as usize] {
@@ -203,7 +208,7 @@ fn kind_category(kind: LogKind) -> LogCategory {
 fn describe(e: &VaultError) -> String {
     match e {
         VaultError::InvalidParameter { name, msg } => match variables::by_param_field(name) {
-            Some(v) => format!("parameter {} (vr {}) {msg}", v.name, v.vr),
+            Some(v) => format!("parameter {} (vr {}): {msg}", v.name, v.vr),
             None => e.to_string(),
         },
         _ => e.to_string(),
@@ -936,7 +941,10 @@ impl Instance {
                     vault.set_external_input(i.x_rel, i.y_rel, i.dx_rel, i.dy_rel, i.release)?;
                 }
                 vault.advance(target, &mut |kind, msg| {
-                    log.emit(Status::Ok, kind_category(kind), &format!("fmi2DoStep: {msg}"))
+                    let cat = kind_category(kind);
+                    if log.is_enabled(cat) {
+                        log.emit(Status::Ok, cat, &format!("fmi2DoStep: {msg}"));
+                    }
                 })
             })();
             match result {
@@ -1118,10 +1126,7 @@ impl Instance {
         self.call("fmi2SerializeFMUstate", masks::FMU_STATE, |s| {
             let key = s.known(state, "FMUstate")?;
             let bytes = state::serialize(&s.states[&key]);
-            let buffer = match buffer {
-                Err(_) if bytes.is_empty() => return Ok(Status::Ok),
-                b => b?,
-            };
+            let buffer = buffer?;
             if buffer.len() != bytes.len() {
                 return Err(Fail::error(format!(
                     "size {} is not the serialized size {} (fmi2SerializedFMUstateSize)",
@@ -1216,11 +1221,14 @@ mod tests {
         assert!(log[0].2.contains("built-in reference vault"));
     }
 
+    /// The file behind the resource URI is read (percent-decoded path): no fallback warning. Whether this
+    /// content parses depends on the reference-vault format; if it does not, the error names the file.
     #[test]
     fn reference_file_is_read_from_the_resource_uri() {
         let dir = std::env::temp_dir().join(format!("polevault fmi {}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join(REFERENCE_FILE), "").unwrap();
+        let file = dir.join(REFERENCE_FILE);
+        std::fs::write(&file, "not a reference vault\n").unwrap();
         let uri = format!("file://{}", dir.display().to_string().replace(' ', "%20"));
         let rec = Recorder::default();
         let i = Instance::instantiate(
@@ -1231,13 +1239,15 @@ mod tests {
             false,
             Some(Box::new(rec.clone())),
         );
-        assert!(i.is_some());
-        assert!(
-            rec.0.lock().unwrap().is_empty(),
-            "{:?}",
-            rec.0.lock().unwrap()
-        );
+        let log = rec.0.lock().unwrap().clone();
         std::fs::remove_dir_all(&dir).unwrap();
+        assert!(!log.iter().any(|m| m.2.contains("built-in")), "{log:?}");
+        if i.is_none() {
+            assert_eq!(log.len(), 1);
+            assert!(log[0].2.contains(&file.display().to_string()), "{log:?}");
+        } else {
+            assert!(log.is_empty(), "{log:?}");
+        }
     }
 
     #[test]
@@ -1248,6 +1258,91 @@ mod tests {
         assert_eq!(st, Status::Error);
         assert_eq!(i.model.params, VaultParams::default());
         assert!(rec.0.lock().unwrap().last().unwrap().2.contains("9999"));
+    }
+
+    fn initialized(rec: &Recorder) -> Instance {
+        let mut i = new(rec);
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        i
+    }
+
+    /// A vault that cannot advance: the provisional vault refuses a target before its own time, which a start
+    /// time moved behind the FMU's back produces. The real engine fails on non-convergence; the FMU's handling
+    /// is the same.
+    #[test]
+    fn a_failed_step_is_discarded_and_recoverable() {
+        let rec = Recorder::default();
+        let mut i = initialized(&rec);
+        assert_eq!(i.do_step(0.0, 0.01, true), Status::Ok);
+        let mut saved: StateHandle = std::ptr::null_mut();
+        assert_eq!(i.get_fmu_state(Ok(&mut saved)), Status::Ok);
+        let mut y0 = [0.0];
+        assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y0)), Status::Ok);
+
+        i.model.start_time = 1.0; // target = 0.02 - 1.0 < vault time
+        assert_eq!(i.do_step(0.01, 0.01, true), Status::Discard);
+        assert_eq!(i.machine_state(), MachineState::StepFailed);
+        let last = rec.0.lock().unwrap().last().unwrap().clone();
+        assert_eq!(last.0, Status::Discard);
+        assert_eq!(last.1, "logStatusWarning");
+        assert!(
+            last.2.starts_with("fmi2DoStep: step from 0.01 s"),
+            "{}",
+            last.2
+        );
+
+        let mut t = 0.0;
+        assert_eq!(
+            i.get_real_status(LAST_SUCCESSFUL_TIME, Ok(&mut t)),
+            Status::Ok
+        );
+        assert_eq!(t, 0.01);
+        let mut term = 0;
+        assert_eq!(i.get_boolean_status(TERMINATED, Ok(&mut term)), Status::Ok);
+        assert_eq!(term, 1);
+        // The state is that of the start of the step.
+        let mut y1 = [0.0];
+        assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y1)), Status::Ok);
+        assert_eq!(y1[0].to_bits(), y0[0].to_bits());
+        // No DoStep from stepFailed; restoring a state recovers.
+        let mut j = new(&rec);
+        j.model = i.model.clone();
+        assert_eq!(j.do_step(0.01, 0.01, true), Status::Error);
+        assert_eq!(i.set_fmu_state(saved), Status::Ok);
+        assert_eq!(i.machine_state(), MachineState::StepComplete);
+        assert_eq!(i.do_step(0.01, 0.01, true), Status::Ok);
+        assert_eq!(i.get_boolean_status(TERMINATED, Ok(&mut term)), Status::Ok);
+        assert_eq!(term, 0);
+        // fmi2Terminate is allowed after a discarded step.
+        i.model.start_time = 5.0;
+        assert_eq!(i.do_step(0.02, 0.01, true), Status::Discard);
+        assert_eq!(i.terminate(), Status::Ok);
+    }
+
+    #[test]
+    fn outputs_in_initialization_mode_and_parameter_errors_name_the_variable() {
+        let rec = Recorder::default();
+        let mut i = new(&rec);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        let mut y = [0.0];
+        assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y)), Status::Ok);
+        // Thicker wall than radius: the preview vault and fmi2ExitInitializationMode refuse it.
+        assert_eq!(i.set_real(Ok(&[3]), Ok(&[0.05])), Status::Ok);
+        assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y)), Status::Error);
+        let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
+        assert!(msg.contains("pole.thickness (vr 3)"), "{msg}");
+        assert_eq!(i.machine_state(), MachineState::Error);
+        assert_eq!(i.reset(), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.set_integer(Ok(&[7]), Ok(&[1])), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Error);
+        let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
+        assert!(
+            msg.starts_with("fmi2ExitInitializationMode: parameter pole.nElements (vr 7)"),
+            "{msg}"
+        );
     }
 
     #[test]
