@@ -1,6 +1,8 @@
 //! Static benchmarks of the corotational beam against the elastica (shared/reference/beam-benchmarks.md) and the
 //! paper's flex test (Drücker et al. 2018, section 2.2, Table 2).
 
+#![allow(clippy::approx_constant)] // 0.6366198 = 2/π is the reference table value itself.
+
 mod common;
 use common::*;
 use polevault::engine::{Constraint, Model, NewtonSettings, Statics};

@@ -2,6 +2,9 @@
 //! constraints, implicit generalized-α dynamics, static continuation and energy bookkeeping. Knows nothing of
 //! the vault or of FMI.
 
+// Numeric kernels index several arrays with one loop variable; iterator chains would obscure them.
+#![allow(clippy::needless_range_loop)]
+
 pub mod beam;
 pub mod constraint;
 pub mod dynamics;

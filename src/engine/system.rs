@@ -234,6 +234,7 @@ impl System {
 
     /// Assembles the residual `rr = [f_int + Gᵀλ − f_grav − load·f_dead; g]` (unscaled, without inertia) and, if
     /// `matrix`, the matrix `c_m M + c_k (K + H)` with the constraint blocks. Also fills `ff_con = Gᵀλ`.
+    #[allow(clippy::too_many_arguments)] // the three coefficients are the assembly's whole configuration
     pub fn assemble(
         &mut self,
         model: &Model,
