@@ -209,7 +209,10 @@ fn failed_step_restores_everything() {
             }
         })
         .unwrap_err();
-    assert!(matches!(err, polevault::engine::SolverError::NotConverged { .. }), "{err}");
+    assert!(
+        matches!(err, polevault::engine::SolverError::NotConverged { .. }),
+        "{err}"
+    );
     assert!(err.to_string().contains("did not converge"));
     assert_eq!(d.state, state);
     assert_eq!(d.energy, energy);

@@ -16,7 +16,8 @@
 //! Logging settings are not part of the state.
 
 use super::variables::{Inputs, GUID};
-use crate::vault::{MotionSource, PoleVelocity, ReferenceVault, Vault, VaultParams};
+use crate::vault::serial::{read_params, write_params, Reader, Writer};
+use crate::vault::{ReferenceVault, Vault, VaultParams};
 
 /// The state of the instance state machine of FMI 2.0 Co-Simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,7 +107,7 @@ impl ModelState {
 
 const MAGIC: &[u8; 8] = b"PVFMUST\0";
 /// Version of the serialized layout; bump it whenever the payload changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -117,147 +118,9 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn u8(&mut self, v: u8) {
-        self.0.push(v);
-    }
-    fn bool(&mut self, v: bool) {
-        self.u8(u8::from(v));
-    }
-    fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn i32(&mut self, v: i32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn u64(&mut self, v: u64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn f64(&mut self, v: f64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    pos: usize,
-}
-
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
-        let end = self
-            .pos
-            .checked_add(n)
-            .filter(|&e| e <= self.bytes.len())
-            .ok_or_else(|| {
-                format!(
-                    "truncated: {what} needs {n} bytes at offset {}, only {} left",
-                    self.pos,
-                    self.bytes.len() - self.pos
-                )
-            })?;
-        let s = &self.bytes[self.pos..end];
-        self.pos = end;
-        Ok(s)
-    }
-    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
-        let mut a = [0u8; N];
-        a.copy_from_slice(self.take(N, what)?);
-        Ok(a)
-    }
-    fn u8(&mut self, what: &str) -> Result<u8, String> {
-        Ok(self.array::<1>(what)?[0])
-    }
-    fn bool(&mut self, what: &str) -> Result<bool, String> {
-        match self.u8(what)? {
-            0 => Ok(false),
-            1 => Ok(true),
-            v => Err(format!("{what}: {v} is not a boolean")),
-        }
-    }
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.array(what)?))
-    }
-    fn i32(&mut self, what: &str) -> Result<i32, String> {
-        Ok(i32::from_le_bytes(self.array(what)?))
-    }
-    fn u64(&mut self, what: &str) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.array(what)?))
-    }
-    fn f64(&mut self, what: &str) -> Result<f64, String> {
-        Ok(f64::from_le_bytes(self.array(what)?))
-    }
-    fn len(&mut self, what: &str) -> Result<usize, String> {
-        let v = self.u64(what)?;
-        usize::try_from(v).map_err(|_| format!("{what}: length {v} is too large"))
-    }
-}
-
-fn write_params(w: &mut Writer, p: &VaultParams) {
-    for v in [
-        p.pole_length,
-        p.pole_radius,
-        p.pole_thickness,
-        p.pole_density,
-        p.pole_poisson,
-        p.pole_youngs_modulus,
-    ] {
-        w.f64(v);
-    }
-    w.u64(p.n_elements as u64);
-    for v in [
-        p.vaulter_mass,
-        p.takeoff_speed,
-        p.takeoff_angle,
-        p.pole_angle,
-    ] {
-        w.f64(v);
-    }
-    w.i32(p.motion_source as i32);
-    for v in [p.switch_angle, p.release_hrel, p.gravity] {
-        w.f64(v);
-    }
-    w.i32(p.pole_velocity as i32);
-    for v in [p.time_step, p.rho_inf, p.tolerance] {
-        w.f64(v);
-    }
-}
-
-fn read_params(r: &mut Reader) -> Result<VaultParams, String> {
-    let mut p = VaultParams {
-        pole_length: r.f64("pole.length")?,
-        pole_radius: r.f64("pole.radius")?,
-        pole_thickness: r.f64("pole.thickness")?,
-        pole_density: r.f64("pole.density")?,
-        pole_poisson: r.f64("pole.poisson")?,
-        pole_youngs_modulus: r.f64("pole.E")?,
-        ..VaultParams::default()
-    };
-    p.n_elements = r.len("pole.nElements")?;
-    p.vaulter_mass = r.f64("vaulter.mass")?;
-    p.takeoff_speed = r.f64("vaulter.takeoffSpeed")?;
-    p.takeoff_angle = r.f64("vaulter.takeoffAngle")?;
-    p.pole_angle = r.f64("pole.initialAngle")?;
-    let ms = r.i32("vaulter.motionSource")?;
-    p.motion_source = MotionSource::from_i32(ms)
-        .ok_or_else(|| format!("vaulter.motionSource: {ms} is not an item"))?;
-    p.switch_angle = r.f64("control.switchAngle")?;
-    p.release_hrel = r.f64("control.releaseHeight")?;
-    p.gravity = r.f64("gravity")?;
-    let pv = r.i32("pole.initialVelocity")?;
-    p.pole_velocity = PoleVelocity::from_i32(pv)
-        .ok_or_else(|| format!("pole.initialVelocity: {pv} is not an item"))?;
-    p.time_step = r.f64("solver.timeStep")?;
-    p.rho_inf = r.f64("solver.rhoInf")?;
-    p.tolerance = r.f64("solver.tolerance")?;
-    Ok(p)
-}
-
 /// The self-contained serialized form of `s`.
 pub fn serialize(s: &ModelState) -> Vec<u8> {
-    let mut w = Writer(Vec::new());
+    let mut w = Writer::default();
     w.u8(s.machine as u8);
     write_params(&mut w, &s.params);
     let i = &s.inputs;
@@ -276,8 +139,7 @@ pub fn serialize(s: &ModelState) -> Vec<u8> {
             let mut bytes = Vec::new();
             v.serialize(&mut bytes);
             w.bool(true);
-            w.u64(bytes.len() as u64);
-            w.0.extend_from_slice(&bytes);
+            w.bytes(&bytes);
         }
         None => w.bool(false),
     }
@@ -296,7 +158,7 @@ pub fn serialize(s: &ModelState) -> Vec<u8> {
 
 /// Inverse of [`serialize`]; every malformed, truncated or foreign buffer is an error naming what is wrong.
 pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelState, String> {
-    let mut r = Reader { bytes, pos: 0 };
+    let mut r = Reader::new(bytes);
     if r.take(MAGIC.len(), "magic")? != MAGIC {
         return Err("not a PoleVault FMU state (wrong magic)".into());
     }
@@ -317,20 +179,17 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
     let plen = r.len("payload length")?;
     let checksum = r.u64("checksum")?;
     let payload = r.take(plen, "payload")?;
-    if r.pos != bytes.len() {
+    if r.pos() != bytes.len() {
         return Err(format!(
             "{} bytes after the end of the state",
-            bytes.len() - r.pos
+            bytes.len() - r.pos()
         ));
     }
     if fnv1a64(payload) != checksum {
         return Err("checksum mismatch: the state is corrupted".into());
     }
 
-    let mut r = Reader {
-        bytes: payload,
-        pos: 0,
-    };
+    let mut r = Reader::new(payload);
     let m = r.u8("state-machine state")?;
     let machine = MachineState::from_u8(m)
         .filter(|s| {
@@ -355,18 +214,12 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
     let last_successful_time = r.f64("last successful time")?;
     let terminate_requested = r.bool("terminated")?;
     let vault = if r.bool("vault present")? {
-        let n = r.len("vault length")?;
-        let vb = r.take(n, "vault")?;
+        let vb = r.bytes("vault")?;
         Some(Vault::deserialize(vb, reference.clone()).map_err(|e| e.to_string())?)
     } else {
         None
     };
-    if r.pos != payload.len() {
-        return Err(format!(
-            "{} unread bytes at the end of the payload",
-            payload.len() - r.pos
-        ));
-    }
+    r.finish("the payload")?;
     let needs_vault = matches!(
         machine,
         MachineState::StepComplete | MachineState::StepFailed | MachineState::Terminated
@@ -390,6 +243,7 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vault::MotionSource;
 
     fn sample() -> ModelState {
         let mut s = ModelState::fresh();

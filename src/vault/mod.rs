@@ -4,7 +4,7 @@
 mod body;
 mod params;
 mod reference;
-mod serial;
+pub mod serial;
 mod sim;
 
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};

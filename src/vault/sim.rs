@@ -8,8 +8,8 @@
 //! frame x2–y2 has x2 along the pole's tangent at the tip (base → tip) and rotates with the tip node:
 //! ψ = π − φ0 + θ_tip.
 
-use super::serial::{Reader, Writer};
-use super::{Interpolation, MotionSource, PoleVelocity, ReferenceVault, VaultError, VaultParams};
+use super::serial::{read_params, write_params, Reader, Writer};
+use super::{MotionSource, PoleVelocity, ReferenceVault, VaultError, VaultParams};
 use crate::engine::constraint::rotated;
 use crate::engine::{
     Constraint, Dynamics, Energies, GenAlpha, Model, NewtonSettings, State, StepStats, TubeSection,
@@ -911,37 +911,9 @@ impl Vault {
 
     /// Self-contained binary form of the whole state (parameters included; not the reference vault).
     pub fn serialize(&self, out: &mut Vec<u8>) {
-        let mut w = Writer::new(out);
+        let mut w = Writer(std::mem::take(out));
         w.u64(STATE_VERSION);
-        let p = &self.params;
-        for v in [
-            p.pole_length,
-            p.pole_radius,
-            p.pole_thickness,
-            p.pole_density,
-            p.pole_poisson,
-            p.pole_youngs_modulus,
-        ] {
-            w.f64(v);
-        }
-        w.u64(p.n_elements as u64);
-        for v in [
-            p.vaulter_mass,
-            p.takeoff_speed,
-            p.takeoff_angle,
-            p.pole_angle,
-        ] {
-            w.f64(v);
-        }
-        w.u64(p.motion_source as u64);
-        for v in [p.switch_angle, p.release_hrel, p.gravity] {
-            w.f64(v);
-        }
-        w.u64(p.interpolation as u64);
-        w.u64(p.pole_velocity as u64);
-        for v in [p.time_step, p.rho_inf, p.tolerance] {
-            w.f64(v);
-        }
+        write_params(&mut w, &self.params);
         let st = &self.dynamics.state;
         w.f64(st.t);
         for v in [&st.q, &st.v, &st.a, &st.acc, &st.lam] {
@@ -997,45 +969,24 @@ impl Vault {
                 }
             }
         }
+        *out = w.0;
     }
 
     /// Inverse of [`serialize`](Self::serialize); `reference` is the reference vault the state was run with.
     pub fn deserialize(bytes: &[u8], reference: ReferenceVault) -> Result<Self, VaultError> {
+        Self::read_state(bytes, reference).map_err(VaultError::State)
+    }
+
+    fn read_state(bytes: &[u8], reference: ReferenceVault) -> Result<Self, String> {
         let mut r = Reader::new(bytes);
         let version = r.u64("version")?;
         if version != STATE_VERSION {
-            return Err(VaultError::State(format!(
+            return Err(format!(
                 "state version {version}, this build reads {STATE_VERSION}"
-            )));
+            ));
         }
-        let mut p = VaultParams {
-            pole_length: r.f64("pole_length")?,
-            pole_radius: r.f64("pole_radius")?,
-            pole_thickness: r.f64("pole_thickness")?,
-            pole_density: r.f64("pole_density")?,
-            pole_poisson: r.f64("pole_poisson")?,
-            pole_youngs_modulus: r.f64("pole_youngs_modulus")?,
-            n_elements: r.u64("n_elements")? as usize,
-            ..VaultParams::default()
-        };
-        p.vaulter_mass = r.f64("vaulter_mass")?;
-        p.takeoff_speed = r.f64("takeoff_speed")?;
-        p.takeoff_angle = r.f64("takeoff_angle")?;
-        p.pole_angle = r.f64("pole_angle")?;
-        p.motion_source = MotionSource::from_i32(r.u64("motion_source")? as i32)
-            .ok_or_else(|| VaultError::State("invalid motion source".into()))?;
-        p.switch_angle = r.f64("switch_angle")?;
-        p.release_hrel = r.f64("release_hrel")?;
-        p.gravity = r.f64("gravity")?;
-        p.interpolation = Interpolation::from_i32(r.u64("interpolation")? as i32)
-            .ok_or_else(|| VaultError::State("invalid interpolation".into()))?;
-        p.pole_velocity = PoleVelocity::from_i32(r.u64("pole_velocity")? as i32)
-            .ok_or_else(|| VaultError::State("invalid pole velocity option".into()))?;
-        p.time_step = r.f64("time_step")?;
-        p.rho_inf = r.f64("rho_inf")?;
-        p.tolerance = r.f64("tolerance")?;
-        p.validate()
-            .map_err(|e| VaultError::State(format!("parameters: {e}")))?;
+        let p = read_params(&mut r)?;
+        p.validate().map_err(|e| format!("parameters: {e}"))?;
         let rel0 = reference.takeoff_com();
         let (mut model, tip, mass_dofs, pins, conn, psi0) = build_model(&p, 1.0, rel0);
         let (nd, nl) = (model.n_dof(), model.n_lagrange());
@@ -1057,9 +1008,9 @@ impl Vault {
             initial: r.f64("energy")?,
         };
         let total = StepStats {
-            steps: r.u64("stats")? as usize,
-            iterations: r.u64("stats")? as usize,
-            cuts: r.u64("stats")? as usize,
+            steps: r.len("stats")?,
+            iterations: r.len("stats")?,
+            cuts: r.len("stats")?,
         };
         let rel = [r.f64("connector")?, r.f64("connector")?];
         let active = r.bool("connector")?;
@@ -1079,8 +1030,7 @@ impl Vault {
             release: r.bool("external")?,
         };
         let metrics = Metrics {
-            phase: Phase::from_u64(r.u64("phase")?)
-                .ok_or_else(|| VaultError::State("invalid phase".into()))?,
+            phase: Phase::from_u64(r.u64("phase")?).ok_or("invalid phase")?,
             release_time: r.f64("metrics")?,
             h_max: r.f64("metrics")?,
             x_at_h_max: r.f64("metrics")?,
@@ -1111,7 +1061,7 @@ impl Vault {
         } else {
             None
         };
-        r.finish()?;
+        r.finish("the vault state")?;
         let all_finite = state
             .q
             .iter()
@@ -1121,7 +1071,7 @@ impl Vault {
             .chain(&state.lam)
             .all(|v| v.is_finite());
         if !all_finite || !t.is_finite() {
-            return Err(VaultError::State("non-finite values in the state".into()));
+            return Err("non-finite values in the state".into());
         }
         let dynamics = Dynamics::from_state(
             &model,
@@ -1131,7 +1081,7 @@ impl Vault {
             GenAlpha::new(p.rho_inf),
             settings(&p),
         )
-        .map_err(|e| VaultError::State(e.to_string()))?;
+        .map_err(|e| e.to_string())?;
         let mut v = Self {
             params: p,
             reference,
@@ -1153,7 +1103,7 @@ impl Vault {
     }
 }
 
-const STATE_VERSION: u64 = 1;
+const STATE_VERSION: u64 = 2;
 
 /// Solves a 3×3 system by Cramer's rule.
 fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
