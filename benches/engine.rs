@@ -87,8 +87,8 @@ fn main() {
                     true,
                 );
                 rhs.copy_from_slice(&sys.rr);
-                sys.ldlt.factorize().expect("factorize");
-                sys.ldlt.solve_in_place(black_box(&mut rhs));
+                sys.factorize().expect("factorize");
+                sys.solve_in_place(black_box(&mut rhs));
             }
             times.push(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
         }
@@ -111,8 +111,8 @@ fn main() {
             ta.push(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
             let t0 = Instant::now();
             for _ in 0..reps {
-                sys.ldlt.factorize().expect("factorize");
-                sys.ldlt.solve_in_place(black_box(&mut rhs));
+                sys.factorize().expect("factorize");
+                sys.solve_in_place(black_box(&mut rhs));
             }
             tf.push(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
         }

@@ -226,8 +226,8 @@ impl Dynamics {
                 }
             }
         }
-        sys.ldlt.factorize()?;
-        sys.ldlt.solve_in_place(&mut d.rhs);
+        sys.factorize()?;
+        sys.solve_in_place(&mut d.rhs);
         d.state.acc.copy_from_slice(&d.rhs[..n_dof]);
         d.state.a.copy_from_slice(&d.rhs[..n_dof]);
         d.state.lam.copy_from_slice(&d.rhs[n_dof..]);
@@ -312,8 +312,8 @@ impl Dynamics {
                 }
             }
         }
-        self.sys.ldlt.factorize()?;
-        self.sys.ldlt.solve_in_place(&mut self.rhs);
+        self.sys.factorize()?;
+        self.sys.solve_in_place(&mut self.rhs);
         if self.rhs.iter().any(|v| !v.is_finite()) {
             return Err(SolverError::NotFinite { time: self.state.t });
         }
@@ -444,11 +444,11 @@ impl Dynamics {
             if it == settings.max_iter {
                 break;
             }
-            if let Err(e) = sys.ldlt.factorize() {
+            if let Err(e) = sys.factorize() {
                 state.copy_from(s0);
                 return Err(e.into());
             }
-            sys.ldlt.solve_in_place(rhs);
+            sys.solve_in_place(rhs);
             increment = 0.0;
             for i in 0..n_dof {
                 state.q[i] += rhs[i];

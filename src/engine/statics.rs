@@ -99,8 +99,8 @@ impl Statics {
                     increment,
                 });
             }
-            self.sys.ldlt.factorize()?;
-            self.sys.ldlt.solve_in_place(&mut self.rhs);
+            self.sys.factorize()?;
+            self.sys.solve_in_place(&mut self.rhs);
             increment = 0.0;
             for i in 0..n_dof {
                 q[i] += self.rhs[i];

@@ -23,6 +23,9 @@ pub struct System {
     pub n_dof: usize,
     pub n_lag: usize,
     pub ldlt: SparseLdlt,
+    /// Position of each unknown in the factorisation, and scratch for permuted right-hand sides.
+    perm: Vec<usize>,
+    perm_buf: Vec<f64>,
     /// Upper-triangle slots of each element's 6×6 block, row-major over a ≤ b.
     el_slots: Vec<[usize; 21]>,
     /// Constant mass matrix entries (i ≤ j, value) and their slots.
@@ -54,6 +57,39 @@ pub struct System {
     kk_el: [[f64; 6]; 6],
 }
 
+/// The elimination order: node by node along the beams (a band), each fixed-dof multiplier right after the
+/// node it holds, then the point masses and the remaining (connector) multipliers. With the pin's multipliers at
+/// the very end instead, their rows would fill in across the whole band (a quarter of the factor at 40
+/// elements). Every multiplier still comes after the dofs it constrains, as LDLᵀ without pivoting needs.
+/// Returns `perm[unknown] = position`.
+fn elimination_order(model: &Model, lag_offsets: &[usize]) -> Vec<usize> {
+    let n_dof = model.n_dof();
+    let n_beam = 3 * model.nodes.len();
+    let n = n_dof + model.n_lagrange();
+    let mut after_node: Vec<Vec<usize>> = vec![vec![]; model.nodes.len()];
+    let mut last = vec![];
+    for (k, c) in model.constraints.iter().enumerate() {
+        match *c {
+            super::Constraint::Fix { dof, .. } if dof < n_beam => {
+                after_node[dof / 3].push(n_dof + lag_offsets[k])
+            }
+            _ => (0..c.n_eq()).for_each(|eq| last.push(n_dof + lag_offsets[k] + eq)),
+        }
+    }
+    let mut order = Vec::with_capacity(n);
+    for (node, lams) in after_node.iter().enumerate() {
+        order.extend(3 * node..3 * node + 3);
+        order.extend(lams);
+    }
+    order.extend(n_beam..n_dof);
+    order.extend(last);
+    let mut perm = vec![0; n];
+    for (pos, &u) in order.iter().enumerate() {
+        perm[u] = pos;
+    }
+    perm
+}
+
 /// What an assembly measured besides the matrix and residual.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AssemblyInfo {
@@ -70,6 +106,7 @@ impl System {
         let n_lag = model.n_lagrange();
         let n = n_dof + n_lag;
         let lag_offsets = model.lagrange_offsets();
+        let perm = elimination_order(model, &lag_offsets);
         let mut pattern: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
         for el in &model.elements {
             let d = el.dofs();
@@ -90,7 +127,12 @@ impl System {
                 }
             }
         }
+        let pattern: Vec<(usize, usize)> = pattern
+            .into_iter()
+            .map(|(i, j)| (perm[i], perm[j]))
+            .collect();
         let ldlt = SparseLdlt::new(n, &pattern)?;
+        let slot = |i: usize, j: usize| ldlt.slot(perm[i], perm[j]);
         let el_slots = model
             .elements
             .iter()
@@ -100,7 +142,7 @@ impl System {
                 let mut k = 0;
                 for a in 0..6 {
                     for b in a..6 {
-                        s[k] = ldlt.slot(d[a], d[b]);
+                        s[k] = slot(d[a], d[b]);
                         k += 1;
                     }
                 }
@@ -129,7 +171,7 @@ impl System {
             .filter(|e| e.0 == e.1)
             .map(|e| e.2)
             .fold(0.0, f64::max);
-        let mm_slots = mm.iter().map(|&(i, j, _)| ldlt.slot(i, j)).collect();
+        let mm_slots = mm.iter().map(|&(i, j, _)| slot(i, j)).collect();
         let mut jac_slots = Vec::new();
         let mut jac_pat = Vec::new();
         let mut jac_offsets = Vec::new();
@@ -139,24 +181,24 @@ impl System {
         for (k, c) in model.constraints.iter().enumerate() {
             jac_offsets.push(jac_slots.len());
             for (eq, dof) in c.pattern() {
-                jac_slots.push(ldlt.slot(dof, n_dof + lag_offsets[k] + eq));
+                jac_slots.push(slot(dof, n_dof + lag_offsets[k] + eq));
                 jac_pat.push((eq, dof));
             }
             let pat = c.pattern();
             for p in 0..pat.len() {
                 for q in p..pat.len() {
                     if pat[p].0 == pat[q].0 {
-                        aug_slots.push(ldlt.slot(pat[p].1, pat[q].1));
+                        aug_slots.push(slot(pat[p].1, pat[q].1));
                     }
                 }
             }
             for eq in 0..c.n_eq() {
                 let i = n_dof + lag_offsets[k] + eq;
-                lag_diag_slots.push(ldlt.slot(i, i));
+                lag_diag_slots.push(slot(i, i));
             }
             hess_slots.push(match *c {
                 super::Constraint::Connector { node_dofs, .. } => {
-                    Some(ldlt.slot(node_dofs[2], node_dofs[2]))
+                    Some(slot(node_dofs[2], node_dofs[2]))
                 }
                 _ => None,
             });
@@ -180,6 +222,8 @@ impl System {
             n_dof,
             n_lag,
             ldlt,
+            perm,
+            perm_buf: vec![0.0; n],
             el_slots,
             mm,
             mm_slots,
@@ -204,6 +248,22 @@ impl System {
             jac: vec![0.0; n_jac],
             kk_el: [[0.0; 6]; 6],
         })
+    }
+
+    /// Numeric factorisation of the assembled matrix.
+    pub fn factorize(&mut self) -> Result<(), LinsolveError> {
+        self.ldlt.factorize()
+    }
+
+    /// Solves with the last factorisation; `rhs` (length n_dof + n_lagrange) in the unknowns' own order.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        for (i, &p) in self.perm.iter().enumerate() {
+            self.perm_buf[p] = rhs[i];
+        }
+        self.ldlt.solve_in_place(&mut self.perm_buf);
+        for (i, &p) in self.perm.iter().enumerate() {
+            rhs[i] = self.perm_buf[p];
+        }
     }
 
     /// y = M x (x, y of length n_dof).
