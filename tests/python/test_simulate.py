@@ -42,9 +42,6 @@ def test_default_experiment_covers_the_flight_to_h_max(reference_run, model):
 
 
 def test_headline_matches_the_rust_api(reference_run, model):
-    example = ROOT / "examples" / "vault.rs"
-    if not example.is_file():
-        pytest.skip("examples/vault.rs does not exist yet (the lead's Rust example `vault -- --json`)")
     cmd = ["cargo", "run", "--release", "--quiet", "--example", "vault", "--", "--json"]
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=1800)
     assert p.returncode == 0, p.stderr[-4000:]
