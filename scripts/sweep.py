@@ -7,7 +7,7 @@ does not stop the sweep.
 
 Examples:
     python scripts/sweep.py target/fmu/PoleVault.fmu --grid pole.E=30e9:45e9:16
-    python scripts/sweep.py target/fmu/PoleVault.fmu --grid pole.E=35e9,40e9 --grid vaulter.v0=7.5:8.5:3
+    python scripts/sweep.py target/fmu/PoleVault.fmu --grid pole.E=35e9,40e9 --grid vaulter.takeoffSpeed=7.5:8.5:3
     python scripts/sweep.py target/fmu/PoleVault.fmu --cases cases.csv --scheduler tcp://10.0.0.5:8786
 
 Grid syntax: NAME=START:STOP:N (N values from START to STOP inclusive), NAME=V1,V2,... or NAME=V. Several
