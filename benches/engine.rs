@@ -3,33 +3,11 @@
 //! Run with `cargo bench --bench engine`.
 
 use polevault::vault::{ReferenceVault, Vault, VaultParams};
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-/// Counts heap allocations.
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-// SAFETY: forwards to the system allocator; the counter has no effect on the memory handed out.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: same layout contract as the caller's.
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        // SAFETY: p was allocated by System with layout l.
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: p was allocated by System with layout l.
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+mod common;
+use common::allocations;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -124,7 +102,7 @@ fn main() {
         let mut allocs = 0;
         for _ in 0..5 {
             let (mut m, mut d) = (model.clone(), dynamics.clone());
-            let a0 = ALLOCS.load(Ordering::Relaxed);
+            let a0 = allocations();
             let t0 = Instant::now();
             for _ in 0..steps {
                 iters += d
@@ -133,7 +111,7 @@ fn main() {
                     .iterations;
             }
             times.push(t0.elapsed().as_secs_f64() / steps as f64 * 1e6);
-            allocs = ALLOCS.load(Ordering::Relaxed) - a0;
+            allocs = allocations() - a0;
         }
         println!(
             "{n:>9} {:>9} {per_iter:>16.2} {t_asm:>14.2} {t_fac:>16.2} {:>14.2} {:>10.2} {:>12.2}",

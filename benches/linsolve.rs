@@ -3,31 +3,13 @@
 //! 2 pin multipliers (node 0: u, w) and 3 connector multipliers (tip node ↔ mass), in that order.
 //! Run with `cargo bench --bench linsolve`.
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use polevault::engine::SparseLdlt;
 
-/// Counts heap allocations, to verify that factorize + solve do not allocate.
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+mod common;
+use common::allocations;
 
 struct Problem {
     n: usize,
@@ -190,7 +172,7 @@ fn main() {
 
         // values change between factorisations, as in a Newton loop (assembly not timed)
         let reps = 20_000;
-        let a0 = ALLOCS.load(Ordering::Relaxed);
+        let a0 = allocations();
         let mut t_total = 0.0;
         let mut t_fact = 0.0;
         for k in 0..reps {
@@ -207,7 +189,7 @@ fn main() {
             t_fact += (t1 - t0).as_secs_f64();
         }
         // allocations in the timed part only: assembly does not allocate either
-        let allocs = ALLOCS.load(Ordering::Relaxed) - a0;
+        let allocs = allocations() - a0;
         let us = |t: f64| 1e6 * t / reps as f64;
         println!(
             "{:>6} {:>5} {:>8} {:>9} {:>13.2} {:>11.2} {:>11.2} {:>9.1e} {:>7}",

@@ -7,7 +7,9 @@
 //! external (1: external motion source, inputs held at the take-off posture), t_end (s).
 //! The vault advances in communication steps of 10 ms, like the FMU's default experiment.
 
-use polevault::vault::{Interpolation, LogKind, MotionSource, PoleVelocity, ReferenceVault, Vault, VaultParams};
+use polevault::vault::{
+    Interpolation, LogKind, MotionSource, PoleVelocity, ReferenceVault, Vault, VaultParams,
+};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -20,11 +22,18 @@ fn parse(args: &[String]) -> Result<(VaultParams, f64, bool, Option<f64>), Strin
             "--json" => json = true,
             "--trace" => {
                 let v = it.next().ok_or("--trace needs an interval in s")?;
-                trace = Some(v.parse::<f64>().map_err(|_| format!("--trace {v}: not a number"))?);
+                trace = Some(
+                    v.parse::<f64>()
+                        .map_err(|_| format!("--trace {v}: not a number"))?,
+                );
             }
             _ => {
-                let (k, v) = a.split_once('=').ok_or_else(|| format!("argument {a}: expected key=value"))?;
-                let x: f64 = v.parse().map_err(|_| format!("argument {a}: {v} is not a number"))?;
+                let (k, v) = a
+                    .split_once('=')
+                    .ok_or_else(|| format!("argument {a}: expected key=value"))?;
+                let x: f64 = v
+                    .parse()
+                    .map_err(|_| format!("argument {a}: {v} is not a number"))?;
                 match k {
                     "E" => p.pole_youngs_modulus = x,
                     "n" => p.n_elements = x as usize,

@@ -198,55 +198,64 @@ struct External {
 pub struct Vault {
     params: VaultParams,
     reference: ReferenceVault,
-    model: Model,
+    rig: Rig,
     dynamics: Dynamics,
-    tip: usize,
-    mass_dofs: [usize; 2],
-    pins: [usize; 2],
-    conn: usize,
-    psi0: f64,
     ext: External,
     metrics: Metrics,
     profile: Option<PoleProfile>,
     out: Outputs,
 }
 
-/// The model of section 2: pole, pin, mass and connector. Returns the model and the indices of tip node, mass
-/// dofs, pin constraints and connector.
-fn build_model(
-    p: &VaultParams,
-    density_factor: f64,
-    rel0: [f64; 2],
-) -> (Model, usize, [usize; 2], [usize; 2], usize, f64) {
-    let sec = TubeSection {
-        r_out: p.pole_radius,
-        wall: p.pole_thickness,
-        e: p.pole_youngs_modulus,
-        nu: p.pole_poisson,
-        rho: p.pole_density * density_factor,
-    };
-    let (c, s) = (p.pole_angle.cos(), p.pole_angle.sin());
-    let mut m = Model::new(p.gravity);
-    let nodes = m.add_beam(
-        [0.0, 0.0],
-        [-p.pole_length * c, p.pole_length * s],
-        p.n_elements,
-        &sec,
-    );
-    let tip = *nodes.last().expect("at least two nodes");
-    let pins = m.pin(nodes[0]);
-    let psi0 = std::f64::consts::PI - p.pole_angle;
-    let r = rotated(psi0, rel0);
-    let tp = m.nodes[tip];
-    let mass = m.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
-    let mass_dofs = [m.mass_dof(mass, 0), m.mass_dof(mass, 1)];
-    let node_dofs = [
-        Model::node_dof(tip, 0),
-        Model::node_dof(tip, 1),
-        Model::node_dof(tip, 2),
-    ];
-    let conn = m.add_constraint(Constraint::connector(node_dofs, mass_dofs, psi0, rel0));
-    (m, tip, mass_dofs, pins, conn, psi0)
+/// The model of section 2 — pole, pin, mass and connector — and where its parts sit.
+#[derive(Clone, Debug)]
+struct Rig {
+    model: Model,
+    /// Tip node, mass dofs, the pin's two constraints, the connector.
+    tip: usize,
+    mass_dofs: [usize; 2],
+    pins: [usize; 2],
+    conn: usize,
+    /// Reference angle of the tip frame x2 (base → tip).
+    psi0: f64,
+}
+
+impl Rig {
+    /// The pole straight at the initial chord angle, pinned at the base, the mass at `rel0` in x2–y2.
+    fn new(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> Self {
+        let sec = TubeSection {
+            rho: p.pole_density * density_factor,
+            ..p.section()
+        };
+        let (c, s) = (p.pole_angle.cos(), p.pole_angle.sin());
+        let mut model = Model::new(p.gravity);
+        let nodes = model.add_beam(
+            [0.0, 0.0],
+            [-p.pole_length * c, p.pole_length * s],
+            p.n_elements,
+            &sec,
+        );
+        let tip = *nodes.last().expect("at least two nodes");
+        let pins = model.pin(nodes[0]);
+        let psi0 = std::f64::consts::PI - p.pole_angle;
+        let r = rotated(psi0, rel0);
+        let tp = model.nodes[tip];
+        let mass = model.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
+        let mass_dofs = [model.mass_dof(mass, 0), model.mass_dof(mass, 1)];
+        let node_dofs = [
+            Model::node_dof(tip, 0),
+            Model::node_dof(tip, 1),
+            Model::node_dof(tip, 2),
+        ];
+        let conn = model.add_constraint(Constraint::connector(node_dofs, mass_dofs, psi0, rel0));
+        Self {
+            model,
+            tip,
+            mass_dofs,
+            pins,
+            conn,
+            psi0,
+        }
+    }
 }
 
 fn settings(p: &VaultParams) -> NewtonSettings {
@@ -292,35 +301,31 @@ impl Vault {
             PoleVelocity::AtRest => None,
             PoleVelocity::Presimulated => Some(Self::presimulate(&params, rel0, v0)?),
         };
-        let (model, tip, mass_dofs, pins, conn, psi0) = build_model(&params, 1.0, rel0);
+        let rig = Rig::new(&params, 1.0, rel0);
+        let (model, mass_dofs) = (&rig.model, rig.mass_dofs);
         let q0 = model.reference_q();
         let mut vel = vec![0.0; model.n_dof()];
         if let Some(pr) = &profile {
-            Self::apply_profile(&model, &params, pr, &mut vel);
+            Self::apply_profile(model, &params, pr, &mut vel);
         }
         vel[mass_dofs[0]] = v0[0];
         vel[mass_dofs[1]] = v0[1];
         let ga = GenAlpha::new(params.rho_inf);
-        let mut dynamics = Dynamics::new(&model, 0.0, q0, vel, ga, settings(&params))
+        let mut dynamics = Dynamics::new(model, 0.0, q0, vel, ga, settings(&params))
             .map_err(|e| solver_err(e, 0.0))?;
         // The connector takes up the mass at take-off: project onto G v = 0 (an impulsive, plastic start; with
         // the pre-simulated profile the correction is small).
         let w = vec![0.0; model.n_lagrange()];
         dynamics
-            .project_velocities(&model, &w)
+            .project_velocities(model, &w)
             .map_err(|e| solver_err(e, 0.0))?;
         let y0 = dynamics.state.q[mass_dofs[1]];
         let x0 = dynamics.state.q[mass_dofs[0]];
         let mut v = Self {
             params,
             reference,
-            model,
+            rig,
             dynamics,
-            tip,
-            mass_dofs,
-            pins,
-            conn,
-            psi0,
             ext: External {
                 rel: rel0,
                 rate: [0.0; 2],
@@ -358,7 +363,11 @@ impl Vault {
         rel0: [f64; 2],
         v0: [f64; 2],
     ) -> Result<PoleProfile, VaultError> {
-        let (mut model, _tip, mass_dofs, _, _, _) = build_model(p, PRESIM_DENSITY_FACTOR, rel0);
+        let Rig {
+            mut model,
+            mass_dofs,
+            ..
+        } = Rig::new(p, PRESIM_DENSITY_FACTOR, rel0);
         let mut vel = vec![0.0; model.n_dof()];
         vel[mass_dofs[0]] = v0[0];
         vel[mass_dofs[1]] = v0[1];
@@ -482,7 +491,7 @@ impl Vault {
 
     /// The engine behind the vault (model and dynamic solver), for diagnostics and benchmarks.
     pub fn engine(&self) -> (&Model, &Dynamics) {
-        (&self.model, &self.dynamics)
+        (&self.rig.model, &self.dynamics)
     }
 
     /// Solver counters of the whole run.
@@ -608,21 +617,20 @@ impl Vault {
             if self.metrics.phase == Phase::Flight {
                 // After the release only the mass is followed (as in the paper's Fig. 7): its flight is exact,
                 // and the pole is left where it was released.
-                self.dynamics.advance_free_masses(&self.model, h);
+                self.dynamics.advance_free_masses(&self.rig.model, h);
                 self.update_outputs();
                 continue;
             }
             let Self {
                 params,
                 reference,
-                model,
+                rig,
                 dynamics,
-                conn,
                 ext,
                 metrics,
                 ..
             } = self;
-            let conn = *conn;
+            let (model, conn) = (&mut rig.model, rig.conn);
             let phase = metrics.phase;
             let mut prescribe = |m: &mut Model, _: &State, t_new: f64| {
                 let dt = t_new - t;
@@ -666,13 +674,13 @@ impl Vault {
     fn raw_sensor(&self) -> Sensor {
         let st = &self.dynamics.state;
         let l = self.params.pole_length;
-        let d = Model::node_dof(self.tip, 0);
+        let d = Model::node_dof(self.rig.tip, 0);
         let (phi, dphi) = pole_angle(st.q[d], st.q[d + 1], st.v[d], st.v[d + 1]);
         Sensor {
             phi,
             dphi,
-            hrel: st.q[self.mass_dofs[1]] / l,
-            dhrel: st.v[self.mass_dofs[1]] / l,
+            hrel: st.q[self.rig.mass_dofs[1]] / l,
+            dhrel: st.v[self.rig.mass_dofs[1]] / l,
         }
     }
 
@@ -775,19 +783,19 @@ impl Vault {
         if release {
             self.metrics.phase = Phase::Flight;
             self.metrics.release_time = t;
-            self.dynamics.release(&mut self.model, self.conn);
+            self.dynamics.release(&mut self.rig.model, self.rig.conn);
             let st = &self.dynamics.state;
             log(
                 LogKind::Events,
                 &format!(
                     "t = {t:.4} s: pole released at h_m,rel = {hrel:.4}, mass at ({:.3}, {:.3}) m moving ({:.3}, {:.3}) m/s",
-                    st.q[self.mass_dofs[0]], st.q[self.mass_dofs[1]], st.v[self.mass_dofs[0]], st.v[self.mass_dofs[1]]
+                    st.q[self.rig.mass_dofs[0]], st.q[self.rig.mass_dofs[1]], st.v[self.rig.mass_dofs[0]], st.v[self.rig.mass_dofs[1]]
                 ),
             );
         }
         if self.metrics.phase == Phase::Flight
             && !self.metrics.apex_logged
-            && self.dynamics.state.v[self.mass_dofs[1]] < 0.0
+            && self.dynamics.state.v[self.rig.mass_dofs[1]] < 0.0
         {
             self.metrics.apex_logged = true;
             log(
@@ -812,9 +820,9 @@ impl Vault {
     fn update_outputs(&mut self) {
         let st = &self.dynamics.state;
         let l = self.params.pole_length;
-        let d = Model::node_dof(self.tip, 0);
+        let d = Model::node_dof(self.rig.tip, 0);
         let (tx, ty) = (st.q[d], st.q[d + 1]);
-        let [mx, my] = [st.q[self.mass_dofs[0]], st.q[self.mass_dofs[1]]];
+        let [mx, my] = [st.q[self.rig.mass_dofs[0]], st.q[self.rig.mass_dofs[1]]];
         let chord = tx.hypot(ty);
         let (phi, _) = pole_angle(tx, ty, 0.0, 0.0);
         let m = &mut self.metrics;
@@ -829,27 +837,29 @@ impl Vault {
         }
         m.max_strain = m.max_strain.max(self.dynamics.bending_strain);
         // Relative position in x2–y2: R(ψ)ᵀ (p_m − p_tip).
-        let psi = self.psi0 + st.q[d + 2];
+        let psi = self.rig.psi0 + st.q[d + 2];
         let (s, c) = psi.sin_cos();
         let (dx, dy) = (mx - tx, my - ty);
-        let lam_c = self.dynamics.constraint_multipliers(&self.model, self.conn);
+        let lam_c = self
+            .dynamics
+            .constraint_multipliers(&self.rig.model, self.rig.conn);
         let (lc0, lc1) = (lam_c[0], lam_c[1]);
         let rr = rotated(psi, [c * dx + s * dy, -s * dx + c * dy]);
         let lam_p = [
             self.dynamics
-                .constraint_multipliers(&self.model, self.pins[0])[0],
+                .constraint_multipliers(&self.rig.model, self.rig.pins[0])[0],
             self.dynamics
-                .constraint_multipliers(&self.model, self.pins[1])[0],
+                .constraint_multipliers(&self.rig.model, self.rig.pins[1])[0],
         ];
         let e = &self.dynamics.energy;
         let o = &mut self.out;
         o.time = st.t;
         o.mass_x = mx;
         o.mass_y = my;
-        o.mass_vx = st.v[self.mass_dofs[0]];
-        o.mass_vy = st.v[self.mass_dofs[1]];
-        o.mass_ax = st.acc[self.mass_dofs[0]];
-        o.mass_ay = st.acc[self.mass_dofs[1]];
+        o.mass_vx = st.v[self.rig.mass_dofs[0]];
+        o.mass_vy = st.v[self.rig.mass_dofs[1]];
+        o.mass_ax = st.acc[self.rig.mass_dofs[0]];
+        o.mass_ay = st.acc[self.rig.mass_dofs[1]];
         o.tip_x = tx;
         o.tip_y = ty;
         o.chord_angle = phi;
@@ -879,7 +889,7 @@ impl Vault {
         o.max_chord_shortening = m.max_short;
         o.time_max_chord_shortening = m.t_max_short;
         o.max_bending_strain = m.max_strain;
-        let n_el = self.model.elements.len();
+        let n_el = self.rig.model.elements.len();
         for k in 0..N_SHAPE_STATIONS {
             let x = k as f64 / (N_SHAPE_STATIONS - 1) as f64 * n_el as f64;
             let i = (x.floor() as usize).min(n_el - 1);
@@ -934,7 +944,8 @@ impl Vault {
         for v in [tot.steps, tot.iterations, tot.cuts] {
             w.u64(v as u64);
         }
-        if let Constraint::Connector { rel, active, .. } = self.model.constraints[self.conn] {
+        if let Constraint::Connector { rel, active, .. } = self.rig.model.constraints[self.rig.conn]
+        {
             w.f64(rel[0]);
             w.f64(rel[1]);
             w.bool(active);
@@ -988,8 +999,8 @@ impl Vault {
         let p = read_params(&mut r)?;
         p.validate().map_err(|e| format!("parameters: {e}"))?;
         let rel0 = reference.takeoff_com();
-        let (mut model, tip, mass_dofs, pins, conn, psi0) = build_model(&p, 1.0, rel0);
-        let (nd, nl) = (model.n_dof(), model.n_lagrange());
+        let mut rig = Rig::new(&p, 1.0, rel0);
+        let (nd, nl) = (rig.model.n_dof(), rig.model.n_lagrange());
         let t = r.f64("time")?;
         let state = State {
             t,
@@ -1018,7 +1029,7 @@ impl Vault {
             rel: cr,
             active: ca,
             ..
-        } = &mut model.constraints[conn]
+        } = &mut rig.model.constraints[rig.conn]
         {
             *cr = rel;
             *ca = active;
@@ -1045,7 +1056,7 @@ impl Vault {
             hrel_map: [r.f64("hrel map")?, r.f64("hrel map")?, r.f64("hrel map")?],
         };
         let profile = if r.bool("profile")? {
-            let presim_speed = r.f64s("profile", model.nodes.len())?;
+            let presim_speed = r.f64s("profile", rig.model.nodes.len())?;
             let (s_max, v_max, v_tip) = (r.f64("profile")?, r.f64("profile")?, r.f64("profile")?);
             let mut coef = [[0.0; 3]; 2];
             for v in coef.iter_mut().flatten() {
@@ -1074,7 +1085,7 @@ impl Vault {
             return Err("non-finite values in the state".into());
         }
         let dynamics = Dynamics::from_state(
-            &model,
+            &rig.model,
             state,
             energy,
             total,
@@ -1085,13 +1096,8 @@ impl Vault {
         let mut v = Self {
             params: p,
             reference,
-            model,
+            rig,
             dynamics,
-            tip,
-            mass_dofs,
-            pins,
-            conn,
-            psi0,
             ext,
             metrics,
             profile,
