@@ -169,11 +169,11 @@
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="input.x_rel" valueReference="200" description="Vaulter&apos;s mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="-1.04111127707066"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="input.y_rel" valueReference="201" description="Vaulter&apos;s mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="0.30961981216240925"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="input.release" valueReference="202" description="true: the vaulter releases the pole at the start of the next step (used when vaulter.motionSource = external)" causality="input" variability="discrete">

@@ -1103,9 +1103,11 @@ fn reset_gives_a_freshly_instantiated_instance() {
     // SAFETY: live component.
     assert_eq!(unsafe { fmi2Reset(f.c) }, Status::Ok);
     assert_eq!(f.enter(), Status::Ok);
+    // Back to the start values: the input rests at the reference take-off posture.
+    let x0 = polevault::vault::ReferenceVault::builtin().takeoff_com()[0];
     assert_eq!(
         f.get_reals(&[vr("vaulter.mass"), vr("input.x_rel")]),
-        vec![80.0, 0.0]
+        vec![80.0, x0]
     );
     assert_eq!(f.exit(), Status::Ok);
     assert_eq!(run(&f, 0.0, 5), expected);
@@ -1319,5 +1321,26 @@ fn external_inputs_are_accepted() {
     assert_eq!(
         f.get_reals(&[vr("input.x_rel"), vr("input.y_rel")]),
         vec![-1.03, 0.30]
+    );
+}
+
+/// An external driver starts the vault from the relative position on its inputs at the end of initialisation.
+#[test]
+fn an_external_driver_sets_the_starting_posture() {
+    let f = Fmu::new();
+    assert_eq!(f.set_integer(vr("vaulter.motionSource"), 2), Status::Ok);
+    assert_eq!(f.set_real(vr("input.x_rel"), -0.9), Status::Ok);
+    assert_eq!(f.set_real(vr("input.y_rel"), 0.2), Status::Ok);
+    f.init();
+    let rel = f.get_reals(&[vr("vaulter.x_rel"), vr("vaulter.y_rel")]);
+    assert!(
+        (rel[0] + 0.9).abs() < 1e-12 && (rel[1] - 0.2).abs() < 1e-12,
+        "{rel:?}"
+    );
+    assert_eq!(f.step(0.0, 0.01), Status::Ok, "{}", f.last());
+    let rel = f.get_reals(&[vr("vaulter.x_rel"), vr("vaulter.y_rel")]);
+    assert!(
+        (rel[0] + 0.9).abs() < 1e-6 && (rel[1] - 0.2).abs() < 1e-6,
+        "{rel:?}"
     );
 }

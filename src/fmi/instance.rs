@@ -545,7 +545,9 @@ impl Instance {
             |s| {
                 let vault = match s.preview.take() {
                     Some(v) => v,
-                    None => Vault::new(s.model.params.clone(), s.reference.clone())
+                    None => s
+                        .model
+                        .initial_vault(&s.reference)
                         .map_err(|e| Fail::error(describe(&e)))?,
                 };
                 s.model.vault = Some(vault);
@@ -597,7 +599,9 @@ impl Instance {
                     self.model.machine.name()
                 ));
             }
-            let v = Vault::new(self.model.params.clone(), self.reference.clone())
+            let v = self
+                .model
+                .initial_vault(&self.reference)
                 .map_err(|e| describe(&e))?;
             self.preview = Some(v);
         }
@@ -730,10 +734,12 @@ impl Instance {
                 apply(v, *x, &mut params, &mut inputs)
                     .map_err(|m| Fail::error(format!("{}: {m}", var_label(v))))?;
             }
-            if params != s.model.params {
-                s.model.params = params;
+            // The preview vault depends on the parameters and, with an external driver, on the inputs (its
+            // starting posture).
+            if params != s.model.params || inputs != s.model.inputs {
                 s.preview = None;
             }
+            s.model.params = params;
             s.model.inputs = inputs;
             Ok(Status::Ok)
         })

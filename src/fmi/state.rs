@@ -17,7 +17,7 @@
 
 use super::variables::{Inputs, GUID};
 use crate::vault::serial::{read_params, write_params, Reader, Writer};
-use crate::vault::{ReferenceVault, Vault, VaultParams};
+use crate::vault::{MotionSource, ReferenceVault, Vault, VaultError, VaultParams};
 
 /// The state of the instance state machine of FMI 2.0 Co-Simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,6 +106,18 @@ impl ModelState {
 }
 
 const MAGIC: &[u8; 8] = b"PVFMUST\0";
+impl ModelState {
+    /// The vault at the start of the experiment: with the built-in reference motion it starts from the
+    /// reference take-off posture; with an external driver from the relative position on the inputs.
+    pub fn initial_vault(&self, reference: &ReferenceVault) -> Result<Vault, VaultError> {
+        let rel0 = match self.params.motion_source {
+            MotionSource::Reference => reference.takeoff_com(),
+            MotionSource::External => [self.inputs.x_rel, self.inputs.y_rel],
+        };
+        Vault::new_at(self.params.clone(), reference.clone(), rel0)
+    }
+}
+
 /// Version of the serialized layout; bump it whenever the payload changes.
 pub const FORMAT_VERSION: u32 = 2;
 
@@ -243,7 +255,6 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vault::MotionSource;
 
     fn sample() -> ModelState {
         let mut s = ModelState::fresh();

@@ -279,13 +279,27 @@ pub enum InputSlot {
 }
 
 /// The inputs of the FMU and the time derivatives of the real ones (fmi2SetRealInputDerivatives, order 1).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
     pub x_rel: f64,
     pub y_rel: f64,
     pub dx_rel: f64,
     pub dy_rel: f64,
     pub release: bool,
+}
+
+impl Default for Inputs {
+    /// At rest at the take-off posture of the built-in reference vault, connector holding.
+    fn default() -> Self {
+        let [x_rel, y_rel] = crate::vault::ReferenceVault::builtin().takeoff_com();
+        Self {
+            x_rel,
+            y_rel,
+            dx_rel: 0.0,
+            dy_rel: 0.0,
+            release: false,
+        }
+    }
 }
 
 /// How a variable is read and written.

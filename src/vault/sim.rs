@@ -274,6 +274,28 @@ fn solver_err(e: crate::engine::SolverError, t: f64) -> VaultError {
     }
 }
 
+/// A relative position the body can take: finite and within reach of the hands.
+fn check_relative_position([x, y]: [f64; 2]) -> Result<(), VaultError> {
+    for (name, v) in [("x_rel", x), ("y_rel", y)] {
+        if !v.is_finite() {
+            return Err(VaultError::InvalidInput {
+                name,
+                msg: format!("not finite: {v}"),
+            });
+        }
+    }
+    let d = x.hypot(y);
+    if d > MAX_REL_DISTANCE {
+        return Err(VaultError::InvalidInput {
+            name: "x_rel",
+            msg: format!(
+                "relative position ({x}, {y}) is {d:.3} m from the hands, more than the body allows ({MAX_REL_DISTANCE} m)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Pole angle φ (Eq. 3) and its rate from the tip position and velocity.
 fn pole_angle(x: f64, y: f64, vx: f64, vy: f64) -> (f64, f64) {
     let r2 = x * x + y * y;
@@ -291,8 +313,19 @@ impl Vault {
     /// at the reference take-off position in x2–y2 with the take-off velocity, and the pole either at rest or
     /// with the pre-simulated velocity profile.
     pub fn new(params: VaultParams, reference: ReferenceVault) -> Result<Self, VaultError> {
-        params.validate()?;
         let rel0 = reference.takeoff_com();
+        Self::new_at(params, reference, rel0)
+    }
+
+    /// [`new`](Self::new) with the mass starting at `rel0` in x2–y2 instead of the reference take-off posture
+    /// (an external driver's own starting posture).
+    pub fn new_at(
+        params: VaultParams,
+        reference: ReferenceVault,
+        rel0: [f64; 2],
+    ) -> Result<Self, VaultError> {
+        params.validate()?;
+        check_relative_position(rel0)?;
         let v0 = [
             params.takeoff_speed * params.takeoff_angle.cos(),
             params.takeoff_speed * params.takeoff_angle.sin(),
@@ -523,15 +556,8 @@ impl Vault {
                 });
             }
         }
-        let d = x_rel.hypot(y_rel);
-        if d > MAX_REL_DISTANCE {
-            return Err(VaultError::InvalidInput {
-                name: "x_rel",
-                msg: format!(
-                    "relative position ({x_rel}, {y_rel}) is {d:.3} m from the hands, more than the body allows ({MAX_REL_DISTANCE} m)"
-                ),
-            });
-        }
+        check_relative_position([x_rel, y_rel])?;
+
         self.ext = External {
             rel: [x_rel, y_rel],
             rate: [dx_rel, dy_rel],
