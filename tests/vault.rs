@@ -78,7 +78,12 @@ fn reference_vault_is_plausible() {
     assert!(o.max_bending_strain > 0.005 && o.max_bending_strain < 0.05);
     // The pin in the box holds through the whole vault.
     let q = &v.state().q;
-    assert!(q[0].abs() < 1e-9 && q[1].abs() < 1e-9, "base at ({}, {})", q[0], q[1]);
+    assert!(
+        q[0].abs() < 1e-9 && q[1].abs() < 1e-9,
+        "base at ({}, {})",
+        q[0],
+        q[1]
+    );
 }
 
 #[test]
