@@ -415,27 +415,6 @@ fn set_n_elements(p: &mut VaultParams, v: i32) -> Result<(), String> {
     Ok(())
 }
 
-fn set_motion_source(p: &mut VaultParams, v: i32) -> Result<(), String> {
-    p.motion_source = MotionSource::from_i32(v).ok_or_else(|| {
-        format!("{v} is not an item of MotionSource (1 = reference, 2 = external)")
-    })?;
-    Ok(())
-}
-
-fn set_interpolation(p: &mut VaultParams, v: i32) -> Result<(), String> {
-    p.interpolation = Interpolation::from_i32(v).ok_or_else(|| {
-        format!("{v} is not an item of Interpolation (1 = linear, 2 = monotone_cubic)")
-    })?;
-    Ok(())
-}
-
-fn set_pole_velocity(p: &mut VaultParams, v: i32) -> Result<(), String> {
-    p.pole_velocity = PoleVelocity::from_i32(v).ok_or_else(|| {
-        format!("{v} is not an item of PoleVelocity (1 = presimulated, 2 = at_rest)")
-    })?;
-    Ok(())
-}
-
 macro_rules! param_real {
     ($vr:expr, $name:expr, $field:ident, $unit:expr, $display:expr, $min:expr, $max:expr, $desc:expr) => {
         Variable {
@@ -454,6 +433,42 @@ macro_rules! param_real {
                 field: stringify!($field),
                 get: |p| p.$field,
                 set: |p, v| p.$field = v,
+            },
+        }
+    };
+}
+
+/// "7 is not an item of MotionSource (1 = reference, 2 = external)", from [`ENUMERATIONS`].
+fn not_an_item(type_name: &str, v: i32) -> String {
+    let items: Vec<String> = ENUMERATIONS
+        .iter()
+        .filter(|(name, _, _)| *name == type_name)
+        .flat_map(|(_, _, items)| items.iter().map(|(n, value, _)| format!("{value} = {n}")))
+        .collect();
+    format!("{v} is not an item of {type_name} ({})", items.join(", "))
+}
+
+macro_rules! param_enum {
+    ($vr:expr, $name:expr, $ty:ident, $field:ident, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Enumeration(stringify!($ty)),
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::ParamInt {
+                field: stringify!($field),
+                get: |p| p.$field as i32,
+                set: |p, v| {
+                    p.$field = $ty::from_i32(v).ok_or_else(|| not_an_item(stringify!($ty), v))?;
+                    Ok(())
+                },
             },
         }
     };
@@ -584,46 +599,12 @@ pub static VARIABLES: &[Variable] = &[
         },
     },
     param_real!(8, "pole.initialAngle", pole_angle, "rad", DEG, None, None, "Chord angle of the pole above the horizontal at take-off (start of the simulation)"),
-    Variable {
-        name: "pole.initialVelocity",
-        vr: 9,
-        ty: VarType::Enumeration("PoleVelocity"),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "Initial pole velocity: pre-simulated profile or pole at rest",
-        binding: Binding::ParamInt {
-            field: "pole_velocity",
-            get: |p| p.pole_velocity as i32,
-            set: set_pole_velocity,
-        },
-    },
+    param_enum!(9, "pole.initialVelocity", PoleVelocity, pole_velocity, "Initial pole velocity: pre-simulated profile or pole at rest"),
     // ---- parameters: vaulter and control ----
     param_real!(10, "vaulter.mass", vaulter_mass, "kg", None, None, None, "Point mass of the vaulter"),
     param_real!(11, "vaulter.takeoffSpeed", takeoff_speed, "m/s", None, Some(0.0), None, "Take-off speed v0 of the vaulter's mass"),
     param_real!(12, "vaulter.takeoffAngle", takeoff_angle, "rad", DEG, None, None, "Take-off angle of the mass velocity above the horizontal"),
-    Variable {
-        name: "vaulter.motionSource",
-        vr: 13,
-        ty: VarType::Enumeration("MotionSource"),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "Source of the vaulter's relative motion: the built-in reference vault or the inputs",
-        binding: Binding::ParamInt {
-            field: "motion_source",
-            get: |p| p.motion_source as i32,
-            set: set_motion_source,
-        },
-    },
+    param_enum!(13, "vaulter.motionSource", MotionSource, motion_source, "Source of the vaulter's relative motion: the built-in reference vault or the inputs"),
     param_real!(14, "control.switchAngle", switch_angle, "rad", DEG, None, None, "Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)"),
     param_real!(15, "control.releaseHeight", release_hrel, "1", None, None, None, "Relative height h_m,rel = h_m / L at which the vaulter releases the pole"),
     param_real!(16, "gravity", gravity, "m/s2", None, Some(0.0), None, "Gravitational acceleration"),
@@ -631,24 +612,7 @@ pub static VARIABLES: &[Variable] = &[
     param_real!(17, "solver.timeStep", time_step, "s", None, None, None, "Internal solver time step (upper bound; the solver may cut it)"),
     param_real!(18, "solver.rhoInf", rho_inf, "1", None, Some(0.0), Some(1.0), "Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)"),
     param_real!(19, "solver.tolerance", tolerance, "1", None, None, None, "Relative Newton tolerance on the scaled residual and increment"),
-    Variable {
-        name: "control.interpolation",
-        vr: 20,
-        ty: VarType::Enumeration("Interpolation"),
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic",
-        binding: Binding::ParamInt {
-            field: "interpolation",
-            get: |p| p.interpolation as i32,
-            set: set_interpolation,
-        },
-    },
+    param_enum!(20, "control.interpolation", Interpolation, interpolation, "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic"),
     // ---- calculated parameters ----
     calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole cross-section"),
     calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)"),
@@ -925,6 +889,24 @@ mod tests {
         }
         assert!(MotionSource::from_i32(3).is_none());
         assert!(PoleVelocity::from_i32(0).is_none());
+    }
+
+    #[test]
+    fn enumeration_errors_list_the_items() {
+        assert_eq!(
+            not_an_item("MotionSource", 7),
+            "7 is not an item of MotionSource (1 = reference, 2 = external)"
+        );
+        let v = by_name("control.interpolation").unwrap();
+        let Binding::ParamInt { set, .. } = v.binding else {
+            panic!("an enumeration parameter")
+        };
+        let mut p = VaultParams::default();
+        assert_eq!(
+            set(&mut p, 0).unwrap_err(),
+            "0 is not an item of Interpolation (1 = linear, 2 = monotone_cubic)"
+        );
+        assert_eq!(p, VaultParams::default());
     }
 
     #[test]
