@@ -7,7 +7,8 @@ source scripts/venv.sh
 export MPLBACKEND=Agg
 echo "==> cargo run --release -p fmu-pack"
 cargo run --release -p fmu-pack
-echo "==> python scripts/run_reference.py target/fmu/PoleVault.fmu"
-python scripts/run_reference.py target/fmu/PoleVault.fmu --out results
-echo "==> python scripts/fig8.py target/fmu/PoleVault.fmu"
-python scripts/fig8.py target/fmu/PoleVault.fmu --out results
+FMU="${CARGO_TARGET_DIR:-target}/fmu/PoleVault.fmu"
+echo "==> python scripts/run_reference.py $FMU"
+python scripts/run_reference.py "$FMU" --out results
+echo "==> python scripts/fig8.py $FMU"
+python scripts/fig8.py "$FMU" --out results

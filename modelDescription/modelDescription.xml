@@ -288,7 +288,7 @@
       <Boolean/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="vault.releaseTime" valueReference="327" description="Time of the pole release (0 before it)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="vault.releaseTime" valueReference="327" description="Time of the pole release (-1 before it)" causality="output" variability="discrete" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- index 55 -->

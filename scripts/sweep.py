@@ -116,8 +116,15 @@ def run_case(fmu, case: dict, index: int = 0, stop_time: float | None = None, ex
         for role in extra:
             name = model.name(role, required=False)
             row[role] = run.final(name) if name is not None else float("nan")
-        row["status"] = "ok"
         row["message"] = "; ".join(str(r) for r in run.log.records if r.status >= 1)
+        # A step the FMU discarded ends the run early (fmpy stops cleanly, it does not raise): the case failed.
+        stop = stop_time if stop_time is not None else float(model.md.defaultExperiment.stopTime)
+        t_last = float(run.result["time"][-1])
+        if t_last < stop - 1e-9 * max(1.0, abs(stop)):
+            row["status"] = "failed"
+            row["message"] = f"stopped at t = {t_last} s before the stop time {stop} s: " + row["message"]
+        else:
+            row["status"] = "ok"
     except Exception as e:  # the sweep goes on
         row["status"] = "failed"
         row["message"] = pf.fmu_message(e)

@@ -1255,16 +1255,38 @@ fn logging_categories() {
         Status::Ok
     );
     assert_eq!(f.step(0.01, 0.01), Status::Ok);
-    assert_eq!(f.step(5.0, 0.01), Status::Error);
     assert!(f.messages().is_empty(), "{:?}", f.messages());
-    // All off: silence, even for errors.
+    // ... and the errors, which stay on unless switched off by name.
+    assert_eq!(f.step(5.0, 0.01), Status::Error);
+    let m = f.messages();
+    assert!(m.len() == 1 && m[0].category == "logStatusError", "{m:?}");
+    // All debug logging off: errors still reach the logger.
+    f.clear();
     // SAFETY: live component.
     unsafe {
         assert_eq!(fmi2Reset(f.c), Status::Ok);
         assert_eq!(fmi2SetDebugLogging(f.c, fmi2False, 0, null()), Status::Ok);
         assert_eq!(fmi2Terminate(f.c), Status::Error);
     }
-    assert!(f.messages().is_empty());
+    let m = f.messages();
+    assert!(
+        m.len() == 1 && m[0].text.contains("Illegal call sequence"),
+        "{m:?}"
+    );
+    // logStatusError switched off by name: silence.
+    f.clear();
+    let cats = [CString::new("logStatusError").unwrap()];
+    let ptrs: Vec<fmi2String> = cats.iter().map(|c| c.as_ptr()).collect();
+    // SAFETY: live component, one valid category string.
+    unsafe {
+        assert_eq!(fmi2Reset(f.c), Status::Ok);
+        assert_eq!(
+            fmi2SetDebugLogging(f.c, fmi2False, 1, ptrs.as_ptr()),
+            Status::Ok
+        );
+        assert_eq!(fmi2Terminate(f.c), Status::Error);
+    }
+    assert!(f.messages().is_empty(), "{:?}", f.messages());
 
     // An unknown category is an error; '%' survives the printf format.
     let f = Fmu::new();
@@ -1318,9 +1340,93 @@ fn external_inputs_are_accepted() {
         assert_eq!(b[0], fmi2True);
     }
     assert_eq!(f.step(0.0, 0.01), Status::Ok, "{}", f.last());
-    assert_eq!(
-        f.get_reals(&[vr("input.x_rel"), vr("input.y_rel")]),
-        vec![-1.03, 0.30]
+    // The inputs move along their derivatives: u(t) = u(0) + u′·t.
+    let u = f.get_reals(&[vr("input.x_rel"), vr("input.y_rel")]);
+    assert!(
+        (u[0] - (-1.03 + 0.005)).abs() < 1e-12 && (u[1] - (0.30 + 0.002)).abs() < 1e-12,
+        "{u:?}"
+    );
+}
+
+/// A derivative given once keeps the input moving over the following steps (no jump back at each step).
+#[test]
+fn an_input_derivative_given_once_holds_over_several_steps() {
+    let f = Fmu::new();
+    assert_eq!(f.set_integer(vr("vaulter.motionSource"), 2), Status::Ok);
+    f.init();
+    let x0 = f.get_reals(&[vr("input.x_rel")])[0];
+    // SAFETY: arrays of one element.
+    unsafe {
+        assert_eq!(
+            fmi2SetRealInputDerivatives(
+                f.c,
+                [vr("input.x_rel")].as_ptr(),
+                1,
+                [1].as_ptr(),
+                [0.5].as_ptr()
+            ),
+            Status::Ok
+        );
+    }
+    for k in 1..=4 {
+        assert_eq!(
+            f.step((k - 1) as f64 * 0.01, 0.01),
+            Status::Ok,
+            "{}",
+            f.last()
+        );
+        let x = f.get_reals(&[vr("vaulter.x_rel")])[0];
+        let expect = x0 + 0.5 * k as f64 * 0.01;
+        assert!(
+            (x - expect).abs() < 1e-6,
+            "step {k}: enforced x_rel {x}, expected {expect}"
+        );
+    }
+}
+
+/// With a start time other than 0, every time the FMU reports is on the experiment's clock.
+#[test]
+fn times_are_on_the_experiments_clock() {
+    let f = Fmu::new();
+    // SAFETY: live component.
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(f.c, fmi2False, 0.0, 1.0, fmi2True, 4.0),
+            Status::Ok
+        );
+        assert_eq!(fmi2EnterInitializationMode(f.c), Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(f.c), Status::Ok);
+    }
+    for k in 0..100 {
+        assert_eq!(
+            f.step(1.0 + k as f64 * 0.01, 0.01),
+            Status::Ok,
+            "{}",
+            f.last()
+        );
+    }
+    let t = f.get_reals(&[vr("vault.releaseTime"), vr("pole.timeMaxChordShortening")]);
+    let reference = {
+        let mut v = polevault::vault::Vault::new(
+            Default::default(),
+            polevault::vault::ReferenceVault::builtin(),
+        )
+        .unwrap();
+        for k in 1..=100 {
+            v.advance(k as f64 * 0.01, &mut |_, _| {}).unwrap();
+        }
+        [
+            v.outputs().release_time,
+            v.outputs().time_max_chord_shortening,
+        ]
+    };
+    assert!(
+        (t[0] - 1.0 - reference[0]).abs() < 1e-6,
+        "{t:?} vs {reference:?}"
+    );
+    assert!(
+        (t[1] - 1.0 - reference[1]).abs() < 1e-6,
+        "{t:?} vs {reference:?}"
     );
 }
 

@@ -475,10 +475,15 @@ impl Instance {
                 };
                 parsed.push(cat);
             }
+            // Error messages stay on unless logStatusError itself is switched off by name: a caller that asks
+            // for, say, only logSolver still hears why a call failed.
+            let errors = s.log.enabled[LogCategory::StatusError as usize];
             if parsed.is_empty() {
                 s.log.enabled = [on; LOG_CATEGORIES.len()];
+                s.log.enabled[LogCategory::StatusError as usize] = errors || on;
             } else if on {
                 s.log.enabled = [false; LOG_CATEGORIES.len()];
+                s.log.enabled[LogCategory::StatusError as usize] = errors;
                 for c in parsed {
                     s.log.enabled[c as usize] = true;
                 }
@@ -521,6 +526,8 @@ impl Instance {
             s.model.time = start_time;
             s.model.last_successful_time = start_time;
             s.model.stop_time = stop_time_defined.then_some(stop_time);
+            // Inputs given before the experiment is set up hold at its start.
+            s.model.inputs.t_set = start_time;
             Ok(Status::Ok)
         })
     }
@@ -619,8 +626,8 @@ impl Instance {
             Binding::Calculated(get) => get(&self
                 .calculated()
                 .map_err(|m| Fail::error(format!("{}: {m}", label())))?),
-            Binding::Input(InputSlot::XRel) => self.model.inputs.x_rel,
-            Binding::Input(InputSlot::YRel) => self.model.inputs.y_rel,
+            Binding::Input(InputSlot::XRel) => self.model.inputs.at(self.model.time)[0],
+            Binding::Input(InputSlot::YRel) => self.model.inputs.at(self.model.time)[1],
             Binding::Input(InputSlot::Release) => f64::from(u8::from(self.model.inputs.release)),
             Binding::OutReal(get) => get(self
                 .outputs()
@@ -727,6 +734,12 @@ impl Instance {
             check_len(vr, values)?;
             let mut params = s.model.params.clone();
             let mut inputs = s.model.inputs;
+            if vr
+                .iter()
+                .any(|r| matches!(lookup(*r).map(|v| v.binding), Ok(Binding::Input(_))))
+            {
+                inputs.advance_to(s.model.time);
+            }
             for (r, x) in vr.iter().zip(values) {
                 let v = lookup(*r)?;
                 check_access(v, family)?;
@@ -848,6 +861,7 @@ impl Instance {
                             var_label(v)
                         )));
                     }
+                    inputs.advance_to(s.model.time);
                     match slot {
                         InputSlot::XRel => inputs.dx_rel = *x,
                         _ => inputs.dy_rel = *x,
@@ -935,18 +949,18 @@ impl Instance {
                     )));
                 }
             }
-            let target = t_end - s.model.start_time;
             let external = s.model.params.motion_source == MotionSource::External;
             let i = s.model.inputs;
+            let [x_rel, y_rel] = i.at(time);
             let log = &s.log;
             let Some(vault) = s.model.vault.as_mut() else {
                 return Err(Fail::error("no vault (internal error)"));
             };
             let result = (|| {
                 if external {
-                    vault.set_external_input(i.x_rel, i.y_rel, i.dx_rel, i.dy_rel, i.release)?;
+                    vault.set_external_input(x_rel, y_rel, i.dx_rel, i.dy_rel, i.release)?;
                 }
-                vault.advance(target, &mut |kind, msg| {
+                vault.advance(t_end, &mut |kind, msg| {
                     let cat = kind_category(kind);
                     if log.is_enabled(cat) {
                         log.emit(Status::Ok, cat, &format!("fmi2DoStep: {msg}"));
@@ -1274,20 +1288,24 @@ mod tests {
         i
     }
 
-    /// A vault that cannot advance: the provisional vault refuses a target before its own time, which a start
-    /// time moved behind the FMU's back produces. The real engine fails on non-convergence; the FMU's handling
-    /// is the same.
+    /// A step that cannot be taken: an external driver asks the connector for a 1.5 m jump in 10 ms.
     #[test]
     fn a_failed_step_is_discarded_and_recoverable() {
         let rec = Recorder::default();
-        let mut i = initialized(&rec);
+        let mut i = new(&rec);
+        assert_eq!(i.set_integer(Ok(&[13]), Ok(&[2])), Status::Ok); // vaulter.motionSource = external
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        let mut x0 = [0.0];
+        assert_eq!(i.get_real(Ok(&[200]), Ok(&mut x0)), Status::Ok);
         assert_eq!(i.do_step(0.0, 0.01, true), Status::Ok);
         let mut saved: StateHandle = std::ptr::null_mut();
         assert_eq!(i.get_fmu_state(Ok(&mut saved)), Status::Ok);
         let mut y0 = [0.0];
         assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y0)), Status::Ok);
 
-        i.model.start_time = 1.0; // target = 0.02 - 1.0 < vault time
+        assert_eq!(i.set_real(Ok(&[200]), Ok(&[x0[0] + 1.5])), Status::Ok);
         assert_eq!(i.do_step(0.01, 0.01, true), Status::Discard);
         assert_eq!(i.machine_state(), MachineState::StepFailed);
         let last = rec.0.lock().unwrap().last().unwrap().clone();
@@ -1322,7 +1340,7 @@ mod tests {
         assert_eq!(i.get_boolean_status(TERMINATED, Ok(&mut term)), Status::Ok);
         assert_eq!(term, 0);
         // fmi2Terminate is allowed after a discarded step.
-        i.model.start_time = 5.0;
+        assert_eq!(i.set_real(Ok(&[200]), Ok(&[x0[0] + 1.5])), Status::Ok);
         assert_eq!(i.do_step(0.02, 0.01, true), Status::Discard);
         assert_eq!(i.terminate(), Status::Ok);
     }

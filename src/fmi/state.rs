@@ -112,9 +112,14 @@ impl ModelState {
     pub fn initial_vault(&self, reference: &ReferenceVault) -> Result<Vault, VaultError> {
         let rel0 = match self.params.motion_source {
             MotionSource::Reference => reference.takeoff_com(),
-            MotionSource::External => [self.inputs.x_rel, self.inputs.y_rel],
+            MotionSource::External => self.inputs.at(self.start_time),
         };
-        Vault::new_at(self.params.clone(), reference.clone(), rel0)
+        Vault::new_at(
+            self.params.clone(),
+            reference.clone(),
+            rel0,
+            self.start_time,
+        )
     }
 }
 
@@ -136,7 +141,7 @@ pub fn serialize(s: &ModelState) -> Vec<u8> {
     w.u8(s.machine as u8);
     write_params(&mut w, &s.params);
     let i = &s.inputs;
-    for v in [i.x_rel, i.y_rel, i.dx_rel, i.dy_rel] {
+    for v in [i.x_rel, i.y_rel, i.dx_rel, i.dy_rel, i.t_set] {
         w.f64(v);
     }
     w.bool(i.release);
@@ -217,6 +222,7 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
         y_rel: r.f64("input.y_rel")?,
         dx_rel: r.f64("der(input.x_rel)")?,
         dy_rel: r.f64("der(input.y_rel)")?,
+        t_set: r.f64("input time")?,
         release: r.bool("input.release")?,
     };
     let start_time = r.f64("start time")?;

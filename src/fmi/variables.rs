@@ -280,12 +280,18 @@ pub enum InputSlot {
 
 /// The inputs of the FMU and the time derivatives of the real ones (fmi2SetRealInputDerivatives, order 1).
 #[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// The relative position is a line in time, u(t) = u + u′ (t − t_set): a value or derivative given at a
+/// communication point holds from there, and a derivative given once keeps the position moving over the
+/// following steps (until a value or derivative is set again).
 pub struct Inputs {
     pub x_rel: f64,
     pub y_rel: f64,
     pub dx_rel: f64,
     pub dy_rel: f64,
     pub release: bool,
+    /// The time at which (x_rel, y_rel) hold.
+    pub t_set: f64,
 }
 
 impl Default for Inputs {
@@ -298,7 +304,22 @@ impl Default for Inputs {
             dx_rel: 0.0,
             dy_rel: 0.0,
             release: false,
+            t_set: 0.0,
         }
+    }
+}
+
+impl Inputs {
+    /// The relative position at time `t`.
+    pub fn at(&self, t: f64) -> [f64; 2] {
+        let d = t - self.t_set;
+        [self.x_rel + self.dx_rel * d, self.y_rel + self.dy_rel * d]
+    }
+
+    /// Moves the line's origin to `t` (before a value or a derivative changes there).
+    pub fn advance_to(&mut self, t: f64) {
+        [self.x_rel, self.y_rel] = self.at(t);
+        self.t_set = t;
     }
 }
 
@@ -688,7 +709,7 @@ pub static VARIABLES: &[Variable] = &[
     out!(324, "energy.residual", Real, Continuous, "J", None, e_residual, "Energy balance residual: (kinetic + strain + potential) - initial - connector work"),
     out!(325, "vault.phase", Integer, phase, "Phase of the vault: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight"),
     out!(326, "vault.released", Boolean, released, "true once the vaulter has released the pole"),
-    out!(327, "vault.releaseTime", Real, Discrete, "s", None, release_time, "Time of the pole release (0 before it)"),
+    out!(327, "vault.releaseTime", Real, Discrete, "s", None, release_time, "Time of the pole release (-1 before it)"),
     out!(328, "vault.hMax", Real, Continuous, "m", None, h_max, "Running maximum of the mass height since take-off"),
     out!(329, "vault.xAtHMax", Real, Continuous, "m", None, x_at_h_max, "Horizontal position of the mass where its running maximum height was reached"),
     out!(330, "vault.valid", Boolean, valid, "Valid trial: the maximum height is reached 0 to 0.8 m behind the box"),

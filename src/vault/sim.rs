@@ -314,18 +314,26 @@ impl Vault {
     /// with the pre-simulated velocity profile.
     pub fn new(params: VaultParams, reference: ReferenceVault) -> Result<Self, VaultError> {
         let rel0 = reference.takeoff_com();
-        Self::new_at(params, reference, rel0)
+        Self::new_at(params, reference, rel0, 0.0)
     }
 
     /// [`new`](Self::new) with the mass starting at `rel0` in x2–y2 instead of the reference take-off posture
-    /// (an external driver's own starting posture).
+    /// (an external driver's own starting posture), and the take-off at time `t0` instead of 0 (every time the
+    /// vault reports is then on that clock).
     pub fn new_at(
         params: VaultParams,
         reference: ReferenceVault,
         rel0: [f64; 2],
+        t0: f64,
     ) -> Result<Self, VaultError> {
         params.validate()?;
         check_relative_position(rel0)?;
+        if !t0.is_finite() {
+            return Err(VaultError::InvalidInput {
+                name: "t0",
+                msg: format!("start time {t0} is not finite"),
+            });
+        }
         let v0 = [
             params.takeoff_speed * params.takeoff_angle.cos(),
             params.takeoff_speed * params.takeoff_angle.sin(),
@@ -344,8 +352,8 @@ impl Vault {
         vel[mass_dofs[0]] = v0[0];
         vel[mass_dofs[1]] = v0[1];
         let ga = GenAlpha::new(params.rho_inf);
-        let mut dynamics = Dynamics::new(model, 0.0, q0, vel, ga, settings(&params))
-            .map_err(|e| solver_err(e, 0.0))?;
+        let mut dynamics = Dynamics::new(model, t0, q0, vel, ga, settings(&params))
+            .map_err(|e| solver_err(e, t0))?;
         // The connector takes up the mass at take-off: project onto G v = 0 (an impulsive, plastic start; with
         // the pre-simulated profile the correction is small).
         let w = vec![0.0; model.n_lagrange()];
@@ -362,7 +370,7 @@ impl Vault {
             ext: External {
                 rel: rel0,
                 rate: [0.0; 2],
-                t0: 0.0,
+                t0,
                 release: false,
             },
             metrics: Metrics {
@@ -383,7 +391,7 @@ impl Vault {
         let z = v.raw_sensor();
         // Start on the steady state of a ramp with the initial rate (estimate = reading).
         let lag = 2.0 * SENSOR_TIME_CONSTANT;
-        v.metrics.filter = [[z.phi - lag * z.dphi, z.dphi], [0.0, z.phi]];
+        v.metrics.filter = [[z.phi - lag * z.dphi, z.dphi], [t0, z.phi]];
         v.update_outputs();
         Ok(v)
     }

@@ -10,6 +10,8 @@ import sys
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+# Where cargo (and so fmu-pack) writes: CARGO_TARGET_DIR if set, relative to the repository like cargo's.
+TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 SCRIPTS = ROOT / "scripts"
 for p in (str(SCRIPTS), str(pathlib.Path(__file__).resolve().parent)):
     if p not in sys.path:
@@ -31,7 +33,7 @@ def build_fmu() -> pathlib.Path:
         pytest.exit(
             f"`{' '.join(cmd)}` failed (exit {r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-6000:]}", returncode=2
         )
-    return ROOT / "target" / "fmu" / "PoleVault.fmu"
+    return TARGET / "fmu" / "PoleVault.fmu"
 
 
 @pytest.fixture(scope="session")

@@ -392,7 +392,7 @@ def test_negative_or_zero_step_is_an_error(slaves):
     s = slaves().init()
     assert s.do_step_status(0.0, -0.01) == fmi2Error
     s2 = slaves().init()
-    assert s2.do_step_status(0.0, 0.0) in (fmi2OK, fmi2Error)
+    assert s2.do_step_status(0.0, 0.0) == fmi2Error
 
 
 # --- bad arguments -----------------------------------------------------------------------------------------------
@@ -542,16 +542,12 @@ def test_failing_step_gives_discard_and_the_instance_recovers(slaves, model, ste
 
 
 def test_simulate_fmu_stops_cleanly_at_a_discard(fmu_dir, model):
-    """fmpy asks fmi2GetBooleanStatus(fmi2Terminated) after fmi2Discard; the FMU's answer decides whether fmpy
-    stops cleanly or raises. Either way nothing crashes and the message reaches the logger."""
+    """fmpy asks fmi2GetBooleanStatus(fmi2Terminated) after fmi2Discard; the FMU answers true, so fmpy stops
+    cleanly at the last successful time, and the message reaches the logger."""
     import polevault_fmu as pf
 
-    try:
-        run = pf.simulate(fmu_dir, model=model, start_values={model.name("time_step"): 10.0}, output_interval=2.0,
-                          output=model.names(["h_max"]))
-    except FMICallException as e:
-        assert e.status == fmi2Discard
-        return
+    run = pf.simulate(fmu_dir, model=model, start_values={model.name("time_step"): 10.0}, output_interval=2.0,
+                      output=model.names(["h_max"]))
     assert run.result["time"][-1] < float(model.md.defaultExperiment.stopTime)
     assert run.log.errors()
 

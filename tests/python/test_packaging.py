@@ -80,9 +80,9 @@ def test_every_variable_has_a_description_and_real_ones_a_unit(model):
 
 
 def _fmu_pack(*args, cwd=ROOT):
-    exe = ROOT / "target" / "release" / "fmu-pack"
+    exe = ROOT / os.environ.get("CARGO_TARGET_DIR", "target") / "release" / "fmu-pack"
     if not exe.is_file():
-        pytest.skip("target/release/fmu-pack not built (POLEVAULT_FMU given?)")
+        pytest.skip(f"{exe} not built (POLEVAULT_FMU given?)")
     return subprocess.run([str(exe), *args], cwd=cwd, capture_output=True, text=True, timeout=600)
 
 

@@ -180,3 +180,12 @@ def test_fig8_trend_h_max_rises_with_stiffness_and_a_too_stiff_pole_fails(fig8):
     h = [r["h_max"] for r in valid]
     assert h[-1] > h[0], h
     assert rows[-1]["x_at_h_max"] < 0.0 and not rows[-1]["valid"], rows[-1]
+
+
+def test_a_discarded_case_is_a_failed_case(fmu_path, model):
+    """A case whose step the FMU discards (fmpy then stops early without raising) is reported as failed, with the
+    FMU's message, and the sweep goes on."""
+    v0 = model.name("vaulter.takeoffSpeed")
+    rows = sweep.run_sweep(fmu_path, [{v0: 20.0}, {v0: 8.0}], executor="serial", progress=False)
+    assert [r["status"] for r in rows] == ["failed", "ok"], rows
+    assert "stopped at t =" in rows[0]["message"] and "Newton did not converge" in rows[0]["message"], rows[0]
