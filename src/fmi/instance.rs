@@ -1280,14 +1280,6 @@ mod tests {
         assert!(rec.0.lock().unwrap().last().unwrap().2.contains("9999"));
     }
 
-    fn initialized(rec: &Recorder) -> Instance {
-        let mut i = new(rec);
-        assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
-        assert_eq!(i.enter_initialization_mode(), Status::Ok);
-        assert_eq!(i.exit_initialization_mode(), Status::Ok);
-        i
-    }
-
     /// A step that cannot be taken: an external driver asks the connector for a 1.5 m jump in 10 ms.
     #[test]
     fn a_failed_step_is_discarded_and_recoverable() {
