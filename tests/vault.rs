@@ -105,9 +105,13 @@ fn velocities_have_the_shape_of_fig9() {
         h[i_bend].mass_vy,
         h[i_rel].mass_vy
     );
-    // After the release: v_x constant, dv_y/dt = −g.
+    // After the release: v_x constant (the release velocity), dv_y/dt = −g.
     let flight = &h[i_rel + 1..];
     assert!(flight.len() > 100);
+    assert_eq!(flight[0].mass_vx, o.release_vx);
+    let dt = flight[0].time - o.release_time;
+    assert!((flight[0].mass_vy - (o.release_vy - 9.81 * dt)).abs() < 1e-9);
+    assert!((flight[0].mass_y - (o.release_y + o.release_vy * dt - 4.905 * dt * dt)).abs() < 1e-9);
     for w in flight.windows(2) {
         assert_eq!(w[1].mass_vx, w[0].mass_vx);
         let dvy = (w[1].mass_vy - w[0].mass_vy) / (w[1].time - w[0].time);

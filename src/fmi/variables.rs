@@ -716,6 +716,10 @@ pub static VARIABLES: &[Variable] = &[
     out!(331, "pole.maxChordShortening", Real, Continuous, "1", None, max_chord_shortening, "Largest relative chord shortening seen so far"),
     out!(332, "pole.timeMaxChordShortening", Real, Continuous, "s", None, time_max_chord_shortening, "Time of the largest chord shortening"),
     out!(333, "pole.maxBendingStrain", Real, Continuous, "1", None, max_bending_strain, "Largest bending strain |kappa| R seen so far"),
+    out!(334, "vault.releaseX", Real, Discrete, "m", None, release_x, "x-position of the mass at the release (0 before it)"),
+    out!(335, "vault.releaseY", Real, Discrete, "m", None, release_y, "Height of the mass at the release (0 before it)"),
+    out!(336, "vault.releaseVx", Real, Discrete, "m/s", None, release_vx, "Horizontal velocity of the mass at the release (0 before it)"),
+    out!(337, "vault.releaseVy", Real, Discrete, "m/s", None, release_vy, "Vertical velocity of the mass at the release (0 before it)"),
     // ---- outputs: pole shape ----
     shape!(400, "x", shape_x, 0, "1"),
     shape!(400, "x", shape_x, 1, "2"),

@@ -107,6 +107,11 @@ pub struct Outputs {
     pub released: bool,
     /// Release time (−1 before the release).
     pub release_time: f64,
+    /// Position and velocity of the mass at the release (0 before it).
+    pub release_x: f64,
+    pub release_y: f64,
+    pub release_vx: f64,
+    pub release_vy: f64,
     /// Running maximum of the mass height since take-off and its x-position.
     pub h_max: f64,
     pub x_at_h_max: f64,
@@ -155,6 +160,8 @@ impl PoleProfile {
 struct Metrics {
     phase: Phase,
     release_time: f64,
+    /// Mass position and velocity at the release: x, y, vx, vy.
+    release_state: [f64; 4],
     h_max: f64,
     x_at_h_max: f64,
     apex_logged: bool,
@@ -376,6 +383,7 @@ impl Vault {
             metrics: Metrics {
                 phase: Phase::PoleAngle,
                 release_time: -1.0,
+                release_state: [0.0; 4],
                 h_max: y0,
                 x_at_h_max: x0,
                 apex_logged: false,
@@ -819,6 +827,8 @@ impl Vault {
             self.metrics.release_time = t;
             self.dynamics.release(&mut self.rig.model, self.rig.conn);
             let st = &self.dynamics.state;
+            let [mx, my] = self.rig.mass_dofs;
+            self.metrics.release_state = [st.q[mx], st.q[my], st.v[mx], st.v[my]];
             log(
                 LogKind::Events,
                 &format!(
@@ -917,6 +927,7 @@ impl Vault {
         o.phase = m.phase as i32;
         o.released = m.phase == Phase::Flight;
         o.release_time = m.release_time;
+        [o.release_x, o.release_y, o.release_vx, o.release_vy] = m.release_state;
         o.h_max = m.h_max;
         o.x_at_h_max = m.x_at_h_max;
         o.valid = (VALID_X.0..=VALID_X.1).contains(&m.x_at_h_max);
@@ -991,8 +1002,11 @@ impl Vault {
         w.bool(x.release);
         let m = &self.metrics;
         w.u64(m.phase as u64);
-        for v in [m.release_time, m.h_max, m.x_at_h_max] {
-            w.f64(v);
+        for v in [m.release_time, m.h_max, m.x_at_h_max]
+            .iter()
+            .chain(&m.release_state)
+        {
+            w.f64(*v);
         }
         w.bool(m.apex_logged);
         for v in [m.max_short, m.t_max_short, m.max_strain] {
@@ -1079,6 +1093,12 @@ impl Vault {
             release_time: r.f64("metrics")?,
             h_max: r.f64("metrics")?,
             x_at_h_max: r.f64("metrics")?,
+            release_state: [
+                r.f64("release")?,
+                r.f64("release")?,
+                r.f64("release")?,
+                r.f64("release")?,
+            ],
             apex_logged: r.bool("metrics")?,
             max_short: r.f64("metrics")?,
             t_max_short: r.f64("metrics")?,
@@ -1143,7 +1163,7 @@ impl Vault {
     }
 }
 
-const STATE_VERSION: u64 = 2;
+const STATE_VERSION: u64 = 3;
 
 /// Solves a 3×3 system by Cramer's rule.
 fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
