@@ -434,3 +434,27 @@ fn invalid_parameters_name_the_parameter() {
         );
     }
 }
+
+/// A call that fails after several successful internal steps (0.3 s steps: the vault gets past 0.6 s, then
+/// Newton fails even after cutting) gives everything back: outputs, state bytes, counters.
+#[test]
+fn a_call_failing_midway_restores_the_state_bit_for_bit() {
+    let p = VaultParams {
+        time_step: 0.3,
+        ..VaultParams::default()
+    };
+    let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
+    let before = v.outputs().clone();
+    let mut bytes0 = vec![];
+    v.serialize(&mut bytes0);
+    let e = v.advance(1.5, &mut |_, _| {}).unwrap_err();
+    match &e {
+        VaultError::Solver { time, .. } => assert!(*time > 0.5, "failed at {time}: not midway"),
+        other => panic!("{other}"),
+    }
+    assert_eq!(v.outputs(), &before);
+    let mut bytes1 = vec![];
+    v.serialize(&mut bytes1);
+    assert_eq!(bytes0, bytes1);
+    assert_eq!(v.solver_stats(), polevault::engine::StepStats::default());
+}

@@ -133,6 +133,31 @@ pub struct StepStats {
     pub cuts: usize,
 }
 
+/// A saved copy of everything a run changes, in buffers allocated once (see
+/// [`Dynamics::save_checkpoint`]).
+#[derive(Clone, Debug)]
+struct Checkpoint {
+    state: State,
+    energy: Energies,
+    total: StepStats,
+    bending_strain: f64,
+    ff_con: Vec<f64>,
+    constraints: Vec<super::Constraint>,
+}
+
+impl Checkpoint {
+    fn new(state: &State, model: &Model) -> Self {
+        Self {
+            state: state.clone(),
+            energy: Energies::default(),
+            total: StepStats::default(),
+            bending_strain: 0.0,
+            ff_con: vec![0.0; state.q.len()],
+            constraints: model.constraints.clone(),
+        }
+    }
+}
+
 /// The dynamic solver with its state.
 #[derive(Clone, Debug)]
 pub struct Dynamics {
@@ -152,6 +177,7 @@ pub struct Dynamics {
     energy_start: Energies,
     ff_con_start: Vec<f64>,
     constraints_start: Vec<super::Constraint>,
+    checkpoint: Checkpoint,
     rhs: Vec<f64>,
     mv: Vec<f64>,
 }
@@ -194,6 +220,7 @@ impl Dynamics {
             total: StepStats::default(),
             ff_con_prev: vec![0.0; n_dof],
             start: state.clone(),
+            checkpoint: Checkpoint::new(&state, model),
             step_start: state,
             energy_start: Energies::default(),
             ff_con_start: vec![0.0; n_dof],
@@ -279,6 +306,7 @@ impl Dynamics {
             sys,
             start: state.clone(),
             step_start: state.clone(),
+            checkpoint: Checkpoint::new(&state, model),
             state,
             energy,
             bending_strain: info.max_bending_strain,
@@ -565,6 +593,29 @@ impl Dynamics {
         self.total.steps += 1;
         let strain = self.energy.strain;
         self.book_energies(model, strain);
+    }
+
+    /// Saves the state, energies, counters and the model's constraints, to go back to them with
+    /// [`restore_checkpoint`](Self::restore_checkpoint) after a sequence of steps (no allocation).
+    pub fn save_checkpoint(&mut self, model: &Model) {
+        let c = &mut self.checkpoint;
+        c.state.copy_from(&self.state);
+        c.energy = self.energy;
+        c.total = self.total;
+        c.bending_strain = self.bending_strain;
+        c.ff_con.copy_from_slice(&self.ff_con_prev);
+        c.constraints.clone_from(&model.constraints);
+    }
+
+    /// Returns to the last [`save_checkpoint`](Self::save_checkpoint), bit for bit.
+    pub fn restore_checkpoint(&mut self, model: &mut Model) {
+        let c = &self.checkpoint;
+        self.state.copy_from(&c.state);
+        self.energy = c.energy;
+        self.total = c.total;
+        self.bending_strain = c.bending_strain;
+        self.ff_con_prev.copy_from_slice(&c.ff_con);
+        model.constraints.clone_from(&c.constraints);
     }
 
     /// Force that constraint `k` exerts on the system (−Gᵀλ restricted to its equations), i.e. the multipliers

@@ -156,7 +156,7 @@ impl PoleProfile {
 }
 
 /// Outcome metrics accumulated during the run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Metrics {
     phase: Phase,
     release_time: f64,
@@ -618,10 +618,14 @@ impl Vault {
                 });
             }
         }
-        let backup = self.clone();
+        // Everything a failed call must give back, without allocating: the engine's checkpoint and the
+        // vault's own small records.
+        self.dynamics.save_checkpoint(&self.rig.model);
+        let (ext, metrics, out) = (self.ext, self.metrics, self.out.clone());
+        let a = self.dynamics.total;
         match self.advance_inner(t_end, log) {
             Ok(()) => {
-                let (a, b) = (backup.dynamics.total, self.dynamics.total);
+                let b = self.dynamics.total;
                 log(
                     LogKind::Solver,
                     &format!(
@@ -634,7 +638,8 @@ impl Vault {
                 Ok(())
             }
             Err(e) => {
-                *self = backup;
+                self.dynamics.restore_checkpoint(&mut self.rig.model);
+                (self.ext, self.metrics, self.out) = (ext, metrics, out);
                 Err(e)
             }
         }
