@@ -250,6 +250,14 @@ fn check_len<T, U>(vr: &[T], values: &[U]) -> Result<(), Fail> {
     Ok(())
 }
 
+/// The FMU has no String variables: every value reference is unknown or of another type (an error naming it).
+fn no_string_variables(vr: &[u32]) -> Res {
+    for r in vr {
+        check_access(lookup(*r)?, "String")?;
+    }
+    Ok(Status::Ok)
+}
+
 /// The path of a `file:` URI, percent-decoded (`file:///a/b`, `file://localhost/a/b`, `file:/a/b`).
 pub fn file_uri_to_path(uri: &str) -> Option<PathBuf> {
     let rest = uri
@@ -682,13 +690,9 @@ impl Instance {
     /// fmi2GetString: the FMU has no String variables.
     pub fn get_string<T>(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [T]>) -> Status {
         self.call("fmi2GetString", masks::GET_VALUES, |_| {
-            let vr = vr?;
-            let values = values?;
+            let (vr, values) = (vr?, values?);
             check_len(vr, values)?;
-            for r in vr {
-                check_access(lookup(*r)?, "String")?;
-            }
-            Ok(Status::Ok)
+            no_string_variables(vr)
         })
     }
 
@@ -808,13 +812,9 @@ impl Instance {
     /// fmi2SetString: the FMU has no String variables.
     pub fn set_string<T>(&mut self, vr: Arg<&[u32]>, values: Arg<&[T]>) -> Status {
         self.call("fmi2SetString", masks::SET_VALUES, |_| {
-            let vr = vr?;
-            let values = values?;
+            let (vr, values) = (vr?, values?);
             check_len(vr, values)?;
-            for r in vr {
-                check_access(lookup(*r)?, "String")?;
-            }
-            Ok(Status::Ok)
+            no_string_variables(vr)
         })
     }
 
