@@ -43,10 +43,10 @@ fn parse(args: &[String]) -> Result<(VaultParams, f64, bool, Option<f64>), Strin
                     "release" => p.release_hrel = x,
                     "angle" => p.pole_angle = x.to_radians(),
                     "speed" => p.takeoff_speed = x,
-                    "at_rest" if x != 0.0 => p.pole_velocity = PoleVelocity::AtRest,
+                    "atRest" if x != 0.0 => p.pole_velocity = PoleVelocity::AtRest,
                     "linear" if x != 0.0 => p.interpolation = Interpolation::Linear,
                     "external" if x != 0.0 => p.motion_source = MotionSource::External,
-                    "at_rest" | "linear" | "external" => {}
+                    "atRest" | "linear" | "external" => {}
                     "t_end" => t_end = x,
                     _ => return Err(format!("unknown key {k}")),
                 }

@@ -51,19 +51,19 @@
     <SimpleType name="MotionSource" description="Where the vaulter&apos;s relative motion in the tip frame x2-y2 comes from">
       <Enumeration>
         <Item name="reference" value="1" description="The built-in reference vault: f(phi), then f(h_m,rel) (Eq. 4)"/>
-        <Item name="external" value="2" description="The inputs input.x_rel, input.y_rel and input.release"/>
+        <Item name="external" value="2" description="The inputs input.xRel, input.yRel and input.release"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="PoleVelocity" description="How the pole starts moving">
       <Enumeration>
         <Item name="presimulated" value="1" description="Cubic velocity profile fitted to a pre-simulation with the pole density reduced by 1e-6"/>
-        <Item name="at_rest" value="2" description="Pole at rest; only the vaulter&apos;s mass has the take-off velocity"/>
+        <Item name="atRest" value="2" description="Pole at rest; only the vaulter&apos;s mass has the take-off velocity"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="Interpolation" description="How the reference COM tables f(phi), f(h_m,rel) are interpolated between keyframes">
       <Enumeration>
         <Item name="linear" value="1" description="Straight lines between keyframes, as in the paper (the relative velocity jumps at keyframes)"/>
-        <Item name="monotone_cubic" value="2" description="C1 monotone cubic (Fritsch-Carlson) through the same keyframes"/>
+        <Item name="monotoneCubic" value="2" description="C1 monotone cubic (Fritsch-Carlson) through the same keyframes"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -168,11 +168,11 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="input.x_rel" valueReference="200" description="Vaulter&apos;s mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
+    <ScalarVariable name="input.xRel" valueReference="200" description="Vaulter&apos;s mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
       <Real unit="m" start="-1.04111127707066"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="input.y_rel" valueReference="201" description="Vaulter&apos;s mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
+    <ScalarVariable name="input.yRel" valueReference="201" description="Vaulter&apos;s mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
       <Real unit="m" start="0.30961981216240925"/>
     </ScalarVariable>
     <!-- index 26 -->
@@ -228,11 +228,11 @@
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="vaulter.x_rel" valueReference="312" description="Enforced position of the mass along the tip-frame axis x2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="vaulter.xRel" valueReference="312" description="Enforced position of the mass along the tip-frame axis x2" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="vaulter.y_rel" valueReference="313" description="Enforced position of the mass along the tip-frame axis y2" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="vaulter.yRel" valueReference="313" description="Enforced position of the mass along the tip-frame axis y2" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 41 -->

@@ -40,8 +40,8 @@ ROLES: dict[str, list[str]] = {
     # calculated parameters
     "EI": ["pole.EI"],
     # inputs
-    "x_rel_in": ["input.x_rel"],
-    "y_rel_in": ["input.y_rel"],
+    "x_rel_in": ["input.xRel"],
+    "y_rel_in": ["input.yRel"],
     "release_in": ["input.release"],
     # outputs
     "mass_x": ["mass.x"],
@@ -50,8 +50,8 @@ ROLES: dict[str, list[str]] = {
     "mass_vy": ["mass.vy"],
     "tip_x": ["tip.x"],
     "tip_y": ["tip.y"],
-    "x_rel": ["vaulter.x_rel"],
-    "y_rel": ["vaulter.y_rel"],
+    "x_rel": ["vaulter.xRel"],
+    "y_rel": ["vaulter.yRel"],
     "h_max": ["vault.hMax", "h_max"],
     "x_at_h_max": ["vault.xAtHMax", "x_at_h_max"],
     "valid": ["vault.valid", "valid"],

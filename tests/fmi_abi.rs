@@ -781,8 +781,8 @@ fn value_errors_name_the_variable() {
     assert!(f.last().contains("pole.length (vr 1)") && f.last().contains("NaN"));
 
     let f = Fmu::new();
-    assert_eq!(f.set_real(vr("input.x_rel"), f64::INFINITY), Status::Error);
-    assert!(f.last().contains("input.x_rel"));
+    assert_eq!(f.set_real(vr("input.xRel"), f64::INFINITY), Status::Error);
+    assert!(f.last().contains("input.xRel"));
 
     let f = Fmu::new();
     assert_eq!(f.set_real(vr("pole.nElements"), 3.0), Status::Error);
@@ -967,8 +967,8 @@ fn derivatives() {
     for (vrs, order, needle) in [
         (vr("input.release"), 1, "not a continuous Real input"),
         (vr("mass.x"), 1, "not a continuous Real input"),
-        (vr("input.x_rel"), 2, "order 2"),
-        (vr("input.y_rel"), 0, "order 0"),
+        (vr("input.xRel"), 2, "order 2"),
+        (vr("input.yRel"), 0, "order 0"),
     ] {
         let f = Fmu::new();
         // SAFETY: arrays of one element.
@@ -978,7 +978,7 @@ fn derivatives() {
     }
     let f = Fmu::new();
     // SAFETY: arrays of one element.
-    let st = unsafe { fmi2SetRealInputDerivatives(f.c, &vr("input.x_rel"), 1, &1, &f64::NAN) };
+    let st = unsafe { fmi2SetRealInputDerivatives(f.c, &vr("input.xRel"), 1, &1, &f64::NAN) };
     assert_eq!(st, Status::Error);
 }
 
@@ -1097,7 +1097,7 @@ fn reset_gives_a_freshly_instantiated_instance() {
 
     let f = Fmu::new();
     assert_eq!(f.set_real(vr("vaulter.mass"), 70.0), Status::Ok);
-    assert_eq!(f.set_real(vr("input.x_rel"), 0.7), Status::Ok);
+    assert_eq!(f.set_real(vr("input.xRel"), 0.7), Status::Ok);
     f.init();
     run(&f, 0.0, 7);
     // SAFETY: live component.
@@ -1106,7 +1106,7 @@ fn reset_gives_a_freshly_instantiated_instance() {
     // Back to the start values: the input rests at the reference take-off posture.
     let x0 = polevault::vault::ReferenceVault::builtin().takeoff_com()[0];
     assert_eq!(
-        f.get_reals(&[vr("vaulter.mass"), vr("input.x_rel")]),
+        f.get_reals(&[vr("vaulter.mass"), vr("input.xRel")]),
         vec![80.0, x0]
     );
     assert_eq!(f.exit(), Status::Ok);
@@ -1319,11 +1319,11 @@ fn external_inputs_are_accepted() {
     assert_eq!(f.set_integer(vr("vaulter.motionSource"), 2), Status::Ok);
     f.init();
     // Close to the reference take-off position (−1.041, 0.310) m, which the vault starts from.
-    assert_eq!(f.set_real(vr("input.x_rel"), -1.03), Status::Ok);
-    assert_eq!(f.set_real(vr("input.y_rel"), 0.30), Status::Ok);
+    assert_eq!(f.set_real(vr("input.xRel"), -1.03), Status::Ok);
+    assert_eq!(f.set_real(vr("input.yRel"), 0.30), Status::Ok);
     // SAFETY: arrays of two elements.
     unsafe {
-        let vrs = [vr("input.x_rel"), vr("input.y_rel")];
+        let vrs = [vr("input.xRel"), vr("input.yRel")];
         assert_eq!(
             fmi2SetRealInputDerivatives(f.c, vrs.as_ptr(), 2, [1, 1].as_ptr(), [0.5, 0.2].as_ptr()),
             Status::Ok
@@ -1341,7 +1341,7 @@ fn external_inputs_are_accepted() {
     }
     assert_eq!(f.step(0.0, 0.01), Status::Ok, "{}", f.last());
     // The inputs move along their derivatives: u(t) = u(0) + u′·t.
-    let u = f.get_reals(&[vr("input.x_rel"), vr("input.y_rel")]);
+    let u = f.get_reals(&[vr("input.xRel"), vr("input.yRel")]);
     assert!(
         (u[0] - (-1.03 + 0.005)).abs() < 1e-12 && (u[1] - (0.30 + 0.002)).abs() < 1e-12,
         "{u:?}"
@@ -1354,13 +1354,13 @@ fn an_input_derivative_given_once_holds_over_several_steps() {
     let f = Fmu::new();
     assert_eq!(f.set_integer(vr("vaulter.motionSource"), 2), Status::Ok);
     f.init();
-    let x0 = f.get_reals(&[vr("input.x_rel")])[0];
+    let x0 = f.get_reals(&[vr("input.xRel")])[0];
     // SAFETY: arrays of one element.
     unsafe {
         assert_eq!(
             fmi2SetRealInputDerivatives(
                 f.c,
-                [vr("input.x_rel")].as_ptr(),
+                [vr("input.xRel")].as_ptr(),
                 1,
                 [1].as_ptr(),
                 [0.5].as_ptr()
@@ -1375,7 +1375,7 @@ fn an_input_derivative_given_once_holds_over_several_steps() {
             "{}",
             f.last()
         );
-        let x = f.get_reals(&[vr("vaulter.x_rel")])[0];
+        let x = f.get_reals(&[vr("vaulter.xRel")])[0];
         let expect = x0 + 0.5 * k as f64 * 0.01;
         assert!(
             (x - expect).abs() < 1e-6,
@@ -1435,16 +1435,16 @@ fn times_are_on_the_experiments_clock() {
 fn an_external_driver_sets_the_starting_posture() {
     let f = Fmu::new();
     assert_eq!(f.set_integer(vr("vaulter.motionSource"), 2), Status::Ok);
-    assert_eq!(f.set_real(vr("input.x_rel"), -0.9), Status::Ok);
-    assert_eq!(f.set_real(vr("input.y_rel"), 0.2), Status::Ok);
+    assert_eq!(f.set_real(vr("input.xRel"), -0.9), Status::Ok);
+    assert_eq!(f.set_real(vr("input.yRel"), 0.2), Status::Ok);
     f.init();
-    let rel = f.get_reals(&[vr("vaulter.x_rel"), vr("vaulter.y_rel")]);
+    let rel = f.get_reals(&[vr("vaulter.xRel"), vr("vaulter.yRel")]);
     assert!(
         (rel[0] + 0.9).abs() < 1e-12 && (rel[1] - 0.2).abs() < 1e-12,
         "{rel:?}"
     );
     assert_eq!(f.step(0.0, 0.01), Status::Ok, "{}", f.last());
-    let rel = f.get_reals(&[vr("vaulter.x_rel"), vr("vaulter.y_rel")]);
+    let rel = f.get_reals(&[vr("vaulter.xRel"), vr("vaulter.yRel")]);
     assert!(
         (rel[0] + 0.9).abs() < 1e-6 && (rel[1] - 0.2).abs() < 1e-6,
         "{rel:?}"

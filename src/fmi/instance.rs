@@ -820,7 +820,7 @@ impl Instance {
 
     // ---------------------------------------------------------------- derivatives
 
-    /// fmi2SetRealInputDerivatives: first derivatives of input.x_rel and input.y_rel, used for a linear input
+    /// fmi2SetRealInputDerivatives: first derivatives of input.xRel and input.yRel, used for a linear input
     /// inside the next communication steps (until set again).
     pub fn set_real_input_derivatives(
         &mut self,
@@ -842,7 +842,7 @@ impl Instance {
                         Binding::Input(slot @ (InputSlot::XRel | InputSlot::YRel)) => slot,
                         _ => {
                             return Err(Fail::error(format!(
-                            "{} is not a continuous Real input; only input.x_rel and input.y_rel \
+                            "{} is not a continuous Real input; only input.xRel and input.yRel \
                                  take derivatives",
                             var_label(v)
                         )))

@@ -218,10 +218,10 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
         .ok_or_else(|| format!("{m} is not a state an FMU state can be taken in"))?;
     let params = read_params(&mut r)?;
     let inputs = Inputs {
-        x_rel: r.f64("input.x_rel")?,
-        y_rel: r.f64("input.y_rel")?,
-        dx_rel: r.f64("der(input.x_rel)")?,
-        dy_rel: r.f64("der(input.y_rel)")?,
+        x_rel: r.f64("input.xRel")?,
+        y_rel: r.f64("input.yRel")?,
+        dx_rel: r.f64("der(input.xRel)")?,
+        dy_rel: r.f64("der(input.yRel)")?,
         t_set: r.f64("input time")?,
         release: r.bool("input.release")?,
     };

@@ -137,7 +137,7 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
             (
                 "external",
                 MotionSource::External as i32,
-                "The inputs input.x_rel, input.y_rel and input.release",
+                "The inputs input.xRel, input.yRel and input.release",
             ),
         ],
     ),
@@ -151,7 +151,7 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
                 "Cubic velocity profile fitted to a pre-simulation with the pole density reduced by 1e-6",
             ),
             (
-                "at_rest",
+                "atRest",
                 PoleVelocity::AtRest as i32,
                 "Pole at rest; only the vaulter's mass has the take-off velocity",
             ),
@@ -167,7 +167,7 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
                 "Straight lines between keyframes, as in the paper (the relative velocity jumps at keyframes)",
             ),
             (
-                "monotone_cubic",
+                "monotoneCubic",
                 Interpolation::MonotoneCubic as i32,
                 "C1 monotone cubic (Fritsch-Carlson) through the same keyframes",
             ),
@@ -640,7 +640,7 @@ pub static VARIABLES: &[Variable] = &[
     calculated!(102, "pole.bucklingLoad", buckling_load, "N", "Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole"),
     // ---- inputs ----
     Variable {
-        name: "input.x_rel",
+        name: "input.xRel",
         vr: 200,
         ty: VarType::Real,
         causality: Causality::Input,
@@ -654,7 +654,7 @@ pub static VARIABLES: &[Variable] = &[
         binding: Binding::Input(InputSlot::XRel),
     },
     Variable {
-        name: "input.y_rel",
+        name: "input.yRel",
         vr: 201,
         ty: VarType::Real,
         causality: Causality::Input,
@@ -694,8 +694,8 @@ pub static VARIABLES: &[Variable] = &[
     out!(309, "pole.chordLength", Real, Continuous, "m", None, chord_length, "Distance from the pole's box end to its tip"),
     out!(310, "pole.chordShortening", Real, Continuous, "1", None, chord_shortening, "Relative chord shortening 1 - chord / L"),
     out!(311, "vaulter.hRel", Real, Continuous, "1", None, h_rel, "Relative height h_m,rel = h_m / L of the vaulter's mass (Eq. 3)"),
-    out!(312, "vaulter.x_rel", Real, Continuous, "m", None, x_rel, "Enforced position of the mass along the tip-frame axis x2"),
-    out!(313, "vaulter.y_rel", Real, Continuous, "m", None, y_rel, "Enforced position of the mass along the tip-frame axis y2"),
+    out!(312, "vaulter.xRel", Real, Continuous, "m", None, x_rel, "Enforced position of the mass along the tip-frame axis x2"),
+    out!(313, "vaulter.yRel", Real, Continuous, "m", None, y_rel, "Enforced position of the mass along the tip-frame axis y2"),
     out!(314, "connector.fx", Real, Continuous, "N", None, connector_fx, "Horizontal force the connector exerts on the vaulter's mass"),
     out!(315, "connector.fy", Real, Continuous, "N", None, connector_fy, "Vertical force the connector exerts on the vaulter's mass"),
     out!(316, "connector.moment", Real, Continuous, "N.m", None, connector_moment, "Moment the connector exerts on the pole tip"),
@@ -929,7 +929,7 @@ mod tests {
         let mut p = VaultParams::default();
         assert_eq!(
             set(&mut p, 0).unwrap_err(),
-            "0 is not an item of Interpolation (1 = linear, 2 = monotone_cubic)"
+            "0 is not an item of Interpolation (1 = linear, 2 = monotoneCubic)"
         );
         assert_eq!(p, VaultParams::default());
     }
