@@ -12,6 +12,7 @@ pub mod error;
 pub mod linsolve;
 pub mod model;
 pub mod section;
+pub mod solid;
 pub mod statics;
 pub mod system;
 
@@ -22,5 +23,6 @@ pub use error::SolverError;
 pub use linsolve::{LinsolveError, SparseLdlt};
 pub use model::{Model, PointMass};
 pub use section::TubeSection;
+pub use solid::{NeoHooke, RefFix, SolidModel, SolidStatics, TubeMesh, TubeMeshParams};
 pub use statics::{StaticResult, Statics};
 pub use system::{AssemblyInfo, System};

@@ -1,0 +1,170 @@
+//! Structured hexahedral mesh of the hollow pole (Fig. 5): length L along global x, outer radius R, wall t,
+//! `n_circ` elements around the circumference, `n_wall` through the wall, `n_axial` along the axis.
+//! The section lies in the y–z plane; the vault plane is x–y (bending about z).
+//!
+//! * **Half model** (`half = true`, the default): the tube is cut by its symmetry plane z = 0, which is the
+//!   vault plane; only z ≥ 0 is meshed (n_circ/2 elements around), the nodes on z = 0 get u_z = 0, and the
+//!   assembly multiplies every element contribution by 2. This is exact for motion in the plane of the vault
+//!   and halves the unknowns per cross-section, which cuts the factorisation (∝ unknowns per section³) by ≈ 6×.
+//! * **Exact section** (`exact_section = true`, the default): the straight-sided elements make the section a
+//!   ring of two regular n_circ-gons. Their circumradii ρ_o, ρ_i are chosen so that the polygonal ring has
+//!   exactly the area A = π(R² − r²) and second moment I = π/4 (R⁴ − r⁴) of the circular tube (regular polygon
+//!   of circumradius ρ: area n/2 ρ² sin φ, I = n ρ⁴ sin φ (2 + cos φ)/24, φ = 2π/n, isotropic). Mass and
+//!   bending stiffness then do not carry the O((π/n)²) faceting error; without it n_circ = 16 loses ≈ 1.3 % of I.
+//!
+//! Node numbering: `node(ia, ic, iw) = (ia · n_cn + ic) · (n_wall + 1) + iw`, cross-section by cross-section.
+//! Element local axes: ξ₁ radial (iw), ξ₂ circumferential (ic, angle φ from +y towards +z), ξ₃ axial (ia).
+
+use std::f64::consts::PI;
+
+/// Mesh parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TubeMeshParams {
+    /// Length L (m).
+    pub length: f64,
+    /// Outer radius R (m).
+    pub r_out: f64,
+    /// Wall thickness t (m).
+    pub wall: f64,
+    /// Elements around the full circumference (even when `half`).
+    pub n_circ: usize,
+    /// Elements through the wall.
+    pub n_wall: usize,
+    /// Elements along the axis.
+    pub n_axial: usize,
+    /// Half model with the symmetry plane z = 0.
+    pub half: bool,
+    /// Polygon radii with the exact area and second moment of the circular tube.
+    pub exact_section: bool,
+}
+
+impl TubeMeshParams {
+    /// The paper's pole (Table 2) at the default mesh (chosen in `tests/solid_tube.rs`).
+    pub fn paper() -> Self {
+        TubeMeshParams {
+            length: 4.2,
+            r_out: 0.021,
+            wall: 0.0025,
+            n_circ: 16,
+            n_wall: 1,
+            n_axial: 60,
+            half: true,
+            exact_section: true,
+        }
+    }
+}
+
+/// The mesh.
+#[derive(Clone, Debug)]
+pub struct TubeMesh {
+    pub params: TubeMeshParams,
+    /// Reference coordinates (m).
+    pub nodes: Vec<[f64; 3]>,
+    /// Hexahedra (node order of [`super::hex8`]).
+    pub elems: Vec<[usize; 8]>,
+    /// Nodes per cross-section.
+    pub per_section: usize,
+    /// Nodes around the circumference per ring (n_circ, or n_circ/2 + 1 in the half model).
+    pub n_cn: usize,
+    /// Nodes on the symmetry plane z = 0 (half model only).
+    pub sym_nodes: Vec<usize>,
+    /// Radii of the outer and inner polygon vertices.
+    pub rho: [f64; 2],
+}
+
+impl TubeMesh {
+    /// Build the mesh. Panics on invalid parameters (n_circ < 4 or odd with `half`, zero counts, t ≥ R).
+    pub fn new(p: TubeMeshParams) -> Self {
+        assert!(p.n_circ >= 4 && p.n_wall >= 1 && p.n_axial >= 1, "mesh counts");
+        assert!(!p.half || p.n_circ % 2 == 0, "half model needs an even n_circ");
+        assert!(p.wall > 0.0 && p.wall < p.r_out && p.length > 0.0, "tube geometry");
+        let r_in = p.r_out - p.wall;
+        let rho = if p.exact_section {
+            let phi = 2.0 * PI / p.n_circ as f64;
+            let an = 0.5 * p.n_circ as f64 * phi.sin();
+            let cn = p.n_circ as f64 * phi.sin() * (2.0 + phi.cos()) / 24.0;
+            let area = PI * (p.r_out.powi(2) - r_in.powi(2));
+            let inertia = PI / 4.0 * (p.r_out.powi(4) - r_in.powi(4));
+            let dif = area / an; // ρo² − ρi²
+            let sum = inertia / cn / dif; // ρo² + ρi²
+            [(0.5 * (sum + dif)).sqrt(), (0.5 * (sum - dif)).sqrt()]
+        } else {
+            [p.r_out, r_in]
+        };
+        let n_cn = if p.half { p.n_circ / 2 + 1 } else { p.n_circ };
+        let nw = p.n_wall + 1;
+        let per_section = n_cn * nw;
+        let mut nodes = Vec::with_capacity(per_section * (p.n_axial + 1));
+        let mut sym_nodes = Vec::new();
+        for ia in 0..=p.n_axial {
+            let x = p.length * ia as f64 / p.n_axial as f64;
+            for ic in 0..n_cn {
+                let phi = 2.0 * PI * ic as f64 / p.n_circ as f64;
+                for iw in 0..nw {
+                    let r = rho[1] + (rho[0] - rho[1]) * iw as f64 / p.n_wall as f64;
+                    if p.half && (ic == 0 || ic == n_cn - 1) {
+                        sym_nodes.push(nodes.len());
+                        // exactly on the plane
+                        nodes.push([x, r * phi.cos(), 0.0]);
+                    } else {
+                        nodes.push([x, r * phi.cos(), r * phi.sin()]);
+                    }
+                }
+            }
+        }
+        let node = |ia: usize, ic: usize, iw: usize| (ia * n_cn + ic % n_cn) * nw + iw;
+        let n_ce = if p.half { p.n_circ / 2 } else { p.n_circ };
+        let mut elems = Vec::with_capacity(n_ce * p.n_wall * p.n_axial);
+        for ia in 0..p.n_axial {
+            for ic in 0..n_ce {
+                for iw in 0..p.n_wall {
+                    elems.push([
+                        node(ia, ic, iw),
+                        node(ia, ic, iw + 1),
+                        node(ia, ic + 1, iw + 1),
+                        node(ia, ic + 1, iw),
+                        node(ia + 1, ic, iw),
+                        node(ia + 1, ic, iw + 1),
+                        node(ia + 1, ic + 1, iw + 1),
+                        node(ia + 1, ic + 1, iw),
+                    ]);
+                }
+            }
+        }
+        TubeMesh {
+            params: p,
+            nodes,
+            elems,
+            per_section,
+            n_cn,
+            sym_nodes,
+            rho,
+        }
+    }
+
+    /// Nodes of cross-section `ia` (0 = base face, n_axial = top face).
+    pub fn section_nodes(&self, ia: usize) -> std::ops::Range<usize> {
+        ia * self.per_section..(ia + 1) * self.per_section
+    }
+
+    /// Weight of each node of a cross-section for spreading a section force (sums to 1): the share of the
+    /// ring's circumference and wall each node stands for (trapezoidal rule in both directions).
+    pub fn section_weights(&self) -> Vec<f64> {
+        let p = &self.params;
+        let nw = p.n_wall + 1;
+        let mut w = vec![0.0; self.per_section];
+        let mut total = 0.0;
+        for ic in 0..self.n_cn {
+            let wc = if p.half && (ic == 0 || ic == self.n_cn - 1) { 0.5 } else { 1.0 };
+            for iw in 0..nw {
+                let ww = if iw == 0 || iw == p.n_wall { 0.5 } else { 1.0 };
+                w[ic * nw + iw] = wc * ww;
+                total += wc * ww;
+            }
+        }
+        for v in w.iter_mut() {
+            *v /= total;
+        }
+        w
+    }
+}
