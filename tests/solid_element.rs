@@ -44,6 +44,17 @@ fn distorted(rng: &mut Rng, abc: [f64; 3], dist: f64) -> [[f64; 3]; 8] {
     xx
 }
 
+/// Displacements x − X.
+fn disp(x: &[[f64; 3]; 8], xx: &[[f64; 3]; 8]) -> [[f64; 3]; 8] {
+    let mut u = [[0.0; 3]; 8];
+    for a in 0..8 {
+        for i in 0..3 {
+            u[a][i] = x[a][i] - xx[a][i];
+        }
+    }
+    u
+}
+
 fn rot(ax: [f64; 3], ang: f64) -> [[f64; 3]; 3] {
     let n = (ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]).sqrt();
     let k = [ax[0] / n, ax[1] / n, ax[2] / n];
@@ -67,7 +78,9 @@ fn rot(ax: [f64; 3], ang: f64) -> [[f64; 3]; 3] {
 fn deformed(rng: &mut Rng, xx: &[[f64; 3]; 8], eps: f64, r: [[f64; 3]; 3]) -> [[f64; 3]; 8] {
     let mut x = [[0.0; 3]; 8];
     for a in 0..8 {
-        let y: Vec<f64> = (0..3).map(|i| xx[a][i] * (1.0 + eps * rng.f()) + eps * 0.01 * rng.f()).collect();
+        let y: Vec<f64> = (0..3)
+            .map(|i| xx[a][i] * (1.0 + eps * rng.f()) + eps * 0.01 * rng.f())
+            .collect();
         for i in 0..3 {
             x[a][i] = 0.3 + (0..3).map(|j| r[i][j] * y[j]).sum::<f64>();
         }
@@ -82,11 +95,18 @@ fn tangent_matches_finite_differences() {
     let mut worst: f64 = 0.0;
     let mut worst_f: f64 = 0.0;
     for case in 0..6 {
-        let abc = [[0.0025, 0.008, 0.07], [0.01, 0.01, 0.01], [0.003, 0.02, 0.01]][case % 3];
+        let abc = [
+            [0.0025, 0.008, 0.07],
+            [0.01, 0.01, 0.01],
+            [0.003, 0.02, 0.01],
+        ][case % 3];
         let xx = distorted(&mut rng, abc, 0.08);
         let el = Hex8::new([0; 8], &xx, &m).unwrap();
         let eps = [0.01, 0.05][case / 3];
-        let x = deformed(&mut rng, &xx, eps, rot([1.0, 2.0, -0.5], 0.3 + case as f64));
+        let x = disp(
+            &deformed(&mut rng, &xx, eps, rot([1.0, 2.0, -0.5], 0.3 + case as f64)),
+            &xx,
+        );
         let mut ev = Hex8Eval::default();
         el.eval(&x, &m, true, &mut ev).unwrap();
         let kmax = ev.kk.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
@@ -145,16 +165,19 @@ fn rigid_motion_is_stress_free_and_objective() {
             x[a][i] = 1.0 + (0..3).map(|j| r[i][j] * xx[a][j]).sum::<f64>();
         }
     }
-    el.eval(&x, &m, false, &mut ev).unwrap();
+    el.eval(&disp(&x, &xx), &m, false, &mut ev).unwrap();
     let fmax = ev.ff.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
     assert!(fmax < 1e-3, "rigid rotation force {fmax}");
     // round-off of μ/2 (J^(-2/3) I₁ − 3) at E = 37.5 GPa: ~μ·1e-16·V
-    println!("rigid rotation: max |f| = {fmax:.1e} N, W = {:.1e} J, W_hg = {:.1e} J", ev.w_strain, ev.w_hg);
+    println!(
+        "rigid rotation: max |f| = {fmax:.1e} N, W = {:.1e} J, W_hg = {:.1e} J",
+        ev.w_strain, ev.w_hg
+    );
     assert!(ev.w_strain.abs() < 1e-9 && ev.w_hg.abs() < 1e-12);
     // deformed state, then the same state rotated: same energies, rotated forces
     let x1 = deformed(&mut rng, &xx, 0.02, rot([1.0, 0.0, 0.0], 0.0));
     let mut e1 = Hex8Eval::default();
-    el.eval(&x1, &m, false, &mut e1).unwrap();
+    el.eval(&disp(&x1, &xx), &m, false, &mut e1).unwrap();
     let mut x2 = [[0.0; 3]; 8];
     for a in 0..8 {
         for i in 0..3 {
@@ -162,7 +185,7 @@ fn rigid_motion_is_stress_free_and_objective() {
         }
     }
     let mut e2 = Hex8Eval::default();
-    el.eval(&x2, &m, false, &mut e2).unwrap();
+    el.eval(&disp(&x2, &xx), &m, false, &mut e2).unwrap();
     assert!((e1.w_strain - e2.w_strain).abs() <= 1e-10 * e1.w_strain);
     assert!((e1.w_hg - e2.w_hg).abs() <= 1e-10 * e1.w_hg.max(1e-300));
     let fmax = e1.ff.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
@@ -189,7 +212,8 @@ fn patch_test_distorted_mesh() {
         for j in 0..n {
             for i in 0..n {
                 let mut p = [i as f64 * h[0], j as f64 * h[1], k as f64 * h[2]];
-                let interior = (1..n - 1).contains(&i) && (1..n - 1).contains(&j) && (1..n - 1).contains(&k);
+                let interior =
+                    (1..n - 1).contains(&i) && (1..n - 1).contains(&j) && (1..n - 1).contains(&k);
                 if interior {
                     for d in 0..3 {
                         p[d] += 0.25 * h[d] * rng.f();
@@ -248,7 +272,9 @@ fn patch_test_distorted_mesh() {
     for el in &elems {
         let mut ex = [[0.0; 3]; 8];
         for a in 0..8 {
-            ex[a] = x[el.nodes[a]];
+            for i in 0..3 {
+                ex[a][i] = x[el.nodes[a]][i] - xx[el.nodes[a]][i];
+            }
         }
         el.eval(&ex, &m, false, &mut ev).unwrap();
         for a in 0..8 {
@@ -280,7 +306,10 @@ fn patch_test_distorted_mesh() {
     }
     let psi = m.response(&cc).unwrap().psi;
     println!("patch test: interior force / max element force = {worst:.2e}, W = {w:.6e} vs V Ψ(A) = {:.6e}, W_hg = {whg:.1e}", vol * psi);
-    assert!(worst < 1e-10, "interior nodes not in equilibrium: {worst:e}");
+    assert!(
+        worst < 1e-10,
+        "interior nodes not in equilibrium: {worst:e}"
+    );
     assert!((w - vol * psi).abs() < 1e-10 * w);
     assert!(whg < 1e-20 * w.max(1.0));
     assert!((vol - 27.0 * h[0] * h[1] * h[2]).abs() < 1e-12 * vol);

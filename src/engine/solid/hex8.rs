@@ -19,7 +19,8 @@
 //!   rectangular element with the parasitic shear dropped (the incompatible-mode value, cf. Belytschko &
 //!   Bindeman 1993, "Assumed strain stabilization of the eight node hexahedral element", CMAME 105):
 //!   for the bilinear mode ξ_jξ_k, `k_iα = E V/(3a_i²)` if i ∈ {j, k} (in-element bending),
-//!   `k_iα = G V/3 (1/a_j² + 1/a_k²)` otherwise (twist); for ξ₁ξ₂ξ₃, `k_i = V/9 (E/a_i² + G/a_j² + G/a_k²)`.
+//!   `k_iα = G V/3 (1/a_j² + 1/a_k²)` otherwise (twist); for ξ₁ξ₂ξ₃, `k_i = E V/(9 a_i²)` (its shears are
+//!   parasitic as well and are dropped).
 //!   So an element in bending has exactly the beam energy E∫ε² — no shear locking, no volumetric locking,
 //!   no zero-energy mode, and no tuning coefficient. The tube's wall bending (ovalisation) with one element
 //!   through the wall is carried with its physical stiffness too.
@@ -36,13 +37,15 @@
 //! interpolated axial displacement leaves a parasitic shear γ = κ(z_mid − z) in each element, whose energy
 //! relative to the bending energy is ≈ G c²/(6 E R²) for an axial element length c — 40 % too stiff at
 //! c = 50 mm, still 1.6 % at c = 10 mm (420 elements along the pole). EAS / incompatible modes
-//! (Simo & Rifai 1990; Simo & Armero 1992) remove that but cost 8 Gauss points plus a condensed 9×9 (or more)
-//! block and an element history per Newton iteration (≈ 10× the work of one point). A 20-node hex is
-//! accurate but triples the unknowns per layer, and the factorisation of this quasi-one-dimensional mesh
-//! grows with the cube of the unknowns per cross-section. The one-point element with physical hourglass
-//! stiffness costs one constitutive evaluation per element and reproduces pure bending exactly; the
-//! artificial (hourglass) energy is the physical energy of the strain gradient inside each element,
-//! ≈ (2π/n_circ)²/12 of the bending energy (0.3 % at 32 elements around), reported next to the strain energy.
+//! (Simo & Rifai 1990, "A class of mixed assumed strain methods and the method of incompatible modes";
+//! Simo & Armero 1992) remove that but cost 8 Gauss points plus a condensed 9×9 (or larger) block and an
+//! element history per Newton iteration (≈ 10× the work of one point). A 20-node hex is accurate but
+//! triples the unknowns per cross-section, and the factorisation of this quasi-one-dimensional mesh grows
+//! with the cube of the unknowns per section. The one-point element with physical hourglass stiffness costs
+//! one constitutive evaluation per element and reproduces pure bending exactly. Measured at the default mesh
+//! (24 × 1 × 60, half model, 4369 unknowns): cantilever tip −0.15 % from Euler–Bernoulli + Timoshenko, flex
+//! test −0.11 % from the beam's, hourglass energy 0.80 % of the strain energy (it is the energy of the strain
+//! gradient inside each element, ≈ (2π/n_circ)²/12 + t²/(12 R²)), ≈ 10 ms per Newton iteration.
 //!
 //! Element dofs (24): `[x₀, y₀, z₀, x₁, …, z₇]`, current positions of the 8 nodes in the node order
 //! (ξ signs) `0 (−−−), 1 (+−−), 2 (++−), 3 (−+−), 4 (−−+), 5 (+−+), 6 (+++), 7 (−++)`.
@@ -225,11 +228,10 @@ impl Hex8 {
                         gm * vol / 3.0 * (1.0 / (half[j] * half[j]) + 1.0 / (half[k] * half[k]))
                     }
                 } else {
-                    let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-                    vol / 9.0
-                        * (e / (half[i] * half[i])
-                            + gm / (half[j] * half[j])
-                            + gm / (half[k] * half[k]))
+                    // normal-strain part only: the shears γ_ij ∝ ξ_iξ_k of this mode are the parasitic
+                    // ones of an element in bending whose curvature varies along it (measured: keeping
+                    // them stiffens the default-mesh cantilever by 0.6 %)
+                    e * vol / (9.0 * half[i] * half[i])
                 };
                 for r in 0..3 {
                     for c in 0..3 {
@@ -275,8 +277,9 @@ impl Hex8 {
         m
     }
 
-    /// Internal force, tangent and energies at current nodal positions `x` (8×3). `out` is overwritten.
-    /// With `tangent = false` only the force and energies are computed.
+    /// Internal force, tangent and energies at nodal **displacements** `x` (8×3, current minus reference
+    /// position: F = I + Σ u_a ⊗ ḡ_a and q_α = Σ γ_αa u_a lose no digits to the pole's 4 m coordinates).
+    /// `out` is overwritten. With `tangent = false` only the force and energies are computed.
     pub fn eval(
         &self,
         x: &[[f64; 3]; 8],
@@ -286,8 +289,8 @@ impl Hex8 {
     ) -> Result<(), Hex8Error> {
         let gg = &self.gg;
         let v = self.vol;
-        // F = Σ x_a ⊗ ḡ_a
-        let mut ff = [[0.0; 3]; 3];
+        // F = I + Σ u_a ⊗ ḡ_a
+        let mut ff = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         for a in 0..8 {
             for i in 0..3 {
                 for k in 0..3 {

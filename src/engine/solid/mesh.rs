@@ -36,6 +36,10 @@ pub struct TubeMeshParams {
     pub half: bool,
     /// Polygon radii with the exact area and second moment of the circular tube.
     pub exact_section: bool,
+    /// Axial grading c ∈ [0, 1): section k at x = L (s − c sin(2πs)/(2π)), s = k/n_axial, i.e. elements
+    /// (1 − c)× the mean length at both ends and (1 + c)× at mid-span, to resolve the boundary layer of the
+    /// rigid end ties (they block the Poisson contraction of the end face over a length ≈ R).
+    pub grading: f64,
 }
 
 impl TubeMeshParams {
@@ -45,11 +49,12 @@ impl TubeMeshParams {
             length: 4.2,
             r_out: 0.021,
             wall: 0.0025,
-            n_circ: 16,
+            n_circ: 24,
             n_wall: 1,
             n_axial: 60,
             half: true,
             exact_section: true,
+            grading: 0.8,
         }
     }
 }
@@ -75,9 +80,19 @@ pub struct TubeMesh {
 impl TubeMesh {
     /// Build the mesh. Panics on invalid parameters (n_circ < 4 or odd with `half`, zero counts, t ≥ R).
     pub fn new(p: TubeMeshParams) -> Self {
-        assert!(p.n_circ >= 4 && p.n_wall >= 1 && p.n_axial >= 1, "mesh counts");
-        assert!(!p.half || p.n_circ % 2 == 0, "half model needs an even n_circ");
-        assert!(p.wall > 0.0 && p.wall < p.r_out && p.length > 0.0, "tube geometry");
+        assert!(
+            p.n_circ >= 4 && p.n_wall >= 1 && p.n_axial >= 1,
+            "mesh counts"
+        );
+        assert!(
+            !p.half || p.n_circ % 2 == 0,
+            "half model needs an even n_circ"
+        );
+        assert!(
+            p.wall > 0.0 && p.wall < p.r_out && p.length > 0.0,
+            "tube geometry"
+        );
+        assert!((0.0..1.0).contains(&p.grading), "grading in [0, 1)");
         let r_in = p.r_out - p.wall;
         let rho = if p.exact_section {
             let phi = 2.0 * PI / p.n_circ as f64;
@@ -97,7 +112,8 @@ impl TubeMesh {
         let mut nodes = Vec::with_capacity(per_section * (p.n_axial + 1));
         let mut sym_nodes = Vec::new();
         for ia in 0..=p.n_axial {
-            let x = p.length * ia as f64 / p.n_axial as f64;
+            let sa = ia as f64 / p.n_axial as f64;
+            let x = p.length * (sa - p.grading * (2.0 * PI * sa).sin() / (2.0 * PI));
             for ic in 0..n_cn {
                 let phi = 2.0 * PI * ic as f64 / p.n_circ as f64;
                 for iw in 0..nw {
@@ -155,7 +171,11 @@ impl TubeMesh {
         let mut w = vec![0.0; self.per_section];
         let mut total = 0.0;
         for ic in 0..self.n_cn {
-            let wc = if p.half && (ic == 0 || ic == self.n_cn - 1) { 0.5 } else { 1.0 };
+            let wc = if p.half && (ic == 0 || ic == self.n_cn - 1) {
+                0.5
+            } else {
+                1.0
+            };
             for iw in 0..nw {
                 let ww = if iw == 0 || iw == p.n_wall { 0.5 } else { 1.0 };
                 w[ic * nw + iw] = wc * ww;

@@ -30,10 +30,26 @@ pub struct RefFix {
 }
 
 impl RefFix {
-    pub const FREE: RefFix = RefFix { ux: false, uy: false, th: false };
-    pub const PIN: RefFix = RefFix { ux: true, uy: true, th: false };
-    pub const CLAMP: RefFix = RefFix { ux: true, uy: true, th: true };
-    pub const ROLLER_Y: RefFix = RefFix { ux: false, uy: true, th: false };
+    pub const FREE: RefFix = RefFix {
+        ux: false,
+        uy: false,
+        th: false,
+    };
+    pub const PIN: RefFix = RefFix {
+        ux: true,
+        uy: true,
+        th: false,
+    };
+    pub const CLAMP: RefFix = RefFix {
+        ux: true,
+        uy: true,
+        th: true,
+    };
+    pub const ROLLER_Y: RefFix = RefFix {
+        ux: false,
+        uy: true,
+        th: false,
+    };
 }
 
 /// What a mesh node is.
@@ -226,6 +242,33 @@ impl SolidModel {
         ([x0[0] + g(0), x0[1] + g(1)], g(2))
     }
 
+    /// Displacement of mesh node `a` (for a tied node `u_r + (R(θ) − I) d0`, with R − I formed without
+    /// cancellation).
+    #[inline]
+    pub fn displacement(&self, u: &[f64], a: usize) -> [f64; 3] {
+        match self.kinds[a] {
+            NodeKind::Free(d) => {
+                let mut p = [0.0; 3];
+                for k in 0..3 {
+                    if d[k] != NONE {
+                        p[k] = u[d[k] as usize];
+                    }
+                }
+                p
+            }
+            NodeKind::Tied(t) => {
+                let (xr, th) = self.ref_state(u, t.r);
+                let x0 = self.refs[t.r].0;
+                let (s, cm1) = (th.sin(), -2.0 * (0.5 * th).sin().powi(2));
+                [
+                    xr[0] - x0[0] + cm1 * t.d0[0] - s * t.d0[1],
+                    xr[1] - x0[1] + s * t.d0[0] + cm1 * t.d0[1],
+                    0.0,
+                ]
+            }
+        }
+    }
+
     /// Current position of mesh node `a`.
     #[inline]
     pub fn position(&self, u: &[f64], a: usize) -> [f64; 3] {
@@ -275,7 +318,7 @@ impl SolidModel {
         for e in range {
             let el = &self.elems[e];
             for a in 0..8 {
-                x[a] = self.position(u, el.nodes[a]);
+                x[a] = self.displacement(u, el.nodes[a]);
             }
             let ev = &mut *buf.ev;
             el.eval(&x, &self.mat, tangent, ev)?;
@@ -284,8 +327,8 @@ impl SolidModel {
             // transform tied nodes: rows/columns 3a..3a+3 by T_a, plus the θθ term
             for a in 0..8 {
                 if let NodeKind::Tied(t) = self.kinds[el.nodes[a]] {
-                    let (xr, _) = self.ref_state(u, t.r);
-                    let (tt, d2) = Tie::jacobian(x[a], xr);
+                    let (_, th) = self.ref_state(u, t.r);
+                    let (tt, d2) = t.jacobian(th);
                     let fa = [ev.ff[3 * a], ev.ff[3 * a + 1], ev.ff[3 * a + 2]];
                     for k in 0..3 {
                         ev.ff[3 * a + k] = (0..3).map(|i| tt[i][k] * fa[i]).sum();
@@ -293,18 +336,27 @@ impl SolidModel {
                     if tangent {
                         let kk = &mut ev.kk;
                         for c in 0..24 {
-                            let col = [kk[(3 * a) * 24 + c], kk[(3 * a + 1) * 24 + c], kk[(3 * a + 2) * 24 + c]];
+                            let col = [
+                                kk[(3 * a) * 24 + c],
+                                kk[(3 * a + 1) * 24 + c],
+                                kk[(3 * a + 2) * 24 + c],
+                            ];
                             for k in 0..3 {
                                 kk[(3 * a + k) * 24 + c] = (0..3).map(|i| tt[i][k] * col[i]).sum();
                             }
                         }
                         for r in 0..24 {
-                            let row = [kk[r * 24 + 3 * a], kk[r * 24 + 3 * a + 1], kk[r * 24 + 3 * a + 2]];
+                            let row = [
+                                kk[r * 24 + 3 * a],
+                                kk[r * 24 + 3 * a + 1],
+                                kk[r * 24 + 3 * a + 2],
+                            ];
                             for k in 0..3 {
                                 kk[r * 24 + 3 * a + k] = (0..3).map(|i| tt[i][k] * row[i]).sum();
                             }
                         }
-                        kk[(3 * a + 2) * 24 + 3 * a + 2] += fa[0] * d2[0] + fa[1] * d2[1] + fa[2] * d2[2];
+                        kk[(3 * a + 2) * 24 + 3 * a + 2] +=
+                            fa[0] * d2[0] + fa[1] * d2[1] + fa[2] * d2[2];
                     }
                 }
             }
@@ -380,6 +432,11 @@ impl SolidModel {
 
     /// Total mass of the (full) tube.
     pub fn mass(&self) -> f64 {
-        self.scale * self.elems.iter().map(|e| e.mm.iter().flatten().sum::<f64>()).sum::<f64>()
+        self.scale
+            * self
+                .elems
+                .iter()
+                .map(|e| e.mm.iter().flatten().sum::<f64>())
+                .sum::<f64>()
     }
 }

@@ -83,7 +83,13 @@ impl SolidLlt {
     /// Numeric factorisation of the matrix with the given upper-triangle values.
     pub fn factorize(&mut self, values: &[f64]) -> Result<(), SparseError> {
         self.factored = false;
-        let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx);
+        let sym = SymbolicSparseColMatRef::new_checked(
+            self.n,
+            self.n,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
         let a = SparseColMatRef::new(sym, values);
         let stack = MemStack::new(&mut self.stack);
         self.symbolic

@@ -43,8 +43,11 @@ pub struct SolidStatics {
     pub ff_int: Vec<f64>,
     pub rr: Vec<f64>,
     pub bufs: Vec<AssemblyBuffers>,
-    /// Relative residual tolerance ‖r‖ / ‖λ f_ext‖.
+    /// Relative residual tolerance ‖r‖ / ‖f_ext‖.
     pub tol: f64,
+    /// Increment tolerance ‖Δu‖∞ (m or rad): converged when the Newton correction is below it, which is
+    /// where the residual stalls at round-off (≈ 1e-7 N at E = 37.5 GPa, mm elements).
+    pub du_tol: f64,
     pub max_iter: usize,
 }
 
@@ -58,7 +61,8 @@ impl SolidStatics {
             ff_int: vec![0.0; m.n_dof],
             rr: vec![0.0; m.n_dof],
             bufs: (0..threads.clamp(1, 2)).map(|_| m.buffers()).collect(),
-            tol: 1e-10,
+            tol: 1e-9,
+            du_tol: 1e-10,
             max_iter: 30,
         })
     }
@@ -95,10 +99,24 @@ impl SolidStatics {
             let (rn, en) = self.iteration(m, u, f_ext)?;
             last = rn / fnorm;
             if last < self.tol {
-                return Ok(SolidStaticStats { iterations: it, residual: last, energies: en });
+                return Ok(SolidStaticStats {
+                    iterations: it,
+                    residual: last,
+                    energies: en,
+                });
             }
+            let mut dmax: f64 = 0.0;
             for (ui, du) in u.iter_mut().zip(&self.rr) {
                 *ui += du;
+                dmax = dmax.max(du.abs());
+            }
+            if dmax < self.du_tol && it > 0 {
+                let en = m.assemble(u, &mut self.ff_int, None, &mut self.bufs)?;
+                return Ok(SolidStaticStats {
+                    iterations: it + 1,
+                    residual: last,
+                    energies: en,
+                });
             }
         }
         Err(SolidSolveError::NoConvergence(last))

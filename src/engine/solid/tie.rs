@@ -43,10 +43,14 @@ impl Tie {
         ]
     }
 
-    /// `T` (3×3, row = x-component, column = reference unknown) and ∂²x/∂θ² at the current position `x`.
+    /// `T` (3×3, row = x-component, column = reference unknown) and ∂²x/∂θ² at rotation `th`.
     #[inline]
-    pub fn jacobian(x: [f64; 3], xr: [f64; 2]) -> ([[f64; 3]; 3], [f64; 3]) {
-        let d = [x[0] - xr[0], x[1] - xr[1]];
+    pub fn jacobian(&self, th: f64) -> ([[f64; 3]; 3], [f64; 3]) {
+        let (s, c) = th.sin_cos();
+        let d = [
+            c * self.d0[0] - s * self.d0[1],
+            s * self.d0[0] + c * self.d0[1],
+        ];
         (
             [[1.0, 0.0, -d[1]], [0.0, 1.0, d[0]], [0.0, 0.0, 0.0]],
             [-d[0], -d[1], 0.0],

@@ -1,0 +1,178 @@
+//! The continuum tube against beam theory: cantilever (Euler–Bernoulli + Timoshenko shear), mesh
+//! convergence (the table that fixed the defaults of `TubeMeshParams::paper`), and the paper's flex test
+//! against the beam model's flex number.
+//!
+//! `cargo test --release --test solid_tube -- --nocapture --test-threads 1`
+
+use std::time::Instant;
+
+use polevault::engine::solid::{
+    NeoHooke, RefFix, SolidModel, SolidStatics, TubeMesh, TubeMeshParams,
+};
+use polevault::engine::TubeSection;
+use polevault::vault::VaultParams;
+
+const E: f64 = 37.5e9;
+const NU: f64 = 0.285;
+const RHO: f64 = 1887.5;
+
+fn section() -> TubeSection {
+    TubeSection {
+        r_out: 0.021,
+        wall: 0.0025,
+        e: E,
+        nu: NU,
+        rho: RHO,
+    }
+}
+
+fn mesh(n_circ: usize, n_wall: usize, n_axial: usize, exact: bool) -> TubeMeshParams {
+    TubeMeshParams {
+        n_circ,
+        n_wall,
+        n_axial,
+        exact_section: exact,
+        ..TubeMeshParams::paper()
+    }
+}
+
+struct Cantilever {
+    tip: f64,
+    rel_err: f64,
+    hg_ratio: f64,
+    n_dof: usize,
+    ms_per_iter: f64,
+}
+
+/// Base reference node clamped, tip reference node loaded with P in −y; linear range (tip ≈ L/1000).
+fn cantilever(p: TubeMeshParams) -> Cantilever {
+    let s = section();
+    let mat = NeoHooke::from_e_nu(E, NU, RHO);
+    let m = SolidModel::new(TubeMesh::new(p), mat, [RefFix::CLAMP, RefFix::FREE]).unwrap();
+    let l = p.length;
+    let pload = 3.0 * s.ei() / l.powi(3) * (l / 1000.0);
+    let mut f = vec![0.0; m.n_dof];
+    f[m.ref_dof(1, 1).unwrap()] = -pload;
+    let mut st = SolidStatics::new(&m, 1).unwrap();
+    let mut u = vec![0.0; m.n_dof];
+    let t0 = Instant::now();
+    let stats = st.solve(&m, &mut u, &f).unwrap();
+    let ms_per_iter = t0.elapsed().as_secs_f64() * 1e3 / (stats.iterations + 1) as f64;
+    let tip = -u[m.ref_dof(1, 1).unwrap()];
+    let exact = pload * l.powi(3) / (3.0 * s.ei()) + pload * l / s.gas();
+    Cantilever {
+        tip,
+        rel_err: tip / exact - 1.0,
+        hg_ratio: stats.energies.hourglass / stats.energies.strain,
+        n_dof: m.n_dof,
+        ms_per_iter,
+    }
+}
+
+#[test]
+fn cantilever_default_mesh_matches_beam_theory() {
+    let c = cantilever(TubeMeshParams::paper());
+    println!(
+        "default mesh: tip {:.6} mm, error vs EB+Timoshenko {:+.3} %, W_hg/W_strain {:.3} %, {} dofs, {:.1} ms/iteration",
+        c.tip * 1e3,
+        100.0 * c.rel_err,
+        100.0 * c.hg_ratio,
+        c.n_dof,
+        c.ms_per_iter
+    );
+    assert!(
+        c.rel_err.abs() < 0.01,
+        "cantilever error {:.3} %",
+        100.0 * c.rel_err
+    );
+    assert!(
+        c.hg_ratio < 0.01,
+        "hourglass energy {:.3} % of strain energy",
+        100.0 * c.hg_ratio
+    );
+}
+
+#[test]
+fn cantilever_mesh_convergence() {
+    println!("n_circ n_wall n_axial exact grading  dofs   tip/mm      err/%    W_hg/W/%  ms/iter");
+    let mut rows = Vec::new();
+    for &(nc, nw, na, ex, gr) in &[
+        (8, 1, 60, true, 0.8),
+        (12, 1, 60, true, 0.8),
+        (16, 1, 60, true, 0.8),
+        (24, 1, 60, true, 0.8),
+        (32, 1, 60, true, 0.8),
+        (24, 1, 60, false, 0.8),
+        (24, 1, 60, true, 0.0),
+        (24, 2, 60, true, 0.8),
+        (24, 1, 15, true, 0.8),
+        (24, 1, 30, true, 0.8),
+        (24, 1, 120, true, 0.8),
+    ] {
+        let c = cantilever(TubeMeshParams {
+            grading: gr,
+            ..mesh(nc, nw, na, ex)
+        });
+        println!(
+            "{nc:6} {nw:6} {na:7} {ex:5} {gr:7} {:6} {:10.6} {:+9.4} {:9.4} {:8.1}",
+            c.n_dof,
+            c.tip * 1e3,
+            100.0 * c.rel_err,
+            100.0 * c.hg_ratio,
+            c.ms_per_iter
+        );
+        rows.push(((nc, nw, na, ex, gr), c));
+    }
+    // axial refinement: the error falls (observed order printed)
+    let e = |na: usize| {
+        rows.iter()
+            .find(|r| r.0 == (24, 1, na, true, 0.8))
+            .unwrap()
+            .1
+            .rel_err
+    };
+    let (e15, e30, e60) = (e(15), e(30), e(60));
+    let order = ((e15 - e30) / (e30 - e60)).abs().log2();
+    println!("axial convergence order (15/30/60 elements, Richardson): {order:.2}");
+    assert!(order > 1.0, "axial convergence order {order}");
+}
+
+/// The flex test of the beam code (`VaultParams::flex_number`) on the continuum: base pinned, top on a
+/// roller, 22.7 kg × 9.81 at mid-span spread over the mid cross-section, nonlinear, 4 load steps.
+#[test]
+fn flex_test_matches_beam() {
+    let beam = VaultParams::default().flex_number().unwrap();
+    let p = TubeMeshParams::paper();
+    let mat = NeoHooke::from_e_nu(E, NU, RHO);
+    let mesh = TubeMesh::new(p);
+    let w = mesh.section_weights();
+    let mid = mesh.section_nodes(p.n_axial / 2);
+    let m = SolidModel::new(mesh, mat, [RefFix::PIN, RefFix::ROLLER_Y]).unwrap();
+    let load = 22.7 * 9.81;
+    let mut f = vec![0.0; m.n_dof];
+    for (k, a) in mid.clone().enumerate() {
+        f[m.node_dof(a, 1).unwrap()] = -load * w[k];
+    }
+    let mut st = SolidStatics::new(&m, 1).unwrap();
+    let mut u = vec![0.0; m.n_dof];
+    let mut iters = 0;
+    let mut en = Default::default();
+    for step in 1..=4 {
+        let fs: Vec<f64> = f.iter().map(|v| v * step as f64 / 4.0).collect();
+        let s = st.solve(&m, &mut u, &fs).unwrap();
+        iters += s.iterations;
+        en = s.energies;
+    }
+    let defl: f64 = -mid
+        .enumerate()
+        .map(|(k, a)| w[k] * (m.position(&u, a)[1] - m.mesh.nodes[a][1]))
+        .sum::<f64>();
+    let flex = defl * 100.0;
+    println!(
+        "flex test: continuum {flex:.4} cm vs beam {beam:.4} cm ({:+.3} %), {iters} Newton iterations, \
+         W_hg/W_strain = {:.3} %",
+        100.0 * (flex / beam - 1.0),
+        100.0 * en.hourglass / en.strain
+    );
+    assert!((flex / beam - 1.0).abs() < 0.005);
+}
