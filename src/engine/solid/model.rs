@@ -430,6 +430,42 @@ impl SolidModel {
         Ok(en)
     }
 
+    /// Lumped (row-sum) mass per unknown in the reference configuration (full tube). A tied face's masses go
+    /// to its reference node: translations Σ m_a, rotation Σ m_a |d_a|² — diagonal because the reference
+    /// node sits at the face's centroid (Σ m_a d_a = 0), so the translation–rotation coupling vanishes.
+    pub fn lumped_mass(&self) -> Vec<f64> {
+        let mut m = vec![0.0; self.n_dof];
+        for el in &self.elems {
+            let ml = el.lumped_mass();
+            for a in 0..8 {
+                let ma = self.scale * ml[a];
+                match self.kinds[el.nodes[a]] {
+                    NodeKind::Free(d) => {
+                        for &k in d.iter().filter(|&&k| k != NONE) {
+                            m[k as usize] += ma;
+                        }
+                    }
+                    NodeKind::Tied(t) => {
+                        let d = self.refs[t.r].1;
+                        let w = [ma, ma, ma * (t.d0[0] * t.d0[0] + t.d0[1] * t.d0[1])];
+                        for k in 0..3 {
+                            if d[k] != NONE {
+                                m[d[k] as usize] += w[k];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        m
+    }
+
+    /// Slot of the diagonal entry of unknown `j` in the upper-triangle values.
+    #[inline]
+    pub fn diag_slot(&self, j: usize) -> usize {
+        self.col_ptr[j + 1] - 1
+    }
+
     /// Total mass of the (full) tube.
     pub fn mass(&self) -> f64 {
         self.scale
