@@ -4,12 +4,17 @@
 //!
 //! `cargo bench --bench solid`
 
+// Numeric kernels index several arrays with one loop variable.
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 use common::allocations;
 
 use std::time::Instant;
 
-use polevault::engine::solid::{NeoHooke, RefFix, SolidModel, SolidStatics, TubeMesh, TubeMeshParams};
+use polevault::engine::solid::{
+    NeoHooke, RefFix, SolidModel, SolidStatics, TubeMesh, TubeMeshParams,
+};
 
 struct Row {
     n_dof: usize,
@@ -49,7 +54,8 @@ fn bench(p: TubeMeshParams, reps: usize) -> Row {
     let allocs0 = allocations();
     for _ in 0..reps {
         let t = Instant::now();
-        m.assemble(&u, &mut ff, Some(&mut vals), &mut st1.bufs).unwrap();
+        m.assemble(&u, &mut ff, Some(&mut vals), &mut st1.bufs)
+            .unwrap();
         a1.push(t.elapsed().as_secs_f64());
         let t = Instant::now();
         st1.llt.factorize(&vals).unwrap();
@@ -60,10 +66,14 @@ fn bench(p: TubeMeshParams, reps: usize) -> Row {
         so.push(t.elapsed().as_secs_f64());
     }
     let allocs = allocations() - allocs0;
-    assert_eq!(allocs, 0, "single-threaded iteration allocated {allocs} times");
+    assert_eq!(
+        allocs, 0,
+        "single-threaded iteration allocated {allocs} times"
+    );
     for _ in 0..reps {
         let t = Instant::now();
-        m.assemble(&u, &mut ff, Some(&mut vals), &mut st2.bufs).unwrap();
+        m.assemble(&u, &mut ff, Some(&mut vals), &mut st2.bufs)
+            .unwrap();
         a2.push(t.elapsed().as_secs_f64());
     }
     Row {
@@ -78,14 +88,28 @@ fn bench(p: TubeMeshParams, reps: usize) -> Row {
 
 fn main() {
     let meshes = [(16usize, 30usize), (24, 60), (32, 120)];
-    println!("continuum pole, one Newton iteration (median, ms); half model, n_wall = 1, grading 0.8");
+    println!(
+        "continuum pole, one Newton iteration (median, ms); half model, n_wall = 1, grading 0.8"
+    );
     println!(
         "{:>12} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8} {:>10} {:>10}",
-        "mesh", "dofs", "nnz(L)", "asm 1thr", "asm 2thr", "factor", "solve", "iter 1thr", "iter best"
+        "mesh",
+        "dofs",
+        "nnz(L)",
+        "asm 1thr",
+        "asm 2thr",
+        "factor",
+        "solve",
+        "iter 1thr",
+        "iter best"
     );
     let mut rows = Vec::new();
     for &(nc, na) in &meshes {
-        let p = TubeMeshParams { n_circ: nc, n_axial: na, ..TubeMeshParams::paper() };
+        let p = TubeMeshParams {
+            n_circ: nc,
+            n_axial: na,
+            ..TubeMeshParams::paper()
+        };
         let r = bench(p, 15);
         let it1 = r.asm1 + r.fact + r.solve;
         let itb = r.asm1.min(r.asm2) + r.fact + r.solve;

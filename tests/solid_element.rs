@@ -3,6 +3,9 @@
 //!
 //! `cargo test --release --test solid_element -- --nocapture`
 
+// Numeric kernels index several arrays with one loop variable.
+#![allow(clippy::needless_range_loop)]
+
 use polevault::engine::solid::{Hex8, Hex8Eval, NeoHooke};
 
 /// SplitMix64 — deterministic randomness without a dependency.

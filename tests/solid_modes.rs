@@ -4,19 +4,30 @@
 //!
 //! `cargo test --release --test solid_modes -- --nocapture`
 
+// Numeric kernels index several arrays with one loop variable.
+#![allow(clippy::needless_range_loop)]
+
 use polevault::engine::solid::{NeoHooke, RefFix, SolidLlt, SolidModel, TubeMesh, TubeMeshParams};
 use polevault::engine::TubeSection;
 
 #[test]
 fn pinned_free_bending_frequencies() {
-    let s = TubeSection { r_out: 0.021, wall: 0.0025, e: 37.5e9, nu: 0.285, rho: 1887.5 };
+    let s = TubeSection {
+        r_out: 0.021,
+        wall: 0.0025,
+        e: 37.5e9,
+        nu: 0.285,
+        rho: 1887.5,
+    };
     let p = TubeMeshParams::paper();
     let mat = NeoHooke::from_e_nu(s.e, s.nu, s.rho);
     let m = SolidModel::new(TubeMesh::new(p), mat, [RefFix::PIN, RefFix::FREE]).unwrap();
     let l = p.length;
     let beam: Vec<f64> = [3.926_602_312_047_919f64, 7.068_582_745_628_732]
         .iter()
-        .map(|bl| bl * bl * (s.ei() / (s.rho_a() * l.powi(4))).sqrt() / (2.0 * std::f64::consts::PI))
+        .map(|bl| {
+            bl * bl * (s.ei() / (s.rho_a() * l.powi(4))).sqrt() / (2.0 * std::f64::consts::PI)
+        })
         .collect();
     // K at the reference state, shifted: K + σM is positive definite despite the rigid rotation about the pin
     let mm = m.lumped_mass();
@@ -24,7 +35,8 @@ fn pinned_free_bending_frequencies() {
     let mut bufs = vec![m.buffers()];
     let mut vals = vec![0.0; m.nnz()];
     let mut ff = vec![0.0; n];
-    m.assemble(&vec![0.0; n], &mut ff, Some(&mut vals), &mut bufs).unwrap();
+    m.assemble(&vec![0.0; n], &mut ff, Some(&mut vals), &mut bufs)
+        .unwrap();
     let sigma = (2.0 * std::f64::consts::PI * 0.5 * beam[0]).powi(2);
     for j in 0..n {
         vals[m.diag_slot(j)] += sigma * mm[j];
@@ -32,11 +44,19 @@ fn pinned_free_bending_frequencies() {
     let mut llt = SolidLlt::new(n, &m.col_ptr, &m.row_idx).unwrap();
     llt.factorize(&vals).unwrap();
     // inverse iteration with M-orthogonal deflation: rigid mode, then two bending modes
-    let mdot = |a: &[f64], b: &[f64]| a.iter().zip(b).zip(&mm).map(|((x, y), w)| x * y * w).sum::<f64>();
+    let mdot = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .zip(&mm)
+            .map(|((x, y), w)| x * y * w)
+            .sum::<f64>()
+    };
     let mut modes: Vec<Vec<f64>> = Vec::new();
     let mut freqs = Vec::new();
     for k in 0..3 {
-        let mut x: Vec<f64> = (0..n).map(|i| ((i * 7919 + k * 104_729) % 1000) as f64 / 1000.0 - 0.5).collect();
+        let mut x: Vec<f64> = (0..n)
+            .map(|i| ((i * 7919 + k * 104_729) % 1000) as f64 / 1000.0 - 0.5)
+            .collect();
         let mut lam = 0.0;
         for _ in 0..60 {
             for v in &modes {

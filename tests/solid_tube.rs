@@ -4,6 +4,9 @@
 //!
 //! `cargo test --release --test solid_tube -- --nocapture --test-threads 1`
 
+// Numeric kernels index several arrays with one loop variable.
+#![allow(clippy::needless_range_loop)]
+
 use std::time::Instant;
 
 use polevault::engine::solid::{
@@ -175,4 +178,42 @@ fn flex_test_matches_beam() {
         100.0 * en.hourglass / en.strain
     );
     assert!((flex / beam - 1.0).abs() < 0.005);
+}
+
+/// Large rotation through the ties: a tip moment M bends the cantilever into a circular arc of curvature
+/// κ = M/EI (elastica); at κL = π/2 the tip sits at (sin κL, 1 − cos κL)/κ and is rotated by κL.
+#[test]
+fn tip_moment_bends_into_a_quarter_circle() {
+    let s = section();
+    let p = TubeMeshParams::paper();
+    let mat = NeoHooke::from_e_nu(E, NU, RHO);
+    let m = SolidModel::new(TubeMesh::new(p), mat, [RefFix::CLAMP, RefFix::FREE]).unwrap();
+    let l = p.length;
+    let kl = std::f64::consts::FRAC_PI_2;
+    let moment = s.ei() * kl / l;
+    let mut st = SolidStatics::new(&m, 1).unwrap();
+    let mut u = vec![0.0; m.n_dof];
+    let mut f = vec![0.0; m.n_dof];
+    let steps = 8;
+    let mut iters = 0;
+    let mut en = Default::default();
+    for k in 1..=steps {
+        f[m.ref_dof(1, 2).unwrap()] = moment * k as f64 / steps as f64;
+        let r = st.solve(&m, &mut u, &f).unwrap();
+        iters += r.iterations;
+        en = r.energies;
+    }
+    let (xr, th) = m.ref_state(&u, 1);
+    let kappa = kl / l;
+    let exact = [kl.sin() / kappa, (1.0 - kl.cos()) / kappa];
+    let err = ((xr[0] - exact[0]).powi(2) + (xr[1] - exact[1]).powi(2)).sqrt() / l;
+    let w_exact = 0.5 * moment * kl;
+    println!(
+        "tip moment, κL = π/2: tip ({:.5}, {:.5}) m vs elastica ({:.5}, {:.5}) m, |Δ|/L = {:.2e}, θ = {:.5} vs {:.5}, \
+         W = {:.3} J vs M²L/(2EI) = {:.3} J, W_hg/W = {:.3} %, {iters} Newton iterations",
+        xr[0], xr[1], exact[0], exact[1], err, th, kl, en.strain + en.hourglass, w_exact,
+        100.0 * en.hourglass / en.strain
+    );
+    assert!(err < 0.005, "tip position error {err:e}");
+    assert!((th / kl - 1.0).abs() < 0.005);
 }

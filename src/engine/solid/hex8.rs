@@ -159,7 +159,7 @@ impl Hex8 {
             let (_, dn) = shape(xi);
             let jj = jacobian(xx, &dn);
             let det = det3(&jj);
-            if !(det > 0.0) {
+            if det.is_nan() || det <= 0.0 {
                 return Err(Hex8Error::BadReference);
             }
             let ji = inv3(&jj, det);
@@ -299,7 +299,7 @@ impl Hex8 {
             }
         }
         let detf = det3(&ff);
-        if !(detf > 0.0) {
+        if detf.is_nan() || detf <= 0.0 {
             return Err(Hex8Error::Inverted);
         }
         let mut cc = [[0.0; 3]; 3];

@@ -60,7 +60,7 @@ impl NeoHooke {
     /// Energy density, S and ℂ at the right Cauchy–Green tensor `cc` (symmetric 3×3). `None` if det C ≤ 0.
     pub fn response(&self, cc: &[[f64; 3]; 3]) -> Option<Response> {
         let det = det3(cc);
-        if !(det > 0.0) {
+        if det.is_nan() || det <= 0.0 {
             return None;
         }
         let ci = inv3(cc, det);

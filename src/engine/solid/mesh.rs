@@ -85,7 +85,7 @@ impl TubeMesh {
             "mesh counts"
         );
         assert!(
-            !p.half || p.n_circ % 2 == 0,
+            !p.half || p.n_circ.is_multiple_of(2),
             "half model needs an even n_circ"
         );
         assert!(
