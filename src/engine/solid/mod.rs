@@ -12,6 +12,24 @@
 //! * [`sparse`] — faer supernodal LLᵀ, symbolic once.
 //! * [`statics`] — Newton on the solid alone.
 
+//! # Plugging into `System` (what the element abstraction must offer)
+//! * **Unknowns**: the group owns `n_dof` unknowns with its own numbering; mesh nodes have 3 (u_x, u_y, u_z)
+//!   or 2 (on the symmetry plane) *displacement* components, the two reference nodes 3 each (u_x, u_y, θ;
+//!   displacements from (0, 0) and (L, 0), θ from the reference) — a beam node's unknowns, so the planting
+//!   box pin and the vaulter's connector constrain them exactly as the beam's end nodes
+//!   ([`SolidModel::ref_dof`], [`SolidModel::ref_state`]). `System` needs variable dof counts per node and a
+//!   map from this local numbering into its global vector (positions = reference + displacement).
+//! * **Element-group trait**: `assemble(u, ff_int, Some(values), bufs) -> energies` (internal force,
+//!   tangent values in this group's upper-triangle CSC pattern `col_ptr`/`row_idx`, strain and hourglass
+//!   energy), `lumped_mass()` (constant and diagonal in these unknowns, exact kinetic energy of the rigid
+//!   faces because each reference node sits at its face's centroid, so no convective terms), and
+//!   `gravity_force(g)`. Dynamics: K_eff = K + M/(βh²) on the diagonal slots ([`SolidModel::diag_slot`]).
+//! * **Constraints**: the end ties are eliminated inside the group (no multipliers); the vault's own
+//!   constraints act on the reference nodes' unknowns only. Keep multipliers of other constraints *after*
+//!   the solid's unknowns or factorise the solid block with [`SolidLlt`] and condense it onto the reference
+//!   unknowns (6 of them): the coupling to the rest of the model is through those 6 only.
+//! * **Errors**: `Hex8Error::Inverted` (det F ≤ 0) should make the Newton driver cut the step.
+//!
 pub mod hex8;
 pub mod material;
 pub mod mesh;

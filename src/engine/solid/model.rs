@@ -460,6 +460,26 @@ impl SolidModel {
         m
     }
 
+    /// Dead load of gravity g (acting in −y) on the lumped masses: −g m on every y unknown.
+    pub fn gravity_force(&self, g: f64) -> Vec<f64> {
+        let m = self.lumped_mass();
+        let mut f = vec![0.0; self.n_dof];
+        let mut add = |d: u32| {
+            if d != NONE {
+                f[d as usize] = -g * m[d as usize];
+            }
+        };
+        for kind in &self.kinds {
+            if let NodeKind::Free(d) = kind {
+                add(d[1]);
+            }
+        }
+        for r in &self.refs {
+            add(r.1[1]);
+        }
+        f
+    }
+
     /// Slot of the diagonal entry of unknown `j` in the upper-triangle values.
     #[inline]
     pub fn diag_slot(&self, j: usize) -> usize {
