@@ -217,3 +217,37 @@ fn tip_moment_bends_into_a_quarter_circle() {
     assert!(err < 0.005, "tip position error {err:e}");
     assert!((th / kl - 1.0).abs() < 0.005);
 }
+
+/// Two-thread assembly gives the single-thread force and tangent (up to summation order).
+#[test]
+fn two_thread_assembly_matches_one() {
+    let p = TubeMeshParams::paper();
+    let m = SolidModel::new(
+        TubeMesh::new(p),
+        NeoHooke::from_e_nu(E, NU, RHO),
+        [RefFix::PIN, RefFix::FREE],
+    )
+    .unwrap();
+    let u: Vec<f64> = (0..m.n_dof)
+        .map(|i| 1e-4 * (((i * 37) % 101) as f64 / 101.0 - 0.5))
+        .collect();
+    let (mut f1, mut f2) = (vec![0.0; m.n_dof], vec![0.0; m.n_dof]);
+    let (mut v1, mut v2) = (vec![0.0; m.nnz()], vec![0.0; m.nnz()]);
+    let e1 = m
+        .assemble(&u, &mut f1, Some(&mut v1), &mut [m.buffers()])
+        .unwrap();
+    let e2 = m
+        .assemble(&u, &mut f2, Some(&mut v2), &mut [m.buffers(), m.buffers()])
+        .unwrap();
+    let fmax = f1.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let vmax = v1.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    assert!(f1
+        .iter()
+        .zip(&f2)
+        .all(|(a, b)| (a - b).abs() <= 1e-12 * fmax));
+    assert!(v1
+        .iter()
+        .zip(&v2)
+        .all(|(a, b)| (a - b).abs() <= 1e-12 * vmax));
+    assert!((e1.strain - e2.strain).abs() <= 1e-12 * e1.strain);
+}

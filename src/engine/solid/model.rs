@@ -304,14 +304,16 @@ impl SolidModel {
         (d != NONE).then_some(d as usize)
     }
 
-    /// Evaluate elements `range` into `buf` (values and forces are *added*; clear first).
+    /// Evaluate elements `range`, adding into `ff` and (if given) `values`.
     fn assemble_range(
         &self,
         u: &[f64],
         range: std::ops::Range<usize>,
-        tangent: bool,
-        buf: &mut AssemblyBuffers,
+        ff: &mut [f64],
+        mut values: Option<&mut [f64]>,
+        ev: &mut Hex8Eval,
     ) -> Result<SolidEnergies, Hex8Error> {
+        let tangent = values.is_some();
         let mut en = SolidEnergies::default();
         let sc = self.scale;
         let mut x = [[0.0; 3]; 8];
@@ -320,7 +322,6 @@ impl SolidModel {
             for a in 0..8 {
                 x[a] = self.displacement(u, el.nodes[a]);
             }
-            let ev = &mut *buf.ev;
             el.eval(&x, &self.mat, tangent, ev)?;
             en.strain += sc * ev.w_strain;
             en.hourglass += sc * ev.w_hg;
@@ -363,15 +364,15 @@ impl SolidModel {
             let g = &self.gdof[e];
             for p in 0..24 {
                 if g[p] != NONE {
-                    buf.ff[g[p] as usize] += sc * ev.ff[p];
+                    ff[g[p] as usize] += sc * ev.ff[p];
                 }
             }
-            if tangent {
+            if let Some(vals) = values.as_deref_mut() {
                 let s = &self.slots[e];
                 for pq in 0..576 {
                     let sl = s[pq];
                     if sl != NONE {
-                        buf.values[sl as usize] += sc * ev.kk[pq];
+                        vals[sl as usize] += sc * ev.kk[pq];
                     }
                 }
             }
@@ -380,54 +381,56 @@ impl SolidModel {
     }
 
     /// Assemble the internal force `ff_int` (n_dof) and, if `values` is given, the tangent (upper triangle,
-    /// `nnz` values) at the unknowns `u`. `bufs` holds one buffer per thread (1 or 2 used).
+    /// `nnz` values) at the unknowns `u`. `bufs.len()` = number of threads (1 or 2): the first thread
+    /// writes straight into the outputs, the second into `bufs[1]`, added afterwards.
     pub fn assemble(
         &self,
         u: &[f64],
         ff_int: &mut [f64],
-        values: Option<&mut [f64]>,
+        mut values: Option<&mut [f64]>,
         bufs: &mut [AssemblyBuffers],
     ) -> Result<SolidEnergies, Hex8Error> {
         let tangent = values.is_some();
         let ne = self.elems.len();
-        let nt = bufs.len().clamp(1, 2);
-        for b in bufs.iter_mut().take(nt) {
-            b.ff.fill(0.0);
-            if tangent {
-                b.values.fill(0.0);
-            }
+        ff_int.fill(0.0);
+        if let Some(v) = values.as_deref_mut() {
+            v.fill(0.0);
         }
-        let en = if nt == 1 {
-            self.assemble_range(u, 0..ne, tangent, &mut bufs[0])?
-        } else {
-            let (b0, b1) = bufs.split_at_mut(1);
-            let half = ne / 2;
-            let (r0, r1) = std::thread::scope(|s| {
-                let h = s.spawn(|| self.assemble_range(u, half..ne, tangent, &mut b1[0]));
-                let r0 = self.assemble_range(u, 0..half, tangent, &mut b0[0]);
-                (r0, h.join().expect("assembly thread"))
+        if bufs.len() < 2 {
+            return self.assemble_range(u, 0..ne, ff_int, values, &mut bufs[0].ev);
+        }
+        let (b0, b1) = bufs.split_at_mut(1);
+        let b1 = &mut b1[0];
+        b1.ff.fill(0.0);
+        if tangent {
+            b1.values.fill(0.0);
+        }
+        let half = ne / 2;
+        let (r0, r1) = std::thread::scope(|s| {
+            let h = s.spawn(|| {
+                let vals = if tangent {
+                    Some(&mut b1.values[..])
+                } else {
+                    None
+                };
+                self.assemble_range(u, half..ne, &mut b1.ff, vals, &mut b1.ev)
             });
-            let (e0, e1) = (r0?, r1?);
-            SolidEnergies {
-                strain: e0.strain + e1.strain,
-                hourglass: e0.hourglass + e1.hourglass,
-            }
-        };
-        ff_int.copy_from_slice(&bufs[0].ff);
-        if nt == 2 {
-            for (f, g) in ff_int.iter_mut().zip(&bufs[1].ff) {
-                *f += g;
-            }
+            let r0 = self.assemble_range(u, 0..half, ff_int, values.as_deref_mut(), &mut b0[0].ev);
+            (r0, h.join().expect("assembly thread"))
+        });
+        let (e0, e1) = (r0?, r1?);
+        for (f, g) in ff_int.iter_mut().zip(&b1.ff) {
+            *f += g;
         }
         if let Some(v) = values {
-            v.copy_from_slice(&bufs[0].values);
-            if nt == 2 {
-                for (a, b) in v.iter_mut().zip(&bufs[1].values) {
-                    *a += b;
-                }
+            for (a, b) in v.iter_mut().zip(&b1.values) {
+                *a += b;
             }
         }
-        Ok(en)
+        Ok(SolidEnergies {
+            strain: e0.strain + e1.strain,
+            hourglass: e0.hourglass + e1.hourglass,
+        })
     }
 
     /// Lumped (row-sum) mass per unknown in the reference configuration (full tube). A tied face's masses go
