@@ -110,7 +110,7 @@ fn main() {
             n_axial: na,
             ..TubeMeshParams::paper()
         };
-        let r = bench(p, 15);
+        let r = bench(p, 31);
         let it1 = r.asm1 + r.fact + r.solve;
         let itb = r.asm1.min(r.asm2) + r.fact + r.solve;
         println!(

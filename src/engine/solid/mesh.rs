@@ -43,7 +43,13 @@ pub struct TubeMeshParams {
 }
 
 impl TubeMeshParams {
-    /// The paper's pole (Table 2) at the default mesh (chosen in `tests/solid_tube.rs`).
+    /// The paper's pole (Table 2) at the default mesh 24 × 1 × 60, graded 0.8 (half model: 12 elements
+    /// around, 720 elements, 4369 unknowns). Chosen by the convergence table of `tests/solid_tube.rs`
+    /// (cantilever tip vs EB + Timoshenko / hourglass share of the energy): n_circ 16: −0.22 % / 1.6 %,
+    /// 24: −0.15 % / 0.80 %, 32: −0.13 % / 0.53 %; n_axial 30: −0.26 %, 60: −0.15 %, 120: −0.11 %;
+    /// 2 elements through the wall change it by 0.01 % at 2.6× the cost; ungraded −0.38 %. 24 is the
+    /// coarsest n_circ with the hourglass energy under 1 % of the strain energy, at ≈ 10 ms per Newton
+    /// iteration (`benches/solid.rs`).
     pub fn paper() -> Self {
         TubeMeshParams {
             length: 4.2,
