@@ -102,7 +102,13 @@ fn pinned_free_bending_frequencies() {
 /// Mass of the mesh = ρ A L (the exact-section radii give the exact area), gravity = −g ρ A L.
 #[test]
 fn mass_and_gravity() {
-    let s = TubeSection { r_out: 0.021, wall: 0.0025, e: 37.5e9, nu: 0.285, rho: 1887.5 };
+    let s = TubeSection {
+        r_out: 0.021,
+        wall: 0.0025,
+        e: 37.5e9,
+        nu: 0.285,
+        rho: 1887.5,
+    };
     let p = TubeMeshParams::paper();
     let m = SolidModel::new(
         TubeMesh::new(p),
@@ -112,7 +118,12 @@ fn mass_and_gravity() {
     .unwrap();
     let exact = s.rho_a() * p.length;
     let fy: f64 = m.gravity_force(9.81).iter().sum();
-    println!("mass {:.6} kg vs ρAL {:.6} kg, gravity {:.5} N", m.mass(), exact, fy);
+    println!(
+        "mass {:.6} kg vs ρAL {:.6} kg, gravity {:.5} N",
+        m.mass(),
+        exact,
+        fy
+    );
     assert!((m.mass() / exact - 1.0).abs() < 1e-12);
     assert!((fy / (-9.81 * exact) - 1.0).abs() < 1e-12);
 }
