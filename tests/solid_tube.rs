@@ -251,3 +251,29 @@ fn two_thread_assembly_matches_one() {
         .all(|(a, b)| (a - b).abs() <= 1e-12 * vmax));
     assert!((e1.strain - e2.strain).abs() <= 1e-12 * e1.strain);
 }
+
+/// Linear pure bending: a small tip moment gives θ = ML/EI and δ = ML²/(2EI). The remaining difference is
+/// the rigid clamp face blocking the Poisson contraction (a boundary layer ≈ R long).
+#[test]
+fn small_tip_moment_pure_bending() {
+    let s = section();
+    let p = TubeMeshParams::paper();
+    let mat = NeoHooke::from_e_nu(E, NU, RHO);
+    let m = SolidModel::new(TubeMesh::new(p), mat, [RefFix::CLAMP, RefFix::FREE]).unwrap();
+    let l = p.length;
+    let moment = s.ei() * 1e-3 / l;
+    let mut f = vec![0.0; m.n_dof];
+    f[m.ref_dof(1, 2).unwrap()] = moment;
+    let mut st = SolidStatics::new(&m, 1).unwrap();
+    let mut u = vec![0.0; m.n_dof];
+    let r = st.solve(&m, &mut u, &f).unwrap();
+    let (xr, th) = m.ref_state(&u, 1);
+    let (th_b, d_b) = (moment * l / s.ei(), moment * l * l / (2.0 * s.ei()));
+    println!(
+        "pure bending: θ {:+.4} %, δ {:+.4} % vs beam, W_hg/W = {:.3} %",
+        100.0 * (th / th_b - 1.0),
+        100.0 * (xr[1] / d_b - 1.0),
+        100.0 * r.energies.hourglass / r.energies.strain
+    );
+    assert!((th / th_b - 1.0).abs() < 0.005 && (xr[1] / d_b - 1.0).abs() < 0.005);
+}

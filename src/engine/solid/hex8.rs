@@ -42,7 +42,9 @@
 //! element history per Newton iteration (≈ 10× the work of one point). A 20-node hex is accurate but
 //! triples the unknowns per cross-section, and the factorisation of this quasi-one-dimensional mesh grows
 //! with the cube of the unknowns per section. The one-point element with physical hourglass stiffness costs
-//! one constitutive evaluation per element and reproduces pure bending exactly. Measured at the default mesh
+//! one constitutive evaluation per element and gives a rectangular element in pure bending its exact energy
+//! (the tube under a small tip moment: θ −0.11 %, the rest being the clamp face's boundary layer). Measured at
+//! the default mesh
 //! (24 × 1 × 60, half model, 4369 unknowns): cantilever tip −0.15 % from Euler–Bernoulli + Timoshenko, flex
 //! test −0.11 % from the beam's, hourglass energy 0.80 % of the strain energy (it is the energy of the strain
 //! gradient inside each element, ≈ (2π/n_circ)²/12 + t²/(12 R²)), ≈ 10 ms per Newton iteration.
