@@ -35,21 +35,20 @@
 //! # Why this element (numbers from `tests/solid_tube.rs` and `benches/solid.rs`)
 //! The pole is a thin tube (t/R = 0.12) in bending. Full 2×2×2 integration of the trilinear hex locks: the
 //! interpolated axial displacement leaves a parasitic shear γ = κ(z_mid − z) in each element, whose energy
-//! relative to the bending energy is ≈ G c²/(6 E R²) for an axial element length c — 40 % too stiff at
-//! c = 50 mm, still 1.6 % at c = 10 mm (420 elements along the pole). EAS / incompatible modes
+//! relative to the bending energy is ≈ G c²/(6 E R²) for an axial element length c (estimate, not measured
+//! here) — 40 % too stiff at c = 50 mm, still 1.6 % at c = 10 mm (420 elements along the pole). EAS / incompatible modes
 //! (Simo & Rifai 1990, "A class of mixed assumed strain methods and the method of incompatible modes";
 //! Simo & Armero 1992) remove that but cost 8 Gauss points plus a condensed 9×9 (or larger) block and an
 //! element history per Newton iteration (≈ 10× the work of one point). A 20-node hex is accurate but
-//! triples the unknowns per cross-section, and the factorisation of this quasi-one-dimensional mesh grows
+//! roughly triples the unknowns per cross-section, and the factorisation of this quasi-one-dimensional mesh grows
 //! with the cube of the unknowns per section. The one-point element with physical hourglass stiffness costs
 //! one constitutive evaluation per element and gives a rectangular element in pure bending its exact energy
-//! (the tube under a small tip moment: θ −0.11 %, the rest being the clamp face's boundary layer). Measured at
-//! the default mesh
-//! (24 × 1 × 60, half model, 4369 unknowns): cantilever tip −0.15 % from Euler–Bernoulli + Timoshenko, flex
+//! (the tube under a small tip moment: θ −0.11 %, the rest being the clamp face's boundary layer).
+//! Measured at the default mesh (24 × 1 × 60, half model, 4369 unknowns): cantilever tip −0.15 % from Euler–Bernoulli + Timoshenko, flex
 //! test −0.11 % from the beam's, hourglass energy 0.80 % of the strain energy (it is the energy of the strain
 //! gradient inside each element, ≈ (2π/n_circ)²/12 + t²/(12 R²)), ≈ 10 ms per Newton iteration.
 //!
-//! Element dofs (24): `[x₀, y₀, z₀, x₁, …, z₇]`, current positions of the 8 nodes in the node order
+//! Element dofs (24): `[u₀, v₀, w₀, u₁, …, w₇]`, displacements of the 8 nodes in the node order
 //! (ξ signs) `0 (−−−), 1 (+−−), 2 (++−), 3 (−+−), 4 (−−+), 5 (+−+), 6 (+++), 7 (−++)`.
 
 use super::material::{det3, inv3, NeoHooke};
