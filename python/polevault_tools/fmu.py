@@ -1,8 +1,8 @@
-"""Helpers shared by the PoleVault scripts and the Python tests.
+"""The FMU from Python (fmpy): its variables by FMI name, a log that records what the FMU says, extraction keyed by
+the FMU's hash, one simulation and its headline results.
 
-Variables are always looked up by name in the FMU's modelDescription.xml, never by value reference.
-`ROLES` maps the quantities the scripts need to the variable names of the FMU (the first candidate that exists
-wins), so a renamed variable is fixed in one place.
+Variables are always looked up by their FMI name in modelDescription.xml (dotted, lowerCamelCase parts:
+``pole.E``, ``vault.hMax``), never by value reference.
 """
 
 from __future__ import annotations
@@ -28,54 +28,22 @@ from fmpy.fmi2 import (
 
 MODEL_IDENTIFIER = "PoleVault"
 
-# role -> candidate variable names, in order of preference
-ROLES: dict[str, list[str]] = {
-    # parameters
-    "E": ["pole.E"],
-    "pole_length": ["pole.length"],
-    "pole_radius": ["pole.radius"],
-    "pole_thickness": ["pole.thickness"],
-    "time_step": ["solver.timeStep"],
-    "motion_source": ["vaulter.motionSource"],
-    # calculated parameters
-    "EI": ["pole.EI"],
-    # inputs
-    "x_rel_in": ["input.xRel"],
-    "y_rel_in": ["input.yRel"],
-    "release_in": ["input.release"],
-    # outputs
-    "mass_x": ["mass.x"],
-    "mass_y": ["mass.y"],
-    "mass_vx": ["mass.vx"],
-    "mass_vy": ["mass.vy"],
-    "tip_x": ["tip.x"],
-    "tip_y": ["tip.y"],
-    "x_rel": ["vaulter.xRel"],
-    "y_rel": ["vaulter.yRel"],
-    "h_max": ["vault.hMax", "h_max"],
-    "x_at_h_max": ["vault.xAtHMax", "x_at_h_max"],
-    "valid": ["vault.valid", "valid"],
-    "released": ["vault.released", "released"],
-    "release_time": ["vault.releaseTime", "release_time"],
-    "phase": ["vault.phase", "phase"],
-    "chord_shortening": ["pole.chordShortening"],
-    "max_chord_shortening": ["pole.maxChordShortening"],
-    "e_kin_mass": ["energy.kineticMass"],
-    "e_kin_pole": ["energy.kineticPole"],
-    "e_strain": ["energy.strain"],
-    "e_pot": ["energy.potential"],
-    "w_connector": ["energy.connectorWork"],
-    "e_residual": ["energy.residual"],
-}
-
-#: headline quantities: printed by run_reference.py and written per case by sweep.py
-HEADLINE = ["h_max", "x_at_h_max", "valid", "release_time", "max_chord_shortening", "e_residual"]
+#: headline quantities: printed by run_reference.py and written per case by the sweeps. Each is the variable's
+#: value at the stop time, except energy.residual: the largest absolute value over the run.
+HEADLINE = [
+    "vault.hMax",
+    "vault.xAtHMax",
+    "vault.valid",
+    "vault.releaseTime",
+    "pole.maxChordShortening",
+    "energy.residual",
+]
 
 STATUS_LABELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 
 
 class Model:
-    """The variables of an FMU's model description, by name and by role."""
+    """The variables of an FMU's model description, by FMI name."""
 
     def __init__(self, model_description):
         self.md = model_description
@@ -97,41 +65,24 @@ class Model:
     def vr(self, name: str) -> int:
         return self.variable(name).valueReference
 
-    def name(self, role: str, required: bool = True) -> str | None:
-        """The FMU's variable name for a role of ROLES (or the role itself if it is a variable name)."""
-        if role in self.by_name:
-            return role
-        for candidate in ROLES.get(role, []):
-            if candidate in self.by_name:
-                return candidate
-        if required:
-            raise KeyError(
-                f"the FMU has no variable for {role!r} (tried {ROLES.get(role, [role])})"
-            )
-        return None
-
-    def names(self, roles) -> list[str]:
-        return [n for n in (self.name(r, required=False) for r in roles) if n is not None]
+    def names(self, names) -> list[str]:
+        """The given names, each checked to be a variable of the FMU (KeyError otherwise)."""
+        return [self.variable(n).name for n in names]
 
     def of_causality(self, *causalities) -> list:
         return [v for v in self.md.modelVariables if v.causality in causalities]
 
     def shape_names(self) -> list[tuple[str, str]]:
-        """(x name, y name) of the pole's shape stations, ordered from the base to the tip."""
-        pattern = re.compile(r"^(.*shape.*?)[._]?([xy])\[(\d+)\]$|^(.*shape.*?)\[(\d+)\][._]?([xy])$")
+        """(x name, y name) of the pole's shape stations pole.shape.x[i], pole.shape.y[i], from the base to the
+        tip."""
+        pattern = re.compile(r"^pole\.shape\.([xy])\[(\d+)\]$")
         xs: dict[int, str] = {}
         ys: dict[int, str] = {}
         for v in self.md.modelVariables:
             m = pattern.match(v.name)
-            if not m:
-                continue
-            if m.group(2):
-                axis, index = m.group(2), int(m.group(3))
-            else:
-                axis, index = m.group(6), int(m.group(5))
-            (xs if axis == "x" else ys)[index] = v.name
-        stations = sorted(set(xs) & set(ys))
-        return [(xs[i], ys[i]) for i in stations]
+            if m:
+                (xs if m.group(1) == "x" else ys)[int(m.group(2))] = v.name
+        return [(xs[i], ys[i]) for i in sorted(set(xs) & set(ys))]
 
 
 @dataclass
@@ -188,21 +139,30 @@ class LogCapture:
         self.records.clear()
 
 
-_extracted: dict[str, str] = {}
+_extracted: dict[tuple[str, str], str] = {}
 
 
-def extract(fmu: str | bytes) -> str:
-    """Unzips an FMU (a path, or its bytes) once per process into a cache folder keyed by its SHA-256."""
+def digest(data: bytes) -> str:
+    """The SHA-256 of an FMU's bytes, hex: the key under which it is extracted and shipped to workers."""
+    return hashlib.sha256(data).hexdigest()
+
+
+def extract(fmu: str | bytes, base: str | None = None, sha256: str | None = None) -> str:
+    """Unzips an FMU (a path, or its bytes) once per process into `base` (default: a folder in the system's
+    temporary directory) under a folder named by its SHA-256, and returns that folder. Safe against other
+    processes extracting the same FMU at the same time."""
     data = fmu if isinstance(fmu, (bytes, bytearray)) else open(fmu, "rb").read()
-    digest = hashlib.sha256(data).hexdigest()
-    if digest in _extracted and os.path.isdir(_extracted[digest]):
-        return _extracted[digest]
-    base = os.path.join(tempfile.gettempdir(), f"polevault-fmu-{os.getuid()}")
+    sha = sha256 or digest(data)
+    if base is None:
+        base = os.path.join(tempfile.gettempdir(), f"polevault-fmu-{os.getuid()}")
+    cached = _extracted.get((base, sha))
+    if cached is not None and os.path.isdir(cached):
+        return cached
     os.makedirs(base, exist_ok=True)
-    target = os.path.join(base, digest[:16])
+    target = os.path.join(base, sha[:16])
     if not os.path.isfile(os.path.join(target, "modelDescription.xml")):
         tmp = tempfile.mkdtemp(dir=base)
-        zpath = os.path.join(tmp, "PoleVault.fmu")
+        zpath = os.path.join(tmp, f"{MODEL_IDENTIFIER}.fmu")
         with open(zpath, "wb") as f:
             f.write(data)
         fmpy.extract(zpath, os.path.join(tmp, "unzipped"))
@@ -211,7 +171,7 @@ def extract(fmu: str | bytes) -> str:
         except OSError:
             pass  # another process won the race
         shutil.rmtree(tmp, ignore_errors=True)
-    _extracted[digest] = target
+    _extracted[(base, sha)] = target
     return target
 
 
@@ -264,18 +224,15 @@ def simulate(
     return Run(result=result, log=log, wall_time=wall, stop_time=stop)
 
 
-def headline(run: Run, model: Model) -> dict:
-    """Final values of the headline quantities (NaN where the FMU lacks one); the energy residual is the largest
-    absolute value over the run."""
+def headline(run: Run) -> dict:
+    """The headline quantities by FMI name: final values, except energy.residual, the largest absolute value over
+    the run."""
     out = {}
-    for role in HEADLINE:
-        name = model.name(role, required=False)
-        if name is None or name not in run.result.dtype.names:
-            out[role] = float("nan")
-        elif role == "e_residual":
-            out[role] = float(np.max(np.abs(run.result[name])))
+    for name in HEADLINE:
+        if name == "energy.residual":
+            out[name] = float(np.max(np.abs(run.result[name])))
         else:
-            out[role] = run.final(name)
+            out[name] = run.final(name)
     return out
 
 
