@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 import pathlib
 import subprocess
-import sys
 
 import pytest
 
@@ -13,11 +12,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 # Where cargo (and so fmu-pack) writes: CARGO_TARGET_DIR if set, relative to the repository like cargo's.
 TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 SCRIPTS = ROOT / "scripts"
-for p in (str(SCRIPTS), str(pathlib.Path(__file__).resolve().parent)):
-    if p not in sys.path:
-        sys.path.insert(0, p)
 
-import polevault_fmu as pf  # noqa: E402
+from polevault_tools import fmu as pf  # noqa: E402  (installed into .venv by scripts/venv.sh)
 
 
 def build_fmu() -> pathlib.Path:

@@ -2,14 +2,10 @@
 the outputs' bit pattern as JSON. Usage: continue_state.py FMU_DIR STATE_FILE N STEP T0 OUT_JSON"""
 
 import json
-import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [HERE, os.path.join(HERE, "..", "..", "scripts")]
-
-import polevault_fmu as pf  # noqa: E402
-from helpers import Slave, bits  # noqa: E402
+from helpers import Slave, bits  # this script's folder is on sys.path as it is run as a script
+from polevault_tools import fmu as pf
 
 
 def main():

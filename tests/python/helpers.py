@@ -21,7 +21,7 @@ from fmpy.fmi2 import (
     fmi2ValueReference,
 )
 
-import polevault_fmu as pf
+from polevault_tools import fmu as pf
 
 __all__ = [
     "Slave",

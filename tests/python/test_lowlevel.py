@@ -17,6 +17,7 @@ from fmpy import simulate_fmu
 from fmpy.fmi2 import fmi2CoSimulation, fmi2ModelExchange
 
 from helpers import FMICallException, Slave, bits, fmi2Discard, fmi2Error, fmi2OK
+from polevault_tools import fmu as pf
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -51,7 +52,7 @@ def test_get_and_set_fmu_state_round_trip(slaves, step_size):
 
 def test_state_saved_before_a_parameter_change_restores_it(slaves, model, step_size):
     """A state saved in the instantiated phase keeps its parameter values."""
-    e = model.name("E")
+    e = "pole.E"
     s = slaves()
     state = s.fmu.getFMUstate()
     e0 = float(model.variable(e).start)
@@ -98,7 +99,7 @@ def test_serialized_state_continues_bit_identically_in_a_new_instance(slaves, st
 
 
 def test_serialized_state_into_an_initialized_instance_with_other_parameters(slaves, model, step_size):
-    e = model.name("E")
+    e = "pole.E"
     s = slaves().init()
     s.run(10, step_size)
     t_saved = s.time
@@ -120,7 +121,7 @@ def test_simulate_fmu_continues_from_a_serialized_state(fmu_dir, model, slaves, 
     communication points (fmpy's grid t0 + k*h)."""
     from fmpy.simulation import isclose
 
-    names = model.names(["h_max", "x_at_h_max", "mass_x", "mass_y", "release_time"])
+    names = ["vault.hMax", "vault.xAtHMax", "mass.x", "mass.y", "vault.releaseTime"]
     s = slaves().init(stop_time=stop_time)
     n = 40
     for k in range(n):  # fmpy's grid of the full run
@@ -200,7 +201,7 @@ def test_a_damaged_serialized_state_is_rejected(slaves, model, step_size, damage
 
 
 def test_reset_returns_to_the_freshly_instantiated_state(slaves, model, step_size):
-    e = model.name("E")
+    e = "pole.E"
     e0 = float(model.variable(e).start)
     fresh = slaves().init()
     expected = fresh.run(20, step_size)
@@ -234,7 +235,7 @@ def test_reset_after_terminate_and_after_an_error(slaves, step_size):
 
 
 def test_two_instances_in_two_threads(fmu_dir, model, step_size):
-    e = "vaulter.takeoffSpeed" if "vaulter.takeoffSpeed" in model else model.name("E")
+    e = "vaulter.takeoffSpeed"
     e0 = float(model.variable(e).start)
     values = [0.97 * e0, 1.03 * e0]
     n = 60
@@ -268,7 +269,7 @@ def test_two_instances_in_two_threads(fmu_dir, model, step_size):
 
 
 def test_instances_are_independent(slaves, model, step_size):
-    e = model.name("E")
+    e = "pole.E"
     a = slaves(name="a").init()
     b = slaves(name="b").init({e: 0.8 * float(model.variable(e).start)})
     ra = a.run(10, step_size)
@@ -346,8 +347,8 @@ ILLEGAL = [
     ("instantiated", lambda s: s.fmu.exitInitializationMode(), "fmi2ExitInitializationMode"),
     ("instantiated", lambda s: s.fmu.terminate(), "fmi2Terminate"),
     ("instantiated", lambda s: s.fmu.getBooleanStatus(3), "fmi2GetBooleanStatus"),
-    ("instantiated", lambda s: s.get(s.model.name("h_max")), "fmi2GetReal"),
-    ("initMode", lambda s: s.fmu.getRealOutputDerivatives([s.model.vr(s.model.name("mass_x"))], [1]),
+    ("instantiated", lambda s: s.get("vault.hMax"), "fmi2GetReal"),
+    ("initMode", lambda s: s.fmu.getRealOutputDerivatives([s.model.vr("mass.x")], [1]),
      "fmi2GetRealOutputDerivatives"),
     ("initMode", lambda s: s.fmu.doStep(0.0, 0.01), "fmi2DoStep"),
     ("initMode", lambda s: s.fmu.setupExperiment(startTime=0.0), "fmi2SetupExperiment"),
@@ -360,8 +361,8 @@ ILLEGAL = [
     ("terminated", lambda s: s.fmu.enterInitializationMode(), "fmi2EnterInitializationMode"),
     ("terminated", lambda s: s.fmu.setupExperiment(startTime=0.0), "fmi2SetupExperiment"),
     ("terminated", lambda s: s.fmu.terminate(), "fmi2Terminate"),
-    ("terminated", lambda s: s.set(s.model.name("x_rel_in"), 0.0), "fmi2SetReal"),
-    ("terminated", lambda s: s.fmu.setRealInputDerivatives([s.model.vr(s.model.name("x_rel_in"))], [1], [0.0]),
+    ("terminated", lambda s: s.set("input.xRel", 0.0), "fmi2SetReal"),
+    ("terminated", lambda s: s.fmu.setRealInputDerivatives([s.model.vr("input.xRel")], [1], [0.0]),
      "fmi2SetRealInputDerivatives"),
 ]
 SETUP = {"instantiated": _instantiated, "initMode": _init_mode, "stepComplete": _step_complete,
@@ -438,7 +439,7 @@ lib.fmi2FreeInstance(None)
 
 def test_null_value_array_with_values_is_an_error(slaves, model):
     s = slaves().init()
-    h = model.vr(model.name("h_max"))
+    h = model.vr("vault.hMax")
     arr = (ctypes.c_uint * 1)(h)
     assert s.raw("fmi2GetReal", s.fmu.component, arr, 1, None) == fmi2Error
     assert s.raw("fmi2GetReal", s.fmu.component, None, 1, None) == fmi2Error
@@ -447,7 +448,7 @@ def test_null_value_array_with_values_is_an_error(slaves, model):
 
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
 def test_non_finite_parameter_is_refused(slaves, model, value):
-    e = model.name("E")
+    e = "pole.E"
     s = slaves()
     with pytest.raises(FMICallException):
         s.set(e, value)
@@ -458,7 +459,7 @@ def test_non_finite_parameter_is_refused(slaves, model, value):
 
 
 def test_non_finite_input_is_refused(slaves, model):
-    x_in = model.name("x_rel_in")
+    x_in = "input.xRel"
     s = slaves().init()
     before = s.get(x_in)
     with pytest.raises(FMICallException):
@@ -468,7 +469,7 @@ def test_non_finite_input_is_refused(slaves, model):
 
 
 def test_fixed_parameter_cannot_be_set_after_initialization(slaves, model):
-    e = model.name("E")
+    e = "pole.E"
     s = slaves().init()
     with pytest.raises(FMICallException):
         s.set(e, 40e9)
@@ -476,7 +477,7 @@ def test_fixed_parameter_cannot_be_set_after_initialization(slaves, model):
 
 
 def test_outputs_cannot_be_set(slaves, model):
-    h = model.name("h_max")
+    h = "vault.hMax"
     s = slaves().init()
     with pytest.raises(FMICallException):
         s.set(h, 1.0)
@@ -484,7 +485,7 @@ def test_outputs_cannot_be_set(slaves, model):
 
 
 def test_out_of_range_parameter_is_refused_with_its_name(slaves, model):
-    e = model.name("E")
+    e = "pole.E"
     s = slaves()
     try:
         s.set(e, -1.0)
@@ -505,10 +506,10 @@ def _discarding_instance(slaves, model, how):
     """An initialized instance and a (t, h) whose fmi2DoStep the engine cannot do."""
     if how == "huge_time_step":
         # internal steps of up to 10 s over a 2 s communication step: Newton fails even after the step cuts
-        s = slaves().init({model.name("time_step"): 10.0})
+        s = slaves().init({"solver.timeStep": 10.0})
         return s, 2.0
     s = _external(slaves, model)
-    s.set(model.name("x_rel_in"), s.get(model.name("x_rel")) + 100.0)  # a jump the connector cannot follow
+    s.set("input.xRel", s.get("vaulter.xRel") + 100.0)  # a jump the connector cannot follow
     return s, 0.01
 
 
@@ -533,7 +534,7 @@ def test_failing_step_gives_discard_and_the_instance_recovers(slaves, model, ste
     s.fmu.setFMUstate(saved)
     s.fmu.freeFMUstate(saved)
     if how == "impossible_input":
-        s.set(model.name("x_rel_in"), s.get(model.name("x_rel")))
+        s.set("input.xRel", s.get("vaulter.xRel"))
     small = step_size / 10
     for _ in range(5):
         assert s.do_step_status(s.time, small) == fmi2OK, s.log.text()
@@ -544,10 +545,8 @@ def test_failing_step_gives_discard_and_the_instance_recovers(slaves, model, ste
 def test_simulate_fmu_stops_cleanly_at_a_discard(fmu_dir, model):
     """fmpy asks fmi2GetBooleanStatus(fmi2Terminated) after fmi2Discard; the FMU answers true, so fmpy stops
     cleanly at the last successful time, and the message reaches the logger."""
-    import polevault_fmu as pf
-
-    run = pf.simulate(fmu_dir, model=model, start_values={model.name("time_step"): 10.0}, output_interval=2.0,
-                      output=model.names(["h_max"]))
+    run = pf.simulate(fmu_dir, model=model, start_values={"solver.timeStep": 10.0}, output_interval=2.0,
+                      output=["vault.hMax"])
     assert run.result["time"][-1] < float(model.md.defaultExperiment.stopTime)
     assert run.log.errors()
 
@@ -557,7 +556,7 @@ def test_simulate_fmu_stops_cleanly_at_a_discard(fmu_dir, model):
 
 def _external(slaves, model, **kw):
     """An initialized instance in external motion mode whose inputs hold the relative position it starts with."""
-    src = model.name("motion_source")
+    src = "vaulter.motionSource"
     var = model.variable(src)
     external = 2
     if var.declaredType is not None and var.declaredType.items:
@@ -565,15 +564,15 @@ def _external(slaves, model, **kw):
         external = next(v for k, v in items.items() if "extern" in k)
     s = slaves(**kw)
     s.init({src: external})
-    s.set(model.name("x_rel_in"), s.get(model.name("x_rel")))
-    s.set(model.name("y_rel_in"), s.get(model.name("y_rel")))
+    s.set("input.xRel", s.get("vaulter.xRel"))
+    s.set("input.yRel", s.get("vaulter.yRel"))
     return s
 
 
 def test_input_derivatives_interpolate_inside_a_step(slaves, model, step_size):
     if not model.md.coSimulation.canInterpolateInputs:
         pytest.fail("canInterpolateInputs should be true")
-    x_in, y_in = model.name("x_rel_in"), model.name("y_rel_in")
+    x_in, y_in = "input.xRel", "input.yRel"
     vx, vy = model.vr(x_in), model.vr(y_in)
     rate = 0.2  # m/s, a slow, feasible change of the relative position
     a = _external(slaves, model, name="a")
@@ -598,7 +597,7 @@ def test_input_derivatives_interpolate_inside_a_step(slaves, model, step_size):
 
 def test_input_derivatives_of_a_non_input_are_refused(slaves, model):
     s = slaves().init()
-    e = model.vr(model.name("E"))
+    e = model.vr("pole.E")
     with pytest.raises(FMICallException):
         s.fmu.setRealInputDerivatives([e], [1], [1.0])
     assert s.log.errors()
@@ -606,7 +605,7 @@ def test_input_derivatives_of_a_non_input_are_refused(slaves, model):
 
 def test_input_derivative_of_order_zero_is_refused(slaves, model):
     s = slaves().init()
-    x = model.vr(model.name("x_rel_in"))
+    x = model.vr("input.xRel")
     with pytest.raises(FMICallException):
         s.fmu.setRealInputDerivatives([x], [0], [1.0])
 
@@ -614,7 +613,7 @@ def test_input_derivative_of_order_zero_is_refused(slaves, model):
 def test_output_derivatives(slaves, model, step_size):
     s = slaves().init()
     s.run(10, step_size)
-    mx, vx = model.name("mass_x"), model.name("mass_vx")
+    mx, vx = "mass.x", "mass.vx"
     order = int(model.md.coSimulation.maxOutputDerivativeOrder or 0)
     if order >= 1:
         d = s.fmu.getRealOutputDerivatives([model.vr(mx)], [1])[0]
@@ -627,8 +626,8 @@ def test_output_derivatives(slaves, model, step_size):
 
 def test_directional_derivative_matches_its_capability(slaves, model):
     s = slaves().init()
-    h = model.vr(model.name("h_max"))
-    e = model.vr(model.name("E"))
+    h = model.vr("vault.hMax")
+    e = model.vr("pole.E")
     if model.md.coSimulation.providesDirectionalDerivative:
         s.fmu.getDirectionalDerivative([h], [e], [1.0])
     else:
@@ -672,7 +671,7 @@ def test_declared_categories_are_accepted(slaves, model):
 
 
 def _run_to_release(s, model, step_size, limit=400):
-    released = model.name("released")
+    released = "vault.released"
     for _ in range(limit):
         s.step(step_size)
         if s.get(released):

@@ -9,9 +9,10 @@ import sys
 
 import pytest
 
-import polevault_fmu as pf
-import sweep
 from conftest import ROOT, SCRIPTS
+from polevault_tools import fig8 as fig8_script
+from polevault_tools import fmu as pf
+from polevault_tools import sweep
 
 MIN_PNG = 10_000  # bytes: a real plot, not an empty canvas
 
@@ -70,21 +71,24 @@ def test_run_reference_prints_the_headline_and_writes_results(fmu_path, tmp_path
         _png_ok(out / png)
 
 
+E = "pole.E"
+RESULTS = [*pf.HEADLINE, "pole.EI"]
+
+
 @pytest.fixture(scope="module")
 def small_sweep(fmu_path, model, tmp_path_factory):
-    e = model.name("E")
-    e0 = float(model.variable(e).start)
-    cases = [{e: 0.9 * e0}, {e: e0}, {e: 1.1 * e0}]
-    rows = sweep.run_sweep(fmu_path, cases, n_workers=2, progress=False)
+    e0 = float(model.variable(E).start)
+    cases = [{E: 0.9 * e0}, {E: e0}, {E: 1.1 * e0}]
     path = tmp_path_factory.mktemp("sweep") / "sweep.csv"
-    columns = sweep.write_results(rows, str(path))
+    rows = sweep.run_sweep(fmu_path, cases, n_workers=2, progress=False, out=str(path)).rows
+    with open(path) as f:
+        columns = f.readline().strip().split(",")
     return cases, rows, str(path), columns
 
 
-def test_sweep_csv_has_the_stated_columns(small_sweep, model):
+def test_sweep_csv_has_the_stated_columns(small_sweep):
     cases, rows, path, columns = small_sweep
-    e = model.name("E")
-    assert columns == ["case", e, "status", *pf.HEADLINE, "EI", "wall_time", "message"]
+    assert columns == ["case", E, "status", *pf.HEADLINE, "pole.EI", "wall_time", "message"]
     back = sweep.read_results(path)
     assert [r["case"] for r in back] == [0, 1, 2]
     assert all(r["status"] == "ok" for r in back), [r["message"] for r in back]
@@ -96,46 +100,41 @@ def test_sweep_values_are_identical_to_single_runs(small_sweep, fmu_dir, model):
     cases, rows, path, _ = small_sweep
     back = sweep.read_results(path)
     for case, row, csv_row in zip(cases, rows, back):
-        single = simulate_fmu(fmu_dir, start_values=case, output=model.names(pf.HEADLINE + ["EI"]))
-        for role in ("h_max", "x_at_h_max", "release_time", "max_chord_shortening", "EI"):
-            name = model.name(role, required=False)
-            if name is None:
-                continue
+        single = simulate_fmu(fmu_dir, start_values=case, output=RESULTS)
+        for name in ("vault.hMax", "vault.xAtHMax", "vault.releaseTime", "pole.maxChordShortening", "pole.EI"):
             expected = float(single[name][-1])
-            assert row[role] == expected, role
-            assert csv_row[role] == expected, role
-        valid = bool(single[model.name("valid")][-1])
-        assert row["valid"] is valid and csv_row["valid"] is valid
-        residual = model.name("e_residual", required=False)
-        if residual is not None:
-            assert row["e_residual"] == float(max(abs(single[residual])))
+            assert row[name] == expected, name
+            assert csv_row[name] == expected, name
+        valid = bool(single["vault.valid"][-1])
+        assert row["vault.valid"] is valid and csv_row["vault.valid"] is valid
+        assert row["energy.residual"] == float(max(abs(single["energy.residual"])))
 
 
 def test_a_failed_case_is_reported_and_does_not_stop_the_sweep(fmu_path, model):
-    e = model.name("E")
-    e0 = float(model.variable(e).start)
-    rows = sweep.run_sweep(fmu_path, [{e: e0}, {e: -1.0}, {e: 1.05 * e0}], n_workers=2, progress=False)
+    e0 = float(model.variable(E).start)
+    r = sweep.run_sweep(fmu_path, [{E: e0}, {E: -1.0}, {E: 1.05 * e0}], n_workers=2, progress=False)
+    rows = r.rows
     assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
     msg = rows[1]["message"]
-    assert e in msg or "young" in msg.lower(), msg
+    assert E in msg or "young" in msg.lower(), msg
     assert "[ERROR]" in msg, f"the FMU's own message should be reported: {msg}"
-    assert math.isnan(rows[1]["h_max"])
+    assert math.isnan(rows[1]["vault.hMax"])
+    assert (r.succeeded, r.failed, r.exit_code()) == (2, 1, 0)
 
 
 def test_serial_executor_gives_the_same_rows(small_sweep, fmu_path):
     cases, rows, _, _ = small_sweep
-    serial = sweep.run_sweep(fmu_path, cases, executor="serial", progress=False)
+    serial = sweep.run_sweep(fmu_path, cases, executor="serial", progress=False).rows
     strip = lambda r: {k: v for k, v in r.items() if k != "wall_time"}  # noqa: E731
     assert [strip(r) for r in serial] == [strip(r) for r in rows]
 
 
-def test_sweep_command_line(fmu_path, model, tmp_path):
-    e = model.name("E")
+def test_sweep_command_line(fmu_path, tmp_path):
     out = tmp_path / "s.csv"
-    text = _run("sweep.py", fmu_path, "--grid", f"{e}=34e9:36e9:2", "--out", str(out), "--no-progress")
-    assert "2 cases" in text
+    text = _run("sweep.py", fmu_path, "--grid", f"{E}=34e9:36e9:2", "--out", str(out), "--no-progress")
+    assert text.splitlines()[-1] == "2 cases: 2 succeeded, 0 failed, 0 retried", text
     rows = sweep.read_results(str(out))
-    assert [r[e] for r in rows] == [34e9, 36e9]
+    assert [r[E] for r in rows] == [34e9, 36e9]
 
 
 def test_unknown_parameter_is_refused_before_running(fmu_path):
@@ -150,42 +149,41 @@ def fig8(fmu_path, tmp_path_factory):
     return text, out
 
 
-def test_fig8_writes_csv_and_png_and_prints_the_best_trial(fig8, model):
+def test_fig8_writes_csv_and_png_and_prints_the_best_trial(fig8):
     text, out = fig8
     rows = sweep.read_results(str(out / "fig8.csv"))
-    e = model.name("E")
     assert len(rows) == 16
-    assert rows[0][e] == 30e9 and rows[-1][e] == 45e9
+    assert rows[0][E] == 30e9 and rows[-1][E] == 45e9
     assert all(r["status"] == "ok" for r in rows), [r["message"] for r in rows if r["status"] != "ok"]
-    assert rows[0]["EI"] == pytest.approx(1822.42, abs=0.01)
-    assert rows[-1]["EI"] == pytest.approx(2733.63, abs=0.01)
+    assert rows[0]["pole.EI"] == pytest.approx(1822.42, abs=0.01)
+    assert rows[-1]["pole.EI"] == pytest.approx(2733.63, abs=0.01)
     _png_ok(out / "fig8.png")
-    import fig8 as fig8_script
-
     best = fig8_script.best_valid(rows)
     if best is None:
         assert "No valid trial" in text
     else:
-        assert f"Best valid trial: {e} = {best[e] / 1e9:.2f} GPa" in text, text
-        assert f"h_max = {best['h_max']:.4f} m" in text, text
+        assert f"Best valid trial: {E} = {best[E] / 1e9:.2f} GPa" in text, text
+        assert f"h_max = {best['vault.hMax']:.4f} m" in text, text
+    assert text.splitlines()[-1] == "16 cases: 16 succeeded, 0 failed, 0 retried", text
 
 
 def test_fig8_trend_h_max_rises_with_stiffness_and_a_too_stiff_pole_fails(fig8):
     """Issue 3's central result: across the valid trials h_max rises with EI, and a pole that is too stiff fails
     (the mass reaches its maximum height before the box, x < 0)."""
     _, out = fig8
-    rows = sorted((r for r in sweep.read_results(str(out / "fig8.csv")) if r["status"] == "ok"), key=lambda r: r["EI"])
-    valid = [r for r in rows if r["valid"]]
+    rows = sweep.read_results(str(out / "fig8.csv"))
+    rows = sorted((r for r in rows if r["status"] == "ok"), key=lambda r: r["pole.EI"])
+    valid = [r for r in rows if r["vault.valid"]]
     assert len(valid) >= 2, "fewer than two valid trials"
-    h = [r["h_max"] for r in valid]
+    h = [r["vault.hMax"] for r in valid]
     assert h[-1] > h[0], h
-    assert rows[-1]["x_at_h_max"] < 0.0 and not rows[-1]["valid"], rows[-1]
+    assert rows[-1]["vault.xAtHMax"] < 0.0 and not rows[-1]["vault.valid"], rows[-1]
 
 
-def test_a_discarded_case_is_a_failed_case(fmu_path, model):
+def test_a_discarded_case_is_a_failed_case(fmu_path):
     """A case whose step the FMU discards (fmpy then stops early without raising) is reported as failed, with the
     FMU's message, and the sweep goes on."""
-    v0 = model.name("vaulter.takeoffSpeed")
-    rows = sweep.run_sweep(fmu_path, [{v0: 20.0}, {v0: 8.0}], executor="serial", progress=False)
+    v0 = "vaulter.takeoffSpeed"
+    rows = sweep.run_sweep(fmu_path, [{v0: 20.0}, {v0: 8.0}], executor="serial", progress=False).rows
     assert [r["status"] for r in rows] == ["failed", "ok"], rows
     assert "stopped at t =" in rows[0]["message"] and "Newton did not converge" in rows[0]["message"], rows[0]

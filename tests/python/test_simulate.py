@@ -9,7 +9,7 @@ import subprocess
 import numpy as np
 import pytest
 
-import polevault_fmu as pf
+from polevault_tools import fmu as pf
 from conftest import ROOT
 
 TOL = 1e-9
@@ -31,13 +31,13 @@ def test_default_experiment_runs(reference_run, model, stop_time):
 
 def test_default_experiment_covers_the_flight_to_h_max(reference_run, model):
     r = reference_run.result
-    released = r[model.name("released")]
+    released = r["vault.released"]
     assert released[-1], "the vaulter has not released the pole by the stop time"
-    vy = r[model.name("mass_vy")]
+    vy = r["mass.vy"]
     assert vy[-1] < 0, "the mass is still rising at the stop time: h_max is not reached"
-    h = r[model.name("h_max")]
+    h = r["vault.hMax"]
     assert np.all(np.diff(h) >= 0), "h_max is a running maximum"
-    y = r[model.name("mass_y")]
+    y = r["mass.y"]
     assert h[-1] == pytest.approx(np.max(y), abs=0.05)
 
 
@@ -49,26 +49,24 @@ def test_headline_matches_the_rust_api(reference_run, model):
     start = text.find("{")
     assert start >= 0, f"no JSON object in the output of {' '.join(cmd)}: {text[:500]}"
     rust = json.loads(text[start:])
-    fmu = pf.headline(reference_run, model)
-    assert close(fmu["h_max"], float(rust["h_max"])), (fmu["h_max"], rust["h_max"])
-    assert bool(fmu["valid"]) == bool(rust["valid"])
-    assert close(fmu["release_time"], float(rust["release_time"])), (fmu["release_time"], rust["release_time"])
+    fmu = pf.headline(reference_run)
+    assert close(fmu["vault.hMax"], float(rust["h_max"])), (fmu["vault.hMax"], rust["h_max"])
+    assert bool(fmu["vault.valid"]) == bool(rust["valid"])
+    assert close(fmu["vault.releaseTime"], float(rust["release_time"])), (fmu["vault.releaseTime"], rust["release_time"])
     if "x_at_h_max" in rust:
-        assert close(fmu["x_at_h_max"], float(rust["x_at_h_max"]))
+        assert close(fmu["vault.xAtHMax"], float(rust["x_at_h_max"]))
 
 
 def test_simulate_fmu_with_changed_parameter_changes_the_vault(fmu_dir, model, reference_run):
-    e = model.name("E")
+    e = "pole.E"
     e0 = float(model.variable(e).start)
-    run = pf.simulate(fmu_dir, model=model, start_values={e: 0.9 * e0}, output=model.names(["h_max", "EI"]))
-    ei = model.name("EI", required=False)
-    if ei is not None:
-        assert run.final(ei) == pytest.approx(0.9 * reference_run.final(ei), rel=1e-12)
-    assert run.final(model.name("h_max")) != reference_run.final(model.name("h_max"))
+    run = pf.simulate(fmu_dir, model=model, start_values={e: 0.9 * e0}, output=["vault.hMax", "pole.EI"])
+    assert run.final("pole.EI") == pytest.approx(0.9 * reference_run.final("pole.EI"), rel=1e-12)
+    assert run.final("vault.hMax") != reference_run.final("vault.hMax")
 
 
 def test_simulate_is_deterministic(fmu_dir, model, reference_run):
-    names = model.names(["h_max", "x_at_h_max", "release_time"])
+    names = ["vault.hMax", "vault.xAtHMax", "vault.releaseTime"]
     again = pf.simulate(fmu_dir, model=model, output=names)
     for n in names:
         assert again.final(n) == reference_run.final(n)
@@ -79,7 +77,7 @@ def test_resources_are_found_from_a_uri_that_needs_escaping(fmu_dir, model, refe
 
     odd = tmp_path / "a dir with spaces %20 and ü"
     shutil.copytree(fmu_dir, odd)
-    names = model.names(["h_max", "release_time"])
+    names = ["vault.hMax", "vault.releaseTime"]
     run = pf.simulate(str(odd), model=model, output=names)
     for n in names:
         assert run.final(n) == reference_run.final(n)
