@@ -72,7 +72,7 @@ def test_the_cluster_is_a_scheduler_and_two_worker_processes_on_loopback(cluster
 
 def test_16_point_study_on_the_cluster_equals_the_serial_run(cluster, serial16, fmu_path, tmp_path):
     out = tmp_path / "study.csv"
-    code, stdout, stderr = _sweep(fmu_path, cluster.address, out)
+    code, stdout, stderr = _sweep(fmu_path, cluster.address, out, "--grid", GRID)
     assert code == 0, stdout + stderr
     assert _counts(stdout) == {"total": 16, "succeeded": 16, "failed": 0, "retried": 0}
     rows = sweep.read_results(str(out))
