@@ -460,7 +460,7 @@ def main(argv=None) -> int:
             resume=a.resume,
             retries=a.retries,
         )
-    except (KeyError, ValueError) as e:
+    except (KeyError, ValueError, OSError, TimeoutError) as e:  # a bad name, table or scheduler; no worker
         print(f"error: {e}", file=sys.stderr)
         return 2
     wall = time.perf_counter() - t0
