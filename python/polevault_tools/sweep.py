@@ -169,7 +169,9 @@ def read_results(path: str) -> list[dict]:
         for r in csv.DictReader(f):
             row = {}
             for k, v in r.items():
-                if k in ("status", "message"):
+                if v is None:  # a line cut short
+                    row[k] = None
+                elif k in ("status", "message"):
                     row[k] = v
                 elif v == "":
                     row[k] = None
@@ -197,6 +199,8 @@ class ResultsTable:
             if header != self.columns:
                 raise ValueError(f"--resume: {path} has the columns {header}, this sweep writes {self.columns}")
             for row in read_results(path):
+                if row.get("message") is None or row.get("status") not in ("ok", "failed", "error"):
+                    continue  # a line cut short when the sweep was killed: run the case again
                 key = case_key(row, params)
                 if key not in index_of:
                     raise ValueError(
@@ -206,7 +210,12 @@ class ResultsTable:
                 if row.get("status") in ("ok", "failed"):
                     row["case"] = index_of[key]
                     self.rows[row["case"]] = row
+            with open(path, "rb") as f:
+                f.seek(-1, os.SEEK_END)
+                cut = f.read(1) != b"\n"
             self._file = open(path, "a", newline="")
+            if cut:
+                self._file.write("\n")
         else:
             os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
             self._file = open(path, "w", newline="")

@@ -187,3 +187,20 @@ def test_a_discarded_case_is_a_failed_case(fmu_path):
     rows = sweep.run_sweep(fmu_path, [{v0: 20.0}, {v0: 8.0}], executor="serial", progress=False).rows
     assert [r["status"] for r in rows] == ["failed", "ok"], rows
     assert "stopped at t =" in rows[0]["message"] and "Newton did not converge" in rows[0]["message"], rows[0]
+
+
+def test_resume_reruns_a_row_cut_short(fmu_path, tmp_path):
+    """A sweep killed while writing a row leaves a line cut short: --resume runs that case again, keeps the rest."""
+    out = tmp_path / "cut.csv"
+    cases = sweep.grid_cases([sweep.parse_grid(f"{E}=30e9:32e9:3")])
+    first = sweep.run_sweep(fmu_path, cases, executor="serial", progress=False, out=str(out)).rows
+    text = out.read_text()
+    out.write_text(text[: len(text) - 40])  # the last row loses its end (wall time, message)
+    again = sweep.run_sweep(fmu_path, cases, executor="serial", progress=False, out=str(out), resume=True)
+    assert again.ran == 1
+    back = sweep.read_results(str(out))
+    assert [r["case"] for r in back] == [0, 1, 2]
+    assert back[:2] == first[:2]
+    assert {k: v for k, v in back[2].items() if k != "wall_time"} == {
+        k: v for k, v in first[2].items() if k != "wall_time"
+    }
