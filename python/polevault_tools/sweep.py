@@ -308,8 +308,15 @@ def _run_dask(client, data: bytes, todo, stop_time, add, bar, retries: int) -> i
     retried = 0
     pending = as_completed(futures, with_results=False)
     del futures  # each future is released once its row is written: a dying worker then loses no finished case
+    ask_scheduler = True
     for batch in pending.batches():
-        counts = client.run_on_scheduler(tasks.attempts, keys=[f.key for f in batch])
+        counts = {}
+        if ask_scheduler:
+            try:
+                counts = client.run_on_scheduler(tasks.attempts, keys=[f.key for f in batch])
+            except Exception as e:  # a scheduler without this package: no retry counts, the sweep goes on
+                print(f"warning: the scheduler cannot count retries ({type(e).__name__}: {e})", file=sys.stderr)
+                ask_scheduler = False
         finished = [f for f in batch if f.status == "finished"]
         got = client.gather({f.key: f for f in finished}, errors="skip") if finished else {}
         for f in batch:
