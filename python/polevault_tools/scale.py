@@ -1,9 +1,10 @@
 """Scale figures of the design studies: the 16-point stiffness study and a 256-point grid (pole.E x
 vaulter.takeoffSpeed, 16 x 16), each run serially in this process and on a local cluster of separate scheduler and
 worker processes (polevault_tools.cluster). Prints one line per run: wall time and the part of it before the first
-task (reading the FMU, connecting to the scheduler), cases per second, the mean time of one case inside its task,
-and the overhead per task, (workers x (wall - start-up) - sum of the case times) / cases: the time a worker slot
-spends on anything but running a case (shipping the FMU, scheduling, results to the client), per case.
+task (reading the FMU, connecting to the scheduler), the time to ship the FMU to every worker, cases per second, the
+mean time of one case inside its task, and the overhead per task, (workers x (wall - start-up - shipping) - sum of
+the case times) / cases: the time a worker slot spends on anything but running a case (scheduling, results to the
+client), per case.
 
 Usage: polevault-scale target/fmu/PoleVault.fmu [--workers 2] [--out results/scale]
 """
@@ -44,9 +45,10 @@ def measure(fmu: str, grids: list[str], out: str, scheduler: str | None, workers
         "ok": r.succeeded,
         "wall": wall,
         "startup": wall - r.compute,
+        "ship": r.ship,
         "rate": n / wall,
         "case": busy / n,
-        "overhead": (slots * r.compute - busy) / n,
+        "overhead": (slots * (r.compute - r.ship) - busy) / n,
     }
 
 
@@ -59,17 +61,17 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     print(f"{os.cpu_count()} cores, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    print("| study | run | cases (ok) | wall (s) | start-up (s) | cases/s | case in its task (ms) "
-          "| overhead per task (ms) |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| study | run | cases (ok) | wall (s) | start-up (s) | FMU shipped (s) | cases/s "
+          "| case in its task (ms) | overhead per task (ms) |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     with LocalProcessCluster(n_workers=a.workers) as cluster:
         for k, (name, (grids, stop_time)) in enumerate(STUDIES.items()):
             for label, scheduler in (("serial", None), (f"cluster, {a.workers} workers", cluster.address)):
                 tag = f"{k}-{'serial' if scheduler is None else 'cluster'}"
                 m = measure(a.fmu, grids, os.path.join(a.out, f"{tag}.csv"), scheduler, a.workers, stop_time)
                 print(
-                    f"| {name} | {label} | {m['cases']} ({m['ok']}) | {m['wall']:.2f} | {m['startup']:.2f} | {m['rate']:.1f} | "
-                    f"{1000 * m['case']:.0f} | {1000 * m['overhead']:.1f} |",
+                    f"| {name} | {label} | {m['cases']} ({m['ok']}) | {m['wall']:.2f} | {m['startup']:.2f} | "
+                    f"{m['ship']:.2f} | {m['rate']:.1f} | {1000 * m['case']:.0f} | {1000 * m['overhead']:.1f} |",
                     flush=True,
                 )
     return 0

@@ -247,6 +247,7 @@ class SweepResult:
     retried: int = 0  # cases rescheduled after their worker died, or retried after an exception
     startup: float = 0.0  # cluster start or connection, s
     compute: float = 0.0  # shipping the FMU, the tasks and their results, s
+    ship: float = 0.0  # of which shipping the FMU to the workers, s
     workers: int = 0
     counts: dict = field(default_factory=dict)
 
@@ -289,12 +290,15 @@ def _progress(total: int, enabled: bool):
     return tqdm(total=total, desc="cases", unit="case", file=sys.stderr, disable=None)
 
 
-def _run_dask(client, data: bytes, todo, stop_time, add, bar, retries: int) -> int:
-    """Submits the cases, hands each row to `add` as it arrives; returns how many cases were retried."""
+def _run_dask(client, data: bytes, todo, stop_time, add, bar, retries: int) -> tuple[int, float]:
+    """Ships the FMU, submits the cases, hands each row to `add` as it arrives; returns how many cases were
+    retried and the time the FMU took to reach (and be extracted by) every worker."""
     from dask.distributed import as_completed
 
+    t0 = time.perf_counter()
     plugin = tasks.ShipFMU(data)
-    client.register_plugin(plugin)
+    client.register_plugin(plugin)  # returns once every current worker has extracted it
+    ship = time.perf_counter() - t0
     token = uuid.uuid4().hex[:12]
     case_of = {}
     futures = []
@@ -337,7 +341,7 @@ def _run_dask(client, data: bytes, todo, stop_time, add, bar, retries: int) -> i
             if bar is not None:
                 bar.update(1)
             f.release()
-    return retried
+    return retried, ship
 
 
 def run_sweep(
@@ -406,7 +410,7 @@ def run_sweep(
             result.workers = len(client.scheduler_info().get("workers", {}))
             result.startup = time.perf_counter() - t_start
             t0 = time.perf_counter()
-            result.retried = _run_dask(client, data, todo, stop_time, add, bar, retries)
+            result.retried, result.ship = _run_dask(client, data, todo, stop_time, add, bar, retries)
             result.compute = time.perf_counter() - t0
     finally:
         if bar is not None:
