@@ -211,7 +211,8 @@ def main(argv=None) -> int:
         return 1
     print(f"scheduler  {cluster.address}")
     print(f"dashboard  {cluster.dashboard or 'none (bokeh is not installed)'}")
-    print(f"workers    {a.workers} processes, {a.threads} thread(s) each; logs in {cluster.directory}")
+    pids = ", ".join(str(p.pid) for p in cluster.workers)
+    print(f"workers    {a.workers} processes (pids {pids}), {a.threads} thread(s) each; logs in {cluster.directory}")
     print(f"sweep      polevault-sweep PoleVault.fmu --grid pole.E=30e9:45e9:16 --scheduler {cluster.address}")
     print("Ctrl-C (or SIGTERM) stops the cluster.", flush=True)
     code = 0
@@ -225,7 +226,8 @@ def main(argv=None) -> int:
             for i, p in enumerate(cluster.workers):
                 if p is not None and p.poll() is not None and not stopping:
                     print(f"worker-{i} exited ({p.returncode}): starting it again", flush=True)
-                    cluster.start_worker(i)
+                    p = cluster.start_worker(i)
+                    print(f"worker-{i} started again (pid {p.pid})", flush=True)
     finally:
         print("stopping the workers and the scheduler ...", flush=True)
         cluster.stop()

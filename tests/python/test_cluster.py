@@ -167,21 +167,32 @@ def _port_open(address):
         return s.connect_ex((host, int(port))) == 0
 
 
-def test_cluster_command_prints_address_and_dashboard_and_stops_cleanly(tmp_path):
+def test_cluster_command_prints_address_and_dashboard_replaces_a_dead_worker_and_stops_cleanly(fmu_path, tmp_path):
     p = subprocess.Popen([str(SCRIPTS / "cluster.sh"), "--workers", "1", "--port", "0", "--dashboard-port", "0"],
                          cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     lines = []
-    try:
+
+    def read_until(prefix):
         deadline = time.monotonic() + 120
-        while not any(line.startswith("Ctrl-C") for line in lines):
+        while not lines or not lines[-1].startswith(prefix):
             assert time.monotonic() < deadline and p.poll() is None, "".join(lines)
             lines.append(p.stdout.readline())
+        return lines[-1]
+
+    try:
+        read_until("Ctrl-C")
         info = dict(line.split(None, 1) for line in lines if line[:1].isalpha() and " " in line.strip())
         address, dashboard = info["scheduler"].strip(), info["dashboard"].strip()
         assert re.fullmatch(r"tcp://127\.0\.0\.1:\d+", address), lines
         assert re.fullmatch(r"http://127\.0\.0\.1:\d+/status", dashboard), lines
         assert urllib.request.urlopen(dashboard, timeout=30).status == 200
         assert _port_open(address)
+        # the worker dies with its nanny: the command starts a new one, which runs the next sweep
+        pid = int(re.search(r"pids (\d+)", info["workers"]).group(1))
+        os.killpg(pid, signal.SIGKILL)
+        read_until("worker-0 started again")
+        code, stdout, stderr = _sweep(fmu_path, address, tmp_path / "after.csv", "--grid", f"{E}=34e9,35e9")
+        assert code == 0 and _counts(stdout)["succeeded"] == 2, stdout + stderr
     finally:
         p.send_signal(signal.SIGTERM)
         rest, _ = p.communicate(timeout=60)
