@@ -18,8 +18,9 @@ Examples:
 Grid syntax: NAME=START:STOP:N (N values from START to STOP inclusive), NAME=V1,V2,... or NAME=V. Several
 --grid options make the Cartesian product. A cases CSV has one column per parameter name and one row per case.
 
-Exit code: 0 when every case has a row and at least one succeeded; 1 when no case succeeded; 3 when some case
-could not be run (status 'error': rerun with --resume).
+The last line counts the cases: "16 cases: 15 succeeded, 1 failed, 2 retried". Exit code: 0 when every case has
+a row and at least one succeeded; 1 when no case succeeded; 2 for a bad parameter, table, scheduler or workers;
+3 when some case could not be run (status 'error': rerun with --resume).
 """
 
 from __future__ import annotations
@@ -297,7 +298,13 @@ def _run_dask(client, data: bytes, todo, stop_time, add, bar, retries: int) -> t
 
     t0 = time.perf_counter()
     plugin = tasks.ShipFMU(data)
-    client.register_plugin(plugin)  # returns once every current worker has extracted it
+    try:
+        client.register_plugin(plugin)  # returns once every current worker has extracted it
+    except Exception as e:
+        raise RuntimeError(
+            f"the workers could not take the FMU ({type(e).__name__}: {e}); do they run in this project's "
+            "environment, with polevault_tools installed (source scripts/venv.sh)?"
+        ) from e
     ship = time.perf_counter() - t0
     token = uuid.uuid4().hex[:12]
     case_of = {}
@@ -480,7 +487,7 @@ def main(argv=None) -> int:
             resume=a.resume,
             retries=a.retries,
         )
-    except (KeyError, ValueError, OSError, TimeoutError) as e:  # a bad name, table or scheduler; no worker
+    except (KeyError, ValueError, OSError, TimeoutError, RuntimeError) as e:  # a bad name, table or scheduler
         print(f"error: {e}", file=sys.stderr)
         return 2
     wall = time.perf_counter() - t0
