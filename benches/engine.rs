@@ -2,6 +2,7 @@
 //! 20, 40 and 80 elements, heap allocations per step, and wall times of whole vaults through the Rust API.
 //! Run with `cargo bench --bench engine`.
 
+use polevault::engine::{Coefficients, Parts};
 use polevault::vault::{ReferenceVault, Vault, VaultParams};
 use std::hint::black_box;
 use std::time::Instant;
@@ -48,8 +49,15 @@ fn main() {
         let (model, dynamics) = v.engine();
         let (model, dynamics) = (model.clone(), dynamics.clone());
         // One Newton iteration: assemble matrix and residual, factorise, solve.
-        let mut sys = dynamics.sys.clone();
-        let mut rhs = vec![0.0; sys.n_dof + sys.n_lag];
+        let mut sys = dynamics.system().clone();
+        let state = dynamics.state().clone();
+        // The dynamic weights at h = 1 ms: mass 1, stiffness c_k = 1/c_a ≈ βh² (3e-7 s²).
+        let coef = Coefficients {
+            load: 0.0,
+            mass: 1.0,
+            stiffness: 3e-7,
+        };
+        let mut rhs = vec![0.0; sys.n_dof() + sys.n_lagrange()];
         let reps = 20_000;
         let mut times = vec![];
         for _ in 0..5 {
@@ -57,14 +65,12 @@ fn main() {
             for _ in 0..reps {
                 sys.assemble(
                     &model,
-                    &dynamics.state.q,
-                    &dynamics.state.lam,
-                    0.0,
-                    1.0,
-                    3e-7,
-                    true,
+                    &state.q,
+                    &state.lam,
+                    &coef,
+                    Parts::ResidualAndMatrix,
                 );
-                rhs.copy_from_slice(&sys.rr);
+                rhs.copy_from_slice(sys.residual());
                 sys.factorize().expect("factorize");
                 sys.solve_in_place(black_box(&mut rhs));
             }
@@ -78,12 +84,10 @@ fn main() {
             for _ in 0..reps {
                 sys.assemble(
                     &model,
-                    &dynamics.state.q,
-                    &dynamics.state.lam,
-                    0.0,
-                    1.0,
-                    3e-7,
-                    true,
+                    &state.q,
+                    &state.lam,
+                    &coef,
+                    Parts::ResidualAndMatrix,
                 );
             }
             ta.push(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
@@ -115,7 +119,7 @@ fn main() {
         }
         println!(
             "{n:>9} {:>9} {per_iter:>16.2} {t_asm:>14.2} {t_fac:>16.2} {:>14.2} {:>10.2} {:>12.2}",
-            sys.n_dof + sys.n_lag,
+            sys.n_dof() + sys.n_lagrange(),
             median(times),
             iters as f64 / (5 * steps) as f64,
             allocs as f64 / steps as f64

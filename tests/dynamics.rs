@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use polevault::engine::{Constraint, Dynamics, GenAlpha, Model, NewtonSettings};
+use polevault::engine::{rotated, Dof, Dynamics, GenAlpha, Model, NewtonSettings, SolverError};
 
 const L: f64 = 4.2;
 
@@ -18,8 +18,8 @@ fn swinging_cantilever(n: usize, rho_inf: f64, v_tip: f64) -> (Model, Dynamics, 
     for (i, &nd) in nodes.iter().enumerate() {
         let s = i as f64 / n as f64;
         // Static deflection shape of a tip load, normalised to 1 at the tip, and its slope.
-        v0[Model::node_dof(nd, 1)] = v_tip * s * s * (3.0 - s) / 2.0;
-        v0[Model::node_dof(nd, 2)] = v_tip * (6.0 * s - 3.0 * s * s) / 2.0 / L;
+        v0[m.dof_of(nd, Dof::Y)] = v_tip * s * s * (3.0 - s) / 2.0;
+        v0[m.dof_of(nd, Dof::Theta)] = v_tip * (6.0 * s - 3.0 * s * s) / 2.0 / L;
     }
     let settings = NewtonSettings {
         tol: 1e-10,
@@ -42,12 +42,13 @@ fn run(m: &mut Model, d: &mut Dynamics, h: f64, t_end: f64, mut each: impl FnMut
 #[test]
 fn free_vibration_conserves_energy_without_numerical_damping() {
     let (mut m, mut d, tip) = swinging_cantilever(20, 1.0, 12.0);
-    let e0 = d.energy.mechanical();
+    let e0 = d.energies().mechanical();
     let mut drift = 0.0f64;
     let mut ymax = 0.0f64;
+    let tip_y = m.dof_of(tip, Dof::Y);
     run(&mut m, &mut d, 1e-3, 5.0, |d| {
-        drift = drift.max((d.energy.mechanical() - e0).abs() / e0);
-        ymax = ymax.max(d.state.q[Model::node_dof(tip, 1)].abs());
+        drift = drift.max((d.energies().mechanical() - e0).abs() / e0);
+        ymax = ymax.max(d.state().q[tip_y].abs());
     });
     println!("rho_inf = 1: E0 = {e0:.3} J, max |ΔE|/E0 over 5 s = {drift:.3e}, max tip deflection {ymax:.3} m");
     assert!(ymax > 0.8, "the test must be a large-deflection one");
@@ -57,12 +58,12 @@ fn free_vibration_conserves_energy_without_numerical_damping() {
 #[test]
 fn numerical_damping_never_adds_energy() {
     let (mut m, mut d, _) = swinging_cantilever(20, 0.8, 12.0);
-    let e0 = d.energy.mechanical();
+    let e0 = d.energies().mechanical();
     let mut emax = e0;
     run(&mut m, &mut d, 1e-3, 2.0, |d| {
-        emax = emax.max(d.energy.mechanical())
+        emax = emax.max(d.energies().mechanical())
     });
-    let e_end = d.energy.mechanical();
+    let e_end = d.energies().mechanical();
     println!("rho_inf = 0.8: E0 = {e0:.4} J, max E = {emax:.4} J, E(2 s) = {e_end:.4} J");
     assert!(emax <= e0 * (1.0 + 1e-9));
     assert!(e_end < e0);
@@ -91,17 +92,12 @@ fn base_excited_tip(n: usize, h: f64) -> [f64; 2] {
     let steps = (0.4 / h).round() as usize;
     for _ in 0..steps {
         d.advance(&mut m, h, &mut |m, _, t| {
-            if let Constraint::Fix { value, .. } = &mut m.constraints[cl[1]] {
-                *value = 1.5 * smoothstep(t, 0.3);
-            }
+            m.set_fix_value(cl[1], 1.5 * smoothstep(t, 0.3))
         })
         .unwrap();
     }
     let tip = *nodes.last().unwrap();
-    [
-        d.state.q[Model::node_dof(tip, 0)],
-        d.state.q[Model::node_dof(tip, 1)],
-    ]
+    [Dof::X, Dof::Y].map(|c| d.state().q[m.dof_of(tip, c)])
 }
 
 fn order(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
@@ -155,15 +151,10 @@ fn pinned_support_does_not_drift_and_connector_does_no_work() {
     let psi0 = std::f64::consts::PI - a;
     let rel = [-1.0, 0.2];
     let tip_pos = m.nodes[tip];
-    let pm = polevault::engine::constraint::rotated(psi0, rel);
+    let pm = rotated(psi0, rel);
     let mass = m.add_mass(80.0, [tip_pos[0] + pm[0], tip_pos[1] + pm[1]]);
-    let node_dofs = [
-        Model::node_dof(tip, 0),
-        Model::node_dof(tip, 1),
-        Model::node_dof(tip, 2),
-    ];
-    let mass_dofs = [m.mass_dof(mass, 0), m.mass_dof(mass, 1)];
-    m.add_constraint(Constraint::connector(node_dofs, mass_dofs, psi0, rel));
+    let mass_dofs = m.mass_dofs(mass);
+    m.add_connector(tip, mass, psi0, rel);
     let q0 = m.reference_q();
     let v0 = vec![0.0; m.n_dof()];
     let settings = NewtonSettings {
@@ -176,21 +167,23 @@ fn pinned_support_does_not_drift_and_connector_does_no_work() {
     let mut drift = 0.0f64;
     let mut res = 0.0f64;
     let mut drop = 0.0f64;
-    let y0 = d.state.q[mass_dofs[1]];
+    let y0 = d.state().q[mass_dofs[1]];
+    let base = m.node_dofs(nodes[0]);
     run(&mut m, &mut d, 1e-3, 1.0, |d| {
-        drift = drift.max(d.state.q[0].abs()).max(d.state.q[1].abs());
-        res = res.max(d.energy.residual().abs());
-        drop = drop.max(y0 - d.state.q[mass_dofs[1]]);
+        let q = &d.state().q;
+        drift = drift.max(q[base.start].abs()).max(q[base.start + 1].abs());
+        res = res.max(d.energies().residual().abs());
+        drop = drop.max(y0 - q[mass_dofs[1]]);
     });
     let lam = d.constraint_multipliers(&m, pins[1])[0];
+    let work = d.energies().work_constraints;
     println!(
-        "pin drift {drift:.3e} m, max |energy residual| {res:.3e} J, connector work {:.3e} J, mass fell {drop:.3} m, box force y {lam:.1} N",
-        d.energy.work_constraints
+        "pin drift {drift:.3e} m, max |energy residual| {res:.3e} J, connector work {work:.3e} J, mass fell {drop:.3} m, box force y {lam:.1} N"
     );
     assert!(drop > 1.0, "the pole must swing down");
     assert!(drift < 1e-9);
     assert!(res < 1e-3 * 80.0 * 9.81 * drop);
-    assert!(d.energy.work_constraints.abs() < 1e-3 * 80.0 * 9.81 * drop);
+    assert!(work.abs() < 1e-3 * 80.0 * 9.81 * drop);
 }
 
 /// A step that cannot converge (one Newton iteration allowed, no cuts) returns a typed error and leaves the
@@ -199,25 +192,21 @@ fn pinned_support_does_not_drift_and_connector_does_no_work() {
 fn failed_step_restores_everything() {
     let (mut m, mut d, _) = swinging_cantilever(10, 0.9, 12.0);
     d.advance(&mut m, 1e-3, &mut |_, _, _| {}).unwrap();
-    let (state, energy, constraints) = (d.state.clone(), d.energy, m.constraints.clone());
-    d.settings.max_iter = 1;
-    d.settings.max_cuts = 2;
+    let (state, energy, stats) = (d.state().clone(), *d.energies(), d.stats());
+    let (constraints, strain) = (m.constraints.clone(), d.bending_strain());
+    d.settings_mut().max_iter = 1;
+    d.settings_mut().max_cuts = 2;
     let err = d
-        .advance(&mut m, 5e-2, &mut |m, _, t| {
-            if let Constraint::Fix { value, .. } = &mut m.constraints[0] {
-                *value = t;
-            }
-        })
+        .advance(&mut m, 5e-2, &mut |m, _, t| m.set_fix_value(0, t))
         .unwrap_err();
-    assert!(
-        matches!(err, polevault::engine::SolverError::NotConverged { .. }),
-        "{err}"
-    );
+    assert!(matches!(err, SolverError::NotConverged { .. }), "{err}");
     assert!(err.to_string().contains("did not converge"));
-    assert_eq!(d.state, state);
-    assert_eq!(d.energy, energy);
+    assert_eq!(d.state(), &state);
+    assert_eq!(d.energies(), &energy);
+    assert_eq!(d.stats(), stats);
+    assert_eq!(d.bending_strain(), strain);
     assert_eq!(m.constraints, constraints);
     // And it carries on from there once allowed to iterate.
-    d.settings.max_iter = 25;
+    d.settings_mut().max_iter = 25;
     d.advance(&mut m, 1e-3, &mut |_, _, _| {}).unwrap();
 }

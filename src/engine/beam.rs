@@ -12,8 +12,12 @@
 //! interpolated in the global frame this matrix is constant (no convective terms), exact for the kinetic energy of
 //! that interpolation, and costs nothing extra in the banded system — better than lumping.
 
+use super::element::{Element, ElementEval};
 use super::section::TubeSection;
 use std::f64::consts::PI;
+
+/// Number of dofs of the element: 2 nodes × (x, y, θ).
+const N_DOF: usize = 6;
 
 /// Wraps an angle into (−π, π].
 #[inline]
@@ -45,8 +49,9 @@ pub struct CorotBeam {
     pub ei: f64,
     /// Outer radius (for the bending strain).
     pub r_out: f64,
-    /// Mass per length and rotary inertia per length.
+    /// Mass per length ρA (kg/m).
     pub rho_a: f64,
+    /// Rotary inertia per length ρI (kg·m).
     pub rho_i: f64,
 }
 
@@ -87,14 +92,6 @@ impl CorotBeam {
     /// Axial stiffness EA/l0 (N/m).
     pub fn axial_stiffness(&self) -> f64 {
         self.k_axial
-    }
-
-    /// Element dofs in the global vector (3 per node).
-    #[inline]
-    pub fn dofs(&self) -> [usize; 6] {
-        let a = 3 * self.nodes[0];
-        let b = 3 * self.nodes[1];
-        [a, a + 1, a + 2, b, b + 1, b + 2]
     }
 
     #[inline]
@@ -153,6 +150,15 @@ impl CorotBeam {
     /// Internal force and consistent tangent `kk = Bᵀ k_l B + N z zᵀ/l + (M1 + M2)(r zᵀ + z rᵀ)/l²`, with
     /// B rows r, e3 − z/l, e6 − z/l (r = [−c, −s, 0, c, s, 0], z = [s, −c, 0, −s, c, 0]).
     pub fn calc_jacobian(&self, qe: &[f64; 6], kk: &mut [[f64; 6]; 6]) -> BeamEval {
+        let kk: &mut [f64; N_DOF * N_DOF] = kk
+            .as_flattened_mut()
+            .try_into()
+            .expect("6 × 6 is 36 entries");
+        self.jacobian_flat(qe, kk)
+    }
+
+    /// [`calc_jacobian`](Self::calc_jacobian) with the tangent row-major in `kk` (36).
+    fn jacobian_flat(&self, qe: &[f64; 6], kk: &mut [f64; N_DOF * N_DOF]) -> BeamEval {
         let (l, c, s, d) = self.geometry(qe);
         let f = self.local_forces(&d);
         let r = [-c, -s, 0.0, c, s, 0.0];
@@ -183,8 +189,8 @@ impl CorotBeam {
                     + u2 * b2[j]
                     + gn * z[i] * z[j]
                     + gm * (r[i] * z[j] + z[i] * r[j]);
-                kk[i][j] = v;
-                kk[j][i] = v;
+                kk[i * N_DOF + j] = v;
+                kk[j * N_DOF + i] = v;
             }
         }
         let mut ff_int = [0.0; 6];
@@ -209,6 +215,61 @@ impl CorotBeam {
         let mt = self.rho_a * self.l0 / 6.0;
         let mr = self.rho_i * self.l0 / 6.0;
         ([2.0 * mt, mt], [2.0 * mr, mr])
+    }
+}
+
+impl Element for CorotBeam {
+    fn nodes(&self) -> &[usize] {
+        &self.nodes
+    }
+
+    fn n_dof(&self) -> usize {
+        N_DOF
+    }
+
+    fn calc_f_int(&self, qe: &[f64], ff_int: &mut [f64]) -> ElementEval {
+        let qe: &[f64; N_DOF] = qe.try_into().expect("a beam has 6 dofs");
+        let ev = CorotBeam::calc_f_int(self, qe);
+        ff_int.copy_from_slice(&ev.ff_int);
+        ElementEval {
+            energy: ev.energy,
+            max_strain: self.max_bending_strain(&ev.f_l),
+        }
+    }
+
+    fn calc_jacobian(&self, qe: &[f64], kk: &mut [f64], ff_int: &mut [f64]) -> ElementEval {
+        let qe: &[f64; N_DOF] = qe.try_into().expect("a beam has 6 dofs");
+        let kk: &mut [f64; N_DOF * N_DOF] = kk.try_into().expect("a beam's tangent is 6 × 6");
+        let ev = self.jacobian_flat(qe, kk);
+        ff_int.copy_from_slice(&ev.ff_int);
+        ElementEval {
+            energy: ev.energy,
+            max_strain: self.max_bending_strain(&ev.f_l),
+        }
+    }
+
+    fn mass_entries(&self, add: &mut dyn FnMut(usize, usize, f64)) {
+        let (mt, mr) = self.mass_coefficients();
+        for (k, m) in [(0, mt), (1, mt), (2, mr)] {
+            add(k, k, m[0]);
+            add(k, k + 3, m[1]);
+            add(k + 3, k + 3, m[0]);
+        }
+    }
+
+    fn gravity_load(&self, g: f64, ff: &mut [f64]) {
+        // Half the weight at each node.
+        let w = self.rho_a * self.l0 * g / 2.0;
+        ff[1] -= w;
+        ff[4] -= w;
+    }
+
+    fn stiffness_scale(&self) -> f64 {
+        self.k_axial
+    }
+
+    fn mass(&self) -> f64 {
+        self.rho_a * self.l0
     }
 }
 

@@ -13,22 +13,27 @@
 pub enum Constraint {
     /// `q[dof] − value = 0`.
     Fix {
+        /// The fixed dof.
         dof: usize,
+        /// Its prescribed value.
         value: f64,
+        /// Whether the constraint is enforced (else its multiplier is held at 0).
         active: bool,
     },
     /// Point mass `mass_dofs` at `rel` in the frame of node `node_dofs = [x, y, θ]` rotated by `psi0 + θ`.
     Connector {
+        /// Dofs (x, y, θ) of the beam node that carries the frame.
         node_dofs: [usize; 3],
+        /// Dofs (x, y) of the point mass.
         mass_dofs: [usize; 2],
+        /// Reference angle of the frame (rad).
         psi0: f64,
+        /// Prescribed relative position of the mass in the frame (m).
         rel: [f64; 2],
+        /// Whether the constraint is enforced (else its multipliers are held at 0).
         active: bool,
     },
 }
-
-/// One entry of a constraint Jacobian: equation `eq` (local), dof, value.
-pub type JacEntry = (usize, usize, f64);
 
 impl Constraint {
     /// An active fixed dof.
@@ -64,15 +69,41 @@ impl Constraint {
         }
     }
 
+    /// Whether the constraint is enforced.
     pub fn is_active(&self) -> bool {
         match *self {
             Constraint::Fix { active, .. } | Constraint::Connector { active, .. } => active,
         }
     }
 
+    /// Switches the constraint on or off (its multiplier rows stay in the system either way).
     pub fn set_active(&mut self, on: bool) {
         match self {
             Constraint::Fix { active, .. } | Constraint::Connector { active, .. } => *active = on,
+        }
+    }
+
+    /// The relative position a connector prescribes (None for other constraints).
+    pub fn connector_target(&self) -> Option<[f64; 2]> {
+        match *self {
+            Constraint::Connector { rel, .. } => Some(rel),
+            Constraint::Fix { .. } => None,
+        }
+    }
+
+    /// Sets the relative position a connector prescribes. Panics on another kind of constraint.
+    pub fn set_connector_target(&mut self, target: [f64; 2]) {
+        match self {
+            Constraint::Connector { rel, .. } => *rel = target,
+            c => panic!("not a connector: {c:?}"),
+        }
+    }
+
+    /// Sets the value a fixed dof prescribes. Panics on another kind of constraint.
+    pub fn set_fix_value(&mut self, v: f64) {
+        match self {
+            Constraint::Fix { value, .. } => *value = v,
+            c => panic!("not a fixed dof: {c:?}"),
         }
     }
 

@@ -10,8 +10,10 @@
 //!
 //! with α_m = (2ρ∞ − 1)/(ρ∞ + 1), α_f = ρ∞/(ρ∞ + 1), γ = ½ − α_m + α_f, β = ¼(1 − α_m + α_f)². ρ∞ = 1 is
 //! non-dissipative (trapezoidal); ABAQUS' default HHT α = −0.05 has the same high-frequency damping as ρ∞ = 0.905.
-//! Newton–Raphson runs on the consistent tangent in q_{n+1} and λ; a failed step is cut in halves up to
-//! `max_cuts` times, and if it still fails the state is restored exactly and a typed error returned.
+//! Newton–Raphson (the shared [driver](super::newton)) runs on the consistent tangent in q_{n+1} and λ; a failed
+//! step is cut in halves up to `max_cuts` times, and if it still fails everything is restored from a
+//! [`Checkpoint`] taken at the call's start and a typed error returned. Callers use the same checkpoint type
+//! to roll back a sequence of calls.
 //!
 //! Every step books the energies: kinetic ½vᵀMv (beams and masses), strain, gravitational potential, and the
 //! work done by the constraint forces −Gᵀλ along the path (trapezoidal in q), so that
@@ -19,15 +21,22 @@
 
 use super::error::SolverError;
 use super::model::Model;
-use super::system::System;
+use super::newton::{self, NewtonProblem, NewtonSettings, Residual};
+use super::system::{Coefficients, Parts, System};
+use super::Constraint;
 
 /// Generalized-α coefficients.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GenAlpha {
+    /// Spectral radius at infinite frequency ρ∞ ∈ [0, 1] (1: no numerical damping).
     pub rho_inf: f64,
+    /// α_m = (2ρ∞ − 1)/(ρ∞ + 1).
     pub alpha_m: f64,
+    /// α_f = ρ∞/(ρ∞ + 1).
     pub alpha_f: f64,
+    /// β = ¼(1 − α_m + α_f)².
     pub beta: f64,
+    /// γ = ½ − α_m + α_f.
     pub gamma: f64,
 }
 
@@ -56,11 +65,15 @@ impl GenAlpha {
 /// The dynamic state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
+    /// Time (s).
     pub t: f64,
-    /// Positions/rotations, velocities, pseudo-accelerations and accelerations (n_dof each).
+    /// Positions/rotations (n_dof).
     pub q: Vec<f64>,
+    /// Velocities (n_dof).
     pub v: Vec<f64>,
+    /// Pseudo-accelerations of the generalized-α recursion (n_dof).
     pub a: Vec<f64>,
+    /// Accelerations (n_dof).
     pub acc: Vec<f64>,
     /// Lagrange multipliers (n_lagrange), in force units.
     pub lam: Vec<f64>,
@@ -81,9 +94,13 @@ impl State {
 /// Energy bookkeeping (J).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Energies {
+    /// Kinetic energy of the elements.
     pub kinetic_beams: f64,
+    /// Kinetic energy of the point masses.
     pub kinetic_masses: f64,
+    /// Strain energy.
     pub strain: f64,
+    /// Gravitational potential energy.
     pub potential: f64,
     /// Work done on the system by the constraint forces since the start.
     pub work_constraints: f64,
@@ -102,84 +119,182 @@ impl Energies {
     }
 }
 
-/// Newton settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NewtonSettings {
-    /// Relative tolerance on the residual (to the largest force) and the increment (to `length_scale`).
-    pub tol: f64,
-    pub max_iter: usize,
-    /// How many times a step may be halved.
-    pub max_cuts: usize,
-    /// Length that scales the increment tolerance (e.g. the pole length).
-    pub length_scale: f64,
-}
-
-impl Default for NewtonSettings {
-    fn default() -> Self {
-        Self {
-            tol: 1e-8,
-            max_iter: 25,
-            max_cuts: 6,
-            length_scale: 1.0,
-        }
-    }
-}
-
 /// Counters of an `advance`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepStats {
+    /// Time steps taken (after cutting).
     pub steps: usize,
+    /// Newton iterations of the steps taken.
     pub iterations: usize,
+    /// Step halvings.
     pub cuts: usize,
 }
 
-/// A saved copy of everything a run changes, in buffers allocated once (see
-/// [`Dynamics::save_checkpoint`]).
+/// A saved copy of everything a run changes — state, energies, counters, the constraint forces of the last
+/// step (for the work of the next) and the model's constraints — in buffers allocated once:
+/// [`Dynamics::save`] into it and [`Dynamics::restore`] from it never allocate after the first save.
 #[derive(Clone, Debug)]
-struct Checkpoint {
+pub struct Checkpoint {
     state: State,
     energy: Energies,
     total: StepStats,
     bending_strain: f64,
     ff_con: Vec<f64>,
-    constraints: Vec<super::Constraint>,
+    constraints: Vec<Constraint>,
 }
 
 impl Checkpoint {
-    fn new(state: &State, model: &Model) -> Self {
+    /// The checkpoint of `d` and `model` now.
+    pub fn new(d: &Dynamics, model: &Model) -> Self {
         Self {
-            state: state.clone(),
+            state: d.state.clone(),
+            energy: d.energy,
+            total: d.total,
+            bending_strain: d.bending_strain,
+            ff_con: d.ff_con_prev.clone(),
+            constraints: model.constraints.clone(),
+        }
+    }
+
+    /// The saved state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// A checkpoint with no buffers (allocates nothing): a placeholder while the real one is in use.
+    fn empty() -> Self {
+        Self {
+            state: State {
+                t: 0.0,
+                q: Vec::new(),
+                v: Vec::new(),
+                a: Vec::new(),
+                acc: Vec::new(),
+                lam: Vec::new(),
+            },
             energy: Energies::default(),
             total: StepStats::default(),
             bending_strain: 0.0,
-            ff_con: vec![0.0; state.q.len()],
-            constraints: model.constraints.clone(),
+            ff_con: Vec::new(),
+            constraints: Vec::new(),
         }
     }
 }
 
 /// The dynamic solver with its state.
+///
+/// The fields `state`, `energy`, `bending_strain` and `total` are public for the callers that read them
+/// directly; new code uses the accessors [`state`](Self::state), [`energies`](Self::energies),
+/// [`bending_strain`](Self::bending_strain) and [`stats`](Self::stats). Writing them bypasses the energy
+/// bookkeeping.
 #[derive(Clone, Debug)]
 pub struct Dynamics {
-    pub ga: GenAlpha,
-    pub settings: NewtonSettings,
-    pub sys: System,
+    ga: GenAlpha,
+    settings: NewtonSettings,
+    sys: System,
+    /// The current state (read it with [`state`](Self::state)).
     pub state: State,
+    /// The energy record (read it with [`energies`](Self::energies)).
     pub energy: Energies,
     /// Largest bending strain in the current configuration.
     pub bending_strain: f64,
     /// Statistics of the whole run.
     pub total: StepStats,
+    /// Constraint forces Gᵀλ at the current state (for the trapezoidal work of the next step).
     ff_con_prev: Vec<f64>,
+    /// The state at the start of the step being solved (the recursion's t_n).
+    prev: State,
+    /// Rollback of a failed `advance`, and the caller's checkpoint of `save_checkpoint`.
+    call_start: Checkpoint,
+    saved: Checkpoint,
     // Scratch, allocated once.
-    start: State,
-    step_start: State,
-    energy_start: Energies,
-    ff_con_start: Vec<f64>,
-    constraints_start: Vec<super::Constraint>,
-    checkpoint: Checkpoint,
     rhs: Vec<f64>,
     mv: Vec<f64>,
+}
+
+/// One generalized-α step as a Newton problem in (q_{n+1}, λ_{n+1}).
+struct Step<'a> {
+    model: &'a Model,
+    sys: &'a mut System,
+    state: &'a mut State,
+    s0: &'a State,
+    rhs: &'a mut [f64],
+    mv: &'a mut [f64],
+    ga: GenAlpha,
+    h: f64,
+    /// c_a = (1 − α_m)/((1 − α_f) β h²), the weight of M against K; the dof rows are scaled by c_k = 1/c_a.
+    c_a: f64,
+    c_k: f64,
+    strain: f64,
+    max_strain: f64,
+}
+
+impl NewtonProblem for Step<'_> {
+    fn residual(&mut self) -> Residual {
+        let (st, s0, h) = (&mut *self.state, self.s0, self.h);
+        let GenAlpha {
+            alpha_m: am,
+            alpha_f: af,
+            beta,
+            ..
+        } = self.ga;
+        let bh2 = beta * h * h;
+        let n_dof = self.sys.n_dof;
+        // Accelerations from q_{n+1}.
+        for i in 0..n_dof {
+            let a_new = (st.q[i] - s0.q[i] - h * s0.v[i] - h * h * (0.5 - beta) * s0.a[i]) / bh2;
+            st.a[i] = a_new;
+            st.acc[i] = ((1.0 - am) * a_new + am * s0.a[i] - af * s0.acc[i]) / (1.0 - af);
+        }
+        let coef = Coefficients {
+            load: 0.0,
+            mass: 1.0,
+            stiffness: self.c_k,
+        };
+        let sys = &mut *self.sys;
+        let info = sys.assemble(self.model, &st.q, &st.lam, &coef, Parts::ResidualAndMatrix);
+        self.strain = info.strain_energy;
+        self.max_strain = info.max_bending_strain;
+        sys.mass_times(&st.acc, self.mv);
+        let mut f_ref = info.f_int_max;
+        let mut r_max = 0.0f64;
+        for i in 0..n_dof {
+            f_ref = f_ref
+                .max(self.mv[i].abs())
+                .max(sys.ff_grav[i].abs())
+                .max(sys.ff_con[i].abs());
+            let r = sys.rr[i] + self.mv[i];
+            r_max = r_max.max(r.abs());
+            self.rhs[i] = -self.c_k * r + sys.rr_aug[i];
+        }
+        let mut g_max = 0.0f64;
+        for i in n_dof..self.rhs.len() {
+            g_max = g_max.max(sys.rr[i].abs());
+            self.rhs[i] = -sys.rr[i];
+        }
+        Residual {
+            r_max,
+            f_ref,
+            g_max,
+            // Positions carry ε·L, seen through the stiffness EA/l0 and through the inertia c_a·M.
+            k_ref: sys.k_max + self.c_a * sys.m_max,
+        }
+    }
+
+    fn correct(&mut self) -> Result<f64, SolverError> {
+        self.sys.factorize()?;
+        self.sys.solve_in_place(self.rhs);
+        let n_dof = self.sys.n_dof;
+        let mut increment = 0.0f64;
+        for i in 0..n_dof {
+            self.state.q[i] += self.rhs[i];
+            increment = increment.max(self.rhs[i].abs());
+        }
+        for (k, l) in self.state.lam.iter_mut().enumerate() {
+            *l += self.rhs[n_dof + k] / self.c_k;
+        }
+        Ok(increment)
+    }
 }
 
 impl Dynamics {
@@ -200,7 +315,6 @@ impl Dynamics {
             )));
         }
         let n_lag = model.n_lagrange();
-        let mut sys = System::new(model)?;
         let state = State {
             t: t0,
             q: q0,
@@ -209,64 +323,37 @@ impl Dynamics {
             acc: vec![0.0; n_dof],
             lam: vec![0.0; n_lag],
         };
-        let n = n_dof + n_lag;
-        let mut d = Self {
-            ga,
-            settings,
-            sys: sys.clone(),
-            state: state.clone(),
-            energy: Energies::default(),
-            bending_strain: 0.0,
-            total: StepStats::default(),
-            ff_con_prev: vec![0.0; n_dof],
-            start: state.clone(),
-            checkpoint: Checkpoint::new(&state, model),
-            step_start: state,
-            energy_start: Energies::default(),
-            ff_con_start: vec![0.0; n_dof],
-            constraints_start: model.constraints.clone(),
-            rhs: vec![0.0; n],
-            mv: vec![0.0; n_dof],
-        };
+        let mut d = Self::with_state(model, state, Energies::default(), StepStats::default(), ga, settings)?;
         // Consistent accelerations: [M Gᵀ; G 0] [q̈; λ] = [f_ext − f_int; −κ].
         let zeros = vec![0.0; n_lag];
-        sys.assemble(model, &d.state.q, &zeros, 0.0, 1.0, 0.0, true);
+        let (sys, st, rhs) = (&mut d.sys, &mut d.state, &mut d.rhs);
+        sys.assemble(model, &st.q, &zeros, &Coefficients::INERTIA, Parts::ResidualAndMatrix);
         for i in 0..n_dof {
-            d.rhs[i] = -sys.rr[i];
+            rhs[i] = -sys.rr[i];
         }
         for (k, c) in model.constraints.iter().enumerate() {
             let off = n_dof + sys.lag_offsets[k];
             let mut kappa = [0.0; 2];
             if c.is_active() {
-                c.velocity_terms(&d.state.q, &d.state.v, &mut kappa);
+                c.velocity_terms(&st.q, &st.v, &mut kappa);
             }
             for eq in 0..c.n_eq() {
-                d.rhs[off + eq] = -kappa[eq];
-            }
-            // Augmented term −ρ_a Gᵀ κ (the matrix carries ρ_a GᵀG with ρ_a = m_max here).
-            if c.is_active() {
-                let mut g = [0.0; 2];
-                let mut jac = [0.0; 10];
-                c.eval(&d.state.q, &mut g, &mut jac);
-                for (p, (eq, dof)) in c.pattern().into_iter().enumerate() {
-                    d.rhs[dof] -= sys.m_max * jac[p] * kappa[eq];
-                }
+                rhs[off + eq] = -kappa[eq];
             }
         }
+        sys.add_augmented_rhs(model, &st.q, &Coefficients::INERTIA, rhs);
         sys.factorize()?;
-        sys.solve_in_place(&mut d.rhs);
-        d.state.acc.copy_from_slice(&d.rhs[..n_dof]);
-        d.state.a.copy_from_slice(&d.rhs[..n_dof]);
-        d.state.lam.copy_from_slice(&d.rhs[n_dof..]);
-        if d.rhs.iter().any(|v| !v.is_finite()) {
+        sys.solve_in_place(rhs);
+        st.acc.copy_from_slice(&rhs[..n_dof]);
+        st.a.copy_from_slice(&rhs[..n_dof]);
+        st.lam.copy_from_slice(&rhs[n_dof..]);
+        if rhs.iter().any(|v| !v.is_finite()) {
             return Err(SolverError::NotFinite { time: t0 });
         }
         // Energies at the start.
-        let info = d
-            .sys
-            .assemble(model, &d.state.q, &d.state.lam, 0.0, 0.0, 1.0, false);
+        let info = sys.assemble(model, &st.q, &st.lam, &Coefficients::UNIT_STIFFNESS, Parts::Residual);
         d.ff_con_prev.copy_from_slice(&d.sys.ff_con);
-        d.book_energies(model, info.strain_energy);
+        d.book_energies(info.strain_energy);
         d.bending_strain = info.max_bending_strain;
         d.energy.initial = d.energy.mechanical();
         d.energy.work_constraints = 0.0;
@@ -295,26 +382,93 @@ impl Dynamics {
                 "state does not fit the model ({n_dof} dofs, {n_lag} multipliers)"
             )));
         }
-        let mut sys = System::new(model)?;
-        let info = sys.assemble(model, &state.q, &state.lam, 0.0, 0.0, 1.0, false);
+        let mut d = Self::with_state(model, state, energy, total, ga, settings)?;
+        let info = d.sys.assemble(
+            model,
+            &d.state.q,
+            &d.state.lam,
+            &Coefficients::UNIT_STIFFNESS,
+            Parts::Residual,
+        );
+        d.ff_con_prev.copy_from_slice(&d.sys.ff_con);
+        d.bending_strain = info.max_bending_strain;
+        Ok(d)
+    }
+
+    /// The solver around `state` with its buffers; nothing evaluated yet.
+    fn with_state(
+        model: &Model,
+        state: State,
+        energy: Energies,
+        total: StepStats,
+        ga: GenAlpha,
+        settings: NewtonSettings,
+    ) -> Result<Self, SolverError> {
+        let sys = System::new(model)?;
+        let n = sys.n_dof + sys.n_lag;
+        let checkpoint = Checkpoint {
+            state: state.clone(),
+            energy,
+            total,
+            bending_strain: 0.0,
+            ff_con: vec![0.0; sys.n_dof],
+            constraints: model.constraints.clone(),
+        };
         Ok(Self {
             ga,
             settings,
-            ff_con_prev: sys.ff_con.clone(),
-            rhs: vec![0.0; n_dof + n_lag],
-            mv: vec![0.0; n_dof],
+            ff_con_prev: vec![0.0; sys.n_dof],
+            rhs: vec![0.0; n],
+            mv: vec![0.0; sys.n_dof],
             sys,
-            start: state.clone(),
-            step_start: state.clone(),
-            checkpoint: Checkpoint::new(&state, model),
+            prev: state.clone(),
             state,
             energy,
-            bending_strain: info.max_bending_strain,
+            bending_strain: 0.0,
             total,
-            energy_start: energy,
-            ff_con_start: vec![0.0; n_dof],
-            constraints_start: model.constraints.clone(),
+            call_start: checkpoint.clone(),
+            saved: checkpoint,
         })
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// The energy record.
+    pub fn energies(&self) -> &Energies {
+        &self.energy
+    }
+
+    /// Largest bending strain in the current configuration.
+    pub fn bending_strain(&self) -> f64 {
+        self.bending_strain
+    }
+
+    /// Counters of the whole run.
+    pub fn stats(&self) -> StepStats {
+        self.total
+    }
+
+    /// The generalized-α coefficients.
+    pub fn gen_alpha(&self) -> &GenAlpha {
+        &self.ga
+    }
+
+    /// The Newton settings.
+    pub fn settings(&self) -> &NewtonSettings {
+        &self.settings
+    }
+
+    /// The Newton settings, to change them between calls.
+    pub fn settings_mut(&mut self) -> &mut NewtonSettings {
+        &mut self.settings
+    }
+
+    /// The assembled system (pattern, factorisation, loads) of the last step.
+    pub fn system(&self) -> &System {
+        &self.sys
     }
 
     /// Projects the velocities onto the velocity-level constraints `G v = w` with the least change in kinetic
@@ -323,29 +477,18 @@ impl Dynamics {
     pub fn project_velocities(&mut self, model: &Model, w: &[f64]) -> Result<(), SolverError> {
         let n_dof = self.sys.n_dof;
         let zeros = vec![0.0; self.sys.n_lag];
-        self.sys
-            .assemble(model, &self.state.q, &zeros, 0.0, 1.0, 0.0, true);
-        self.sys.mass_times(&self.state.v, &mut self.mv);
-        self.rhs[..n_dof].copy_from_slice(&self.mv);
-        self.rhs[n_dof..].copy_from_slice(w);
-        // Augmented term ρ_a Gᵀ w (the matrix carries ρ_a GᵀG with ρ_a = m_max here).
-        for (k, c) in model.constraints.iter().enumerate() {
-            if c.is_active() {
-                let off = self.sys.lag_offsets[k];
-                let mut g = [0.0; 2];
-                let mut jac = [0.0; 10];
-                c.eval(&self.state.q, &mut g, &mut jac);
-                for (p, (eq, dof)) in c.pattern().into_iter().enumerate() {
-                    self.rhs[dof] += self.sys.m_max * jac[p] * w[off + eq];
-                }
-            }
+        let (sys, st, rhs) = (&mut self.sys, &mut self.state, &mut self.rhs);
+        sys.assemble(model, &st.q, &zeros, &Coefficients::INERTIA, Parts::ResidualAndMatrix);
+        sys.mass_times(&st.v, &mut self.mv);
+        rhs[..n_dof].copy_from_slice(&self.mv);
+        rhs[n_dof..].copy_from_slice(w);
+        sys.add_augmented_rhs(model, &st.q, &Coefficients::INERTIA, rhs);
+        sys.factorize()?;
+        sys.solve_in_place(rhs);
+        if rhs.iter().any(|v| !v.is_finite()) {
+            return Err(SolverError::NotFinite { time: st.t });
         }
-        self.sys.factorize()?;
-        self.sys.solve_in_place(&mut self.rhs);
-        if self.rhs.iter().any(|v| !v.is_finite()) {
-            return Err(SolverError::NotFinite { time: self.state.t });
-        }
-        self.state.v.copy_from_slice(&self.rhs[..n_dof]);
+        st.v.copy_from_slice(&rhs[..n_dof]);
         let fresh = Self::new(
             model,
             self.state.t,
@@ -361,14 +504,12 @@ impl Dynamics {
         Ok(())
     }
 
-    fn book_energies(&mut self, model: &Model, strain: f64) {
-        let nb = 3 * model.nodes.len();
-        let v = &self.state.v;
-        self.energy.kinetic_beams = self.sys.kinetic_energy(v, |i| i < nb);
-        self.energy.kinetic_masses = self.sys.kinetic_energy(v, |i| i >= nb);
+    fn book_energies(&mut self, strain: f64) {
+        let (sys, v) = (&self.sys, &self.state.v);
+        self.energy.kinetic_beams = sys.kinetic_energy(v, |i| !sys.is_point_mass_dof(i));
+        self.energy.kinetic_masses = sys.kinetic_energy(v, |i| sys.is_point_mass_dof(i));
         self.energy.strain = strain;
-        self.energy.potential = -self
-            .sys
+        self.energy.potential = -sys
             .ff_grav
             .iter()
             .zip(&self.state.q)
@@ -384,145 +525,79 @@ impl Dynamics {
         for eq in 0..model.constraints[k].n_eq() {
             self.state.lam[off + eq] = 0.0;
         }
-        self.sys
-            .assemble(model, &self.state.q, &self.state.lam, 0.0, 0.0, 1.0, false);
+        self.sys.assemble(
+            model,
+            &self.state.q,
+            &self.state.lam,
+            &Coefficients::UNIT_STIFFNESS,
+            Parts::Residual,
+        );
         self.ff_con_prev.copy_from_slice(&self.sys.ff_con);
     }
 
-    /// One generalized-α step of size h from the current state, no cutting. On error the state is unchanged.
+    /// One generalized-α step of size h from the current state, no cutting; returns the Newton iterations. On
+    /// error the state is unchanged.
     pub fn try_step(&mut self, model: &Model, h: f64) -> Result<usize, SolverError> {
-        let Self {
-            ga,
-            settings,
-            sys,
-            state,
-            step_start: s0,
-            rhs,
-            mv,
-            ..
-        } = self;
-        let n_dof = sys.n_dof;
+        self.prev.copy_from(&self.state);
         let GenAlpha {
             alpha_m: am,
             alpha_f: af,
             beta,
             gamma,
             ..
-        } = *ga;
-        s0.copy_from(state);
+        } = self.ga;
         let bh2 = beta * h * h;
         let c_a = (1.0 - am) / ((1.0 - af) * bh2);
-        let c_k = 1.0 / c_a;
+        let s0 = &self.prev;
+        let state = &mut self.state;
         // Predictor: constant velocity (robust where a dof has almost no mass and a huge acceleration).
-        for i in 0..n_dof {
+        for i in 0..self.sys.n_dof {
             state.q[i] = s0.q[i] + h * s0.v[i];
         }
-        let tol = settings.tol;
-        let lscale = settings.length_scale;
-        let mut increment = f64::INFINITY;
-        let mut residual = f64::INFINITY;
-        let mut converged = false;
-        let mut strain = 0.0;
-        let mut max_strain = 0.0;
-        let mut iters = 0;
-        for it in 0..=settings.max_iter {
-            // Accelerations from q_{n+1}.
-            for i in 0..n_dof {
-                let a_new =
-                    (state.q[i] - s0.q[i] - h * s0.v[i] - h * h * (0.5 - beta) * s0.a[i]) / bh2;
-                state.a[i] = a_new;
-                state.acc[i] = ((1.0 - am) * a_new + am * s0.a[i] - af * s0.acc[i]) / (1.0 - af);
+        let mut step = Step {
+            model,
+            sys: &mut self.sys,
+            state,
+            s0,
+            rhs: &mut self.rhs,
+            mv: &mut self.mv,
+            ga: self.ga,
+            h,
+            c_a,
+            c_k: 1.0 / c_a,
+            strain: 0.0,
+            max_strain: 0.0,
+        };
+        let result = newton::solve(&mut step, &self.settings, s0.t + h);
+        let (strain, max_strain) = (step.strain, step.max_strain);
+        let iters = match result {
+            Ok(it) => it,
+            Err(e) => {
+                self.state.copy_from(&self.prev);
+                return Err(e);
             }
-            let info = sys.assemble(model, &state.q, &state.lam, 0.0, 1.0, c_k, true);
-            strain = info.strain_energy;
-            max_strain = info.max_bending_strain;
-            sys.mass_times(&state.acc, mv);
-            let mut fref = info.f_int_max;
-            let mut rmax = 0.0f64;
-            for i in 0..n_dof {
-                fref = fref
-                    .max(mv[i].abs())
-                    .max(sys.ff_grav[i].abs())
-                    .max(sys.ff_con[i].abs());
-                let r = sys.rr[i] + mv[i];
-                rmax = rmax.max(r.abs());
-                rhs[i] = -c_k * r + sys.rr_aug[i];
-            }
-            let mut gmax = 0.0f64;
-            for i in n_dof..rhs.len() {
-                gmax = gmax.max(sys.rr[i].abs());
-                rhs[i] = -sys.rr[i];
-            }
-            residual = rmax / fref.max(1e-300);
-            if !residual.is_finite() {
-                break;
-            }
-            // Round-off floor of the residual: positions carry ε·L, seen through the stiffness EA/l0 and through
-            // the inertia c_a·M (relative to the force scale).
-            let floor =
-                16.0 * f64::EPSILON * (sys.k_max + c_a * sys.m_max) * lscale / fref.max(1e-300);
-            if it > 0
-                && increment <= tol * lscale
-                && residual <= tol.max(floor)
-                && gmax <= tol * lscale
-            {
-                converged = true;
-                break;
-            }
-            if it == settings.max_iter {
-                break;
-            }
-            if let Err(e) = sys.factorize() {
-                state.copy_from(s0);
-                return Err(e.into());
-            }
-            sys.solve_in_place(rhs);
-            increment = 0.0;
-            for i in 0..n_dof {
-                state.q[i] += rhs[i];
-                increment = increment.max(rhs[i].abs());
-            }
-            for (k, l) in state.lam.iter_mut().enumerate() {
-                *l += rhs[n_dof + k] / c_k;
-            }
-            iters = it + 1;
-            if !increment.is_finite() {
-                break;
-            }
-        }
-        if !converged {
-            let time = s0.t + h;
-            state.copy_from(s0);
-            return Err(if residual.is_finite() && increment.is_finite() {
-                SolverError::NotConverged {
-                    time,
-                    iterations: iters,
-                    residual,
-                    increment,
-                }
-            } else {
-                SolverError::NotFinite { time }
-            });
-        }
-        for i in 0..n_dof {
+        };
+        let (s0, state, sys) = (&self.prev, &mut self.state, &self.sys);
+        for i in 0..sys.n_dof {
             state.v[i] = s0.v[i] + h * (1.0 - gamma) * s0.a[i] + h * gamma * state.a[i];
         }
         state.t = s0.t + h;
         // Work of −Gᵀλ along Δq (trapezoidal).
         let mut dw = 0.0;
-        for i in 0..n_dof {
+        for i in 0..sys.n_dof {
             dw -= 0.5 * (self.ff_con_prev[i] + sys.ff_con[i]) * (state.q[i] - s0.q[i]);
         }
         self.energy.work_constraints += dw;
-        self.ff_con_prev.copy_from_slice(&sys.ff_con);
-        self.book_energies(model, strain);
+        self.ff_con_prev.copy_from_slice(&self.sys.ff_con);
+        self.book_energies(strain);
         self.bending_strain = max_strain;
         Ok(iters)
     }
 
     /// Advances by `h`, cutting the step in halves when Newton fails. Before every (sub)step `prescribe(model,
     /// state, t_new)` sets the time-dependent constraint data for the end of that substep (motion control).
-    /// On error everything — state, energies and the model's constraints — is restored to the call's start.
+    /// On error everything — state, energies, counters and the model's constraints — is restored to the call's
+    /// start.
     pub fn advance(
         &mut self,
         model: &mut Model,
@@ -534,14 +609,29 @@ impl Dynamics {
                 "time step must be finite and > 0, got {h}"
             )));
         }
-        self.start.copy_from(&self.state);
-        self.energy_start = self.energy;
-        self.ff_con_start.copy_from_slice(&self.ff_con_prev);
-        self.constraints_start.clone_from(&model.constraints);
+        let mut start = std::mem::replace(&mut self.call_start, Checkpoint::empty());
+        self.save(model, &mut start);
+        let result = self.advance_steps(model, h, prescribe);
+        if result.is_err() {
+            self.restore(model, &start);
+        }
+        self.call_start = start;
+        result
+    }
+
+    /// The stepping loop of [`advance`](Self::advance), without the rollback.
+    fn advance_steps(
+        &mut self,
+        model: &mut Model,
+        h: f64,
+        prescribe: &mut dyn FnMut(&mut Model, &State, f64),
+    ) -> Result<StepStats, SolverError> {
         let t_end = self.state.t + h;
         let mut stats = StepStats::default();
         let mut sub = h;
         let mut depth = 0;
+        // The end of the call is reached when the time is within round-off of t_end: relative 1e-12 of the
+        // step, or of t_end itself for a tiny step late in a run (1e-4 · 1e-12 ≈ 1e-16 relative to t_end).
         let eps = 1e-12 * h.max(t_end.abs() * 1e-4);
         while self.state.t < t_end - eps {
             let hh = sub.min(t_end - self.state.t);
@@ -558,10 +648,6 @@ impl Dynamics {
                         sub = hh / 2.0;
                         stats.cuts += 1;
                     } else {
-                        self.state.copy_from(&self.start);
-                        self.energy = self.energy_start;
-                        self.ff_con_prev.copy_from_slice(&self.ff_con_start);
-                        model.constraints.clone_from(&self.constraints_start);
                         return Err(e);
                     }
                 }
@@ -579,26 +665,23 @@ impl Dynamics {
     /// depends on the beams. Energies are booked as usual (the beams' terms stay constant).
     pub fn advance_free_masses(&mut self, model: &Model, h: f64) {
         let g = model.gravity;
-        let first = 3 * model.nodes.len();
         let st = &mut self.state;
-        for d in first..self.sys.n_dof {
-            let is_y = (d - first) % 2 == 1;
-            let a = if is_y { -g } else { 0.0 };
-            st.q[d] += h * st.v[d] + 0.5 * h * h * a;
-            st.v[d] += h * a;
-            st.acc[d] = a;
-            st.a[d] = a;
+        for k in 0..model.masses.len() {
+            for (d, a) in model.mass_dofs(k).into_iter().zip([0.0, -g]) {
+                st.q[d] += h * st.v[d] + 0.5 * h * h * a;
+                st.v[d] += h * a;
+                st.acc[d] = a;
+                st.a[d] = a;
+            }
         }
         st.t += h;
         self.total.steps += 1;
         let strain = self.energy.strain;
-        self.book_energies(model, strain);
+        self.book_energies(strain);
     }
 
-    /// Saves the state, energies, counters and the model's constraints, to go back to them with
-    /// [`restore_checkpoint`](Self::restore_checkpoint) after a sequence of steps (no allocation).
-    pub fn save_checkpoint(&mut self, model: &Model) {
-        let c = &mut self.checkpoint;
+    /// Saves the state, energies, counters and the model's constraints into `c` (no allocation).
+    pub fn save(&self, model: &Model, c: &mut Checkpoint) {
         c.state.copy_from(&self.state);
         c.energy = self.energy;
         c.total = self.total;
@@ -607,15 +690,30 @@ impl Dynamics {
         c.constraints.clone_from(&model.constraints);
     }
 
-    /// Returns to the last [`save_checkpoint`](Self::save_checkpoint), bit for bit.
-    pub fn restore_checkpoint(&mut self, model: &mut Model) {
-        let c = &self.checkpoint;
+    /// Returns to checkpoint `c`, bit for bit (no allocation).
+    pub fn restore(&mut self, model: &mut Model, c: &Checkpoint) {
         self.state.copy_from(&c.state);
         self.energy = c.energy;
         self.total = c.total;
         self.bending_strain = c.bending_strain;
         self.ff_con_prev.copy_from_slice(&c.ff_con);
         model.constraints.clone_from(&c.constraints);
+    }
+
+    /// Saves a checkpoint inside the solver, to go back to it with
+    /// [`restore_checkpoint`](Self::restore_checkpoint) after a sequence of steps (no allocation after the
+    /// first call). The same as [`save`](Self::save) into a [`Checkpoint`] the solver keeps.
+    pub fn save_checkpoint(&mut self, model: &Model) {
+        let mut saved = std::mem::replace(&mut self.saved, Checkpoint::empty());
+        self.save(model, &mut saved);
+        self.saved = saved;
+    }
+
+    /// Returns to the last [`save_checkpoint`](Self::save_checkpoint) (the start, if none), bit for bit.
+    pub fn restore_checkpoint(&mut self, model: &mut Model) {
+        let saved = std::mem::replace(&mut self.saved, Checkpoint::empty());
+        self.restore(model, &saved);
+        self.saved = saved;
     }
 
     /// Force that constraint `k` exerts on the system (−Gᵀλ restricted to its equations), i.e. the multipliers

@@ -8,15 +8,22 @@ use std::fmt;
 pub enum SolverError {
     /// Newton did not meet the tolerances within the iteration limit (after all step cuts).
     NotConverged {
+        /// Time of the step's end (0 in statics).
         time: f64,
+        /// Newton iterations done.
         iterations: usize,
+        /// Last scaled residual |r|∞ / f_ref.
         residual: f64,
+        /// Last increment |Δq|∞ (m or rad).
         increment: f64,
     },
     /// The linear system could not be factorised.
     Linear(LinsolveError),
     /// A non-finite value appeared in the state.
-    NotFinite { time: f64 },
+    NotFinite {
+        /// Time of the step's end (0 in statics).
+        time: f64,
+    },
     /// The model or the request is not usable.
     Setup(String),
 }
@@ -34,6 +41,7 @@ impl fmt::Display for SolverError {
                 "Newton did not converge at t = {time:.6} s after {iterations} iterations \
                  (scaled residual {residual:.3e}, increment {increment:.3e})"
             ),
+            // The cause is available as `source()`; it is also spelled out for callers that print one line.
             SolverError::Linear(e) => write!(f, "linear solve failed: {e}"),
             SolverError::NotFinite { time } => write!(f, "non-finite state at t = {time:.6} s"),
             SolverError::Setup(m) => write!(f, "{m}"),
@@ -41,7 +49,14 @@ impl fmt::Display for SolverError {
     }
 }
 
-impl std::error::Error for SolverError {}
+impl std::error::Error for SolverError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            SolverError::Linear(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 impl From<LinsolveError> for SolverError {
     fn from(e: LinsolveError) -> Self {

@@ -88,7 +88,10 @@ pub enum LinsolveError {
     Pattern(String),
     /// Pivot `pivot` (0-based row/column index) is zero, or negligible relative to the terms that formed
     /// it: the matrix is (numerically) singular, or a leading block is (see module docs).
-    Singular { pivot: usize },
+    Singular {
+        /// Position of the pivot in the factorisation's order.
+        pivot: usize,
+    },
     /// A matrix value or a pivot is NaN or infinite.
     NotFinite,
 }

@@ -1,26 +1,43 @@
 //! The pole engine: geometrically nonlinear 2D corotational beams, point masses, Lagrange-multiplier
 //! constraints, implicit generalized-α dynamics, static continuation and energy bookkeeping. Knows nothing of
 //! the vault or of FMI.
+//!
+//! Stages, one file each: [`TubeSection`] (section.rs) → [`CorotBeam`] (beam.rs), an [`Element`]
+//! (element.rs) → [`Model`] with its [`DofLayout`] (model.rs, layout.rs) and [`Constraint`]s (constraint.rs) →
+//! [`System`] (system.rs: assembly of the saddle-point system, [`SparseLdlt`] of linsolve.rs) → the shared
+//! Newton driver (newton.rs) → [`Statics`] (statics.rs) and [`Dynamics`] (dynamics.rs). Every item has one
+//! path: `engine::Item`.
 
+#![warn(missing_docs)]
 // Numeric kernels index several arrays with one loop variable; iterator chains would obscure them.
 #![allow(clippy::needless_range_loop)]
 
-pub mod beam;
+mod beam;
+mod dynamics;
+mod element;
+mod error;
+mod layout;
+mod linsolve;
+mod model;
+mod newton;
+mod section;
+mod statics;
+mod system;
+
+/// The constraint module's old path, kept while `src/vault` still imports `engine::constraint::rotated`:
+/// use [`engine::rotated`](rotated) and [`engine::Constraint`](Constraint) instead.
+#[doc(hidden)]
 pub mod constraint;
-pub mod dynamics;
-pub mod error;
-pub mod linsolve;
-pub mod model;
-pub mod section;
-pub mod statics;
-pub mod system;
 
 pub use beam::{wrap_angle, BeamEval, CorotBeam};
-pub use constraint::Constraint;
-pub use dynamics::{Dynamics, Energies, GenAlpha, NewtonSettings, State, StepStats};
+pub use constraint::{rotated, Constraint};
+pub use dynamics::{Checkpoint, Dynamics, Energies, GenAlpha, State, StepStats};
+pub use element::{Element, ElementEval};
 pub use error::SolverError;
-pub use linsolve::{LinsolveError, SparseLdlt};
+pub use layout::{Dof, DofLayout, NodeKind};
+pub use linsolve::{LinsolveError, SparseLdlt, DEFAULT_PIVOT_TOL};
 pub use model::{Model, PointMass};
+pub use newton::NewtonSettings;
 pub use section::TubeSection;
 pub use statics::{StaticResult, Statics};
-pub use system::{AssemblyInfo, System};
+pub use system::{AssemblyInfo, Coefficients, Parts, System};

@@ -1,34 +1,51 @@
 //! The discrete model: beam nodes and corotational elements, point masses, constraints, dead loads and gravity,
 //! and the layout of the unknowns.
 //!
-//! Unknown vector (length `n_dof + n_lagrange`): beam node `i` owns dofs `3i, 3i+1, 3i+2` (x, y, θ), point mass
-//! `k` owns `3 n_nodes + 2k, +1` (x, y), then one Lagrange multiplier per constraint equation. Translations are
-//! absolute positions; rotations are measured from the reference configuration.
+//! Unknown vector (length `n_dof + n_lagrange`): the dofs in the blocks of the [`DofLayout`] — one block per
+//! node and per point mass, in the order they were added (with the beams first: beam node `i` at `3i, 3i+1,
+//! 3i+2` (x, y, θ), point mass `k` at `3 n_nodes + 2k, +1` (x, y)) — then one Lagrange multiplier per
+//! constraint equation. Translations are absolute positions; rotations are measured from the reference
+//! configuration. Ask the layout for dof indices ([`Model::node_dofs`], [`Model::dof_of`],
+//! [`Model::mass_dofs`]) rather than computing them.
 
 use super::beam::CorotBeam;
 use super::constraint::Constraint;
+use super::element::Element;
+use super::layout::{Dof, DofLayout, NodeKind};
 use super::section::TubeSection;
+use std::ops::Range;
+use std::sync::Arc;
 
 /// A point mass with gravity.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointMass {
+    /// Mass (kg).
     pub mass: f64,
     /// Reference position.
     pub x0: [f64; 2],
 }
 
-/// Beam nodes, elements, masses and constraints.
+/// Nodes, elements, masses, constraints and loads, with the layout of their dofs.
 #[derive(Clone, Debug)]
 pub struct Model {
     /// Reference positions of the beam nodes.
     pub nodes: Vec<[f64; 2]>,
+    /// The corotational beam elements.
     pub elements: Vec<CorotBeam>,
+    /// The point masses.
     pub masses: Vec<PointMass>,
+    /// The constraints, in the order of their multipliers.
     pub constraints: Vec<Constraint>,
     /// Dead loads (dof, value), multiplied by the load factor in statics.
     pub loads: Vec<(usize, f64)>,
     /// Gravitational acceleration (acts in −y).
     pub gravity: f64,
+    /// Elements of other kinds than the beam (see [`add_element`](Self::add_element)).
+    others: Vec<Arc<dyn Element>>,
+    layout: DofLayout,
+    /// Layout block of each node and of each point mass.
+    node_block: Vec<usize>,
+    mass_block: Vec<usize>,
 }
 
 impl Model {
@@ -41,6 +58,10 @@ impl Model {
             constraints: vec![],
             loads: vec![],
             gravity,
+            others: vec![],
+            layout: DofLayout::default(),
+            node_block: vec![],
+            mass_block: vec![],
         }
     }
 
@@ -57,6 +78,7 @@ impl Model {
             let s = i as f64 / n_el as f64;
             self.nodes
                 .push([a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]);
+            self.node_block.push(self.layout.push(NodeKind::Beam2d));
         }
         for i in 0..n_el {
             let (n1, n2) = (first + i, first + i + 1);
@@ -70,9 +92,31 @@ impl Model {
         (first..=first + n_el).collect()
     }
 
-    /// Adds a point mass; returns its index. Masses must be added after all beam nodes.
+    /// Adds an element of another kind on existing nodes; returns its index among those elements. The
+    /// assembly takes it as it takes the beams (see [`Element`]).
+    pub fn add_element(&mut self, el: Arc<dyn Element>) -> usize {
+        let n: usize = el
+            .nodes()
+            .iter()
+            .map(|&i| self.layout.kind(self.node_block[i]).n_dof())
+            .sum();
+        assert_eq!(n, el.n_dof(), "the element's dof count must be its nodes' total");
+        self.others.push(el);
+        self.others.len() - 1
+    }
+
+    /// Every element, the beams first, as the assembly sees them.
+    pub fn all_elements(&self) -> impl Iterator<Item = &dyn Element> + '_ {
+        self.elements
+            .iter()
+            .map(|e| e as &dyn Element)
+            .chain(self.others.iter().map(|e| &**e))
+    }
+
+    /// Adds a point mass; returns its index. Its dofs follow those added before it.
     pub fn add_mass(&mut self, mass: f64, x0: [f64; 2]) -> usize {
         self.masses.push(PointMass { mass, x0 });
+        self.mass_block.push(self.layout.push(NodeKind::Point2d));
         self.masses.len() - 1
     }
 
@@ -82,13 +126,33 @@ impl Model {
         self.constraints.len() - 1
     }
 
+    /// Adds an active connector holding point mass `mass` at `rel` in the frame of beam node `node` (reference
+    /// angle `psi0`); returns the constraint index.
+    pub fn add_connector(&mut self, node: usize, mass: usize, psi0: f64, rel: [f64; 2]) -> usize {
+        let nd = [Dof::X, Dof::Y, Dof::Theta].map(|d| self.dof_of(node, d));
+        let c = Constraint::connector(nd, self.mass_dofs(mass), psi0, rel);
+        self.add_constraint(c)
+    }
+
+    /// Sets the relative position that connector `k` prescribes (motion control). Panics if constraint `k` is
+    /// not a connector.
+    pub fn set_connector_target(&mut self, k: usize, rel: [f64; 2]) {
+        self.constraints[k].set_connector_target(rel);
+    }
+
+    /// Sets the value that fixed dof `k` prescribes (a moving support). Panics if constraint `k` is not a
+    /// fixed dof.
+    pub fn set_fix_value(&mut self, k: usize, value: f64) {
+        self.constraints[k].set_fix_value(value);
+    }
+
     /// Pins a node: both translations fixed at their reference values (rotation free). Returns the constraint
     /// indices (x, y).
     pub fn pin(&mut self, node: usize) -> [usize; 2] {
         let p = self.nodes[node];
         [
-            self.add_constraint(Constraint::fix(Self::node_dof(node, 0), p[0])),
-            self.add_constraint(Constraint::fix(Self::node_dof(node, 1), p[1])),
+            self.add_constraint(Constraint::fix(self.dof_of(node, Dof::X), p[0])),
+            self.add_constraint(Constraint::fix(self.dof_of(node, Dof::Y), p[1])),
         ]
     }
 
@@ -98,25 +162,52 @@ impl Model {
         [
             a,
             b,
-            self.add_constraint(Constraint::fix(Self::node_dof(node, 2), 0.0)),
+            self.add_constraint(Constraint::fix(self.dof_of(node, Dof::Theta), 0.0)),
         ]
     }
 
-    /// Global dof `k` (0 = x, 1 = y, 2 = θ) of beam node `node`.
+    /// Global dof `k` (0 = x, 1 = y, 2 = θ) of beam node `node` in a model whose beams were all added before any
+    /// point mass. Prefer [`dof_of`](Self::dof_of), which holds for every layout.
     #[inline]
     pub fn node_dof(node: usize, k: usize) -> usize {
         3 * node + k
     }
 
+    /// The dof layout.
+    pub fn layout(&self) -> &DofLayout {
+        &self.layout
+    }
+
+    /// Layout block of node `node`.
+    pub fn node_block(&self, node: usize) -> usize {
+        self.node_block[node]
+    }
+
+    /// Global dofs of node `node`.
+    pub fn node_dofs(&self, node: usize) -> Range<usize> {
+        self.layout.range(self.node_block[node])
+    }
+
+    /// Global index of `dof` of node `node`.
+    pub fn dof_of(&self, node: usize, dof: Dof) -> usize {
+        self.layout.dof(self.node_block[node], dof)
+    }
+
+    /// Global dofs (x, y) of point mass `m`.
+    pub fn mass_dofs(&self, m: usize) -> [usize; 2] {
+        let b = self.mass_block[m];
+        [self.layout.dof(b, Dof::X), self.layout.dof(b, Dof::Y)]
+    }
+
     /// Global dof `k` (0 = x, 1 = y) of point mass `m`.
     #[inline]
     pub fn mass_dof(&self, m: usize, k: usize) -> usize {
-        3 * self.nodes.len() + 2 * m + k
+        self.mass_dofs(m)[k]
     }
 
     /// Number of displacement/rotation dofs.
     pub fn n_dof(&self) -> usize {
-        3 * self.nodes.len() + 2 * self.masses.len()
+        self.layout.n_dof()
     }
 
     /// Number of Lagrange multipliers (one per constraint equation).
@@ -139,13 +230,13 @@ impl Model {
     pub fn reference_q(&self) -> Vec<f64> {
         let mut q = vec![0.0; self.n_dof()];
         for (i, p) in self.nodes.iter().enumerate() {
-            q[3 * i] = p[0];
-            q[3 * i + 1] = p[1];
+            q[self.dof_of(i, Dof::X)] = p[0];
+            q[self.dof_of(i, Dof::Y)] = p[1];
         }
         for (k, m) in self.masses.iter().enumerate() {
-            let d = self.mass_dof(k, 0);
-            q[d] = m.x0[0];
-            q[d + 1] = m.x0[1];
+            let [dx, dy] = self.mass_dofs(k);
+            q[dx] = m.x0[0];
+            q[dy] = m.x0[1];
         }
         q
     }

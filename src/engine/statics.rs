@@ -1,38 +1,100 @@
-//! Static equilibrium `f_int(q) + Gᵀλ = f_grav + load · f_dead`, `g(q) = 0` by Newton–Raphson on the consistent
-//! tangent. Load control is the load factor; displacement control is a [`Constraint::Fix`](super::Constraint)
-//! whose value the caller moves between solves (a moving support), which follows post-buckling paths where the
-//! load would snap. The dof rows are scaled by l0/EA so the saddle-point matrix is well conditioned.
+//! Static equilibrium `f_int(q) + Gᵀλ = f_grav + load · f_dead`, `g(q) = 0` by Newton–Raphson (the shared
+//! [driver](super::newton)) on the consistent tangent. Load control is the load factor; displacement control
+//! is a [`Constraint::Fix`](super::Constraint) whose value the caller moves between solves (a moving support,
+//! [`Model::set_fix_value`]), which follows post-buckling paths where the load would snap. The dof rows are
+//! scaled by l0/EA so the saddle-point matrix is well conditioned.
 
-use super::dynamics::NewtonSettings;
 use super::error::SolverError;
 use super::model::Model;
-use super::system::System;
+use super::newton::{self, NewtonProblem, NewtonSettings, Residual};
+use super::system::{AssemblyInfo, Coefficients, Parts, System};
 
 /// Static solver with its assembled system.
 #[derive(Clone, Debug)]
 pub struct Statics {
-    pub sys: System,
-    pub settings: NewtonSettings,
+    sys: System,
+    settings: NewtonSettings,
     rhs: Vec<f64>,
+    /// Scale of the dof rows: 1/max(EA/l0, 1 N/m).
     c_k: f64,
 }
 
 /// Result of a static solve.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StaticResult {
+    /// Newton iterations.
     pub iterations: usize,
+    /// Strain energy at equilibrium (J).
     pub strain_energy: f64,
+    /// Largest bending strain |κ| R at equilibrium.
     pub max_bending_strain: f64,
 }
 
+/// One static solve as a Newton problem in (q, λ).
+struct Equilibrium<'a> {
+    model: &'a Model,
+    sys: &'a mut System,
+    q: &'a mut [f64],
+    lam: &'a mut [f64],
+    rhs: &'a mut [f64],
+    coef: Coefficients,
+    info: AssemblyInfo,
+}
+
+impl NewtonProblem for Equilibrium<'_> {
+    fn residual(&mut self) -> Residual {
+        let sys = &mut *self.sys;
+        self.info = sys.assemble(self.model, self.q, self.lam, &self.coef, Parts::ResidualAndMatrix);
+        let (n_dof, c_k, load) = (sys.n_dof, self.coef.stiffness, self.coef.load);
+        let mut f_ref = self.info.f_int_max;
+        let mut r_max = 0.0f64;
+        for i in 0..n_dof {
+            f_ref = f_ref
+                .max(sys.ff_grav[i].abs())
+                .max((load * sys.ff_dead[i]).abs())
+                .max(sys.ff_con[i].abs());
+            r_max = r_max.max(sys.rr[i].abs());
+            self.rhs[i] = -c_k * sys.rr[i] + sys.rr_aug[i];
+        }
+        let mut g_max = 0.0f64;
+        for i in n_dof..self.rhs.len() {
+            g_max = g_max.max(sys.rr[i].abs());
+            self.rhs[i] = -sys.rr[i];
+        }
+        Residual {
+            r_max,
+            f_ref,
+            g_max,
+            // Positions carry ε·L, seen through the stiffness EA/l0.
+            k_ref: sys.k_max,
+        }
+    }
+
+    fn correct(&mut self) -> Result<f64, SolverError> {
+        self.sys.factorize()?;
+        self.sys.solve_in_place(self.rhs);
+        let n_dof = self.sys.n_dof;
+        let mut increment = 0.0f64;
+        for i in 0..n_dof {
+            self.q[i] += self.rhs[i];
+            increment = increment.max(self.rhs[i].abs());
+        }
+        for (k, l) in self.lam.iter_mut().enumerate() {
+            *l += self.rhs[n_dof + k] / self.coef.stiffness;
+        }
+        Ok(increment)
+    }
+}
+
 impl Statics {
+    /// The solver for `model` (pattern and symbolic factorisation built here).
     pub fn new(model: &Model, settings: NewtonSettings) -> Result<Self, SolverError> {
         let sys = System::new(model)?;
         let n = sys.n_dof + sys.n_lag;
+        // At least 1 N/m, so that a model without elements keeps unit scaling.
         let kref = model
-            .elements
-            .iter()
-            .map(|e| e.axial_stiffness())
+            .all_elements()
+            .map(|e| e.stiffness_scale())
             .fold(1.0f64, f64::max);
         Ok(Self {
             sys,
@@ -40,6 +102,16 @@ impl Statics {
             rhs: vec![0.0; n],
             c_k: 1.0 / kref,
         })
+    }
+
+    /// The assembled system.
+    pub fn system(&self) -> &System {
+        &self.sys
+    }
+
+    /// The Newton settings.
+    pub fn settings(&self) -> &NewtonSettings {
+        &self.settings
     }
 
     /// Solves for equilibrium at `load`, starting from (and overwriting) `q`, `lam`. On error `q`, `lam` are left
@@ -51,65 +123,24 @@ impl Statics {
         lam: &mut [f64],
         load: f64,
     ) -> Result<StaticResult, SolverError> {
-        let n_dof = self.sys.n_dof;
-        let c_k = self.c_k;
-        let tol = self.settings.tol;
-        let lscale = self.settings.length_scale;
-        let mut increment = f64::INFINITY;
-        let mut residual;
-        for it in 0..=self.settings.max_iter {
-            let info = self.sys.assemble(model, q, lam, load, 0.0, c_k, true);
-            let mut fref = info.f_int_max;
-            let mut rmax = 0.0f64;
-            for i in 0..n_dof {
-                fref = fref
-                    .max(self.sys.ff_grav[i].abs())
-                    .max((load * self.sys.ff_dead[i]).abs())
-                    .max(self.sys.ff_con[i].abs());
-                rmax = rmax.max(self.sys.rr[i].abs());
-                self.rhs[i] = -c_k * self.sys.rr[i] + self.sys.rr_aug[i];
-            }
-            let mut gmax = 0.0f64;
-            for i in n_dof..self.rhs.len() {
-                gmax = gmax.max(self.sys.rr[i].abs());
-                self.rhs[i] = -self.sys.rr[i];
-            }
-            residual = rmax / fref.max(1e-300);
-            if !residual.is_finite() {
-                return Err(SolverError::NotFinite { time: 0.0 });
-            }
-            // Round-off floor of the residual: ε·EA/l0·L relative to the force scale.
-            let floor = 16.0 * f64::EPSILON * self.sys.k_max * lscale / fref.max(1e-300);
-            if it > 0
-                && increment <= tol * lscale
-                && residual <= tol.max(floor)
-                && gmax <= tol * lscale
-            {
-                return Ok(StaticResult {
-                    iterations: it,
-                    strain_energy: info.strain_energy,
-                    max_bending_strain: info.max_bending_strain,
-                });
-            }
-            if it == self.settings.max_iter {
-                return Err(SolverError::NotConverged {
-                    time: 0.0,
-                    iterations: it,
-                    residual,
-                    increment,
-                });
-            }
-            self.sys.factorize()?;
-            self.sys.solve_in_place(&mut self.rhs);
-            increment = 0.0;
-            for i in 0..n_dof {
-                q[i] += self.rhs[i];
-                increment = increment.max(self.rhs[i].abs());
-            }
-            for (k, l) in lam.iter_mut().enumerate() {
-                *l += self.rhs[n_dof + k] / c_k;
-            }
-        }
-        unreachable!("the loop returns on its last iteration")
+        let mut p = Equilibrium {
+            model,
+            sys: &mut self.sys,
+            q,
+            lam,
+            rhs: &mut self.rhs,
+            coef: Coefficients {
+                load,
+                mass: 0.0,
+                stiffness: self.c_k,
+            },
+            info: AssemblyInfo::default(),
+        };
+        let iterations = newton::solve(&mut p, &self.settings, 0.0)?;
+        Ok(StaticResult {
+            iterations,
+            strain_energy: p.info.strain_energy,
+            max_bending_strain: p.info.max_bending_strain,
+        })
     }
 }

@@ -13,23 +13,69 @@
 //! well conditioned. The sparsity pattern (element blocks, mass coupling, constraint rows, multiplier diagonal)
 //! is fixed when the system is built; every slot index is computed once, so an assembly is a sequence of
 //! indexed adds with no allocation. Inactive constraints become `λ = 0` rows.
+//!
+//! Elements enter through the [`Element`] trait only: their global dofs are gathered from the nodes' blocks of
+//! the [`DofLayout`](super::DofLayout) once, the local vectors and the n × n tangent live in scratch sized for
+//! the largest element, so any mix of element kinds and dof counts assembles the same way.
 
+use super::layout::NodeKind;
 use super::linsolve::{LinsolveError, SparseLdlt};
 use super::model::Model;
+use super::Constraint;
+
+/// The weights of one assembly: the matrix is `mass · M + stiffness · (K + H)` (with the constraint blocks),
+/// the residual is taken at the load factor `load`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Coefficients {
+    /// Load factor multiplying the dead loads (statics; 0 in dynamics).
+    pub load: f64,
+    /// c_m, weight of the mass matrix (dynamics: 1; statics: 0).
+    pub mass: f64,
+    /// c_k, weight of the tangent stiffness and scale of the dof rows (dynamics: 1/c_a ~ βh²; statics: l0/EA).
+    pub stiffness: f64,
+}
+
+impl Coefficients {
+    /// Weights of the mass matrix alone (consistent accelerations, velocity projection).
+    pub const INERTIA: Self = Self {
+        load: 0.0,
+        mass: 1.0,
+        stiffness: 0.0,
+    };
+    /// Unit stiffness, no mass, no load: for a residual-only evaluation (energies, constraint forces).
+    pub const UNIT_STIFFNESS: Self = Self {
+        load: 0.0,
+        mass: 0.0,
+        stiffness: 1.0,
+    };
+}
+
+/// Which parts an assembly computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parts {
+    /// The residual, the constraint forces and the augmented right-hand side only.
+    Residual,
+    /// The residual and the matrix.
+    ResidualAndMatrix,
+}
 
 /// Assembled system with its slot maps and scratch.
 #[derive(Clone, Debug)]
 pub struct System {
-    pub n_dof: usize,
-    pub n_lag: usize,
-    pub ldlt: SparseLdlt,
+    pub(crate) n_dof: usize,
+    pub(crate) n_lag: usize,
+    pub(crate) ldlt: SparseLdlt,
     /// Position of each unknown in the factorisation, and scratch for permuted right-hand sides.
     perm: Vec<usize>,
     perm_buf: Vec<f64>,
-    /// Upper-triangle slots of each element's 6×6 block, row-major over a ≤ b.
-    el_slots: Vec<[usize; 21]>,
+    /// Global dofs of every element, concatenated in element order, and where each element's start.
+    el_dofs: Vec<usize>,
+    el_dof_off: Vec<usize>,
+    /// Upper-triangle slots of each element's n × n block, row-major over a ≤ b, concatenated.
+    el_slots: Vec<usize>,
+    el_slot_off: Vec<usize>,
     /// Constant mass matrix entries (i ≤ j, value) and their slots.
-    pub mm: Vec<(usize, usize, f64)>,
+    mm: Vec<(usize, usize, f64)>,
     mm_slots: Vec<usize>,
     /// Constraint Jacobian slots, concatenated in constraint order.
     jac_slots: Vec<usize>,
@@ -37,51 +83,55 @@ pub struct System {
     jac_offsets: Vec<usize>,
     /// Slots of the augmented term: per constraint equation, the upper triangle of its Jacobian row pairs.
     aug_slots: Vec<usize>,
-    /// Largest element axial stiffness EA/l0 and largest mass-matrix diagonal.
-    pub k_max: f64,
-    pub m_max: f64,
-    /// Augmented-Lagrangian right-hand side −ρ_a Gᵀ g for the dof rows (filled by `assemble`).
-    pub rr_aug: Vec<f64>,
+    /// Largest element stiffness scale (EA/l0 for beams) and largest mass-matrix diagonal.
+    pub(crate) k_max: f64,
+    pub(crate) m_max: f64,
+    /// Augmented-Lagrangian right-hand side −ρ_a Gᵀ g for the dof rows (n_dof, filled by `assemble`).
+    pub(crate) rr_aug: Vec<f64>,
     /// Multiplier offsets per constraint (inside the λ block) and the slot of each multiplier's diagonal.
-    pub lag_offsets: Vec<usize>,
+    pub(crate) lag_offsets: Vec<usize>,
     lag_diag_slots: Vec<usize>,
     /// Slots of the θθ curvature entry of each constraint (connectors only).
     hess_slots: Vec<Option<usize>>,
-    /// Gravity and dead loads per unit load factor: f_grav (always on) and f_dead.
-    pub ff_grav: Vec<f64>,
-    pub ff_dead: Vec<f64>,
+    /// Gravity and dead loads per unit load factor: f_grav (always on) and f_dead (n_dof each).
+    pub(crate) ff_grav: Vec<f64>,
+    pub(crate) ff_dead: Vec<f64>,
+    /// Whether each dof belongs to a point mass (n_dof).
+    point_mass_dof: Vec<bool>,
     /// Scratch: residual [r; g] (n_dof + n_lag), constraint force Gᵀλ (n_dof), Jacobian values.
-    pub rr: Vec<f64>,
-    pub ff_con: Vec<f64>,
+    pub(crate) rr: Vec<f64>,
+    pub(crate) ff_con: Vec<f64>,
     jac: Vec<f64>,
-    kk_el: [[f64; 6]; 6],
+    /// Element scratch sized for the largest element: qe, ff_int (n) and kk (n × n).
+    qe: Vec<f64>,
+    ff_el: Vec<f64>,
+    kk_el: Vec<f64>,
 }
 
-/// The elimination order: node by node along the beams (a band), each fixed-dof multiplier right after the
-/// node it holds, then the point masses and the remaining (connector) multipliers. With the pin's multipliers at
+/// The elimination order: block by block of the dof layout (along the beams: a band), each fixed-dof multiplier
+/// right after the block it holds, then the remaining (connector) multipliers. With the pin's multipliers at
 /// the very end instead, their rows would fill in across the whole band (a quarter of the factor at 40
 /// elements). Every multiplier still comes after the dofs it constrains, as LDLᵀ without pivoting needs.
 /// Returns `perm[unknown] = position`.
 fn elimination_order(model: &Model, lag_offsets: &[usize]) -> Vec<usize> {
+    let layout = model.layout();
     let n_dof = model.n_dof();
-    let n_beam = 3 * model.nodes.len();
     let n = n_dof + model.n_lagrange();
-    let mut after_node: Vec<Vec<usize>> = vec![vec![]; model.nodes.len()];
+    let mut after_block: Vec<Vec<usize>> = vec![vec![]; layout.len()];
     let mut last = vec![];
     for (k, c) in model.constraints.iter().enumerate() {
         match *c {
-            super::Constraint::Fix { dof, .. } if dof < n_beam => {
-                after_node[dof / 3].push(n_dof + lag_offsets[k])
+            Constraint::Fix { dof, .. } if layout.kind(layout.block_of(dof)) != NodeKind::Point2d => {
+                after_block[layout.block_of(dof)].push(n_dof + lag_offsets[k])
             }
             _ => (0..c.n_eq()).for_each(|eq| last.push(n_dof + lag_offsets[k] + eq)),
         }
     }
     let mut order = Vec::with_capacity(n);
-    for (node, lams) in after_node.iter().enumerate() {
-        order.extend(3 * node..3 * node + 3);
+    for (b, lams) in after_block.iter().enumerate() {
+        order.extend(layout.range(b));
         order.extend(lams);
     }
-    order.extend(n_beam..n_dof);
     order.extend(last);
     let mut perm = vec![0; n];
     for (pos, &u) in order.iter().enumerate() {
@@ -90,10 +140,27 @@ fn elimination_order(model: &Model, lag_offsets: &[usize]) -> Vec<usize> {
     perm
 }
 
+/// `out[dof] += ρ_a · G[eq, dof] · r_λ[eq]` over one constraint's Jacobian entries: the augmented-Lagrangian
+/// term ρ_a Gᵀ r_λ, with r_λ the right-hand side of the constraint rows. The one place of this formula.
+#[inline]
+fn add_aug_terms(
+    pat: &[(usize, usize)],
+    jac: &[f64],
+    rho_a: f64,
+    r_lag: impl Fn(usize) -> f64,
+    out: &mut [f64],
+) {
+    for (&(eq, dof), &jv) in pat.iter().zip(jac) {
+        out[dof] += rho_a * jv * r_lag(eq);
+    }
+}
+
 /// What an assembly measured besides the matrix and residual.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AssemblyInfo {
+    /// Total strain energy of the elements (J).
     pub strain_energy: f64,
+    /// Largest element strain measure (the beams' bending strain |κ| R).
     pub max_bending_strain: f64,
     /// max |f_int| component (for residual scaling).
     pub f_int_max: f64,
@@ -107,11 +174,23 @@ impl System {
         let n = n_dof + n_lag;
         let lag_offsets = model.lagrange_offsets();
         let perm = elimination_order(model, &lag_offsets);
+        // Element dofs from their nodes' blocks.
+        let mut el_dofs = Vec::new();
+        let mut el_dof_off = vec![0];
+        for el in model.all_elements() {
+            for &nd in el.nodes() {
+                el_dofs.extend(model.node_dofs(nd));
+            }
+            el_dof_off.push(el_dofs.len());
+        }
+        let el_dof = |e: usize| &el_dofs[el_dof_off[e]..el_dof_off[e + 1]];
+        let n_el = el_dof_off.len() - 1;
+        let n_max = (0..n_el).map(|e| el_dof(e).len()).max().unwrap_or(0);
         let mut pattern: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
-        for el in &model.elements {
-            let d = el.dofs();
-            for a in 0..6 {
-                for b in a..6 {
+        for e in 0..n_el {
+            let d = el_dof(e);
+            for a in 0..d.len() {
+                for b in a..d.len() {
                     pattern.push((d[a], d[b]));
                 }
             }
@@ -133,37 +212,28 @@ impl System {
             .collect();
         let ldlt = SparseLdlt::new(n, &pattern)?;
         let slot = |i: usize, j: usize| ldlt.slot(perm[i], perm[j]);
-        let el_slots = model
-            .elements
-            .iter()
-            .map(|el| {
-                let d = el.dofs();
-                let mut s = [0; 21];
-                let mut k = 0;
-                for a in 0..6 {
-                    for b in a..6 {
-                        s[k] = slot(d[a], d[b]);
-                        k += 1;
-                    }
+        let mut el_slots = Vec::new();
+        let mut el_slot_off = vec![0];
+        for e in 0..n_el {
+            let d = el_dof(e);
+            for a in 0..d.len() {
+                for b in a..d.len() {
+                    el_slots.push(slot(d[a], d[b]));
                 }
-                s
-            })
-            .collect();
-        // Consistent mass of the beams, lumped point masses.
-        let mut mm = Vec::new();
-        for el in &model.elements {
-            let d = el.dofs();
-            let (mt, mr) = el.mass_coefficients();
-            for (k, m) in [(0, mt), (1, mt), (2, mr)] {
-                mm.push((d[k], d[k], m[0]));
-                mm.push((d[k], d[k + 3], m[1]));
-                mm.push((d[k + 3], d[k + 3], m[0]));
             }
+            el_slot_off.push(el_slots.len());
         }
+        // Consistent mass of the elements, lumped point masses.
+        let mut mm = Vec::new();
+        for (e, el) in model.all_elements().enumerate() {
+            let d = el_dof(e);
+            el.mass_entries(&mut |a, b, m| mm.push((d[a], d[b], m)));
+        }
+        let mut point_mass_dof = vec![false; n_dof];
         for (k, pm) in model.masses.iter().enumerate() {
-            for c in 0..2 {
-                let d = model.mass_dof(k, c);
+            for d in model.mass_dofs(k) {
                 mm.push((d, d, pm.mass));
+                point_mass_dof[d] = true;
             }
         }
         let m_max = mm
@@ -197,34 +267,43 @@ impl System {
                 lag_diag_slots.push(slot(i, i));
             }
             hess_slots.push(match *c {
-                super::Constraint::Connector { node_dofs, .. } => {
-                    Some(slot(node_dofs[2], node_dofs[2]))
-                }
-                _ => None,
+                Constraint::Connector { node_dofs, .. } => Some(slot(node_dofs[2], node_dofs[2])),
+                Constraint::Fix { .. } => None,
             });
         }
         let n_jac = jac_slots.len();
         let mut ff_grav = vec![0.0; n_dof];
-        for el in &model.elements {
-            let d = el.dofs();
-            let w = el.rho_a * el.l0 * model.gravity / 2.0;
-            ff_grav[d[1]] -= w;
-            ff_grav[d[4]] -= w;
+        let mut ff_el = vec![0.0; n_max];
+        for (e, el) in model.all_elements().enumerate() {
+            let d = el_dof(e);
+            let ff = &mut ff_el[..d.len()];
+            ff.iter_mut().for_each(|v| *v = 0.0);
+            el.gravity_load(model.gravity, ff);
+            for (&i, &f) in d.iter().zip(ff.iter()) {
+                ff_grav[i] += f;
+            }
         }
         for (k, pm) in model.masses.iter().enumerate() {
-            ff_grav[model.mass_dof(k, 1)] -= pm.mass * model.gravity;
+            ff_grav[model.mass_dofs(k)[1]] -= pm.mass * model.gravity;
         }
         let mut ff_dead = vec![0.0; n_dof];
         for &(dof, v) in &model.loads {
             ff_dead[dof] += v;
         }
+        let k_max = model
+            .all_elements()
+            .map(|e| e.stiffness_scale())
+            .fold(0.0, f64::max);
         Ok(Self {
             n_dof,
             n_lag,
             ldlt,
             perm,
             perm_buf: vec![0.0; n],
+            el_dofs,
+            el_dof_off,
             el_slots,
+            el_slot_off,
             mm,
             mm_slots,
             jac_slots,
@@ -233,21 +312,60 @@ impl System {
             aug_slots,
             m_max,
             rr_aug: vec![0.0; n_dof],
-            k_max: model
-                .elements
-                .iter()
-                .map(|e| e.axial_stiffness())
-                .fold(0.0, f64::max),
+            k_max,
             lag_offsets,
             lag_diag_slots,
             hess_slots,
             ff_grav,
             ff_dead,
+            point_mass_dof,
             rr: vec![0.0; n],
             ff_con: vec![0.0; n_dof],
             jac: vec![0.0; n_jac],
-            kk_el: [[0.0; 6]; 6],
+            qe: vec![0.0; n_max],
+            ff_el,
+            kk_el: vec![0.0; n_max * n_max],
         })
+    }
+
+    /// Number of dofs.
+    pub fn n_dof(&self) -> usize {
+        self.n_dof
+    }
+
+    /// Number of Lagrange multipliers.
+    pub fn n_lagrange(&self) -> usize {
+        self.n_lag
+    }
+
+    /// The residual `[f_int + Gᵀλ − f_grav − load·f_dead; g]` of the last assembly (n_dof + n_lagrange).
+    pub fn residual(&self) -> &[f64] {
+        &self.rr
+    }
+
+    /// The constraint forces Gᵀλ of the last assembly (n_dof).
+    pub fn constraint_forces(&self) -> &[f64] {
+        &self.ff_con
+    }
+
+    /// The augmented right-hand side −ρ_a Gᵀ g of the last assembly (n_dof).
+    pub fn augmented_rhs(&self) -> &[f64] {
+        &self.rr_aug
+    }
+
+    /// Gravity load f_grav (n_dof).
+    pub fn gravity_load(&self) -> &[f64] {
+        &self.ff_grav
+    }
+
+    /// Dead load per unit load factor f_dead (n_dof).
+    pub fn dead_load(&self) -> &[f64] {
+        &self.ff_dead
+    }
+
+    /// The sparse factorisation (its pattern, values and factor).
+    pub fn ldlt(&self) -> &SparseLdlt {
+        &self.ldlt
     }
 
     /// Numeric factorisation of the assembled matrix.
@@ -277,7 +395,7 @@ impl System {
         }
     }
 
-    /// ½ xᵀ M x over the given dofs range only (`dofs` = a predicate).
+    /// ½ vᵀ M v over the dofs for which `dofs(i)` holds.
     pub fn kinetic_energy(&self, v: &[f64], dofs: impl Fn(usize) -> bool) -> f64 {
         let mut e = 0.0;
         for &(i, j, m) in &self.mm {
@@ -292,21 +410,54 @@ impl System {
         e
     }
 
-    /// Assembles the residual `rr = [f_int + Gᵀλ − f_grav − load·f_dead; g]` (unscaled, without inertia) and, if
-    /// `matrix`, the matrix `c_m M + c_k (K + H)` with the constraint blocks. Also fills `ff_con = Gᵀλ`.
-    #[allow(clippy::too_many_arguments)] // the three coefficients are the assembly's whole configuration
+    /// Whether dof `i` belongs to a point mass.
+    pub fn is_point_mass_dof(&self, i: usize) -> bool {
+        self.point_mass_dof[i]
+    }
+
+    /// The augmentation weight ρ_a of an assembly with `coef`: of the order of the dof block's diagonal.
+    #[inline]
+    fn augmentation(&self, coef: &Coefficients) -> f64 {
+        coef.stiffness * self.k_max + coef.mass * self.m_max
+    }
+
+    /// Adds the augmented-Lagrangian term ρ_a Gᵀ r_λ of the active constraints at `q` to the dof rows of
+    /// `rhs = [r_q; r_λ]` (n_dof + n_lagrange), with ρ_a the augmentation of an assembly with `coef`. The
+    /// matrix of that assembly carries ρ_a GᵀG in its dof block; this term keeps the solution that of the plain
+    /// saddle-point system whatever the constraint rows ask (G Δ = r_λ).
+    pub fn add_augmented_rhs(&mut self, model: &Model, q: &[f64], coef: &Coefficients, rhs: &mut [f64]) {
+        let rho_a = self.augmentation(coef);
+        let (r_q, r_lag) = rhs.split_at_mut(self.n_dof);
+        let mut g = [0.0; 2];
+        for (k, c) in model.constraints.iter().enumerate() {
+            if !c.is_active() {
+                continue;
+            }
+            let (jo, nj, off) = (self.jac_offsets[k], c.n_jac(), self.lag_offsets[k]);
+            let jac = &mut self.jac[jo..jo + nj];
+            c.eval(q, &mut g, jac);
+            add_aug_terms(&self.jac_pat[jo..jo + nj], jac, rho_a, |eq| r_lag[off + eq], r_q);
+        }
+    }
+
+    /// Assembles the residual `rr = [f_int + Gᵀλ − f_grav − load·f_dead; g]` (unscaled, without inertia), the
+    /// constraint forces `ff_con = Gᵀλ`, the augmented right-hand side `rr_aug = −ρ_a Gᵀ g` and, with
+    /// [`Parts::ResidualAndMatrix`], the matrix `c_m M + c_k (K + H) + ρ_a GᵀG` with the constraint blocks.
     pub fn assemble(
         &mut self,
         model: &Model,
         q: &[f64],
         lam: &[f64],
-        load: f64,
-        c_m: f64,
-        c_k: f64,
-        matrix: bool,
+        coef: &Coefficients,
+        parts: Parts,
     ) -> AssemblyInfo {
-        // Augmentation weight of the order of the dof block's diagonal.
-        let rho_a = c_k * self.k_max + c_m * self.m_max;
+        let matrix = parts == Parts::ResidualAndMatrix;
+        let Coefficients {
+            load,
+            mass: c_m,
+            stiffness: c_k,
+        } = *coef;
+        let rho_a = self.augmentation(coef);
         let n_dof = self.n_dof;
         let mut info = AssemblyInfo::default();
         if matrix {
@@ -316,31 +467,36 @@ impl System {
             self.rr[i] = -self.ff_grav[i] - load * self.ff_dead[i];
         }
         let mut fmax = 0.0f64;
-        for (e, el) in model.elements.iter().enumerate() {
-            let d = el.dofs();
-            let qe = [q[d[0]], q[d[1]], q[d[2]], q[d[3]], q[d[4]], q[d[5]]];
+        for (e, el) in model.all_elements().enumerate() {
+            let d = &self.el_dofs[self.el_dof_off[e]..self.el_dof_off[e + 1]];
+            let nd = d.len();
+            let qe = &mut self.qe[..nd];
+            for (x, &i) in qe.iter_mut().zip(d) {
+                *x = q[i];
+            }
+            let ff = &mut self.ff_el[..nd];
             let ev = if matrix {
-                let ev = el.calc_jacobian(&qe, &mut self.kk_el);
+                let kk = &mut self.kk_el[..nd * nd];
+                let ev = el.calc_jacobian(qe, kk, ff);
                 let vals = self.ldlt.values_mut();
-                let s = &self.el_slots[e];
+                let s = &self.el_slots[self.el_slot_off[e]..self.el_slot_off[e + 1]];
                 let mut k = 0;
-                for a in 0..6 {
-                    let row = &self.kk_el[a];
-                    for &v in &row[a..] {
+                for a in 0..nd {
+                    for &v in &kk[a * nd + a..(a + 1) * nd] {
                         vals[s[k]] += c_k * v;
                         k += 1;
                     }
                 }
                 ev
             } else {
-                el.calc_f_int(&qe)
+                el.calc_f_int(qe, ff)
             };
-            for a in 0..6 {
-                self.rr[d[a]] += ev.ff_int[a];
-                fmax = fmax.max(ev.ff_int[a].abs());
+            for (&i, &f) in d.iter().zip(ff.iter()) {
+                self.rr[i] += f;
+                fmax = fmax.max(f.abs());
             }
             info.strain_energy += ev.energy;
-            info.max_bending_strain = info.max_bending_strain.max(el.max_bending_strain(&ev.f_l));
+            info.max_bending_strain = info.max_bending_strain.max(ev.max_strain);
         }
         info.f_int_max = fmax;
         if matrix && c_m != 0.0 {
@@ -373,24 +529,21 @@ impl System {
                 for eq in 0..neq {
                     self.rr[n_dof + off + eq] = g[eq];
                 }
-                // ρ_a Gᵀ G into the matrix, −ρ_a Gᵀ g into the augmented right-hand side.
-                for p in 0..nj {
-                    let (eq, dof) = self.jac_pat[jo + p];
-                    self.rr_aug[dof] -= rho_a * self.jac[jo + p] * g[eq];
-                    if matrix {
+                // ρ_a Gᵀ G into the matrix, ρ_a Gᵀ (−g) into the augmented right-hand side.
+                let (pat, jac) = (&self.jac_pat[jo..jo + nj], &self.jac[jo..jo + nj]);
+                add_aug_terms(pat, jac, rho_a, |eq| -g[eq], &mut self.rr_aug);
+                if matrix {
+                    let vals = self.ldlt.values_mut();
+                    for p in 0..nj {
                         for q2 in p..nj {
-                            if self.jac_pat[jo + q2].0 == eq {
-                                let v = rho_a * self.jac[jo + p] * self.jac[jo + q2];
-                                self.ldlt.values_mut()[self.aug_slots[aug]] += v;
+                            if pat[q2].0 == pat[p].0 {
+                                vals[self.aug_slots[aug]] += rho_a * jac[p] * jac[q2];
                                 aug += 1;
                             }
                         }
                     }
-                }
-                if matrix {
                     if let Some(s) = self.hess_slots[k] {
                         let lk = &lam[off..off + neq];
-                        let vals = self.ldlt.values_mut();
                         c.hessian(q, lk, |_, _, v| vals[s] += c_k * v);
                     }
                 }

@@ -1,0 +1,109 @@
+//! The Newton–Raphson driver shared by statics and dynamics: one loop, one convergence test.
+//!
+//! A [`NewtonProblem`] assembles its scaled right-hand side at the current iterate and reports the residual
+//! measures ([`Residual`]); the driver decides, and if not converged asks the problem to solve for and apply a
+//! correction, which reports its largest dof increment. Converged when, after at least one correction,
+//!
+//! ```text
+//! increment ≤ tol · L,   |r|∞ / f_ref ≤ max(tol, floor),   |g|∞ ≤ tol · L,
+//! floor = ROUND_OFF_FACTOR · ε · k_ref · L / f_ref
+//! ```
+//!
+//! with L the length scale, f_ref the largest force magnitude in the balance and k_ref the stiffness through
+//! which position round-off is seen (EA/l0, plus c_a·M in dynamics). A non-finite residual or increment is
+//! divergence and ends the loop at once; so does the iteration limit. The problem's state is left at the last
+//! iterate: restoring it is the caller's business.
+
+use super::error::SolverError;
+
+/// Slack on the round-off floor of the residual: positions carry about ε·L of round-off each, summed over a
+/// handful of terms per row and seen through the largest stiffness; 16 ε leaves room for that sum without
+/// accepting a residual that is still falling.
+const ROUND_OFF_FACTOR: f64 = 16.0;
+
+/// Smallest force scale divided by: keeps the scaled residual finite when every force is zero (an unloaded
+/// model in its reference state), where the absolute residual is then zero as well.
+const TINY_FORCE: f64 = 1e-300;
+
+/// Newton settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NewtonSettings {
+    /// Relative tolerance on the residual (to the largest force) and the increment (to `length_scale`).
+    pub tol: f64,
+    /// Largest number of corrections per solve (per time step in dynamics).
+    pub max_iter: usize,
+    /// How many times a time step may be halved (dynamics only).
+    pub max_cuts: usize,
+    /// Length that scales the increment tolerance (e.g. the pole length).
+    pub length_scale: f64,
+}
+
+impl Default for NewtonSettings {
+    /// 1e-8: well below the discretisation error of any mesh and step the vault uses, well above the round-off
+    /// floor. 25 iterations: a converging step takes 1–4, a step that needs more is better cut in half; 6 cuts
+    /// take a step down to 1/64 of its size.
+    fn default() -> Self {
+        Self {
+            tol: 1e-8,
+            max_iter: 25,
+            max_cuts: 6,
+            length_scale: 1.0,
+        }
+    }
+}
+
+/// The residual measures of one iterate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Residual {
+    /// |r|∞ of the dof rows (unscaled force).
+    pub r_max: f64,
+    /// The force scale f_ref.
+    pub f_ref: f64,
+    /// |g|∞ of the active constraint rows (length).
+    pub g_max: f64,
+    /// The stiffness k_ref through which position round-off enters the residual.
+    pub k_ref: f64,
+}
+
+/// One nonlinear solve as the driver sees it.
+pub(crate) trait NewtonProblem {
+    /// Assembles matrix and right-hand side at the current iterate; returns its residual measures.
+    fn residual(&mut self) -> Residual;
+    /// Factorises, solves and applies the correction; returns the largest dof increment |Δq|∞.
+    fn correct(&mut self) -> Result<f64, SolverError>;
+}
+
+/// Runs Newton on `p` until convergence; returns the number of corrections. `time` labels the errors.
+pub(crate) fn solve(
+    p: &mut impl NewtonProblem,
+    s: &NewtonSettings,
+    time: f64,
+) -> Result<usize, SolverError> {
+    let (tol, l) = (s.tol, s.length_scale);
+    let mut increment = f64::INFINITY;
+    for it in 0..=s.max_iter {
+        let r = p.residual();
+        let f_ref = r.f_ref.max(TINY_FORCE);
+        let residual = r.r_max / f_ref;
+        if !residual.is_finite() {
+            return Err(SolverError::NotFinite { time });
+        }
+        let floor = ROUND_OFF_FACTOR * f64::EPSILON * r.k_ref * l / f_ref;
+        if it > 0 && increment <= tol * l && residual <= tol.max(floor) && r.g_max <= tol * l {
+            return Ok(it);
+        }
+        if it == s.max_iter {
+            return Err(SolverError::NotConverged {
+                time,
+                iterations: it,
+                residual,
+                increment,
+            });
+        }
+        increment = p.correct()?;
+        if !increment.is_finite() {
+            return Err(SolverError::NotFinite { time });
+        }
+    }
+    unreachable!("the loop returns on its last iteration")
+}
