@@ -1,18 +1,32 @@
-//! Static benchmarks of the corotational beam against the elastica (shared/reference/beam-benchmarks.md) and the
-//! paper's flex test (Drücker et al. 2018, section 2.2, Table 2).
+//! Static benchmarks of the corotational beam against the exact solutions of the inextensible, shear-rigid
+//! elastica — the limit a slender beam converges to (as 1/N² for this element) — and the paper's flex test.
+//!
+//! References:
+//! - K. E. Bisshopp and D. C. Drucker (1945), "Large deflection of cantilever beams", Quarterly of Applied
+//!   Mathematics 3(3), 272–275: the cantilever under a dead tip load in elliptic integrals.
+//! - K. Mattiasson (1981), "Numerical results from large deflection beam and frame problems analysed by means
+//!   of elliptic integrals", International Journal for Numerical Methods in Engineering 17(1), 145–153: the
+//!   tabulated tip displacements u/L, v/L used below.
+//! - S. P. Timoshenko and J. M. Gere (1961), "Theory of Elastic Stability", 2nd ed., McGraw-Hill, section 2.7
+//!   (large deflections of buckled bars): the pinned–pinned elastica, P/P_cr = (2K(k)/π)² and
+//!   Δ/L = 2(1 − E(k)/K(k)) with k = sin(a0/2), a0 the end slope.
+//! - The end-moment roll-up has constant curvature M/EI: a circular arc, tip at (sin φ/φ, (1 − cos φ)/φ)·L with
+//!   φ = ML/EI.
+//! - M. Drücker, M. Schneider, S. Ghothra and S. Bargmann (2018), "Finite element simulation of pole vaulting",
+//!   Sports Engineering 21, 85–93: the flex test (section 2.2) and the pole of Table 2.
 
 #![allow(clippy::approx_constant)] // 0.6366198 = 2/π is the reference table value itself.
 
 mod common;
 use common::*;
-use polevault::engine::{Constraint, Model, NewtonSettings, Statics};
+use polevault::engine::{Constraint, Dof, NewtonSettings, Statics};
 use std::f64::consts::PI;
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// Cantilever under a dead tip load α = PL²/EI (Bisshopp & Drucker; Mattiasson 1981).
+/// Cantilever under a dead tip load α = PL²/EI (Bisshopp & Drucker 1945; values of Mattiasson 1981).
 #[test]
 fn cantilever_dead_tip_load_mattiasson() {
     let sec = table2_section(37.5e9);
@@ -29,10 +43,10 @@ fn cantilever_dead_tip_load_mattiasson() {
         m.clamp(nodes[0]);
         let tip = *nodes.last().unwrap();
         m.loads
-            .push((Model::node_dof(tip, 1), alpha * ei / (l * l)));
+            .push((m.dof_of(tip, Dof::Y), alpha * ei / (l * l)));
         let (q, _) = solve_incremental(&m, 1.0, 10 + 2 * alpha as usize, l);
-        let u = (l - q[Model::node_dof(tip, 0)]) / l;
-        let v = q[Model::node_dof(tip, 1)] / l;
+        let u = (l - q[m.dof_of(tip, Dof::X)]) / l;
+        let v = q[m.dof_of(tip, Dof::Y)] / l;
         println!("alpha {alpha}: u/L {u:.7} (exact {u_l}), v/L {v:.7} (exact {v_l})");
         assert!(
             rel(u, u_l) < 1e-3,
@@ -45,7 +59,8 @@ fn cantilever_dead_tip_load_mattiasson() {
     }
 }
 
-/// Pinned–pinned column after buckling, by displacement control of the chord (elastica, Timoshenko & Gere).
+/// Pinned–pinned column after buckling, by displacement control of the chord (the elastica of Timoshenko &
+/// Gere 1961, section 2.7; end slopes a0 = 40°, 60°, 90°).
 #[test]
 fn pinned_column_post_buckling_elastica() {
     let sec = table2_section(37.5e9);
@@ -54,8 +69,8 @@ fn pinned_column_post_buckling_elastica() {
     let (mut m, nodes) = beam(l, n, &sec);
     m.pin(nodes[0]);
     let tip = *nodes.last().unwrap();
-    let cx = m.add_constraint(Constraint::fix(Model::node_dof(tip, 0), l));
-    m.add_constraint(Constraint::fix(Model::node_dof(tip, 1), 0.0));
+    let cx = m.add_constraint(Constraint::fix(m.dof_of(tip, Dof::X), l));
+    m.add_constraint(Constraint::fix(m.dof_of(tip, Dof::Y), 0.0));
     let settings = NewtonSettings {
         tol: 1e-10,
         max_iter: 40,
@@ -69,9 +84,9 @@ fn pinned_column_post_buckling_elastica() {
     let w0 = l * (2.0 / PI) * 2.0 * (d0 / 4.0f64).sqrt();
     for (i, &nd) in nodes.iter().enumerate() {
         let s = i as f64 / n as f64;
-        q[Model::node_dof(nd, 0)] = s * l * (1.0 - d0);
-        q[Model::node_dof(nd, 1)] = w0 * (PI * s).sin();
-        q[Model::node_dof(nd, 2)] = (w0 * PI / l * (PI * s).cos()).atan();
+        q[m.dof_of(nd, Dof::X)] = s * l * (1.0 - d0);
+        q[m.dof_of(nd, Dof::Y)] = w0 * (PI * s).sin();
+        q[m.dof_of(nd, Dof::Theta)] = (w0 * PI / l * (PI * s).cos()).atan();
     }
     let mut lam = vec![0.0; m.n_lagrange()];
     let targets = [
@@ -83,9 +98,7 @@ fn pinned_column_post_buckling_elastica() {
     for (dl, p_ratio) in targets {
         while d < dl - 1e-12 {
             d = (d + 0.01).min(dl);
-            if let Constraint::Fix { value, .. } = &mut m.constraints[cx] {
-                *value = l * (1.0 - d);
-            }
+            m.set_fix_value(cx, l * (1.0 - d));
             st.solve(&m, &mut q, &mut lam, 0.0).unwrap();
         }
         let off = m.lagrange_offsets()[cx];
@@ -100,7 +113,7 @@ fn pinned_column_post_buckling_elastica() {
     }
 }
 
-/// Cantilever rolled up by an end moment ML/EI = π/2: tip at x/L = y/L = 2/π.
+/// Cantilever rolled up by an end moment ML/EI = π/2 (a quarter circle): tip at x/L = y/L = 2/π.
 #[test]
 fn end_moment_roll_up_quarter_circle() {
     let sec = table2_section(37.5e9);
@@ -109,18 +122,19 @@ fn end_moment_roll_up_quarter_circle() {
     m.clamp(nodes[0]);
     let tip = *nodes.last().unwrap();
     m.loads
-        .push((Model::node_dof(tip, 2), PI / 2.0 * sec.ei() / l));
+        .push((m.dof_of(tip, Dof::Theta), PI / 2.0 * sec.ei() / l));
     let (q, _) = solve_incremental(&m, 1.0, 8, l);
     let (x, y) = (
-        q[Model::node_dof(tip, 0)] / l,
-        q[Model::node_dof(tip, 1)] / l,
+        q[m.dof_of(tip, Dof::X)] / l,
+        q[m.dof_of(tip, Dof::Y)] / l,
     );
     println!("roll-up: x/L {x:.7}, y/L {y:.7} (exact 0.6366198)");
     assert!(rel(x, 0.6366198) < 1e-3 && rel(y, 0.6366198) < 1e-3);
-    assert!((q[Model::node_dof(tip, 2)] - PI / 2.0).abs() < 1e-6);
+    assert!((q[m.dof_of(tip, Dof::Theta)] - PI / 2.0).abs() < 1e-6);
 }
 
-/// The paper's flex test: Table 2 pole pin-supported at both ends (one end free to slide), 22.7 kg at mid-span.
+/// The paper's flex test (Drücker et al. 2018, section 2.2): Table 2 pole pin-supported at both ends (one end
+/// free to slide), 22.7 kg at mid-span.
 #[test]
 fn paper_flex_test_gives_flex_number_15() {
     let sec = table2_section(37.5e9);
@@ -130,10 +144,10 @@ fn paper_flex_test_gives_flex_number_15() {
     assert!((linear - 15.09).abs() < 0.005, "linear theory {linear} cm");
     let (mut m, nodes) = beam(l, n, &sec);
     m.pin(nodes[0]);
-    m.add_constraint(Constraint::fix(Model::node_dof(nodes[n], 1), 0.0));
-    m.loads.push((Model::node_dof(nodes[n / 2], 1), -f));
+    m.add_constraint(Constraint::fix(m.dof_of(nodes[n], Dof::Y), 0.0));
+    m.loads.push((m.dof_of(nodes[n / 2], Dof::Y), -f));
     let (q, _) = solve_incremental(&m, 1.0, 4, l);
-    let w = -q[Model::node_dof(nodes[n / 2], 1)] * 100.0;
+    let w = -q[m.dof_of(nodes[n / 2], Dof::Y)] * 100.0;
     println!("flex test: nonlinear deflection {w:.3} cm (linear {linear:.3} cm)");
     assert!((w - 15.0).abs() <= 0.5, "flex number {w}");
 }

@@ -43,6 +43,8 @@ pub struct Model {
     /// Elements of other kinds than the beam (see [`add_element`](Self::add_element)).
     others: Vec<Arc<dyn Element>>,
     layout: DofLayout,
+    /// Reference z of each node (0 for the planar beam nodes).
+    node_z: Vec<f64>,
     /// Layout block of each node and of each point mass.
     node_block: Vec<usize>,
     mass_block: Vec<usize>,
@@ -60,6 +62,7 @@ impl Model {
             gravity,
             others: vec![],
             layout: DofLayout::default(),
+            node_z: vec![],
             node_block: vec![],
             mass_block: vec![],
         }
@@ -79,6 +82,7 @@ impl Model {
             self.nodes
                 .push([a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]);
             self.node_block.push(self.layout.push(NodeKind::Beam2d));
+            self.node_z.push(0.0);
         }
         for i in 0..n_el {
             let (n1, n2) = (first + i, first + i + 1);
@@ -90,6 +94,15 @@ impl Model {
             ));
         }
         (first..=first + n_el).collect()
+    }
+
+    /// Adds a node of `kind` at the reference position `x0` (x, y, z; z is ignored by planar kinds); returns
+    /// its index. Its dofs follow those added before it.
+    pub fn add_node(&mut self, kind: NodeKind, x0: [f64; 3]) -> usize {
+        self.nodes.push([x0[0], x0[1]]);
+        self.node_z.push(x0[2]);
+        self.node_block.push(self.layout.push(kind));
+        self.nodes.len() - 1
     }
 
     /// Adds an element of another kind on existing nodes; returns its index among those elements. The
@@ -232,6 +245,10 @@ impl Model {
         for (i, p) in self.nodes.iter().enumerate() {
             q[self.dof_of(i, Dof::X)] = p[0];
             q[self.dof_of(i, Dof::Y)] = p[1];
+            let b = self.node_block[i];
+            if self.layout.kind(b).local(Dof::Z).is_some() {
+                q[self.layout.dof(b, Dof::Z)] = self.node_z[i];
+            }
         }
         for (k, m) in self.masses.iter().enumerate() {
             let [dx, dy] = self.mass_dofs(k);

@@ -575,3 +575,130 @@ impl System {
         info
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Constraint, Dof, Element, ElementEval, Model, NewtonSettings, NodeKind, Statics};
+    use super::super::TubeSection;
+    use std::sync::Arc;
+
+    /// A corotational 3D bar on two solid nodes (x, y, z each): an element of another kind and node layout than
+    /// the beam, assembled by the same `System`.
+    #[derive(Debug)]
+    struct Bar {
+        nodes: [usize; 2],
+        l0: f64,
+        ea: f64,
+        rho_a: f64,
+    }
+
+    impl Bar {
+        /// Unit direction, length and axial force of the configuration.
+        fn axis(&self, qe: &[f64]) -> ([f64; 3], f64, f64) {
+            let d = [qe[3] - qe[0], qe[4] - qe[1], qe[5] - qe[2]];
+            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            (d.map(|x| x / l), l, self.ea / self.l0 * (l - self.l0))
+        }
+    }
+
+    impl Element for Bar {
+        fn nodes(&self) -> &[usize] {
+            &self.nodes
+        }
+        fn n_dof(&self) -> usize {
+            6
+        }
+        fn calc_f_int(&self, qe: &[f64], ff: &mut [f64]) -> ElementEval {
+            let (e, l, n) = self.axis(qe);
+            for c in 0..3 {
+                ff[c] = -n * e[c];
+                ff[3 + c] = n * e[c];
+            }
+            ElementEval {
+                energy: 0.5 * n * (l - self.l0),
+                max_strain: (l - self.l0).abs() / self.l0,
+            }
+        }
+        fn calc_jacobian(&self, qe: &[f64], kk: &mut [f64], ff: &mut [f64]) -> ElementEval {
+            let ev = self.calc_f_int(qe, ff);
+            let (e, l, n) = self.axis(qe);
+            let k = self.ea / self.l0;
+            for i in 0..3 {
+                for j in 0..3 {
+                    let delta = if i == j { 1.0 } else { 0.0 };
+                    let v = k * e[i] * e[j] + n / l * (delta - e[i] * e[j]);
+                    kk[i * 6 + j] = v;
+                    kk[(i + 3) * 6 + j + 3] = v;
+                    kk[i * 6 + j + 3] = -v;
+                    kk[(i + 3) * 6 + j] = -v;
+                }
+            }
+            ev
+        }
+        fn mass_entries(&self, add: &mut dyn FnMut(usize, usize, f64)) {
+            (0..6).for_each(|a| add(a, a, self.mass() / 2.0));
+        }
+        fn gravity_load(&self, g: f64, ff: &mut [f64]) {
+            ff[1] -= self.mass() * g / 2.0;
+            ff[4] -= self.mass() * g / 2.0;
+        }
+        fn stiffness_scale(&self) -> f64 {
+            self.ea / self.l0
+        }
+        fn mass(&self) -> f64 {
+            self.rho_a * self.l0
+        }
+    }
+
+    #[test]
+    fn an_element_of_another_kind_assembles_beside_the_beams() {
+        let sec = TubeSection {
+            r_out: 0.021,
+            wall: 0.0025,
+            e: 37.5e9,
+            nu: 0.285,
+            rho: 1887.5,
+        };
+        let mut m = Model::new(0.0);
+        // A cantilever beam (clamped, tip load) and, on their own nodes after it, a 3D bar along x pulled at
+        // its free end (held in y, z there).
+        let nodes = m.add_beam([0.0, 0.0], [1.0, 0.0], 4, &sec);
+        m.clamp(nodes[0]);
+        let a = m.add_node(NodeKind::Solid3d, [0.0, 0.0, 0.5]);
+        let b = m.add_node(NodeKind::Solid3d, [2.0, 0.0, 0.5]);
+        m.add_element(Arc::new(Bar {
+            nodes: [a, b],
+            l0: 2.0,
+            ea: 1e6,
+            rho_a: 1.0,
+        }));
+        assert_eq!(m.node_dofs(a), 15..18);
+        assert_eq!(m.dof_of(b, Dof::Z), 20);
+        for d in [Dof::X, Dof::Y, Dof::Z] {
+            m.add_constraint(Constraint::fix(m.dof_of(a, d), m.reference_q()[m.dof_of(a, d)]));
+        }
+        for d in [Dof::Y, Dof::Z] {
+            m.add_constraint(Constraint::fix(m.dof_of(b, d), m.reference_q()[m.dof_of(b, d)]));
+        }
+        let (f_bar, f_beam) = (1e3, 10.0);
+        m.loads.push((m.dof_of(b, Dof::X), f_bar));
+        m.loads.push((m.dof_of(nodes[4], Dof::Y), f_beam));
+        let settings = NewtonSettings {
+            tol: 1e-12,
+            max_iter: 20,
+            max_cuts: 0,
+            length_scale: 1.0,
+        };
+        let mut st = Statics::new(&m, settings).unwrap();
+        let mut q = m.reference_q();
+        let mut lam = vec![0.0; m.n_lagrange()];
+        st.solve(&m, &mut q, &mut lam, 1.0).unwrap();
+        // The bar stretches by F l0 / EA; the beam's tip deflects by about F L³/(3 EI) (small load).
+        let stretch = q[m.dof_of(b, Dof::X)] - 2.0;
+        assert!((stretch - f_bar * 2.0 / 1e6).abs() < 1e-12, "{stretch}");
+        let v = q[m.dof_of(nodes[4], Dof::Y)];
+        let v_lin = f_beam / (3.0 * sec.ei());
+        assert!((v - v_lin).abs() < 1e-2 * v_lin, "{v} vs {v_lin}");
+        assert_eq!(q[m.dof_of(b, Dof::Z)], 0.5);
+    }
+}
