@@ -108,7 +108,7 @@ impl Constraint {
     }
 
     /// Every (equation, dof) pair the Jacobian can touch (for the sparsity pattern).
-    pub fn pattern(&self) -> Vec<(usize, usize)> {
+    pub(crate) fn pattern(&self) -> Vec<(usize, usize)> {
         match *self {
             Constraint::Fix { dof, .. } => vec![(0, dof)],
             Constraint::Connector {
@@ -130,7 +130,7 @@ impl Constraint {
     }
 
     /// Number of Jacobian entries (length of [`pattern`](Self::pattern)).
-    pub fn n_jac(&self) -> usize {
+    pub(crate) fn n_jac(&self) -> usize {
         match self {
             Constraint::Fix { .. } => 1,
             Constraint::Connector { .. } => 10,
@@ -139,7 +139,7 @@ impl Constraint {
 
     /// Residual g(q) into `g[..n_eq]` and the Jacobian values into `jac[..n_jac]`, in the order of
     /// [`pattern`](Self::pattern).
-    pub fn eval(&self, q: &[f64], g: &mut [f64], jac: &mut [f64]) {
+    pub(crate) fn eval(&self, q: &[f64], g: &mut [f64], jac: &mut [f64]) {
         match *self {
             Constraint::Fix { dof, value, .. } => {
                 g[0] = q[dof] - value;
@@ -170,7 +170,7 @@ impl Constraint {
 
     /// Velocity terms κ of the acceleration-level constraint `G q̈ + κ = 0` (written to `kappa[..n_eq]`); the
     /// rate of the prescribed relative position is neglected.
-    pub fn velocity_terms(&self, q: &[f64], v: &[f64], kappa: &mut [f64]) {
+    pub(crate) fn velocity_terms(&self, q: &[f64], v: &[f64], kappa: &mut [f64]) {
         match *self {
             Constraint::Fix { .. } => kappa[0] = 0.0,
             Constraint::Connector {
@@ -189,7 +189,7 @@ impl Constraint {
     }
 
     /// Curvature term Σ λ_k ∂²g_k/∂q² of the tangent: calls `add(dof_i, dof_j, value)`.
-    pub fn hessian(&self, q: &[f64], lam: &[f64], mut add: impl FnMut(usize, usize, f64)) {
+    pub(crate) fn hessian(&self, q: &[f64], lam: &[f64], mut add: impl FnMut(usize, usize, f64)) {
         if let Constraint::Connector {
             node_dofs,
             psi0,

@@ -9,7 +9,8 @@
 //! ```
 //!
 //! with α_m = (2ρ∞ − 1)/(ρ∞ + 1), α_f = ρ∞/(ρ∞ + 1), γ = ½ − α_m + α_f, β = ¼(1 − α_m + α_f)². ρ∞ = 1 is
-//! non-dissipative (trapezoidal); ABAQUS' default HHT α = −0.05 has the same high-frequency damping as ρ∞ = 0.905.
+//! non-dissipative (trapezoidal); ABAQUS' default HHT α = −0.05 has the same high-frequency damping as
+//! ρ∞ = (1 + α)/(1 − α) = 0.905.
 //! Newton–Raphson (the shared [driver](super::newton)) runs on the consistent tangent in q_{n+1} and λ; a failed
 //! step is cut in halves up to `max_cuts` times, and if it still fails everything is restored from a
 //! [`Checkpoint`] taken at the call's start and a typed error returned. Callers use the same checkpoint type
@@ -24,6 +25,12 @@ use super::model::Model;
 use super::newton::{self, NewtonProblem, NewtonSettings, Residual};
 use super::system::{Coefficients, Parts, System};
 use super::Constraint;
+
+/// The end of an `advance` is reached when the time is within this fraction of the step of it (round-off of
+/// the substeps' sum)…
+const END_OF_CALL_REL_STEP: f64 = 1e-12;
+/// …or, for a tiny step late in a run, within 1e-4 · 1e-12 ≈ 1e-16 of t_end itself (the round-off of t_end).
+const END_OF_CALL_REL_TIME: f64 = 1e-4;
 
 /// Generalized-α coefficients.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,11 +61,6 @@ impl GenAlpha {
             beta,
             gamma,
         }
-    }
-
-    /// ρ∞ with the same high-frequency damping as HHT with α ∈ [−1/3, 0]: ρ∞ = (1 + α)/(1 − α).
-    pub fn rho_inf_of_hht(alpha: f64) -> f64 {
-        (1.0 + alpha) / (1.0 - alpha)
     }
 }
 
@@ -630,9 +632,7 @@ impl Dynamics {
         let mut stats = StepStats::default();
         let mut sub = h;
         let mut depth = 0;
-        // The end of the call is reached when the time is within round-off of t_end: relative 1e-12 of the
-        // step, or of t_end itself for a tiny step late in a run (1e-4 · 1e-12 ≈ 1e-16 relative to t_end).
-        let eps = 1e-12 * h.max(t_end.abs() * 1e-4);
+        let eps = END_OF_CALL_REL_STEP * h.max(t_end.abs() * END_OF_CALL_REL_TIME);
         while self.state.t < t_end - eps {
             let hh = sub.min(t_end - self.state.t);
             let t_new = self.state.t + hh;

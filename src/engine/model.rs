@@ -191,11 +191,6 @@ impl Model {
         &self.layout
     }
 
-    /// Layout block of node `node`.
-    pub fn node_block(&self, node: usize) -> usize {
-        self.node_block[node]
-    }
-
     /// Global dofs of node `node`.
     pub fn node_dofs(&self, node: usize) -> Range<usize> {
         self.layout.range(self.node_block[node])
@@ -256,10 +251,5 @@ impl Model {
             q[dy] = m.x0[1];
         }
         q
-    }
-
-    /// Total mass of the beams.
-    pub fn beam_mass(&self) -> f64 {
-        self.elements.iter().map(|e| e.rho_a * e.l0).sum()
     }
 }

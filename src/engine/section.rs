@@ -64,8 +64,4 @@ impl TubeSection {
     pub fn rho_i(&self) -> f64 {
         self.rho * self.inertia()
     }
-    /// Radius of gyration √(I/A).
-    pub fn radius_of_gyration(&self) -> f64 {
-        (self.inertia() / self.area()).sqrt()
-    }
 }
