@@ -118,6 +118,11 @@ impl Model {
         self.others.len() - 1
     }
 
+    /// The elements other than the beams.
+    pub(crate) fn other_elements(&self) -> impl Iterator<Item = &dyn Element> + '_ {
+        self.others.iter().map(|e| &**e)
+    }
+
     /// Every element, the beams first, as the assembly sees them.
     pub fn all_elements(&self) -> impl Iterator<Item = &dyn Element> + '_ {
         self.elements

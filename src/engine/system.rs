@@ -18,6 +18,7 @@
 //! the [`DofLayout`](super::DofLayout) once, the local vectors and the n × n tangent live in scratch sized for
 //! the largest element, so any mix of element kinds and dof counts assembles the same way.
 
+use super::element::Element;
 use super::layout::NodeKind;
 use super::linsolve::{LinsolveError, SparseLdlt};
 use super::model::Model;
@@ -109,7 +110,7 @@ pub struct System {
 }
 
 /// The elimination order: block by block of the dof layout (along the beams: a band), each fixed-dof multiplier
-/// right after the block it holds, then the remaining (connector) multipliers. With the pin's multipliers at
+/// right after the node block it holds, then the remaining multipliers (connectors, fixed point-mass dofs). With the pin's multipliers at
 /// the very end instead, their rows would fill in across the whole band (a quarter of the factor at 40
 /// elements). Every multiplier still comes after the dofs it constrains, as LDLᵀ without pivoting needs.
 /// Returns `perm[unknown] = position`.
@@ -440,6 +441,52 @@ impl System {
         }
     }
 
+    /// Adds the elements `els` (numbered from `*e` on) to the residual and, if `matrix`, to the matrix with
+    /// weight `c_k`; accumulates energy, strain and max |f_int| into `info`.
+    #[inline]
+    fn assemble_elements<'a, E: Element + ?Sized + 'a>(
+        &mut self,
+        els: impl Iterator<Item = &'a E>,
+        e: &mut usize,
+        q: &[f64],
+        c_k: f64,
+        matrix: bool,
+        info: &mut AssemblyInfo,
+    ) {
+        for el in els {
+            let d = &self.el_dofs[self.el_dof_off[*e]..self.el_dof_off[*e + 1]];
+            let nd = d.len();
+            let qe = &mut self.qe[..nd];
+            for (x, &i) in qe.iter_mut().zip(d) {
+                *x = q[i];
+            }
+            let ff = &mut self.ff_el[..nd];
+            let ev = if matrix {
+                let kk = &mut self.kk_el[..nd * nd];
+                let ev = el.calc_jacobian(qe, kk, ff);
+                let vals = self.ldlt.values_mut();
+                let s = &self.el_slots[self.el_slot_off[*e]..self.el_slot_off[*e + 1]];
+                let mut k = 0;
+                for a in 0..nd {
+                    for &v in &kk[a * nd + a..(a + 1) * nd] {
+                        vals[s[k]] += c_k * v;
+                        k += 1;
+                    }
+                }
+                ev
+            } else {
+                el.calc_f_int(qe, ff)
+            };
+            for (&i, &f) in d.iter().zip(ff.iter()) {
+                self.rr[i] += f;
+                info.f_int_max = info.f_int_max.max(f.abs());
+            }
+            info.strain_energy += ev.energy;
+            info.max_bending_strain = info.max_bending_strain.max(ev.max_strain);
+            *e += 1;
+        }
+    }
+
     /// Assembles the residual `rr = [f_int + Gᵀλ − f_grav − load·f_dead; g]` (unscaled, without inertia), the
     /// constraint forces `ff_con = Gᵀλ`, the augmented right-hand side `rr_aug = −ρ_a Gᵀ g` and, with
     /// [`Parts::ResidualAndMatrix`], the matrix `c_m M + c_k (K + H) + ρ_a GᵀG` with the constraint blocks.
@@ -466,39 +513,10 @@ impl System {
         for i in 0..n_dof {
             self.rr[i] = -self.ff_grav[i] - load * self.ff_dead[i];
         }
-        let mut fmax = 0.0f64;
-        for (e, el) in model.all_elements().enumerate() {
-            let d = &self.el_dofs[self.el_dof_off[e]..self.el_dof_off[e + 1]];
-            let nd = d.len();
-            let qe = &mut self.qe[..nd];
-            for (x, &i) in qe.iter_mut().zip(d) {
-                *x = q[i];
-            }
-            let ff = &mut self.ff_el[..nd];
-            let ev = if matrix {
-                let kk = &mut self.kk_el[..nd * nd];
-                let ev = el.calc_jacobian(qe, kk, ff);
-                let vals = self.ldlt.values_mut();
-                let s = &self.el_slots[self.el_slot_off[e]..self.el_slot_off[e + 1]];
-                let mut k = 0;
-                for a in 0..nd {
-                    for &v in &kk[a * nd + a..(a + 1) * nd] {
-                        vals[s[k]] += c_k * v;
-                        k += 1;
-                    }
-                }
-                ev
-            } else {
-                el.calc_f_int(qe, ff)
-            };
-            for (&i, &f) in d.iter().zip(ff.iter()) {
-                self.rr[i] += f;
-                fmax = fmax.max(f.abs());
-            }
-            info.strain_energy += ev.energy;
-            info.max_bending_strain = info.max_bending_strain.max(ev.max_strain);
-        }
-        info.f_int_max = fmax;
+        // The beams statically dispatched (inlined), the other kinds through the trait object.
+        let mut e = 0;
+        self.assemble_elements(model.elements.iter(), &mut e, q, c_k, matrix, &mut info);
+        self.assemble_elements(model.other_elements(), &mut e, q, c_k, matrix, &mut info);
         if matrix && c_m != 0.0 {
             let vals = self.ldlt.values_mut();
             for (k, &(_, _, m)) in self.mm.iter().enumerate() {
