@@ -42,8 +42,7 @@ fn cantilever_dead_tip_load_mattiasson() {
         let (mut m, nodes) = beam(l, n, &sec);
         m.clamp(nodes[0]);
         let tip = *nodes.last().unwrap();
-        m.loads
-            .push((m.dof_of(tip, Dof::Y), alpha * ei / (l * l)));
+        m.loads.push((m.dof_of(tip, Dof::Y), alpha * ei / (l * l)));
         let (q, _) = solve_incremental(&m, 1.0, 10 + 2 * alpha as usize, l);
         let u = (l - q[m.dof_of(tip, Dof::X)]) / l;
         let v = q[m.dof_of(tip, Dof::Y)] / l;
@@ -124,10 +123,7 @@ fn end_moment_roll_up_quarter_circle() {
     m.loads
         .push((m.dof_of(tip, Dof::Theta), PI / 2.0 * sec.ei() / l));
     let (q, _) = solve_incremental(&m, 1.0, 8, l);
-    let (x, y) = (
-        q[m.dof_of(tip, Dof::X)] / l,
-        q[m.dof_of(tip, Dof::Y)] / l,
-    );
+    let (x, y) = (q[m.dof_of(tip, Dof::X)] / l, q[m.dof_of(tip, Dof::Y)] / l);
     println!("roll-up: x/L {x:.7}, y/L {y:.7} (exact 0.6366198)");
     assert!(rel(x, 0.6366198) < 1e-3 && rel(y, 0.6366198) < 1e-3);
     assert!((q[m.dof_of(tip, Dof::Theta)] - PI / 2.0).abs() < 1e-6);

@@ -325,11 +325,24 @@ impl Dynamics {
             acc: vec![0.0; n_dof],
             lam: vec![0.0; n_lag],
         };
-        let mut d = Self::with_state(model, state, Energies::default(), StepStats::default(), ga, settings)?;
+        let mut d = Self::with_state(
+            model,
+            state,
+            Energies::default(),
+            StepStats::default(),
+            ga,
+            settings,
+        )?;
         // Consistent accelerations: [M Gᵀ; G 0] [q̈; λ] = [f_ext − f_int; −κ].
         let zeros = vec![0.0; n_lag];
         let (sys, st, rhs) = (&mut d.sys, &mut d.state, &mut d.rhs);
-        sys.assemble(model, &st.q, &zeros, &Coefficients::INERTIA, Parts::ResidualAndMatrix);
+        sys.assemble(
+            model,
+            &st.q,
+            &zeros,
+            &Coefficients::INERTIA,
+            Parts::ResidualAndMatrix,
+        );
         for i in 0..n_dof {
             rhs[i] = -sys.rr[i];
         }
@@ -353,7 +366,13 @@ impl Dynamics {
             return Err(SolverError::NotFinite { time: t0 });
         }
         // Energies at the start.
-        let info = sys.assemble(model, &st.q, &st.lam, &Coefficients::UNIT_STIFFNESS, Parts::Residual);
+        let info = sys.assemble(
+            model,
+            &st.q,
+            &st.lam,
+            &Coefficients::UNIT_STIFFNESS,
+            Parts::Residual,
+        );
         d.ff_con_prev.copy_from_slice(&d.sys.ff_con);
         d.book_energies(info.strain_energy);
         d.bending_strain = info.max_bending_strain;
@@ -480,7 +499,13 @@ impl Dynamics {
         let n_dof = self.sys.n_dof;
         let zeros = vec![0.0; self.sys.n_lag];
         let (sys, st, rhs) = (&mut self.sys, &mut self.state, &mut self.rhs);
-        sys.assemble(model, &st.q, &zeros, &Coefficients::INERTIA, Parts::ResidualAndMatrix);
+        sys.assemble(
+            model,
+            &st.q,
+            &zeros,
+            &Coefficients::INERTIA,
+            Parts::ResidualAndMatrix,
+        );
         sys.mass_times(&st.v, &mut self.mv);
         rhs[..n_dof].copy_from_slice(&self.mv);
         rhs[n_dof..].copy_from_slice(w);

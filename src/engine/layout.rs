@@ -129,6 +129,9 @@ mod tests {
         assert_eq!(l.dof(b, Dof::Theta), 5);
         assert_eq!(l.dof(s, Dof::Z), 10);
         assert_eq!(l.n_dof(), 11);
-        assert_eq!((0..11).map(|d| l.block_of(d)).collect::<Vec<_>>(), [0, 0, 0, 1, 1, 1, 2, 2, 3, 3, 3]);
+        assert_eq!(
+            (0..11).map(|d| l.block_of(d)).collect::<Vec<_>>(),
+            [0, 0, 0, 1, 1, 1, 2, 2, 3, 3, 3]
+        );
     }
 }

@@ -113,7 +113,11 @@ impl Model {
             .iter()
             .map(|&i| self.layout.kind(self.node_block[i]).n_dof())
             .sum();
-        assert_eq!(n, el.n_dof(), "the element's dof count must be its nodes' total");
+        assert_eq!(
+            n,
+            el.n_dof(),
+            "the element's dof count must be its nodes' total"
+        );
         self.others.push(el);
         self.others.len() - 1
     }

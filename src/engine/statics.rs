@@ -44,7 +44,13 @@ struct Equilibrium<'a> {
 impl NewtonProblem for Equilibrium<'_> {
     fn residual(&mut self) -> Residual {
         let sys = &mut *self.sys;
-        self.info = sys.assemble(self.model, self.q, self.lam, &self.coef, Parts::ResidualAndMatrix);
+        self.info = sys.assemble(
+            self.model,
+            self.q,
+            self.lam,
+            &self.coef,
+            Parts::ResidualAndMatrix,
+        );
         let (n_dof, c_k, load) = (sys.n_dof, self.coef.stiffness, self.coef.load);
         let mut f_ref = self.info.f_int_max;
         let mut r_max = 0.0f64;

@@ -8,8 +8,10 @@
 //! plus the augmented-Lagrangian term ρ_a Gᵀ(G Δq + g) in the dof rows (exactly consistent with G Δq = −g, so
 //! the solution is unchanged), which makes the dof block positive definite even where K alone is singular (rigid
 //! modes in statics, a near-massless pole in dynamics) so that LDLᵀ with the multipliers last needs no pivoting;
-//! with K the beam tangent, H = Σ λ ∂²g/∂q² the constraint curvature, r the residual and g the constraint
-//! values. Scaling the dof rows by c_k (1/(βh²)-type scaling in dynamics, l0/EA in statics) keeps the matrix
+//! with K the element tangent, H = Σ λ ∂²g/∂q² the constraint curvature, r the residual and g the constraint
+//! values; c_m, c_k and the load factor are the fields of [`Coefficients`], and the right-hand side −ρ_a Gᵀ g
+//! of the augmented term (or ρ_a Gᵀ r_λ for any constraint-row right-hand side, [`System::add_augmented_rhs`])
+//! is computed here and nowhere else. Scaling the dof rows by c_k (1/(βh²)-type scaling in dynamics, l0/EA in statics) keeps the matrix
 //! well conditioned. The sparsity pattern (element blocks, mass coupling, constraint rows, multiplier diagonal)
 //! is fixed when the system is built; every slot index is computed once, so an assembly is a sequence of
 //! indexed adds with no allocation. Inactive constraints become `λ = 0` rows.
@@ -122,7 +124,9 @@ fn elimination_order(model: &Model, lag_offsets: &[usize]) -> Vec<usize> {
     let mut last = vec![];
     for (k, c) in model.constraints.iter().enumerate() {
         match *c {
-            Constraint::Fix { dof, .. } if layout.kind(layout.block_of(dof)) != NodeKind::Point2d => {
+            Constraint::Fix { dof, .. }
+                if layout.kind(layout.block_of(dof)) != NodeKind::Point2d =>
+            {
                 after_block[layout.block_of(dof)].push(n_dof + lag_offsets[k])
             }
             _ => (0..c.n_eq()).for_each(|eq| last.push(n_dof + lag_offsets[k] + eq)),
@@ -426,7 +430,13 @@ impl System {
     /// `rhs = [r_q; r_λ]` (n_dof + n_lagrange), with ρ_a the augmentation of an assembly with `coef`. The
     /// matrix of that assembly carries ρ_a GᵀG in its dof block; this term keeps the solution that of the plain
     /// saddle-point system whatever the constraint rows ask (G Δ = r_λ).
-    pub fn add_augmented_rhs(&mut self, model: &Model, q: &[f64], coef: &Coefficients, rhs: &mut [f64]) {
+    pub fn add_augmented_rhs(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        coef: &Coefficients,
+        rhs: &mut [f64],
+    ) {
         let rho_a = self.augmentation(coef);
         let (r_q, r_lag) = rhs.split_at_mut(self.n_dof);
         let mut g = [0.0; 2];
@@ -437,7 +447,13 @@ impl System {
             let (jo, nj, off) = (self.jac_offsets[k], c.n_jac(), self.lag_offsets[k]);
             let jac = &mut self.jac[jo..jo + nj];
             c.eval(q, &mut g, jac);
-            add_aug_terms(&self.jac_pat[jo..jo + nj], jac, rho_a, |eq| r_lag[off + eq], r_q);
+            add_aug_terms(
+                &self.jac_pat[jo..jo + nj],
+                jac,
+                rho_a,
+                |eq| r_lag[off + eq],
+                r_q,
+            );
         }
     }
 
@@ -596,8 +612,10 @@ impl System {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Constraint, Dof, Element, ElementEval, Model, NewtonSettings, NodeKind, Statics};
     use super::super::TubeSection;
+    use super::super::{
+        Constraint, Dof, Element, ElementEval, Model, NewtonSettings, NodeKind, Statics,
+    };
     use std::sync::Arc;
 
     /// A corotational 3D bar on two solid nodes (x, y, z each): an element of another kind and node layout than
@@ -693,10 +711,16 @@ mod tests {
         assert_eq!(m.node_dofs(a), 15..18);
         assert_eq!(m.dof_of(b, Dof::Z), 20);
         for d in [Dof::X, Dof::Y, Dof::Z] {
-            m.add_constraint(Constraint::fix(m.dof_of(a, d), m.reference_q()[m.dof_of(a, d)]));
+            m.add_constraint(Constraint::fix(
+                m.dof_of(a, d),
+                m.reference_q()[m.dof_of(a, d)],
+            ));
         }
         for d in [Dof::Y, Dof::Z] {
-            m.add_constraint(Constraint::fix(m.dof_of(b, d), m.reference_q()[m.dof_of(b, d)]));
+            m.add_constraint(Constraint::fix(
+                m.dof_of(b, d),
+                m.reference_q()[m.dof_of(b, d)],
+            ));
         }
         let (f_bar, f_beam) = (1e3, 10.0);
         m.loads.push((m.dof_of(b, Dof::X), f_bar));
