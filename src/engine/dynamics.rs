@@ -11,7 +11,7 @@
 //! with α_m = (2ρ∞ − 1)/(ρ∞ + 1), α_f = ρ∞/(ρ∞ + 1), γ = ½ − α_m + α_f, β = ¼(1 − α_m + α_f)². ρ∞ = 1 is
 //! non-dissipative (trapezoidal); ABAQUS' default HHT α = −0.05 has the same high-frequency damping as
 //! ρ∞ = (1 + α)/(1 − α) = 0.905.
-//! Newton–Raphson (the shared [driver](super::newton)) runs on the consistent tangent in q_{n+1} and λ; a failed
+//! Newton–Raphson (the shared driver of `newton.rs`) runs on the consistent tangent in q_{n+1} and λ; a failed
 //! step is cut in halves up to `max_cuts` times, and if it still fails everything is restored from a
 //! [`Checkpoint`] taken at the call's start and a typed error returned. Callers use the same checkpoint type
 //! to roll back a sequence of calls.

@@ -1,5 +1,5 @@
 //! Static equilibrium `f_int(q) + Gᵀλ = f_grav + load · f_dead`, `g(q) = 0` by Newton–Raphson (the shared
-//! [driver](super::newton)) on the consistent tangent. Load control is the load factor; displacement control
+//! driver of `newton.rs`) on the consistent tangent. Load control is the load factor; displacement control
 //! is a [`Constraint::Fix`](super::Constraint) whose value the caller moves between solves (a moving support,
 //! [`Model::set_fix_value`]), which follows post-buckling paths where the load would snap. The dof rows are
 //! scaled by l0/EA so the saddle-point matrix is well conditioned.
