@@ -6,7 +6,9 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use polevault::fmi::ffi::*;
-use polevault::fmi::{by_name, Status, GUID, VARIABLES};
+// fmi2Status is a C int at the ABI (issue 9); its constants carry the names of the Rust enum.
+use polevault::fmi::ffi::fmi2Status as Status;
+use polevault::fmi::{by_name, GUID, VARIABLES};
 
 // ------------------------------------------------------------------------------------------ a recording logger
 
