@@ -1078,16 +1078,14 @@ fn fuzz_random_call_sequences() {
         problems.join("\n")
     );
     assert_eq!(total.iter().sum::<u64>(), calls as u64);
-    // The sequence reaches the interesting states: steps succeed, states round-trip, errors happen.
+    // The sequence reaches the interesting states: steps succeed, states round-trip, errors happen (the
+    // thresholds scale with the number of calls; 20,000 calls give about 200 successful steps).
     let ok = |f: &str| counts.get(f).map_or(0, |c| c[0]);
-    assert!(ok("fmi2DoStep") > 20, "{:?}", counts.get("fmi2DoStep"));
-    assert!(
-        ok("fmi2DeSerializeFMUstate") > 5,
-        "{:?}",
-        counts.get("fmi2DeSerializeFMUstate")
-    );
-    assert!(ok("fmi2SetFMUstate") > 5);
-    assert!(total[3] > 1000 && total[0] > 1000);
+    let at_least = |per_20000: usize| (per_20000 * calls / 20_000).max(1) as u64;
+    assert!(ok("fmi2DoStep") >= at_least(50), "{:?}", counts.get("fmi2DoStep"));
+    assert!(ok("fmi2DeSerializeFMUstate") >= at_least(50), "{:?}", counts.get("fmi2DeSerializeFMUstate"));
+    assert!(ok("fmi2SetFMUstate") >= at_least(10), "{:?}", counts.get("fmi2SetFMUstate"));
+    assert!(total[0] >= at_least(1000) && total[3] >= at_least(1000), "{total:?}");
 }
 
 // ================================================================================== mutated serialized states
