@@ -13,6 +13,9 @@
 //! Sizes: HOSTILE_FUZZ_CALLS (default 20000), HOSTILE_MUTATIONS (default 3000), HOSTILE_SLOWDOWN (time-limit
 //! factor for valgrind/Miri, default 1).
 
+// Under Miri only the `abi_*` tests exist; their helpers for the rest are unused there.
+#![cfg_attr(miri, allow(dead_code, unused_imports))]
+
 #[path = "hostile/harness.rs"]
 mod harness;
 use harness::*;
@@ -1082,10 +1085,25 @@ fn fuzz_random_call_sequences() {
     // thresholds scale with the number of calls; 20,000 calls give about 200 successful steps).
     let ok = |f: &str| counts.get(f).map_or(0, |c| c[0]);
     let at_least = |per_20000: usize| (per_20000 * calls / 20_000).max(1) as u64;
-    assert!(ok("fmi2DoStep") >= at_least(50), "{:?}", counts.get("fmi2DoStep"));
-    assert!(ok("fmi2DeSerializeFMUstate") >= at_least(50), "{:?}", counts.get("fmi2DeSerializeFMUstate"));
-    assert!(ok("fmi2SetFMUstate") >= at_least(10), "{:?}", counts.get("fmi2SetFMUstate"));
-    assert!(total[0] >= at_least(1000) && total[3] >= at_least(1000), "{total:?}");
+    assert!(
+        ok("fmi2DoStep") >= at_least(50),
+        "{:?}",
+        counts.get("fmi2DoStep")
+    );
+    assert!(
+        ok("fmi2DeSerializeFMUstate") >= at_least(50),
+        "{:?}",
+        counts.get("fmi2DeSerializeFMUstate")
+    );
+    assert!(
+        ok("fmi2SetFMUstate") >= at_least(10),
+        "{:?}",
+        counts.get("fmi2SetFMUstate")
+    );
+    assert!(
+        total[0] >= at_least(1000) && total[3] >= at_least(1000),
+        "{total:?}"
+    );
 }
 
 // ================================================================================== mutated serialized states

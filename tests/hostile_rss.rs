@@ -73,5 +73,8 @@ fn ten_thousand_instantiate_free_cycles_keep_the_resident_memory() {
         after / 1024,
         growth / 1024
     );
-    assert!(growth < 1 << 20, "RSS grew by {growth} bytes over {cycles} cycles");
+    assert!(
+        growth < 1 << 20,
+        "RSS grew by {growth} bytes over {cycles} cycles"
+    );
 }
