@@ -17,13 +17,13 @@ fn rss() -> u64 {
 /// One life: instantiate, set up, initialize (every 100th: build the vault and step), take, serialize and
 /// free an FMU state, free the instance.
 fn cycle(k: usize) {
-    let f = Fmu::try_new("cycle", k % 2 == 0).expect("instantiate");
+    let f = Fmu::try_new("cycle", k.is_multiple_of(2)).expect("instantiate");
     f.init_at_no_vault_rss();
     let mut s = f.get_state();
     let b = f.serialize(s);
     let (st, mut s2) = f.deserialize(&b);
     assert_eq!(st, Status::Ok);
-    if k % 100 == 0 {
+    if k.is_multiple_of(100) {
         assert_eq!(f.exit(), Status::Ok);
         assert_eq!(f.step(0.0, 0.01), Status::Ok);
     }

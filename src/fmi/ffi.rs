@@ -1087,6 +1087,9 @@ pub unsafe extern "C" fn fmi2GetString(
     }
 }
 
+/// An [`Instance`] set function.
+type SetFn<T> = fn(&mut Instance, Arg<&[u32]>, Arg<&[T]>) -> Status;
+
 /// The set functions: the whole arrays as slices (a set is validated as a whole and commits all or nothing).
 ///
 /// # Safety
@@ -1097,7 +1100,7 @@ unsafe fn set_values<T: Copy>(
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const T,
-    f: fn(&mut Instance, Arg<&[u32]>, Arg<&[T]>) -> Status,
+    f: SetFn<T>,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
