@@ -50,11 +50,24 @@ fn abi_status_and_boolean_are_c_ints() {
     assert_eq!(format!("{:?}", fmi2Status(17)), "fmi2Status(17)");
     let f = Fmu::new();
     f.init_at_no_vault();
-    // A boolean of 7 is fmi2True; a status kind of -5 or 1000 is refused, not UB.
-    // SAFETY: live component; the outputs are writable ints.
+    // A boolean of 7 is fmi2True; it is read back as 1 into uninitialised memory.
+    let release = vr("input.release");
+    // SAFETY: live component; arrays of one; the outputs are writable ints.
     unsafe {
-        let mut st = MaybeUninit::<fmi2Status>::uninit();
+        assert_eq!(fmi2SetBoolean(f.c, &release, 1, &7), Status::Ok);
+        let mut b = MaybeUninit::<fmi2Boolean>::uninit();
+        assert_eq!(fmi2GetBoolean(f.c, &release, 1, b.as_mut_ptr()), Status::Ok);
+        assert_eq!(b.assume_init(), fmi2True);
+        // A status output is an int in host memory: refused here (no status in initializationMode), with the
+        // output left alone.
+        let mut st = MaybeUninit::new(fmi2Status(-77));
         assert_eq!(fmi2GetStatus(f.c, -5, st.as_mut_ptr()), Status::Error);
+        assert_eq!(st.assume_init(), fmi2Status(-77));
+        expect_last(
+            &f,
+            "fmi2GetStatus: Illegal call sequence: not allowed in state initializationMode (allowed in: \
+             stepComplete, stepInProgress, stepFailed, terminated)",
+        );
     }
 }
 
