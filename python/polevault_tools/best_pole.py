@@ -1,0 +1,523 @@
+"""The best pole for a vaulter, and the take-off speed a vaulter needs for a pole (issue 13, item 5).
+
+Best pole: for a given vaulter (vaulter.mass, vaulter.takeoffSpeed, vaulter.takeoffAngle) search the pole's Young's
+modulus pole.E (and, with --length-range, its length pole.length) that maximises the VALID maximum height
+vault.hMax. The flex number is not an input of the FMU yet (pole.flexNumber is calculated from E), so the search
+runs over E and reports the optimum's flex number; a tapered pole is not available yet (issue 13 item 2), so the
+taper is not a search variable.
+
+An invalid trial (vault.valid false: the maximum height not reached 0 to 0.8 m behind the box) must not win, but a
+yes/no flag gives an optimiser nothing to follow. The search maximises the penalised objective
+
+    J = vault.hMax - K * d,    d = distance of vault.xAtHMax from the interval [0, 0.8] m    (K = --penalty, 10)
+
+which is continuous in the pole's parameters (a kink where a trial turns invalid), equals h_max on valid trials
+and falls by K metres per metre outside. A failed simulation scores FAILED (-10 m). The answer is the best
+evaluated trial that the FMU itself calls valid (vault.valid), never an invalid one.
+
+Method: a coarse scan (--scan points of E; times --length-scan lengths) run in parallel as one batch on Dask (a
+LocalCluster of --workers processes, or --scheduler), then a refinement with scipy.optimize: a bounded scalar
+search (Brent's method, minimize_scalar(method="bounded")) between the best scan point's neighbours for E alone,
+Nelder-Mead with bounds on (E, length) otherwise. A tqdm bar counts the evaluations; a PNG shows the search.
+
+Speed for a pole (--speed-for H): for the given pole (--set pole.E=..., pole.length) and vaulter mass and angle,
+the take-off speed v0 at which a VALID trial reaches h_max = H. A scan of v0 over --v-range finds the valid
+stretches (their edges refined by brentq on the distance of x at h_max from [0, 0.8] m), then
+scipy.optimize.brentq solves h_max(v0) - H = 0 between neighbouring valid trials. It reports the lowest such speed,
+or says why no speed in the range works.
+
+Examples:
+    polevault-best-pole target/fmu/PoleVault.fmu --mass 80 --speed 8 --angle 18
+    polevault-best-pole target/fmu/PoleVault.fmu --e-range 30:45 --length-range 4.0:4.6 --scheduler tcp://127.0.0.1:8786
+    polevault-best-pole target/fmu/PoleVault.fmu --speed-for 7.3 --set pole.E=35e9
+
+Exit code: 0 when a valid optimum (or speed) was found, 1 when none was, 2 for bad arguments or no cluster.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import fmu as pf
+from . import sweep
+
+VALID_X = (0.0, 0.8)  # m behind the box: the FMU's valid trial (vault.valid)
+PENALTY = 10.0  # m of objective per m of x at h_max outside VALID_X
+FAILED = -10.0  # objective of a failed simulation
+
+
+def x_distance(x: float) -> float:
+    """Distance of x at h_max from the valid interval [0, 0.8] m (0 inside, nan stays nan)."""
+    lo, hi = VALID_X
+    return max(lo - x, 0.0, x - hi)
+
+
+def objective(row: dict, penalty: float = PENALTY) -> float:
+    """The penalised objective J = h_max - K * distance(x at h_max, [0, 0.8] m); FAILED for a failed run."""
+    h, x = row.get("vault.hMax"), row.get("vault.xAtHMax")
+    if row.get("status") != "ok" or h is None or x is None or not (math.isfinite(h) and math.isfinite(x)):
+        return FAILED
+    return float(h) - penalty * x_distance(float(x))
+
+
+def is_valid(row: dict) -> bool:
+    return row.get("status") == "ok" and bool(row.get("vault.valid"))
+
+
+@dataclass
+class Evaluation:
+    case: dict
+    row: dict
+    objective: float
+    phase: str  # "scan", "refine", "edge", "root"
+
+    @property
+    def valid(self) -> bool:
+        return is_valid(self.row)
+
+    @property
+    def h(self) -> float:
+        return float(self.row.get("vault.hMax", float("nan")))
+
+    @property
+    def x(self) -> float:
+        return float(self.row.get("vault.xAtHMax", float("nan")))
+
+
+@dataclass
+class Evaluator:
+    """Runs cases of the FMU (batches in parallel on a Dask client, or serially in this process) with the fixed
+    parameters `fixed`, caches them by their values and keeps every evaluation in `history`."""
+
+    fmu_path: str
+    fixed: dict = field(default_factory=dict)
+    client: object = None  # a dask.distributed.Client; None: serial in this process
+    penalty: float = PENALTY
+    bar: object = None
+    history: list = field(default_factory=list)
+    _cache: dict = field(default_factory=dict)
+
+    def _key(self, case: dict) -> tuple:
+        return tuple(sorted((k, float(v)) for k, v in case.items()))
+
+    def batch(self, cases: list[dict], phase: str) -> list[Evaluation]:
+        full = [{**self.fixed, **c} for c in cases]
+        todo = [c for c in full if self._key(c) not in self._cache]
+        # the same case twice in one batch runs once
+        unique = list({self._key(c): c for c in todo}.values())
+        if unique:
+            r = sweep.run_sweep(
+                self.fmu_path, unique, client=self.client, executor="dask" if self.client else "serial",
+                progress=False,
+            )
+            for c, row in zip(unique, r.rows):
+                ev = Evaluation(case=c, row=row, objective=objective(row, self.penalty), phase=phase)
+                self._cache[self._key(c)] = ev
+                self.history.append(ev)
+                if self.bar is not None:
+                    self.bar.update(1)
+                    best = self.best_valid()
+                    if best is not None:
+                        self.bar.set_postfix_str(f"best valid h_max {best.h:.3f} m")
+        return [self._cache[self._key(c)] for c in full]
+
+    def __call__(self, case: dict, phase: str) -> Evaluation:
+        return self.batch([case], phase)[0]
+
+    def best_valid(self) -> Evaluation | None:
+        valid = [e for e in self.history if e.valid]
+        return max(valid, key=lambda e: e.h) if valid else None
+
+
+@dataclass
+class PoleResult:
+    best: Evaluation | None  # the best valid trial evaluated
+    history: list
+    flex_number: float | None  # of the best pole, cm
+    variables: list  # the searched FMI names
+    bounds: list  # their (lo, hi)
+    scipy_result: object = None
+    wall_time: float = 0.0
+
+
+def flex_number(fmu_path: str, case: dict) -> float:
+    """pole.flexNumber (a calculated parameter, cm) for the pole of `case`."""
+    fmu_dir = pf.extract(fmu_path)
+    run = pf.simulate(fmu_dir, start_values=case, output=["pole.flexNumber"], stop_time=0.01)
+    return run.final("pole.flexNumber")
+
+
+def search_pole(
+    ev: Evaluator,
+    e_range: tuple[float, float] = (30e9, 45e9),
+    n_scan: int = 16,
+    length_range: tuple[float, float] | None = None,
+    n_length: int = 5,
+    xatol: float = 1e-3,
+    maxfev: int = 40,
+) -> PoleResult:
+    """Coarse parallel scan, then scipy refinement of the penalised objective; see the module's docstring."""
+    from scipy import optimize
+
+    t0 = time.perf_counter()
+    e_lo, e_hi = e_range
+    es = np.linspace(e_lo, e_hi, n_scan)
+    if length_range is None:
+        variables, bounds = ["pole.E"], [(e_lo, e_hi)]
+        scan = ev.batch([{"pole.E": float(e)} for e in es], "scan")
+        i = int(np.argmax([s.objective for s in scan]))
+        lo, hi = es[max(i - 1, 0)], es[min(i + 1, n_scan - 1)]
+        scale = 1e9  # optimise in GPa
+        res = optimize.minimize_scalar(
+            lambda g: -ev({"pole.E": float(g * scale)}, "refine").objective,
+            bounds=(lo / scale, hi / scale),
+            method="bounded",
+            options={"xatol": xatol, "maxiter": maxfev},
+        )
+    else:
+        l_lo, l_hi = length_range
+        ls = np.linspace(l_lo, l_hi, n_length)
+        variables, bounds = ["pole.E", "pole.length"], [(e_lo, e_hi), (l_lo, l_hi)]
+        grid = [{"pole.E": float(e), "pole.length": float(l)} for l in ls for e in es]
+        scan = ev.batch(grid, "scan")
+        i = int(np.argmax([s.objective for s in scan]))
+        # unit coordinates: 0..1 over each range
+        span = np.array([e_hi - e_lo, l_hi - l_lo])
+        low = np.array([e_lo, l_lo])
+
+        def case_of(u):
+            p = low + np.clip(u, 0, 1) * span
+            return {"pole.E": float(p[0]), "pole.length": float(p[1])}
+
+        u0 = (np.array([grid[i]["pole.E"], grid[i]["pole.length"]]) - low) / span
+        step = np.array([1 / max(n_scan - 1, 1), 1 / max(n_length - 1, 1)])
+        simplex = np.array([u0, u0 + [step[0], 0], u0 + [0, step[1]]])
+        simplex = np.clip(simplex, 0, 1)
+        for k in (1, 2):  # a vertex clipped onto the first: step the other way
+            if np.allclose(simplex[k], u0):
+                simplex[k] = np.clip(u0 - [step[0], 0] if k == 1 else u0 - [0, step[1]], 0, 1)
+        res = optimize.minimize(
+            lambda u: -ev(case_of(u), "refine").objective,
+            u0,
+            method="Nelder-Mead",
+            bounds=[(0, 1), (0, 1)],
+            options={"initial_simplex": simplex, "xatol": xatol, "fatol": 1e-4, "maxfev": maxfev},
+        )
+    best = ev.best_valid()
+    fn = flex_number(ev.fmu_path, best.case) if best is not None else None
+    return PoleResult(best, list(ev.history), fn, variables, bounds, res, time.perf_counter() - t0)
+
+
+# --- the take-off speed for a pole -------------------------------------------------------------------------------
+@dataclass
+class SpeedResult:
+    speed: float | None  # the lowest take-off speed with a valid h_max = H, m/s
+    evaluation: Evaluation | None
+    roots: list  # every valid root found, m/s
+    message: str
+    history: list
+    height: float
+
+
+def speed_for_height(
+    ev: Evaluator,
+    height: float,
+    v_range: tuple[float, float] = (6.0, 10.0),
+    n_scan: int = 41,
+    xtol: float = 1e-5,
+) -> SpeedResult:
+    """The lowest take-off speed in v_range at which a valid trial reaches h_max = height (brentq on
+    h_max(v0) - height between neighbouring valid trials)."""
+    from scipy import optimize
+
+    name = "vaulter.takeoffSpeed"
+    vs = np.linspace(v_range[0], v_range[1], n_scan)
+    scan = ev.batch([{name: float(v)} for v in vs], "scan")
+
+    def dist(v):  # signed: > 0 invalid, < 0 valid (inside [0, 0.8] by that margin)
+        e = ev({name: float(v)}, "edge")
+        if e.row.get("status") != "ok":
+            return 1.0
+        lo, hi = VALID_X
+        return max(lo - e.x, e.x - hi)
+
+    # refine the edges of the valid stretches: one point just inside each edge
+    for a, b in zip(scan[:-1], scan[1:]):
+        if a.valid != b.valid and a.row.get("status") == "ok" and b.row.get("status") == "ok":
+            va, vb = a.case[name], b.case[name]
+            try:
+                v_edge = optimize.brentq(dist, va, vb, xtol=xtol)
+            except ValueError:  # validity changed without x crossing the interval's ends cleanly
+                continue
+            inside = v_edge + (xtol if b.valid else -xtol) * 2
+            ev({name: float(inside)}, "edge")
+    valid = sorted([e for e in ev.history if e.valid and name in e.case], key=lambda e: e.case[name])
+    roots = []
+    f = lambda v: ev({name: float(v)}, "root").h - height  # noqa: E731
+    for a, b in zip(valid[:-1], valid[1:]):
+        fa, fb = a.h - height, b.h - height
+        # neighbours in v0 that are both valid with nothing invalid between them
+        between = [e for e in ev.history if name in e.case and a.case[name] < e.case[name] < b.case[name]]
+        if any(not e.valid for e in between):
+            continue
+        if fa == 0:
+            roots.append((a.case[name], a))
+        elif fa * fb < 0:
+            v = optimize.brentq(f, a.case[name], b.case[name], xtol=xtol)
+            e = ev({name: float(v)}, "root")
+            if e.valid:
+                roots.append((v, e))
+    if valid and valid[-1].h == height:
+        roots.append((valid[-1].case[name], valid[-1]))
+    if roots:
+        roots.sort(key=lambda r: r[0])
+        v, e = roots[0]
+        msg = (
+            f"take-off speed {v:.4f} m/s: a valid trial with h_max = {e.h:.4f} m (target {height} m), "
+            f"x at h_max {e.x:.3f} m"
+        )
+        return SpeedResult(v, e, [r[0] for r in roots], msg, list(ev.history), height)
+    lo, hi = v_range
+    if not valid:
+        msg = (
+            f"no take-off speed in [{lo}, {hi}] m/s gives a valid trial with this pole (x at h_max is never "
+            f"within [0, 0.8] m behind the box); try another pole or a wider --v-range"
+        )
+    else:
+        hs = [e.h for e in valid]
+        msg = (
+            f"no take-off speed in [{lo}, {hi}] m/s gives a valid clearance of {height} m with this pole: the valid "
+            f"trials (v0 from {min(e.case[name] for e in valid):.3f} to {max(e.case[name] for e in valid):.3f} m/s) "
+            f"reach h_max from {min(hs):.3f} to {max(hs):.3f} m"
+        )
+    return SpeedResult(None, None, [], msg, list(ev.history), height)
+
+
+# --- figures -----------------------------------------------------------------------------------------------------
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_pole(result: PoleResult, path: str, title: str = "") -> None:
+    plt = _pyplot()
+    hist = result.history
+    if len(result.variables) == 1:
+        fig, (ax, ax2) = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
+        for phase, marker in (("scan", "o"), ("refine", "x")):
+            pts = sorted([e for e in hist if e.phase == phase], key=lambda e: e.case["pole.E"])
+            if not pts:
+                continue
+            e = np.array([p.case["pole.E"] for p in pts]) / 1e9
+            ax.plot(e, [p.objective for p in pts], marker, ls="-" if phase == "scan" else "none",
+                    color="C0" if phase == "scan" else "C3", label=f"objective J ({phase})", ms=5)
+            v = np.array([p.valid for p in pts])
+            h = np.array([p.h for p in pts])
+            ax.plot(e[v], h[v], marker, color="C2", mfc="none", ms=9, label=f"h_max, valid ({phase})")
+            ax.plot(e[~v], h[~v], marker, color="0.6", mfc="none", ms=9, label=f"h_max, invalid ({phase})")
+            ax2.plot(e, [p.x for p in pts], marker, color="C0" if phase == "scan" else "C3", label=phase)
+        b = result.best
+        if b is not None:
+            eb = b.case["pole.E"] / 1e9
+            ax.plot([eb], [b.h], "*", color="gold", mec="k", ms=16, label=f"optimum {eb:.3f} GPa, {b.h:.3f} m")
+            ax2.axvline(eb, color="gold", lw=1)
+        ax2.axhspan(*VALID_X, color="C2", alpha=0.15, label="valid: x at h_max in [0, 0.8] m")
+        hs = [e.h for e in hist if math.isfinite(e.h)]
+        if hs:  # J falls steeply outside the valid stretch: show the heights, J where it matters
+            ax.set_ylim(min(hs) - 1.0, max(hs) + 0.3)
+        ax.set_ylabel("h_max and J (m)")
+        ax.legend(fontsize=7, loc="lower right")
+        ax2.set_xlabel("pole.E (GPa)")
+        ax2.set_ylabel("vault.xAtHMax (m)")
+        ax2.legend(fontsize=7)
+        ax.set_title(title or "best pole: penalised objective J = h_max - K dist(x, [0, 0.8] m)", fontsize=9)
+    else:
+        fig, ax = plt.subplots(figsize=(7.5, 5.5))
+        scan = [e for e in hist if e.phase == "scan"]
+        sc = ax.scatter([p.case["pole.E"] / 1e9 for p in scan], [p.case["pole.length"] for p in scan],
+                        c=[p.objective for p in scan], cmap="viridis", s=60,
+                        vmin=np.percentile([p.objective for p in scan], 20))
+        fig.colorbar(sc, label="objective J (m)")
+        for p in scan:
+            if p.valid:
+                ax.plot(p.case["pole.E"] / 1e9, p.case["pole.length"], "o", mfc="none", mec="C2", ms=11)
+        ref = [e for e in hist if e.phase == "refine"]
+        ax.plot([p.case["pole.E"] / 1e9 for p in ref], [p.case["pole.length"] for p in ref], "x-", color="C3",
+                lw=0.7, ms=5, label="Nelder-Mead evaluations")
+        b = result.best
+        if b is not None:
+            ax.plot(b.case["pole.E"] / 1e9, b.case["pole.length"], "*", color="gold", mec="k", ms=16,
+                    label=f"optimum h_max {b.h:.3f} m")
+        ax.set_xlabel("pole.E (GPa)")
+        ax.set_ylabel("pole.length (m)")
+        ax.legend(fontsize=8)
+        ax.set_title(title or "best pole (green rings: valid scan trials)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_speed(result: SpeedResult, path: str, title: str = "") -> None:
+    plt = _pyplot()
+    name = "vaulter.takeoffSpeed"
+    pts = sorted([e for e in result.history if name in e.case], key=lambda e: e.case[name])
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    v = np.array([p.case[name] for p in pts])
+    h = np.array([p.h for p in pts])
+    ok = np.array([p.valid for p in pts])
+    ax.plot(v, h, "-", color="0.7", lw=0.8)
+    ax.plot(v[ok], h[ok], "o", color="C2", label="valid")
+    ax.plot(v[~ok], h[~ok], "o", color="0.6", mfc="none", label="invalid")
+    ax.axhline(result.height, color="C3", lw=1, label=f"target {result.height} m")
+    if result.speed is not None:
+        ax.plot([result.speed], [result.evaluation.h], "*", color="gold", mec="k", ms=16,
+                label=f"v0 = {result.speed:.3f} m/s")
+    ax.set_xlabel("vaulter.takeoffSpeed (m/s)")
+    ax.set_ylabel("vault.hMax (m)")
+    ax.legend(fontsize=8)
+    ax.set_title(title or "take-off speed for a valid clearance", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+# --- command line ------------------------------------------------------------------------------------------------
+def _range(text: str) -> tuple[float, float]:
+    parts = text.split(":")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected LO:HI")
+    lo, hi = float(parts[0]), float(parts[1])
+    if not hi > lo:
+        raise argparse.ArgumentTypeError(f"{text!r}: HI must be greater than LO")
+    return lo, hi
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(
+        prog="polevault-best-pole", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("fmu", help="path of PoleVault.fmu")
+    ap.add_argument("--mass", type=float, help="vaulter.mass, kg (default: the FMU's)")
+    ap.add_argument("--speed", type=float, help="vaulter.takeoffSpeed, m/s (default: the FMU's)")
+    ap.add_argument("--angle", type=float, help="vaulter.takeoffAngle in DEGREES (default: the FMU's)")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="any other fixed parameter")
+    ap.add_argument("--e-range", type=_range, default=(30.0, 45.0), metavar="LO:HI", help="E in GPa (30:45)")
+    ap.add_argument("--scan", type=int, default=16, help="scan points of E (16)")
+    ap.add_argument("--length-range", type=_range, metavar="LO:HI", help="also search pole.length, m")
+    ap.add_argument("--length-scan", type=int, default=5, help="scan points of the length (5)")
+    ap.add_argument("--penalty", type=float, default=PENALTY, help=f"K, m per m outside [0, 0.8] m ({PENALTY})")
+    ap.add_argument("--maxfev", type=int, default=40, help="refinement evaluations at most (40)")
+    ap.add_argument("--speed-for", type=float, metavar="H", help="instead: the take-off speed for a valid h_max = H m")
+    ap.add_argument("--v-range", type=_range, default=(6.0, 10.0), metavar="LO:HI", help="take-off speeds (6:10)")
+    ap.add_argument("--v-scan", type=int, default=41, help="scan points of the take-off speed (41)")
+    ap.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a LocalCluster)")
+    ap.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (2)")
+    ap.add_argument("--serial", action="store_true", help="run in this process, without Dask")
+    ap.add_argument("--png", help="the figure (default results/best_pole.png or results/speed_for_height.png)")
+    ap.add_argument("--no-progress", action="store_true")
+    a = ap.parse_args(argv)
+
+    try:
+        fixed = sweep.parse_sets(a.set)
+    except ValueError as e:
+        ap.error(str(e))
+    if a.mass is not None:
+        fixed["vaulter.mass"] = a.mass
+    if a.angle is not None:
+        fixed["vaulter.takeoffAngle"] = math.radians(a.angle)
+    if a.speed is not None:
+        if a.speed_for is not None:
+            ap.error("--speed and --speed-for: the speed is what --speed-for finds")
+        fixed["vaulter.takeoffSpeed"] = a.speed
+    try:
+        model = pf.Model.read(a.fmu)
+        sweep.check_parameters(model, [fixed])
+    except (KeyError, ValueError, OSError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+
+    client = cluster = None
+    from tqdm import tqdm
+
+    bar = None
+    try:
+        if not a.serial:
+            from dask.distributed import Client, LocalCluster
+
+            try:
+                if a.scheduler:
+                    client = Client(a.scheduler, timeout=30)
+                    client.wait_for_workers(1, timeout=60)
+                else:
+                    cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
+                                           dashboard_address=None)
+                    client = Client(cluster)
+            except (OSError, TimeoutError) as e:
+                print(f"error: no Dask cluster: {e}", file=sys.stderr)
+                return 2
+        if a.speed_for is None:
+            n = a.scan * (a.length_scan if a.length_range else 1) + a.maxfev
+        else:
+            n = a.v_scan + 40
+        bar = tqdm(total=n, desc="vaults", unit="vault", file=sys.stderr, disable=True if a.no_progress else None)
+        ev = Evaluator(a.fmu, fixed, client=client, penalty=a.penalty, bar=bar)
+        where = "in this process" if a.serial else (f"on {a.scheduler}" if a.scheduler else "on a LocalCluster")
+        if a.speed_for is None:
+            r = search_pole(ev, (a.e_range[0] * 1e9, a.e_range[1] * 1e9), a.scan, a.length_range, a.length_scan,
+                            maxfev=a.maxfev)
+            bar.close()
+            png = a.png or "results/best_pole.png"
+            _mkdir_for(png)
+            plot_pole(r, png)
+            print(f"{len(r.history)} vaults {where} in {r.wall_time:.1f} s; objective J = h_max - {a.penalty} m/m x "
+                  f"distance of x at h_max from [0, 0.8] m; figure {png}")
+            if r.best is None:
+                print("no valid trial: no pole in the range lets this vaulter clear validly")
+                return 1
+            b = r.best
+            length = b.case.get("pole.length", _start(model, "pole.length"))
+            print(f"best pole: pole.E = {b.case['pole.E'] / 1e9:.4f} GPa, pole.length = {length:.4f} m, "
+                  f"flex number {r.flex_number:.3f} cm, pole.EI = {b.row.get('pole.EI'):.1f} N m^2")
+            print(f"  h_max = {b.h:.4f} m (valid), x at h_max = {b.x:.4f} m")
+            print("  (taper: not available in the FMU yet, so not searched)")
+            return 0
+        r = speed_for_height(ev, a.speed_for, a.v_range, a.v_scan)
+        bar.close()
+        png = a.png or "results/speed_for_height.png"
+        _mkdir_for(png)
+        plot_speed(r, png)
+        print(f"{len(r.history)} vaults {where}; figure {png}")
+        print(r.message)
+        return 0 if r.speed is not None else 1
+    finally:
+        if bar is not None:
+            bar.close()
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _start(model: pf.Model, name: str) -> float:
+    return float(model.variable(name).start)
+
+
+def _mkdir_for(path: str) -> None:
+    import os
+
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

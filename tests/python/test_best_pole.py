@@ -1,0 +1,81 @@
+"""polevault-best-pole (issue 13 item 5): the optimiser against the 16-point stiffness sweep, and the take-off
+speed for a given height."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import pytest
+
+from polevault_tools import best_pole, sweep
+
+GRID_E = [e * 1e9 for e in range(30, 46)]  # 30, 31, ..., 45 GPa: the 16-point sweep
+
+
+@pytest.fixture(scope="module")
+def grid_rows(fmu_path):
+    r = sweep.run_sweep(fmu_path, [{"pole.E": e} for e in GRID_E], executor="serial", progress=False)
+    assert r.succeeded == 16, r.summary()
+    return r.rows
+
+
+def test_penalised_objective_is_h_max_on_valid_trials_and_falls_outside():
+    ok = {"status": "ok", "vault.hMax": 7.0, "vault.valid": True}
+    assert best_pole.objective({**ok, "vault.xAtHMax": 0.4}) == 7.0
+    assert best_pole.objective({**ok, "vault.xAtHMax": -0.1}) == pytest.approx(7.0 - 1.0)
+    assert best_pole.objective({**ok, "vault.xAtHMax": 1.0}) == pytest.approx(7.0 - 2.0)
+    assert best_pole.objective({"status": "failed", "vault.hMax": math.nan}) == best_pole.FAILED
+
+
+def test_optimiser_finds_best_valid_e_of_the_sweep_on_dask(fmu_path, grid_rows):
+    from dask.distributed import Client, LocalCluster
+
+    valid = [r for r in grid_rows if r["vault.valid"]]
+    assert valid, "no valid trial in the 16-point sweep"
+    best_grid = max(valid, key=lambda r: r["vault.hMax"])
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        ev = best_pole.Evaluator(fmu_path, client=client)
+        res = best_pole.search_pole(ev, (30e9, 45e9), n_scan=16)
+    assert res.best is not None and res.best.valid
+    e_opt = res.best.case["pole.E"]
+    # the optimiser's E within one grid step (1 GPa) of the best valid grid point, and no lower h_max
+    assert abs(e_opt - best_grid["pole.E"]) <= 1e9 + 1e-3, (e_opt, best_grid["pole.E"])
+    assert res.best.h >= best_grid["vault.hMax"] - 1e-9
+    assert 0.0 <= res.best.x <= 0.8
+    assert res.flex_number is not None and math.isfinite(res.flex_number) and res.flex_number > 0
+    # every winner candidate the optimiser reports is valid; invalid trials were evaluated but did not win
+    assert any(not e.valid for e in res.history)
+    assert all(res.best.h >= e.h for e in res.history if e.valid)
+
+
+def test_speed_for_height_gives_h_max_within_1_cm(fmu_path):
+    # measured: with pole.E = 35 GPa the trials are valid for v0 of about 7.9 to 8.13 m/s, h_max 7.22 to 7.36 m
+    target = 7.30
+    ev = best_pole.Evaluator(fmu_path, fixed={"pole.E": 35e9})
+    r = best_pole.speed_for_height(ev, target, (6.0, 10.0), 41)
+    assert r.speed is not None, r.message
+    assert r.evaluation.valid
+    assert abs(r.evaluation.h - target) <= 0.01, (r.speed, r.evaluation.h)
+    assert 7.8 < r.speed < 8.2
+
+
+def test_speed_for_height_says_when_no_speed_works(fmu_path):
+    ev = best_pole.Evaluator(fmu_path, fixed={"pole.E": 35e9})
+    r = best_pole.speed_for_height(ev, 9.0, (7.5, 8.5), 11)
+    assert r.speed is None
+    assert "no take-off speed in [7.5, 8.5] m/s gives a valid clearance of 9.0 m" in r.message
+
+
+def test_command_line_serial(fmu_path, tmp_path):
+    png = tmp_path / "bp.png"
+    p = subprocess.run(
+        [sys.executable, "-m", "polevault_tools.best_pole", fmu_path, "--serial", "--no-progress", "--scan", "8",
+         "--e-range", "33:40", "--png", str(png)],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "best pole: pole.E = " in p.stdout and "flex number" in p.stdout
+    assert png.is_file() and png.stat().st_size > 10_000
