@@ -20,12 +20,14 @@ keyframes in resources/reference_vault.csv (its header): first part of the vault
 function of the chord angle phi, second part (maximum bend to release) a function of h_m,rel, linear in between,
 released when h_m,rel passes --release-height (default 1.1, the FMU's control.releaseHeight). The technique
 parameter --swing-delay DEG makes the vaulter swing later (> 0) or earlier (< 0): the first-part postures are
-reached DEG degrees of chord angle later, and the switch to the second part happens DEG degrees later. The
-commanded position moves at most --max-speed (5 m/s) relative to the hands, so the switch never jumps.
+reached DEG degrees of chord angle later, and the switch to the second part happens DEG degrees later.
 
-Input derivatives: the posture's rate of change is estimated by a backward difference of the law over the last
-step and handed to the FMU with fmi2SetRealInputDerivatives, so that the relative position moves on a line
-inside each step instead of jumping at the communication points.
+Input derivatives: the commanded position is continuous and piecewise linear in time. At each communication
+point t_c the master sets input.xRel/yRel to where the previous line ended (so nothing jumps at t_c) and, with
+fmi2SetRealInputDerivatives, the slope that reaches the law's target extrapolated to t_c + h (2 T(t_c) - T(t_c - h)),
+at most --max-speed (10 m/s; the FMU refuses 15 m/s) relative to the hands. That is the standard's meaning of the
+inputs and their derivatives (the value at t_c, a linear variation inside the step), and it also keeps the switch
+from f(phi) to f(h_m,rel) smooth.
 
 Run (after ./run.sh or `cargo run --release -p fmu-pack`, in the project's venv: source scripts/venv.sh):
 
@@ -48,10 +50,18 @@ import shutil
 import sys
 import tempfile
 
+import fmpy
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2Discard
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2Discard,
+)
 
 EXTERNAL = 2  # vaulter.motionSource: reference = 1, external = 2
 
@@ -80,7 +90,7 @@ class Controller:
     """The control law: the vaulter's relative position (x_rel, y_rel) from what the FMU measures. Replace
     `posture` with your own."""
 
-    def __init__(self, swing_delay_deg: float = 0.0, release_height: float = 1.1, max_speed: float = 5.0):
+    def __init__(self, swing_delay_deg: float = 0.0, release_height: float = 1.1, max_speed: float = 10.0):
         self.delay = swing_delay_deg
         self.release_height = release_height
         self.max_speed = max_speed
@@ -101,14 +111,11 @@ class Controller:
         self.hrel_max = max(self.hrel_max, hrel)
         return hrel >= self.release_height or (self.second_part and hrel < self.hrel_max - 0.05)
 
-    def limit(self, target, previous, dt):
-        """At most max_speed relative to the hands."""
-        if previous is None or dt <= 0:
-            return target
-        d = np.subtract(target, previous)
-        n = float(np.hypot(*d))
-        cap = self.max_speed * dt
-        return tuple(previous + d * (cap / n)) if n > cap else target
+    def limit_rate(self, velocity):
+        """The commanded velocity relative to the hands, at most max_speed."""
+        v = np.asarray(velocity, dtype=float)
+        n = float(np.hypot(*v))
+        return v * (self.max_speed / n) if n > self.max_speed else v
 
 
 class Master:
@@ -124,7 +131,18 @@ class Master:
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName="controller",
         )
-        self.fmu.instantiate(loggingOn=log)
+        # what the FMU says (a discard tells why and what to change) goes to self.messages, echoed with `log`
+        self.messages: list[str] = []
+        self.echo = log
+        self._logger = fmi2CallbackLoggerTYPE(self._log)  # keep a reference: the FMU calls it
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = self._logger
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
+        from fmpy.logging import addLoggerProxy  # formats the FMU's printf-style messages
+
+        addLoggerProxy(ctypes.byref(self.callbacks))
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=False)
         de = self.md.defaultExperiment
         self.stop_time = float(de.stopTime)
         self.fmu.setupExperiment(startTime=0.0, stopTime=self.stop_time)
@@ -138,6 +156,13 @@ class Master:
         self.state = None
         self.discards = 0
         self.substeps = 0
+
+    def _log(self, env, instance, status, category, message):
+        text = f"[{['OK', 'WARNING', 'DISCARD', 'ERROR', 'FATAL', 'PENDING'][status]}] {message.decode()}"
+        if status >= 1:
+            self.messages.append(text)
+        if self.echo:
+            print(text, file=sys.stderr)
 
     def real(self, *names):
         return self.fmu.getReal([self.vr[n] for n in names])
@@ -202,39 +227,43 @@ class Master:
             shutil.rmtree(self.tmp, ignore_errors=True)
 
 
-def run(fmu_path, step=0.001, swing_delay=0.0, release_height=1.1, max_speed=5.0, start_values=None,
+def run(fmu_path, step=0.001, swing_delay=0.0, release_height=1.1, max_speed=10.0, start_values=None,
         stop_time=None, verbose=False) -> dict:
     """One vault driven by the controller; returns the headline results."""
-    m = Master(fmu_path, start_values)
+    m = Master(fmu_path, start_values, log=verbose)
     ctl = Controller(swing_delay, release_height, max_speed)
     stop = stop_time if stop_time is not None else m.stop_time
     t = 0.0
-    prev = None  # the commanded position at the previous communication point
     released = False
     ok = True
     try:
-        # the posture at t = 0: the inputs' values at the end of initialization (the reference take-off)
-        prev = tuple(m.real("input.xRel", "input.yRel"))
+        # the commanded position at t_c: starts at the inputs' values after initialization (the reference take-off
+        # posture) and then follows the line set in each step, so that it never jumps at a communication point
+        cur = np.array(m.real("input.xRel", "input.yRel"))
+        target_prev = None
         while t < stop - 1e-12:
             h = min(step, stop - t)
             phi, hrel = m.real("pole.chordAngle", "vaulter.hRel")
-            phi_deg = math.degrees(phi)
             if not released:
-                u = ctl.limit(ctl.posture(phi_deg, hrel), prev, step)
-                du = ((u[0] - prev[0]) / step, (u[1] - prev[1]) / step)
-                m.set_inputs(u[0], u[1], du[0], du[1])
+                target = np.array(ctl.posture(math.degrees(phi), hrel))
+                # where the law will want the vaulter at t_c + h (linear extrapolation of the target), reached on a
+                # line from the current position, at most max_speed relative to the hands
+                predicted = target if target_prev is None else 2 * target - target_prev
+                target_prev = target
+                du = ctl.limit_rate((predicted - cur) / h)
                 if ctl.wants_release(hrel):
                     m.release()
                     released = True
+                    du = np.zeros(2)
                     if verbose:
                         print(f"release requested at t = {t:.4f} s, h_m,rel = {hrel:.3f}")
-                prev = u
             else:
-                du = (0.0, 0.0)  # after the release the inputs are not used: hold them
-                m.set_inputs(prev[0], prev[1], 0.0, 0.0)
-            if not m.step(t, h, prev, du):
+                du = np.zeros(2)  # after the release the inputs are not used: hold them
+            m.set_inputs(cur[0], cur[1], du[0], du[1])
+            if not m.step(t, h, cur, du):
                 ok = False
                 break
+            cur = cur + du * h
             t += h
         h_max, x_at, t_rel = m.real("vault.hMax", "vault.xAtHMax", "vault.releaseTime")
         return {
@@ -246,6 +275,7 @@ def run(fmu_path, step=0.001, swing_delay=0.0, release_height=1.1, max_speed=5.0
             "vault.releaseTime": t_rel,
             "discards": m.discards,
             "substeps": m.substeps,
+            "messages": list(m.messages),
         }
     finally:
         m.close()
@@ -264,10 +294,10 @@ def main(argv=None) -> int:
     ap.add_argument("--swing-delay", type=float, default=0.0, metavar="DEG",
                     help="swing later (> 0) or earlier (< 0), degrees of chord angle (0)")
     ap.add_argument("--release-height", type=float, default=1.1, help="release at this h_m,rel (1.1)")
-    ap.add_argument("--max-speed", type=float, default=5.0, help="largest commanded speed rel. to the hands, m/s")
+    ap.add_argument("--max-speed", type=float, default=10.0, help="largest commanded speed rel. to the hands, m/s")
     ap.add_argument("--stop-time", type=float, help="s (default: the FMU's default experiment)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a Real parameter")
-    ap.add_argument("-v", "--verbose", action="store_true")
+    ap.add_argument("-v", "--verbose", action="store_true", help="print the release and the FMU's messages")
     a = ap.parse_args(argv)
     fmu_path = a.fmu or _default_fmu()
     if not os.path.isfile(fmu_path):
@@ -285,6 +315,8 @@ def main(argv=None) -> int:
     print(f"release time = {r['vault.releaseTime']:.4f} s")
     print(f"discarded steps = {r['discards']}, sub-steps after a discard = {r['substeps']}")
     if not r["completed"]:
+        for msg in r["messages"][-3:]:
+            print(msg, file=sys.stderr)
         print(f"stopped at t = {r['time']:.4f} s: a step failed even at the smallest sub-step", file=sys.stderr)
         return 1
     print(f"ran to the stop time {r['time']:.4f} s")

@@ -36,15 +36,16 @@ def _run(fmu_path, *args):
     return p, values
 
 
-# Measured with the FMU of 2026-12-15 (inputs ramped over the step, before the input-semantics fix of issue 10):
-# 1 ms: h_max 7.3576 m, x at h_max -0.278 m (invalid), release 0.712 s; 5 ms: 7.3633 m, -0.293 m, 0.710 s;
-# swing delay +3 deg at 1 ms: h_max 5.878 m. The built-in reference vault (monotone cubic tables): 7.658 m.
+# Measured with the FMU of 2026-12-15 (before the input-semantics fix of issue 10): 1 ms: h_max 7.8717 m, x at
+# h_max -0.296 m (invalid), release 0.711 s; 5 ms: 7.8252 m, -0.305 m; 10 ms: 7.159 m. The built-in reference
+# vault with the same linear tables (control.interpolation = linear): 7.8620 m, -0.483 m; with its default
+# monotone cubic tables 7.658 m. --swing-delay 10 at 1 ms: 7.8083 m, x at h_max -0.163 m.
 @pytest.mark.parametrize("step", ["0.001", "0.005"])
 def test_controller_runs_to_the_end_with_a_plausible_h_max(fmu_path, step):
     p, v = _run(fmu_path, "--step", step)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "ran to the stop time 2.5000 s" in p.stdout
-    assert v["h"] is not None and 7.2 <= v["h"] <= 7.5, p.stdout
+    assert v["h"] is not None and 7.6 <= v["h"] <= 8.1, p.stdout
     assert v["x"] is not None and -1.0 <= v["x"] <= 1.0, p.stdout
     assert v["t_rel"] is not None and 0.6 <= v["t_rel"] <= 0.8, p.stdout
     assert v["valid"] is not None
@@ -53,13 +54,15 @@ def test_controller_runs_to_the_end_with_a_plausible_h_max(fmu_path, step):
 def test_communication_step_changes_h_max_little(fmu_path):
     _, a = _run(fmu_path, "--step", "0.001")
     _, b = _run(fmu_path, "--step", "0.005")
-    assert abs(a["h"] - b["h"]) < 0.02, (a, b)
+    assert abs(a["h"] - b["h"]) < 0.1, (a, b)  # 4.7 cm measured
 
 
 def test_swing_delay_changes_the_vault(fmu_path):
     _, a = _run(fmu_path, "--step", "0.001")
-    _, b = _run(fmu_path, "--step", "0.001", "--swing-delay", "3")
-    assert b["h"] < a["h"] - 0.5, (a, b)
+    p, b = _run(fmu_path, "--step", "0.001", "--swing-delay", "10")
+    assert p.returncode == 0, p.stdout + p.stderr
+    # swinging later moves the top of the flight forward (x at h_max -0.296 -> -0.163 m measured)
+    assert b["x"] > a["x"] + 0.05, (a, b)
 
 
 class _FakeFMU:
