@@ -79,3 +79,25 @@ def test_command_line_serial(fmu_path, tmp_path):
     assert p.returncode == 0, p.stdout + p.stderr
     assert "best pole: pole.E = " in p.stdout and "flex number" in p.stdout
     assert png.is_file() and png.stat().st_size > 10_000
+
+
+def test_script_wrapper_reports_when_no_speed_works(fmu_path, tmp_path):
+    root = __import__("pathlib").Path(__file__).resolve().parents[2]
+    p = subprocess.run(
+        [sys.executable, str(root / "scripts" / "best_pole.py"), fmu_path, "--serial", "--no-progress",
+         "--speed-for", "9.0", "--set", "pole.E=35e9", "--v-range", "7.5:8.5", "--v-scan", "11",
+         "--png", str(tmp_path / "speed.png")],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert "no take-off speed in [7.5, 8.5] m/s gives a valid clearance of 9.0 m" in p.stdout
+    assert (tmp_path / "speed.png").is_file()
+
+
+def test_console_script_is_installed():
+    import shutil
+
+    exe = shutil.which("polevault-best-pole")
+    assert exe, "polevault-best-pole is not on PATH (source scripts/venv.sh)"
+    p = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0 and "--speed-for" in p.stdout
