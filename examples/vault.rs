@@ -1,70 +1,100 @@
 //! Runs one vault through the Rust API and prints its headline results.
 //!
-//! `cargo run --release --example vault [-- [--json] [--trace DT] [key=value ...]]`
+//! `cargo run --release --example vault [-- [--json] [--trace DT] [--t-end T] [name=value ...]]`
 //!
-//! Keys: E (Pa), n (elements), dt (s), rho_inf, tol, release (h_m,rel), angle (initial chord angle, deg),
-//! speed (take-off speed, m/s), at_rest (1: pole starts at rest), linear (1: linear reference tables),
-//! external (1: external motion source, inputs held at the take-off posture), t_end (s).
-//! The vault advances in communication steps of 10 ms, like the FMU's default experiment.
+//! Every `name=value` sets a parameter by its FMI name, in its FMI unit (SI, angles in radians), enumeration
+//! items by name or value: `pole.E=36.52e9 pole.nElements=20 solver.timeStep=5e-4 control.interpolation=linear
+//! pole.initialVelocity=atRest vaulter.motionSource=external`. `--list` prints every parameter with its
+//! default. The vault advances in communication steps of 10 ms, like the FMU's default experiment.
 
-use polevault::vault::{
-    Interpolation, LogKind, MotionSource, PoleVelocity, ReferenceVault, Vault, VaultParams,
-};
+use polevault::vault::{LogKind, ParamKind, ReferenceVault, Vault, VaultParams, PARAMETERS};
 use std::process::ExitCode;
 use std::time::Instant;
 
-fn parse(args: &[String]) -> Result<(VaultParams, f64, bool, Option<f64>), String> {
-    let mut p = VaultParams::default();
-    let (mut t_end, mut json, mut trace) = (2.5, false, None);
+struct Args {
+    params: VaultParams,
+    t_end: f64,
+    json: bool,
+    trace: Option<f64>,
+    list: bool,
+}
+
+fn number(flag: &str, v: Option<&String>) -> Result<f64, String> {
+    let v = v.ok_or_else(|| format!("{flag} needs a value"))?;
+    v.parse::<f64>()
+        .map_err(|_| format!("{flag} {v}: not a number"))
+}
+
+fn parse(args: &[String]) -> Result<Args, String> {
+    let mut a = Args {
+        params: VaultParams::default(),
+        t_end: 2.5,
+        json: false,
+        trace: None,
+        list: false,
+    };
     let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--json" => json = true,
-            "--trace" => {
-                let v = it.next().ok_or("--trace needs an interval in s")?;
-                trace = Some(
-                    v.parse::<f64>()
-                        .map_err(|_| format!("--trace {v}: not a number"))?,
-                );
-            }
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "--json" => a.json = true,
+            "--list" => a.list = true,
+            "--trace" => a.trace = Some(number("--trace", it.next())?),
+            "--t-end" => a.t_end = number("--t-end", it.next())?,
             _ => {
-                let (k, v) = a
+                let (k, v) = arg
                     .split_once('=')
-                    .ok_or_else(|| format!("argument {a}: expected key=value"))?;
-                let x: f64 = v
-                    .parse()
-                    .map_err(|_| format!("argument {a}: {v} is not a number"))?;
-                match k {
-                    "E" => p.pole_youngs_modulus = x,
-                    "n" => p.n_elements = x as usize,
-                    "dt" => p.time_step = x,
-                    "rho_inf" => p.rho_inf = x,
-                    "tol" => p.tolerance = x,
-                    "release" => p.release_hrel = x,
-                    "angle" => p.pole_angle = x.to_radians(),
-                    "speed" => p.takeoff_speed = x,
-                    "atRest" if x != 0.0 => p.pole_velocity = PoleVelocity::AtRest,
-                    "linear" if x != 0.0 => p.interpolation = Interpolation::Linear,
-                    "external" if x != 0.0 => p.motion_source = MotionSource::External,
-                    "atRest" | "linear" | "external" => {}
-                    "t_end" => t_end = x,
-                    _ => return Err(format!("unknown key {k}")),
-                }
+                    .ok_or_else(|| format!("argument {arg}: expected name=value"))?;
+                a.params.set_by_name(k, v).map_err(|e| {
+                    let names: Vec<_> = PARAMETERS.iter().map(|p| p.name).collect();
+                    format!("argument {arg}: {e} (parameters: {})", names.join(", "))
+                })?;
             }
         }
     }
-    Ok((p, t_end, json, trace))
+    Ok(a)
+}
+
+fn list() {
+    let p = VaultParams::default();
+    for info in PARAMETERS {
+        let v = (info.get)(&p);
+        let shown = match info.kind {
+            ParamKind::Enumeration(_, items) => items
+                .iter()
+                .find(|(_, i)| f64::from(*i) == v)
+                .map(|(n, _)| n.to_string())
+                .unwrap_or_default(),
+            _ => format!("{v}"),
+        };
+        println!(
+            "{:24} = {:14} {:6} {}",
+            info.name,
+            shown,
+            info.unit.unwrap_or(""),
+            info.description
+        );
+    }
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let (p, t_end, json, trace) = match parse(&args) {
+    let Args {
+        params: p,
+        t_end,
+        json,
+        trace,
+        list: want_list,
+    } = match parse(&args) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("vault: {e}");
             return ExitCode::FAILURE;
         }
     };
+    if want_list {
+        list();
+        return ExitCode::SUCCESS;
+    }
     let t0 = Instant::now();
     let mut v = match Vault::new(p, ReferenceVault::builtin()) {
         Ok(v) => v,

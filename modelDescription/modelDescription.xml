@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{c62b7ea2-1bb6-49ca-b6ae-9ef85b18c43a}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{190dc122-99a1-8984-8fb7-1b5f59433599}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PoleVault" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -77,27 +77,27 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="pole.length" valueReference="1" description="Pole length L" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="4.2"/>
+      <Real unit="m" min="0.0" start="4.2"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="pole.radius" valueReference="2" description="Outer radius R of the pole tube" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.021"/>
+      <Real unit="m" displayUnit="mm" min="0.0" start="0.021"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="pole.thickness" valueReference="3" description="Wall thickness t of the pole tube" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.0025"/>
+      <Real unit="m" displayUnit="mm" min="0.0" start="0.0025"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="pole.density" valueReference="4" description="Density of the pole material" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" start="1887.5"/>
+      <Real unit="kg/m3" min="0.0" start="1887.5"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="pole.poisson" valueReference="5" description="Poisson&apos;s ratio of the pole material" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.285"/>
+      <Real unit="1" min="-1.0" max="0.5" start="0.285"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="pole.E" valueReference="6" description="Young&apos;s modulus E of the pole material" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" displayUnit="GPa" start="37500000000.0"/>
+      <Real unit="Pa" displayUnit="GPa" min="0.0" start="37500000000.0"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="pole.nElements" valueReference="7" description="Number of beam elements along the pole" causality="parameter" variability="fixed" initial="exact">
@@ -105,7 +105,7 @@
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="pole.initialAngle" valueReference="8" description="Chord angle of the pole above the horizontal at take-off (start of the simulation)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.5235987755982988"/>
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.5707963267948966" start="0.5235987755982988"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="pole.initialVelocity" valueReference="9" description="Initial pole velocity: pre-simulated profile or pole at rest" causality="parameter" variability="fixed" initial="exact">
@@ -113,7 +113,7 @@
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="vaulter.mass" valueReference="10" description="Point mass of the vaulter" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="80.0"/>
+      <Real unit="kg" min="0.0" start="80.0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="vaulter.takeoffSpeed" valueReference="11" description="Take-off speed v0 of the vaulter&apos;s mass" causality="parameter" variability="fixed" initial="exact">
@@ -121,7 +121,7 @@
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="vaulter.takeoffAngle" valueReference="12" description="Take-off angle of the mass velocity above the horizontal" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.3141592653589793"/>
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.3141592653589793"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="vaulter.motionSource" valueReference="13" description="Source of the vaulter&apos;s relative motion: the built-in reference vault or the inputs" causality="parameter" variability="fixed" initial="exact">
@@ -129,11 +129,11 @@
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="control.switchAngle" valueReference="14" description="Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="1.0471975511965976"/>
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.5707963267948966" start="1.0471975511965976"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="control.releaseHeight" valueReference="15" description="Relative height h_m,rel = h_m / L at which the vaulter releases the pole" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1.1"/>
+      <Real unit="1" min="0.0" start="1.1"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="gravity" valueReference="16" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
@@ -141,7 +141,7 @@
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="solver.timeStep" valueReference="17" description="Internal solver time step (upper bound; the solver may cut it)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="1e-6" max="10.0" start="0.001"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="solver.rhoInf" valueReference="18" description="Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)" causality="parameter" variability="fixed" initial="exact">
@@ -149,7 +149,7 @@
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="solver.tolerance" valueReference="19" description="Relative Newton tolerance on the scaled residual and increment" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1e-8"/>
+      <Real unit="1" min="0.0" max="1.0" start="1e-8"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="control.interpolation" valueReference="20" description="Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" causality="parameter" variability="fixed" initial="exact">

@@ -6,7 +6,7 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use polevault::fmi::ffi::*;
-use polevault::fmi::{by_name, Status, GUID, VARIABLES};
+use polevault::fmi::{by_name, guid, Status, VARIABLES};
 
 // ------------------------------------------------------------------------------------------ a recording logger
 
@@ -107,7 +107,7 @@ impl Fmu {
     }
 
     fn new() -> Fmu {
-        Self::try_new("test", GUID, CO_SIMULATION, false).expect("instantiate")
+        Self::try_new("test", guid(), CO_SIMULATION, false).expect("instantiate")
     }
 
     fn messages(&self) -> Vec<Msg> {
@@ -252,18 +252,18 @@ fn instantiate_refuses_bad_arguments() {
     assert_eq!(e.last().unwrap().status, Status::Error);
     assert_eq!(e.last().unwrap().category, "logStatusError");
 
-    let e = Fmu::try_new("", GUID, CO_SIMULATION, false).err().unwrap();
+    let e = Fmu::try_new("", guid(), CO_SIMULATION, false).err().unwrap();
     assert!(e.last().unwrap().text.contains("instanceName"), "{e:?}");
 
-    let e = Fmu::try_new("x", GUID, 0, false).err().unwrap();
+    let e = Fmu::try_new("x", guid(), 0, false).err().unwrap();
     assert!(e.last().unwrap().text.contains("ModelExchange"), "{e:?}");
 
-    let e = Fmu::try_new("x", GUID, 7, false).err().unwrap();
+    let e = Fmu::try_new("x", guid(), 7, false).err().unwrap();
     assert!(e.last().unwrap().text.contains("fmuType 7"), "{e:?}");
 
     let sink = Sink::default();
     let functions = callbacks(&sink);
-    let guid = CString::new(GUID).unwrap();
+    let guid = CString::new(guid()).unwrap();
     // SAFETY: NULL strings and NULL callbacks are what is tested; valid otherwise.
     unsafe {
         let c = fmi2Instantiate(null(), 1, guid.as_ptr(), null(), &functions, 0, 0);
@@ -495,7 +495,7 @@ fn fnv1a64(b: &[u8]) -> u64 {
 
 /// Offset of the payload in a serialized state: magic, version, GUID length, GUID, payload length, checksum.
 fn payload_offset() -> usize {
-    8 + 4 + 4 + GUID.len() + 8 + 8
+    8 + 4 + 4 + guid().len() + 8 + 8
 }
 
 /// A serialized state with its state-machine byte replaced (and the checksum fixed).
@@ -1065,7 +1065,7 @@ fn damaged_serialized_states_are_refused() {
     flipped[n - 3] ^= 0x10;
     cases.push(("checksum", flipped));
     let mut guid = b.clone();
-    guid[17] = b'0' + (guid[17] - b'0' + 1) % 10;
+    guid[17] ^= 0x01;
     cases.push(("GUID", guid));
     cases.push(("fatal state", with_machine_state(b.clone(), 8)));
     cases.push(("unknown state", with_machine_state(b.clone(), 200)));
@@ -1215,7 +1215,7 @@ fn panic_boundary() {
 
 #[test]
 fn logging_categories() {
-    let f = Fmu::try_new("log", GUID, CO_SIMULATION, true).unwrap();
+    let f = Fmu::try_new("log", guid(), CO_SIMULATION, true).unwrap();
     f.init();
     f.clear();
     assert_eq!(f.step(0.0, 0.01), Status::Ok);
@@ -1449,4 +1449,178 @@ fn an_external_driver_sets_the_starting_posture() {
         (rel[0] + 0.9).abs() < 1e-6 && (rel[1] - 0.2).abs() < 1e-6,
         "{rel:?}"
     );
+}
+
+/// Every parameter set to a value other than its default (and valid), serialized with the FMU state,
+/// restored in a fresh instance: every parameter reads back bit for bit.
+#[test]
+fn every_parameter_survives_a_serialized_state() {
+    use polevault::vault::{ParamKind, VaultParams, PARAMETERS};
+    let f = Fmu::new();
+    let defaults = VaultParams::default();
+    let mut wanted = Vec::new();
+    for info in PARAMETERS {
+        let d = (info.get)(&defaults);
+        let st = match info.kind {
+            ParamKind::Real => {
+                let x = d * 0.9;
+                assert!(info.range.contains(x), "{}", info.name);
+                wanted.push((info.vr, x));
+                f.set_real(info.vr, x)
+            }
+            ParamKind::Integer => {
+                wanted.push((info.vr, d + 2.0));
+                f.set_integer(info.vr, d as i32 + 2)
+            }
+            ParamKind::Enumeration(_, items) => {
+                let other = items.iter().find(|(_, i)| f64::from(*i) != d).unwrap().1;
+                wanted.push((info.vr, f64::from(other)));
+                f.set_integer(info.vr, other)
+            }
+        };
+        assert_eq!(st, Status::Ok, "{}: {}", info.name, f.last());
+    }
+    let read = |g: &Fmu| -> Vec<f64> {
+        PARAMETERS
+            .iter()
+            .map(|info| match info.kind {
+                ParamKind::Real => g.get_reals(&[info.vr])[0],
+                _ => {
+                    let mut v = 0;
+                    // SAFETY: arrays of one element.
+                    let st = unsafe { fmi2GetInteger(g.c, &info.vr, 1, &mut v) };
+                    assert_eq!(st, Status::Ok, "{}", g.last());
+                    f64::from(v)
+                }
+            })
+            .collect()
+    };
+    // Values are readable in initialization mode; the state is taken there and after the initialization.
+    assert_eq!(f.enter(), Status::Ok);
+    let before = read(&f);
+    for ((vr, x), got) in wanted.iter().zip(&before) {
+        assert_eq!(x.to_bits(), got.to_bits(), "vr {vr}");
+    }
+    for initialized in [false, true] {
+        if initialized {
+            assert_eq!(f.exit(), Status::Ok, "{}", f.last());
+        }
+        let s = f.get_state();
+        let bytes = f.serialize(s);
+        let g = Fmu::new();
+        let (st, h) = g.deserialize(&bytes);
+        assert_eq!(st, Status::Ok, "{}", g.last());
+        // SAFETY: live component, a state of this instance.
+        assert_eq!(unsafe { fmi2SetFMUstate(g.c, h) }, Status::Ok);
+        let after = read(&g);
+        for ((info, a), b) in PARAMETERS.iter().zip(&before).zip(&after) {
+            assert_eq!(a.to_bits(), b.to_bits(), "{} after a restore (initialized: {initialized})", info.name);
+        }
+        assert_eq!(g.serialize(h), bytes, "the restored state serializes to the same bytes");
+    }
+}
+
+/// Runs `f` on a watchdog: it must return within 1 s.
+fn within_a_second<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    rx.recv_timeout(std::time::Duration::from_secs(1))
+        .unwrap_or_else(|_| panic!("{what}: no return within 1 s"))
+}
+
+/// A start time at which t + Δt cannot be stepped is refused by fmi2SetupExperiment, naming it; the DoStep
+/// that follows returns an error at once (issue 9: these calls used to never return).
+#[test]
+fn start_times_the_clock_cannot_step_are_refused() {
+    for t0 in [1e13, 2f64.powi(44), 1e14, 1e300] {
+        let (setup, step, msgs) = within_a_second(&format!("startTime {t0:e}"), move || {
+            let f = Fmu::new();
+            // SAFETY: live component.
+            let setup = unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, t0, fmi2False, 0.0) };
+            let _ = f.enter();
+            let _ = f.exit();
+            let step = f.step(t0, 0.01);
+            (setup, step, f.messages())
+        });
+        assert_eq!(setup, Status::Error, "startTime {t0:e}");
+        assert_eq!(step, Status::Error, "startTime {t0:e}");
+        let first = &msgs.iter().find(|m| m.status == Status::Error).unwrap().text;
+        assert!(
+            first.starts_with("fmi2SetupExperiment: startTime = ") && first.contains("solver.timeStep"),
+            "{first}"
+        );
+    }
+}
+
+/// solver.timeStep = 1e-17 with startTime 1 (t + Δt == t): refused when initializing, naming the step.
+#[test]
+fn a_time_step_the_clock_cannot_resolve_is_refused() {
+    let (setup, exit, step, msgs) = within_a_second("solver.timeStep 1e-17", || {
+        let f = Fmu::new();
+        // SAFETY: live component.
+        let setup = unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 1.0, fmi2False, 0.0) };
+        assert_eq!(f.set_real(vr("solver.timeStep"), 1e-17), Status::Ok);
+        let _ = f.enter();
+        let exit = f.exit();
+        let step = f.step(1.0, 0.01);
+        (setup, exit, step, f.messages())
+    });
+    assert_eq!(setup, Status::Ok);
+    assert_eq!(exit, Status::Error);
+    assert_eq!(step, Status::Error);
+    let first = &msgs.iter().find(|m| m.status == Status::Error).unwrap().text;
+    assert!(
+        first.starts_with("fmi2ExitInitializationMode: parameter solver.timeStep (vr 17)"),
+        "{first}"
+    );
+    // The same time step set after the experiment at t = 1 with a valid one, and stepping: refused.
+    let f = Fmu::new();
+    // SAFETY: live component.
+    let st = unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 1e6, fmi2False, 0.0) };
+    assert_eq!(st, Status::Ok, "{}", f.last());
+    assert_eq!(f.set_real(vr("solver.timeStep"), 1e-6), Status::Ok);
+    assert_eq!(f.enter(), Status::Ok);
+    assert_eq!(f.exit(), Status::Error);
+    assert!(f.last().contains("startTime = 1e6 s refused"), "{}", f.last());
+}
+
+/// A serialized state whose solver time step is 1e-20 or 1e300 (checksum fixed) is refused by
+/// fmi2DeSerializeFMUstate, naming the parameter, within 1 s.
+#[test]
+fn deserialized_states_are_validated_like_parameters() {
+    let f = Fmu::new();
+    let dt = 0.000_987_654_321; // a distinctive valid step, to find in the bytes
+    assert_eq!(f.set_real(vr("solver.timeStep"), dt), Status::Ok);
+    f.init();
+    assert_eq!(f.step(0.0, 0.01), Status::Ok, "{}", f.last());
+    let b = f.serialize(f.get_state());
+    let p = payload_offset();
+    let pattern = dt.to_le_bytes();
+    let at: Vec<usize> = (p..b.len() - 8)
+        .filter(|&i| b[i..i + 8] == pattern)
+        .collect();
+    assert_eq!(at.len(), 1, "the parameters are serialized once");
+    for bad in [1e-20f64, 1e300] {
+        let mut m = b.clone();
+        m[at[0]..at[0] + 8].copy_from_slice(&bad.to_le_bytes());
+        let sum = fnv1a64(&m[p..]);
+        m[p - 8..p].copy_from_slice(&sum.to_le_bytes());
+        let (st, msg) = within_a_second(&format!("timeStep {bad:e}"), move || {
+            let g = Fmu::new();
+            let (st, h) = g.deserialize(&m);
+            if st == Status::Ok {
+                // SAFETY: live component, a state of this instance.
+                unsafe { fmi2SetFMUstate(g.c, h) };
+                return (g.step(0.01, 0.01), g.last());
+            }
+            (st, g.last())
+        });
+        assert_eq!(st, Status::Error, "timeStep {bad:e}");
+        assert!(
+            msg.starts_with("fmi2DeSerializeFMUstate: cannot read the serialized FMU state: parameter solver.timeStep (vr 17)"),
+            "{msg}"
+        );
+    }
 }

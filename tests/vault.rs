@@ -25,7 +25,7 @@ fn run(p: VaultParams) -> (Vault, Vec<Outputs>) {
 
 fn with_e(e: f64) -> VaultParams {
     VaultParams {
-        pole_youngs_modulus: e,
+        pole_e: e,
         ..VaultParams::default()
     }
 }
@@ -172,7 +172,7 @@ fn presimulated_profile_meets_its_four_conditions_and_calms_the_start() {
     );
     let hf_pre = high_frequency_energy(VaultParams::default());
     let hf_rest = high_frequency_energy(VaultParams {
-        pole_velocity: PoleVelocity::AtRest,
+        pole_initial_velocity: PoleVelocity::AtRest,
         ..VaultParams::default()
     });
     println!(
@@ -187,14 +187,14 @@ fn presimulated_profile_meets_its_four_conditions_and_calms_the_start() {
 fn converged_in_time_step_and_mesh() {
     let h0 = run(VaultParams::default()).0.outputs().h_max;
     let h_dt = run(VaultParams {
-        time_step: 5e-4,
+        solver_time_step: 5e-4,
         ..VaultParams::default()
     })
     .0
     .outputs()
     .h_max;
     let h_n = run(VaultParams {
-        n_elements: 80,
+        pole_n_elements: 80,
         ..VaultParams::default()
     })
     .0
@@ -299,7 +299,7 @@ fn events_are_logged() {
 
 fn external() -> Vault {
     let p = VaultParams {
-        motion_source: MotionSource::External,
+        vaulter_motion_source: MotionSource::External,
         ..VaultParams::default()
     };
     Vault::new(p, ReferenceVault::builtin()).unwrap()
@@ -334,8 +334,8 @@ fn bad_external_inputs_are_refused_and_change_nothing() {
     v.serialize(&mut buf0);
     let r0 = [before.x_rel, before.y_rel];
     for (x, y, what) in [
-        (f64::NAN, 0.0, "x_rel"),
-        (0.0, f64::INFINITY, "y_rel"),
+        (f64::NAN, 0.0, "input.xRel"),
+        (0.0, f64::INFINITY, "input.yRel"),
         (5.0, 0.0, "more than the body"),
     ] {
         let e = v.set_external_input(x, y, 0.0, 0.0, false).unwrap_err();
@@ -359,12 +359,12 @@ fn bad_external_inputs_are_refused_and_change_nothing() {
 fn a_step_that_cannot_converge_restores_the_state() {
     // An absurd tolerance cannot be met: the step fails after all cuts and leaves the state as it was.
     let p = VaultParams {
-        tolerance: 1e-300_f64.max(f64::MIN_POSITIVE),
+        solver_tolerance: 1e-300_f64.max(f64::MIN_POSITIVE),
         ..VaultParams::default()
     };
     let mut v = Vault::new(
         VaultParams {
-            tolerance: 1e-8,
+            solver_tolerance: 1e-8,
             ..p.clone()
         },
         ReferenceVault::builtin(),
@@ -388,42 +388,42 @@ fn invalid_parameters_name_the_parameter() {
                 pole_length: -1.0,
                 ..Default::default()
             },
-            "pole_length",
+            "pole.length",
         ),
         (
             VaultParams {
                 pole_thickness: 0.03,
                 ..Default::default()
             },
-            "pole_thickness",
+            "pole.thickness",
         ),
         (
             VaultParams {
-                n_elements: 1,
+                pole_n_elements: 1,
                 ..Default::default()
             },
-            "n_elements",
+            "pole.nElements",
         ),
         (
             VaultParams {
-                rho_inf: 1.5,
+                solver_rho_inf: 1.5,
                 ..Default::default()
             },
-            "rho_inf",
+            "solver.rhoInf",
         ),
         (
             VaultParams {
-                time_step: f64::NAN,
+                solver_time_step: f64::NAN,
                 ..Default::default()
             },
-            "time_step",
+            "solver.timeStep",
         ),
         (
             VaultParams {
-                pole_angle: 2.0,
+                pole_initial_angle: 2.0,
                 ..Default::default()
             },
-            "pole_angle",
+            "pole.initialAngle",
         ),
     ];
     for (p, name) in cases {
@@ -440,7 +440,7 @@ fn invalid_parameters_name_the_parameter() {
 #[test]
 fn a_call_failing_midway_restores_the_state_bit_for_bit() {
     let p = VaultParams {
-        time_step: 0.3,
+        solver_time_step: 0.3,
         ..VaultParams::default()
     };
     let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();

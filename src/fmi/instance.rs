@@ -12,9 +12,10 @@ use std::collections::HashMap;
 use std::ffi::c_void;
 use std::path::PathBuf;
 
+use super::model_description::guid as this_guid;
 use super::state::{self, MachineState, ModelState};
 use super::variables::{
-    self, Binding, Calculated, Causality, InputSlot, LogCategory, VarType, Variable, GUID,
+    self, Binding, Calculated, Causality, InputSlot, LogCategory, VarType, Variable,
     LOG_CATEGORIES,
 };
 use crate::vault::{
@@ -204,10 +205,19 @@ fn kind_category(kind: LogKind) -> LogCategory {
     }
 }
 
+/// Ok when the clock at `t` (an FMU time) resolves the solver time step of `params` (the same rule as the
+/// vault's, see [`crate::vault::TIME_RESOLUTION`]); the error names `what` and its value.
+pub(crate) fn check_clock(what: &str, t: f64, params: &VaultParams) -> Result<(), String> {
+    crate::vault::check_time_resolution("t", t, params.solver_time_step).map_err(|e| match e {
+        VaultError::InvalidInput { msg, .. } => format!("{what} = {t:e} s refused: {msg}"),
+        e => e.to_string(),
+    })
+}
+
 /// A vault error, with a parameter named by its FMI variable.
-fn describe(e: &VaultError) -> String {
+pub(crate) fn describe(e: &VaultError) -> String {
     match e {
-        VaultError::InvalidParameter { name, msg } => match variables::by_param_field(name) {
+        VaultError::InvalidParameter { name, msg } => match variables::by_name(name) {
             Some(v) => format!("parameter {} (vr {}): {msg}", v.name, v.vr),
             None => e.to_string(),
         },
@@ -339,13 +349,13 @@ impl Instance {
             }
         }
         match guid {
-            Some(g) if g == GUID => {}
+            Some(g) if g == this_guid() => {}
             Some(g) => {
-                fail(format!("wrong GUID {g:?}; this FMU is {GUID}"));
+                fail(format!("wrong GUID {g:?}; this FMU is {}", this_guid()));
                 return None;
             }
             None => {
-                fail(format!("fmuGUID is NULL; this FMU is {GUID}"));
+                fail(format!("fmuGUID is NULL; this FMU is {}", this_guid()));
                 return None;
             }
         }
@@ -529,6 +539,10 @@ impl Instance {
                     "tolerance {tolerance} is not finite and > 0"
                 )));
             }
+            check_clock("startTime", start_time, &s.model.params).map_err(Fail::error)?;
+            if let Some(stop) = stop_time_defined.then_some(stop_time) {
+                check_clock("stopTime", stop, &s.model.params).map_err(Fail::error)?;
+            }
             // The solver's own tolerance is the parameter solver.tolerance; the master's is not imposed on it.
             s.model.start_time = start_time;
             s.model.time = start_time;
@@ -558,6 +572,12 @@ impl Instance {
             "fmi2ExitInitializationMode",
             masks::EXIT_INITIALIZATION_MODE,
             |s| {
+                // The time step may have changed since fmi2SetupExperiment.
+                s.model
+                    .params
+                    .validate()
+                    .map_err(|e| Fail::error(describe(&e)))?;
+                check_clock("startTime", s.model.start_time, &s.model.params).map_err(Fail::error)?;
                 let vault = match s.preview.take() {
                     Some(v) => v,
                     None => s
@@ -629,8 +649,7 @@ impl Instance {
     fn read(&mut self, v: &Variable) -> Result<f64, Fail> {
         let label = || var_label(v);
         Ok(match v.binding {
-            Binding::ParamReal { get, .. } => get(&self.model.params),
-            Binding::ParamInt { get, .. } => f64::from(get(&self.model.params)),
+            Binding::Param { get, .. } => get(&self.model.params),
             Binding::Calculated(get) => get(&self
                 .calculated()
                 .map_err(|m| Fail::error(format!("{}: {m}", label())))?),
@@ -769,12 +788,17 @@ impl Instance {
                 return Err(format!("value {x} is not finite"));
             }
             match v.binding {
-                Binding::ParamReal { set, .. } => set(p, x),
-                Binding::Input(InputSlot::XRel) => i.x_rel = x,
-                Binding::Input(InputSlot::YRel) => i.y_rel = x,
-                _ => return Err("not a settable Real".into()),
+                Binding::Param { set, .. } => set(p, x),
+                Binding::Input(InputSlot::XRel) => {
+                    i.x_rel = x;
+                    Ok(())
+                }
+                Binding::Input(InputSlot::YRel) => {
+                    i.y_rel = x;
+                    Ok(())
+                }
+                _ => Err("not a settable Real".into()),
             }
-            Ok(())
         })
     }
 
@@ -786,7 +810,7 @@ impl Instance {
             vr,
             values,
             |v, x, p, _| match v.binding {
-                Binding::ParamInt { set, .. } => set(p, x),
+                Binding::Param { set, .. } => set(p, f64::from(x)),
                 _ => Err("not a settable Integer".into()),
             },
         )
@@ -942,6 +966,8 @@ impl Instance {
                 )));
             }
             let t_end = current + step;
+            check_clock("the step's end currentCommunicationPoint + communicationStepSize", t_end, &s.model.params)
+                .map_err(Fail::error)?;
             if let Some(stop) = s.model.stop_time {
                 if t_end > stop + tol {
                     return Err(Fail::error(format!(
@@ -949,7 +975,7 @@ impl Instance {
                     )));
                 }
             }
-            let external = s.model.params.motion_source == MotionSource::External;
+            let external = s.model.params.vaulter_motion_source == MotionSource::External;
             let i = s.model.inputs;
             let [x_rel, y_rel] = i.at(time);
             let log = &s.log;
@@ -1197,7 +1223,7 @@ mod tests {
         Instance::instantiate(
             Some("test"),
             CO_SIMULATION,
-            Some(GUID),
+            Some(this_guid()),
             None,
             false,
             Some(Box::new(rec.clone())),
@@ -1254,7 +1280,7 @@ mod tests {
         let i = Instance::instantiate(
             Some("r"),
             CO_SIMULATION,
-            Some(GUID),
+            Some(this_guid()),
             Some(&uri),
             false,
             Some(Box::new(rec.clone())),

@@ -14,7 +14,7 @@ pub mod variables;
 
 pub use instance::{Instance, Logger, Status};
 pub use model_description::{
-    model_description_xml, DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME,
+    guid, model_description_xml, DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, GUID,
 };
 pub use state::MachineState;
-pub use variables::{by_name, by_vr, Variable, GUID, MODEL_IDENTIFIER, VARIABLES};
+pub use variables::{by_name, by_vr, Variable, MODEL_IDENTIFIER, VARIABLES};

@@ -4,9 +4,10 @@
 
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
+use std::sync::LazyLock;
 
 use super::variables::{
-    Causality, Initial, Start, VarType, Variable, ENUMERATIONS, GUID, LOG_CATEGORIES,
+    Causality, Initial, Start, VarType, Variable, ENUMERATIONS, LOG_CATEGORIES,
     MODEL_IDENTIFIER, MODEL_NAME, UNITS, VARIABLES,
 };
 
@@ -93,8 +94,43 @@ fn scalar_variable(x: &mut Xml, v: &Variable) {
     x.close("ScalarVariable");
 }
 
+/// The GUID of this FMU, derived from the model description: the FNV-1a 128 hash of the XML text generated
+/// with an empty `guid` attribute, formatted as a UUID (version 8, "custom"). Any change of the variable table,
+/// the units, the types, a start value or the capabilities changes it; fmi2Instantiate refuses any other.
+pub static GUID: LazyLock<String> = LazyLock::new(|| guid_of(&xml_with_guid("")));
+
+/// [`GUID`] as a `&str`.
+pub fn guid() -> &'static str {
+    &GUID
+}
+
+/// `{xxxxxxxx-xxxx-8xxx-yxxx-xxxxxxxxxxxx}` from the FNV-1a 128 hash of `text`.
+fn guid_of(text: &str) -> String {
+    let mut h: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+    for &b in text.as_bytes() {
+        h ^= u128::from(b);
+        h = h.wrapping_mul(0x0000_0000_0100_0000_0000_0000_0000_013b);
+    }
+    // RFC 9562: version 8 in bits 48–51 (from the left), variant 0b10 in bits 64–65.
+    h = (h & !(0xf << 76)) | (0x8 << 76);
+    h = (h & !(0x3 << 62)) | (0x2 << 62);
+    let x = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &x[0..8],
+        &x[8..12],
+        &x[12..16],
+        &x[16..20],
+        &x[20..32]
+    )
+}
+
 /// The model description of this FMU.
 pub fn model_description_xml() -> String {
+    xml_with_guid(guid())
+}
+
+fn xml_with_guid(guid: &str) -> String {
     let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
     x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .expect("write to Vec");
@@ -104,7 +140,7 @@ pub fn model_description_xml() -> String {
         &[
             a("fmiVersion", "2.0"),
             a("modelName", MODEL_NAME),
-            a("guid", GUID),
+            a("guid", guid),
             a(
                 "description",
                 "Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, \
@@ -272,6 +308,21 @@ mod tests {
             "modelDescription/modelDescription.xml differs from model_description_xml(); regenerate it with \
              POLEVAULT_WRITE_MODEL_DESCRIPTION=1 cargo test --lib committed_model_description"
         );
+    }
+
+    #[test]
+    fn the_guid_is_the_hash_of_the_description() {
+        let g = guid();
+        assert_eq!(g.len(), 38);
+        assert!(g.starts_with('{') && g.ends_with('}') && g.as_bytes()[15] == b'8', "{g}");
+        let xml = model_description_xml();
+        assert!(xml.contains(&format!("guid=\"{g}\"")));
+        // The hash is over the text without the GUID: recomputing it from the final text minus the attribute
+        // gives the same GUID, and any change of the text gives another.
+        assert_eq!(guid_of(&xml.replace(g, "")), g);
+        let changed = xml.replace("pole.length", "pole.lengths").replace(g, "");
+        assert_ne!(guid_of(&changed), g);
+        assert_ne!(guid_of("a"), guid_of("b"));
     }
 
     #[test]

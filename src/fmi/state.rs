@@ -6,18 +6,25 @@
 //! | bytes | content |
 //! |---|---|
 //! | 8 | magic `PVFMUST\0` |
-//! | 4 | format version ([`FORMAT_VERSION`]) |
+//! | 4 | format version ([`FORMAT_VERSION`], the one version of vault and FMU states) |
 //! | 4 | length g of the GUID |
-//! | g | the GUID ([`super::variables::GUID`]) |
+//! | g | the GUID ([`super::GUID`]) |
 //! | 8 | length n of the payload |
 //! | 8 | FNV-1a 64 checksum of the payload |
-//! | n | payload: state-machine state, parameters, inputs and input derivatives, times, then the vault's own bytes |
+//! | n | payload: state-machine state, parameters, inputs and input derivatives, times, then the vault's body |
 //!
-//! Logging settings are not part of the state.
+//! The parameters are written once: the vault's body (see `vault::state`) is the vault without them. A state
+//! read back is validated like the values it replaces: parameters as fmi2SetReal / fmi2SetInteger and — when
+//! it holds a vault — as fmi2ExitInitializationMode would (the error names the FMI variable); times finite,
+//! ordered, and resolvable by the clock at the solver time step. Logging settings are not part of the state.
 
-use super::variables::{Inputs, GUID};
-use crate::vault::serial::{read_params, write_params, Reader, Writer};
-use crate::vault::{MotionSource, ReferenceVault, Vault, VaultError, VaultParams};
+use super::model_description::guid;
+use super::variables::Inputs;
+use crate::vault::serial::{Fields, Reader, Writer};
+use crate::vault::{
+    MotionSource, ParamKind, ReferenceVault, Vault, VaultError, VaultParams, PARAMETERS,
+    STATE_VERSION,
+};
 
 /// The state of the instance state machine of FMI 2.0 Co-Simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -110,7 +117,7 @@ impl ModelState {
     /// The vault at the start of the experiment: with the built-in reference motion it starts from the
     /// reference take-off posture; with an external driver from the relative position on the inputs.
     pub fn initial_vault(&self, reference: &ReferenceVault) -> Result<Vault, VaultError> {
-        let rel0 = match self.params.motion_source {
+        let rel0 = match self.params.vaulter_motion_source {
             MotionSource::Reference => reference.takeoff_com(),
             MotionSource::External => self.inputs.at(self.start_time),
         };
@@ -123,8 +130,8 @@ impl ModelState {
     }
 }
 
-/// Version of the serialized layout; bump it whenever the payload changes.
-pub const FORMAT_VERSION: u32 = 2;
+/// Version of the serialized layout: THE state version of the crate (vault states and FMU states).
+pub const FORMAT_VERSION: u32 = STATE_VERSION;
 
 fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -135,28 +142,38 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
+/// THE field order of the payload between the parameters and the vault, for writing and reading.
+fn fields(f: &mut impl Fields, s: &mut ModelState) -> Result<(), String> {
+    let i = &mut s.inputs;
+    f.f64("input.xRel", &mut i.x_rel)?;
+    f.f64("input.yRel", &mut i.y_rel)?;
+    f.f64("der(input.xRel)", &mut i.dx_rel)?;
+    f.f64("der(input.yRel)", &mut i.dy_rel)?;
+    f.f64("input time", &mut i.t_set)?;
+    f.bool("input.release", &mut i.release)?;
+    f.f64("start time", &mut s.start_time)?;
+    let mut has_stop = s.stop_time.is_some();
+    let mut stop = s.stop_time.unwrap_or(0.0);
+    f.bool("stop time defined", &mut has_stop)?;
+    f.f64("stop time", &mut stop)?;
+    s.stop_time = has_stop.then_some(stop);
+    f.f64("time", &mut s.time)?;
+    f.f64("last successful time", &mut s.last_successful_time)?;
+    f.bool("terminated", &mut s.terminate_requested)?;
+    Ok(())
+}
+
 /// The self-contained serialized form of `s`.
 pub fn serialize(s: &ModelState) -> Vec<u8> {
     let mut w = Writer::default();
     w.u8(s.machine as u8);
-    write_params(&mut w, &s.params);
-    let i = &s.inputs;
-    for v in [i.x_rel, i.y_rel, i.dx_rel, i.dy_rel, i.t_set] {
-        w.f64(v);
-    }
-    w.bool(i.release);
-    w.f64(s.start_time);
-    w.bool(s.stop_time.is_some());
-    w.f64(s.stop_time.unwrap_or(0.0));
-    w.f64(s.time);
-    w.f64(s.last_successful_time);
-    w.bool(s.terminate_requested);
+    s.params.write(&mut w);
+    let mut copy = s.clone_without_vault();
+    fields(&mut w, &mut copy).expect("writing cannot fail");
     match &s.vault {
         Some(v) => {
-            let mut bytes = Vec::new();
-            v.serialize(&mut bytes);
             w.bool(true);
-            w.bytes(&bytes);
+            v.write_body(&mut w);
         }
         None => w.bool(false),
     }
@@ -165,8 +182,8 @@ pub fn serialize(s: &ModelState) -> Vec<u8> {
     let mut h = Writer(Vec::with_capacity(payload.len() + 64));
     h.0.extend_from_slice(MAGIC);
     h.u32(FORMAT_VERSION);
-    h.u32(GUID.len() as u32);
-    h.0.extend_from_slice(GUID.as_bytes());
+    h.u32(guid().len() as u32);
+    h.0.extend_from_slice(guid().as_bytes());
     h.u64(payload.len() as u64);
     h.u64(fnv1a64(&payload));
     h.0.extend_from_slice(&payload);
@@ -187,10 +204,11 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
     }
     let glen = r.u32("GUID length")? as usize;
     let guid = r.take(glen, "GUID")?;
-    if guid != GUID.as_bytes() {
+    if guid != self::guid().as_bytes() {
         return Err(format!(
-            "state of another FMU (GUID {}, this FMU is {GUID})",
-            String::from_utf8_lossy(guid)
+            "state of another FMU (GUID {}, this FMU is {})",
+            String::from_utf8_lossy(guid),
+            self::guid()
         ));
     }
     let plen = r.len("payload length")?;
@@ -216,46 +234,102 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
             )
         })
         .ok_or_else(|| format!("{m} is not a state an FMU state can be taken in"))?;
-    let params = read_params(&mut r)?;
-    let inputs = Inputs {
-        x_rel: r.f64("input.xRel")?,
-        y_rel: r.f64("input.yRel")?,
-        dx_rel: r.f64("der(input.xRel)")?,
-        dy_rel: r.f64("der(input.yRel)")?,
-        t_set: r.f64("input time")?,
-        release: r.bool("input.release")?,
+    let params = VaultParams::read(&mut r)?;
+    let mut st = ModelState {
+        machine,
+        params,
+        ..ModelState::fresh()
     };
-    let start_time = r.f64("start time")?;
-    let has_stop = r.bool("stop time defined")?;
-    let stop = r.f64("stop time")?;
-    let time = r.f64("time")?;
-    let last_successful_time = r.f64("last successful time")?;
-    let terminate_requested = r.bool("terminated")?;
-    let vault = if r.bool("vault present")? {
-        let vb = r.bytes("vault")?;
-        Some(Vault::deserialize(vb, reference.clone()).map_err(|e| e.to_string())?)
-    } else {
-        None
-    };
+    fields(&mut r, &mut st)?;
+    let has_vault = r.bool("vault present")?;
+    // Parameters as fmi2SetReal / fmi2SetInteger accept them: reals finite (counts and items are checked by
+    // reading them).
+    for info in PARAMETERS {
+        let v = (info.get)(&st.params);
+        if info.kind == ParamKind::Real && !v.is_finite() {
+            return Err(format!("parameter {} (vr {}): {v} is not finite", info.name, info.vr));
+        }
+    }
+    if has_vault {
+        // As fmi2ExitInitializationMode would (read_body checks again): the parameters before the times, which
+        // are checked against the solver time step.
+        st.params
+            .validate()
+            .map_err(|e| super::instance::describe(&e))?;
+    }
+    st.validate_times()?;
+    if has_vault {
+        let v = Vault::read_body(&mut r, st.params.clone(), reference.clone())
+            .map_err(|e| super::instance::describe(&e))?;
+        // The vault runs on the experiment's clock (to within the end of its last internal step).
+        if (v.time() - st.time).abs() > st.params.solver_time_step || v.time().is_nan() {
+            return Err(format!("vault time {} s is not the FMU time {} s", v.time(), st.time));
+        }
+        st.vault = Some(v);
+    }
     r.finish("the payload")?;
     let needs_vault = matches!(
         machine,
         MachineState::StepComplete | MachineState::StepFailed | MachineState::Terminated
     );
-    if needs_vault && vault.is_none() {
+    if needs_vault && st.vault.is_none() {
         return Err(format!("state {} without a vault", machine.name()));
     }
-    Ok(ModelState {
-        machine,
-        params,
-        inputs,
-        start_time,
-        stop_time: has_stop.then_some(stop),
-        time,
-        last_successful_time,
-        terminate_requested,
-        vault,
-    })
+    Ok(st)
+}
+
+impl ModelState {
+    /// A copy without the vault (the vault is serialized separately).
+    fn clone_without_vault(&self) -> Self {
+        Self {
+            machine: self.machine,
+            params: self.params.clone(),
+            inputs: self.inputs,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            time: self.time,
+            last_successful_time: self.last_successful_time,
+            terminate_requested: self.terminate_requested,
+            vault: None,
+        }
+    }
+
+    /// The times as fmi2SetupExperiment and fmi2DoStep would leave them: finite, in order, and resolvable at
+    /// the solver time step.
+    fn validate_times(&self) -> Result<(), String> {
+        let i = &self.inputs;
+        for (name, v) in [
+            ("input.xRel", i.x_rel),
+            ("input.yRel", i.y_rel),
+            ("der(input.xRel)", i.dx_rel),
+            ("der(input.yRel)", i.dy_rel),
+            ("input time", i.t_set),
+            ("start time", self.start_time),
+            ("time", self.time),
+            ("last successful time", self.last_successful_time),
+        ] {
+            if !v.is_finite() {
+                return Err(format!("{name}: {v} is not finite"));
+            }
+        }
+        if let Some(stop) = self.stop_time {
+            if !(stop.is_finite() && stop >= self.start_time) {
+                return Err(format!(
+                    "stop time {stop} is not a finite time >= the start time {}",
+                    self.start_time
+                ));
+            }
+        }
+        if self.time < self.start_time || self.last_successful_time > self.time {
+            return Err(format!(
+                "times out of order: start {}, last successful {}, time {}",
+                self.start_time, self.last_successful_time, self.time
+            ));
+        }
+        super::instance::check_clock("startTime", self.start_time, &self.params)
+            .and_then(|()| super::instance::check_clock("time", self.time, &self.params))
+            .map_err(|m| m.to_string())
+    }
 }
 
 #[cfg(test)]
@@ -265,8 +339,8 @@ mod tests {
     fn sample() -> ModelState {
         let mut s = ModelState::fresh();
         s.machine = MachineState::StepComplete;
-        s.params.pole_youngs_modulus = 36.52e9;
-        s.params.motion_source = MotionSource::External;
+        s.params.pole_e = 36.52e9;
+        s.params.vaulter_motion_source = MotionSource::External;
         s.inputs.x_rel = 0.25;
         s.inputs.dy_rel = -1.5;
         s.inputs.release = true;

@@ -6,11 +6,11 @@
 //! Value references are grouped: parameters 1–99, calculated parameters 100–199, inputs 200–299, outputs 300–399,
 //! the pole shape 400–499. They are unique across all types and sorted in table order.
 
-use crate::vault::{Interpolation, MotionSource, Outputs, PoleVelocity, VaultError, VaultParams};
+use crate::vault::{
+    Interpolation, MotionSource, Outputs, ParamKind, ParamValue, PoleVelocity, Range, VaultError,
+    VaultParams,
+};
 
-/// The GUID of this FMU; fmi2Instantiate refuses any other. Change it whenever the variable table changes in a
-/// way that breaks value references.
-pub const GUID: &str = "{c62b7ea2-1bb6-49ca-b6ae-9ef85b18c43a}";
 
 /// The model identifier: the name of the shared library and the prefix-free function names.
 pub const MODEL_IDENTIFIER: &str = "PoleVault";
@@ -326,22 +326,26 @@ impl Inputs {
 /// How a variable is read and written.
 #[derive(Clone, Copy)]
 pub enum Binding {
-    /// A real field of [`VaultParams`] (`field` is its Rust name, as [`VaultError::InvalidParameter`] names it).
-    ParamReal {
+    /// A field of [`VaultParams`] (`field` is its Rust name), as an FMI value: a real, or an integer /
+    /// enumeration item as a real; `set` rejects values that have no meaning (a fraction for a count, a
+    /// value that is no item).
+    Param {
+        /// The Rust field.
         field: &'static str,
+        /// Reads the field.
         get: fn(&VaultParams) -> f64,
-        set: fn(&mut VaultParams, f64),
+        /// Writes the field.
+        set: fn(&mut VaultParams, f64) -> Result<(), String>,
     },
-    /// An integer or enumeration field of [`VaultParams`]; `set` rejects values that have no meaning.
-    ParamInt {
-        field: &'static str,
-        get: fn(&VaultParams) -> i32,
-        set: fn(&mut VaultParams, i32) -> Result<(), String>,
-    },
+    /// A calculated parameter.
     Calculated(fn(&Calculated) -> f64),
+    /// An input.
     Input(InputSlot),
+    /// A Real output.
     OutReal(fn(&Outputs) -> f64),
+    /// An Integer output.
     OutInt(fn(&Outputs) -> i32),
+    /// A Boolean output.
     OutBool(fn(&Outputs) -> bool),
 }
 
@@ -377,8 +381,8 @@ impl Variable {
         let p = VaultParams::default();
         let i = Inputs::default();
         match self.binding {
-            Binding::ParamReal { get, .. } => Some(Start::Real(get(&p))),
-            Binding::ParamInt { get, .. } => Some(Start::Integer(get(&p))),
+            Binding::Param { get, .. } if self.ty == VarType::Real => Some(Start::Real(get(&p))),
+            Binding::Param { get, .. } => Some(Start::Integer(get(&p) as i32)),
             Binding::Input(InputSlot::XRel) => Some(Start::Real(i.x_rel)),
             Binding::Input(InputSlot::YRel) => Some(Start::Real(i.y_rel)),
             Binding::Input(InputSlot::Release) => Some(Start::Boolean(i.release)),
@@ -392,7 +396,7 @@ impl Variable {
     /// The Rust field of [`VaultParams`] this parameter sets.
     pub fn param_field(&self) -> Option<&'static str> {
         match self.binding {
-            Binding::ParamReal { field, .. } | Binding::ParamInt { field, .. } => Some(field),
+            Binding::Param { field, .. } => Some(field),
             _ => None,
         }
     }
@@ -428,71 +432,21 @@ pub fn output_derivative(vr: u32, out: &Outputs) -> Option<f64> {
     }
 }
 
-fn set_n_elements(p: &mut VaultParams, v: i32) -> Result<(), String> {
-    if v < 0 {
-        return Err(format!("{v} is negative"));
+/// The FMI type of a parameter kind.
+const fn param_type(kind: ParamKind) -> VarType {
+    match kind {
+        ParamKind::Real => VarType::Real,
+        ParamKind::Integer => VarType::Integer,
+        ParamKind::Enumeration(name, _) => VarType::Enumeration(name),
     }
-    p.n_elements = v as usize;
-    Ok(())
 }
 
-macro_rules! param_real {
-    ($vr:expr, $name:expr, $field:ident, $unit:expr, $display:expr, $min:expr, $max:expr, $desc:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            ty: VarType::Real,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            unit: Some($unit),
-            display_unit: $display,
-            min: $min,
-            max: $max,
-            description: $desc,
-            binding: Binding::ParamReal {
-                field: stringify!($field),
-                get: |p| p.$field,
-                set: |p, v| p.$field = v,
-            },
-        }
-    };
-}
-
-/// "7 is not an item of MotionSource (1 = reference, 2 = external)", from [`ENUMERATIONS`].
-fn not_an_item(type_name: &str, v: i32) -> String {
-    let items: Vec<String> = ENUMERATIONS
-        .iter()
-        .filter(|(name, _, _)| *name == type_name)
-        .flat_map(|(_, _, items)| items.iter().map(|(n, value, _)| format!("{value} = {n}")))
-        .collect();
-    format!("{v} is not an item of {type_name} ({})", items.join(", "))
-}
-
-macro_rules! param_enum {
-    ($vr:expr, $name:expr, $ty:ident, $field:ident, $desc:expr) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            ty: VarType::Enumeration(stringify!($ty)),
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
-            unit: None,
-            display_unit: None,
-            min: None,
-            max: None,
-            description: $desc,
-            binding: Binding::ParamInt {
-                field: stringify!($field),
-                get: |p| p.$field as i32,
-                set: |p, v| {
-                    p.$field = $ty::from_i32(v).ok_or_else(|| not_an_item(stringify!($ty), v))?;
-                    Ok(())
-                },
-            },
-        }
-    };
+/// The FMI min / max of a parameter: the bounds of its range (none for enumerations).
+const fn param_bound(kind: ParamKind, bound: Option<f64>) -> Option<f64> {
+    match kind {
+        ParamKind::Enumeration(..) => None,
+        _ => bound,
+    }
 }
 
 macro_rules! calculated {
@@ -592,48 +546,41 @@ macro_rules! shape {
 
 const DEG: Option<&str> = Some("deg");
 
+
+/// Generates [`VARIABLES`]: the parameters from the one list of [`crate::vault::VaultParams`] (called back by
+/// `for_each_parameter!`), then the calculated parameters, inputs and outputs.
+macro_rules! variable_table {
+    ($(
+        $(#[$meta:meta])*
+        $field:ident : $ty:ty = $default:expr => {
+            vr: $vr:literal, name: $name:literal, unit: $unit:expr, display: $display:expr,
+            range: $range:expr, description: $desc:literal
+        };
+    )*) => {
 /// The variables, sorted by value reference.
 pub static VARIABLES: &[Variable] = &[
-    // ---- parameters: pole ----
-    param_real!(1, "pole.length", pole_length, "m", None, None, None, "Pole length L"),
-    param_real!(2, "pole.radius", pole_radius, "m", Some("mm"), None, None, "Outer radius R of the pole tube"),
-    param_real!(3, "pole.thickness", pole_thickness, "m", Some("mm"), None, None, "Wall thickness t of the pole tube"),
-    param_real!(4, "pole.density", pole_density, "kg/m3", None, None, None, "Density of the pole material"),
-    param_real!(5, "pole.poisson", pole_poisson, "1", None, None, None, "Poisson's ratio of the pole material"),
-    param_real!(6, "pole.E", pole_youngs_modulus, "Pa", Some("GPa"), None, None, "Young's modulus E of the pole material"),
-    Variable {
-        name: "pole.nElements",
-        vr: 7,
-        ty: VarType::Integer,
+    // ---- parameters, from the one list ----
+    $( Variable {
+        name: $name,
+        vr: $vr,
+        ty: param_type(<$ty as ParamValue>::KIND),
         causality: Causality::Parameter,
         variability: Variability::Fixed,
         initial: Some(Initial::Exact),
-        unit: None,
-        display_unit: None,
-        min: Some(2.0),
-        max: Some(1000.0),
-        description: "Number of beam elements along the pole",
-        binding: Binding::ParamInt {
-            field: "n_elements",
-            get: |p| i32::try_from(p.n_elements).unwrap_or(i32::MAX),
-            set: set_n_elements,
+        unit: $unit,
+        display_unit: $display,
+        min: param_bound(<$ty as ParamValue>::KIND, $range.lower()),
+        max: param_bound(<$ty as ParamValue>::KIND, $range.upper()),
+        description: $desc,
+        binding: Binding::Param {
+            field: stringify!($field),
+            get: |p| ParamValue::to_f64(p.$field),
+            set: |p, v| {
+                p.$field = ParamValue::from_f64(v)?;
+                Ok(())
+            },
         },
-    },
-    param_real!(8, "pole.initialAngle", pole_angle, "rad", DEG, None, None, "Chord angle of the pole above the horizontal at take-off (start of the simulation)"),
-    param_enum!(9, "pole.initialVelocity", PoleVelocity, pole_velocity, "Initial pole velocity: pre-simulated profile or pole at rest"),
-    // ---- parameters: vaulter and control ----
-    param_real!(10, "vaulter.mass", vaulter_mass, "kg", None, None, None, "Point mass of the vaulter"),
-    param_real!(11, "vaulter.takeoffSpeed", takeoff_speed, "m/s", None, Some(0.0), None, "Take-off speed v0 of the vaulter's mass"),
-    param_real!(12, "vaulter.takeoffAngle", takeoff_angle, "rad", DEG, None, None, "Take-off angle of the mass velocity above the horizontal"),
-    param_enum!(13, "vaulter.motionSource", MotionSource, motion_source, "Source of the vaulter's relative motion: the built-in reference vault or the inputs"),
-    param_real!(14, "control.switchAngle", switch_angle, "rad", DEG, None, None, "Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)"),
-    param_real!(15, "control.releaseHeight", release_hrel, "1", None, None, None, "Relative height h_m,rel = h_m / L at which the vaulter releases the pole"),
-    param_real!(16, "gravity", gravity, "m/s2", None, Some(0.0), None, "Gravitational acceleration"),
-    // ---- parameters: solver ----
-    param_real!(17, "solver.timeStep", time_step, "s", None, None, None, "Internal solver time step (upper bound; the solver may cut it)"),
-    param_real!(18, "solver.rhoInf", rho_inf, "1", None, Some(0.0), Some(1.0), "Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)"),
-    param_real!(19, "solver.tolerance", tolerance, "1", None, None, None, "Relative Newton tolerance on the scaled residual and increment"),
-    param_enum!(20, "control.interpolation", Interpolation, interpolation, "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic"),
+    }, )*
     // ---- calculated parameters ----
     calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole cross-section"),
     calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)"),
@@ -744,6 +691,10 @@ pub static VARIABLES: &[Variable] = &[
     shape!(420, "y", shape_y, 9, "10"),
     shape!(420, "y", shape_y, 10, "11"),
 ];
+    };
+}
+
+crate::vault::for_each_parameter!(variable_table);
 
 #[cfg(test)]
 mod tests {
@@ -805,7 +756,7 @@ mod tests {
             }
             let type_ok = matches!(
                 (v.ty, v.binding),
-                (VarType::Real, Binding::ParamReal { .. })
+                (_, Binding::Param { .. })
                     | (VarType::Real, Binding::Calculated(_))
                     | (VarType::Real, Binding::OutReal(_))
                     | (
@@ -815,71 +766,46 @@ mod tests {
                     | (VarType::Boolean, Binding::Input(InputSlot::Release))
                     | (VarType::Boolean, Binding::OutBool(_))
                     | (VarType::Integer, Binding::OutInt(_))
-                    | (
-                        VarType::Integer | VarType::Enumeration(_),
-                        Binding::ParamInt { .. }
-                    )
             );
             assert!(type_ok, "{}: type and binding disagree", v.name);
         }
     }
 
     #[test]
-    fn every_params_field_is_a_variable() {
-        let fields = [
-            "pole_length",
-            "pole_radius",
-            "pole_thickness",
-            "pole_density",
-            "pole_poisson",
-            "pole_youngs_modulus",
-            "n_elements",
-            "vaulter_mass",
-            "takeoff_speed",
-            "takeoff_angle",
-            "pole_angle",
-            "motion_source",
-            "switch_angle",
-            "release_hrel",
-            "gravity",
-            "pole_velocity",
-            "time_step",
-            "rho_inf",
-            "tolerance",
-            "interpolation",
-        ];
+    fn every_parameter_is_a_variable_with_its_declaration() {
+        use crate::vault::{field_name_of, PARAMETERS};
         let mapped: Vec<_> = VARIABLES.iter().filter_map(|v| v.param_field()).collect();
-        assert_eq!(mapped.len(), fields.len());
-        for f in fields {
-            assert!(by_param_field(f).is_some(), "{f}");
+        assert_eq!(mapped.len(), PARAMETERS.len());
+        for info in PARAMETERS {
+            let v = by_name(info.name).unwrap();
+            assert_eq!(v.vr, info.vr, "{}", info.name);
+            assert_eq!(v.param_field(), Some(info.field));
+            assert_eq!(info.field, field_name_of(v.name));
+            assert_eq!((v.unit, v.display_unit, v.description), (info.unit, info.display_unit, info.description));
+            if !matches!(info.kind, ParamKind::Enumeration(..)) {
+                assert_eq!((v.min, v.max), (info.range.lower(), info.range.upper()), "{}", info.name);
+            }
         }
         // A setter writes exactly its own field, and getter and setter agree.
         for v in VARIABLES {
             let mut p = VaultParams::default();
-            match v.binding {
-                Binding::ParamReal { get, set, .. } => {
-                    set(&mut p, 0.123);
-                    assert_eq!(get(&p), 0.123);
-                }
-                Binding::ParamInt { get, set, .. } => {
-                    // An Integer, or the enumeration item that is not the default.
-                    let x = if v.ty == VarType::Integer {
-                        17
-                    } else {
-                        3 - get(&p)
-                    };
-                    set(&mut p, x).unwrap();
-                    assert_eq!(get(&p), x);
-                }
-                _ => continue,
-            }
+            let Binding::Param { get, set, .. } = v.binding else {
+                continue;
+            };
+            // A Real, an Integer, or the enumeration item that is not the default.
+            let x = match v.ty {
+                VarType::Real => 0.123,
+                VarType::Integer => 17.0,
+                _ => 3.0 - get(&p),
+            };
+            set(&mut p, x).unwrap();
+            assert_eq!(get(&p), x);
             let changed = VARIABLES
                 .iter()
                 .filter(|w| match w.binding {
-                    Binding::ParamReal { get, .. } => {
+                    Binding::Param { get, .. } => {
                         get(&p).to_bits() != get(&VaultParams::default()).to_bits()
                     }
-                    Binding::ParamInt { get, .. } => get(&p) != get(&VaultParams::default()),
                     _ => false,
                 })
                 .count();
@@ -903,14 +829,18 @@ mod tests {
     #[test]
     fn enumerations_match_rust_enums() {
         for (name, _, items) in ENUMERATIONS {
-            for (_, value, _) in *items {
-                match *name {
-                    "MotionSource" => assert!(MotionSource::from_i32(*value).is_some()),
-                    "PoleVelocity" => assert!(PoleVelocity::from_i32(*value).is_some()),
-                    "Interpolation" => assert!(Interpolation::from_i32(*value).is_some()),
-                    _ => panic!("unknown enumeration {name}"),
-                }
-            }
+            let kind = match *name {
+                "MotionSource" => MotionSource::KIND,
+                "PoleVelocity" => PoleVelocity::KIND,
+                "Interpolation" => Interpolation::KIND,
+                _ => panic!("unknown enumeration {name}"),
+            };
+            let ParamKind::Enumeration(rust_name, rust_items) = kind else {
+                panic!("{name}")
+            };
+            assert_eq!(rust_name, *name);
+            let ours: Vec<_> = items.iter().map(|(n, v, _)| (*n, *v)).collect();
+            assert_eq!(ours, rust_items.to_vec(), "{name}");
         }
         assert!(MotionSource::from_i32(3).is_none());
         assert!(PoleVelocity::from_i32(0).is_none());
@@ -919,16 +849,16 @@ mod tests {
     #[test]
     fn enumeration_errors_list_the_items() {
         assert_eq!(
-            not_an_item("MotionSource", 7),
+            MotionSource::from_f64(7.0).unwrap_err(),
             "7 is not an item of MotionSource (1 = reference, 2 = external)"
         );
         let v = by_name("control.interpolation").unwrap();
-        let Binding::ParamInt { set, .. } = v.binding else {
+        let Binding::Param { set, .. } = v.binding else {
             panic!("an enumeration parameter")
         };
         let mut p = VaultParams::default();
         assert_eq!(
-            set(&mut p, 0).unwrap_err(),
+            set(&mut p, 0.0).unwrap_err(),
             "0 is not an item of Interpolation (1 = linear, 2 = monotoneCubic)"
         );
         assert_eq!(p, VaultParams::default());

@@ -1,6 +1,32 @@
-//! The parameter set of one vault: pole, vaulter, control, initial conditions and solver settings.
-//! Defaults are the paper's (Drücker et al. 2018, Tables 2 and 3, Eq. 4, section 2.4).
+//! The parameter set of one vault: pole, vaulter, control, initial conditions and solver settings, declared
+//! ONCE in [`for_each_parameter!`]. Defaults are the paper's (Drücker et al. 2018, Tables 2 and 3, Eq. 4,
+//! section 2.4).
+//!
+//! # One declaration per parameter
+//! Each entry of [`for_each_parameter!`] gives the Rust field and its type, the default, the public (FMI)
+//! name, the value reference, the unit, the valid range and the description. From that one list are
+//! generated: the [`VaultParams`] struct and its documentation, `Default`, [`VaultParams::validate`] (errors
+//! name the parameter by its public name), the binary serialisation both ways, the text keys of
+//! [`VaultParams::set_by_name`] (the example's command line), [`PARAMETERS`] (the list that documentation
+//! tools read), and — by the same macro, called back from [`crate::fmi`] — the FMU's parameter variables.
+//! Adding a parameter is one edit: one more entry.
+//!
+//! Forgetting a place is impossible by construction, not by a test: every generated place expands the same
+//! `$( … )*` repetition over the same entries, so a field exists in the struct exactly when it is written,
+//! read, validated, defaulted and published. The reader builds the struct with a literal that names every
+//! field and no `..Default::default()` fill, and the writer destructures `let VaultParams { a, b, … } = self`
+//! without `..`: a field added to the struct by hand outside the list is a compile error in both.
+//!
+//! # Naming rule
+//! The public name is dotted and hierarchical, each part lowerCamelCase (`pole.nElements`, `solver.timeStep`,
+//! `pole.E`). The Rust field is its snake case, mechanically: every `.` becomes `_`, every upper-case letter
+//! becomes `_` + its lower case (no `_` at the start of a part, none doubled). So `pole.nElements` →
+//! `pole_n_elements`, `pole.E` → `pole_e`, `solver.rhoInf` → `solver_rho_inf`. [`field_name_of`] implements
+//! the rule and a test checks it for every parameter.
 
+use std::fmt;
+
+use super::serial::{Reader, Writer};
 use super::{Interpolation, VaultError};
 
 /// Where the vaulter's relative motion (position of the mass in the tip frame x2–y2) comes from.
@@ -12,16 +38,6 @@ pub enum MotionSource {
     External = 2,
 }
 
-impl MotionSource {
-    pub fn from_i32(v: i32) -> Option<Self> {
-        match v {
-            1 => Some(Self::Reference),
-            2 => Some(Self::External),
-            _ => None,
-        }
-    }
-}
-
 /// How the pole starts moving (paper section 2.4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PoleVelocity {
@@ -31,194 +47,491 @@ pub enum PoleVelocity {
     AtRest = 2,
 }
 
-impl PoleVelocity {
-    pub fn from_i32(v: i32) -> Option<Self> {
-        match v {
-            1 => Some(Self::Presimulated),
-            2 => Some(Self::AtRest),
-            _ => None,
-        }
-    }
+/// What kind of value a parameter holds (its FMI type).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamKind {
+    /// A real number.
+    Real,
+    /// A count (an FMI Integer).
+    Integer,
+    /// An item of an enumeration: the type's name and its items (name, value).
+    Enumeration(&'static str, &'static [(&'static str, i32)]),
 }
 
-/// All inputs of one vault simulation. Angles in radians, SI units throughout.
-#[derive(Clone, Debug, PartialEq)]
-pub struct VaultParams {
-    /// Pole length L (Table 2: 4.2 m).
-    pub pole_length: f64,
-    /// Outer radius R (Table 2: 21 mm).
-    pub pole_radius: f64,
-    /// Wall thickness t (Table 2: 2.5 mm).
-    pub pole_thickness: f64,
-    /// Density ρ (Table 2: 1887.5 kg/m³).
-    pub pole_density: f64,
-    /// Poisson's ratio ν (Table 2: 0.285).
-    pub pole_poisson: f64,
-    /// Young's modulus E (Table 2: 37.5 GPa).
-    pub pole_youngs_modulus: f64,
-    /// Number of beam elements along the pole.
-    pub n_elements: usize,
-    /// Point mass of the vaulter (section 2.1: 80 kg).
-    pub vaulter_mass: f64,
-    /// Take-off speed v0 (Table 3: 8 m/s).
-    pub takeoff_speed: f64,
-    /// Take-off angle α above the horizontal (Table 3: 18°).
-    pub takeoff_angle: f64,
-    /// Initial chord angle of the pole above the horizontal at the start of the simulation.
-    pub pole_angle: f64,
-    /// Source of the relative motion.
-    pub motion_source: MotionSource,
-    /// Pole angle φ at which the control switches from f(φ) to f(h_m,rel) (Eq. 4: 60°).
-    pub switch_angle: f64,
-    /// h_m,rel = h_m / L at which the connector fails and the vaulter releases the pole (section 2.3: "when the
-    /// pole was completely recovered").
-    pub release_hrel: f64,
-    /// How the reference COM tables f(φ), f(h_m,rel) are interpolated between keyframes. The paper
-    /// interpolates linearly; the default monotone cubic removes the jumps of the prescribed relative velocity
-    /// at the keyframes (with linear tables they cost ~20 J of the energy balance to numerical damping).
-    pub interpolation: Interpolation,
-    /// Gravitational acceleration (section 2.4: 9.81 m/s²).
-    pub gravity: f64,
-    /// Initial pole velocity option.
-    pub pole_velocity: PoleVelocity,
-    /// Internal solver time step.
-    pub time_step: f64,
-    /// Spectral radius at infinite frequency ρ∞ of the generalized-α integrator (1 = no numerical damping).
-    pub rho_inf: f64,
-    /// Relative Newton tolerance on the scaled residual and increment.
-    pub tolerance: f64,
+/// The valid range of a real or integer parameter; the value must also be finite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// Lower bound (−∞: none).
+    pub min: f64,
+    /// Upper bound (+∞: none).
+    pub max: f64,
+    /// Whether `min` itself is excluded.
+    pub min_open: bool,
+    /// Whether `max` itself is excluded.
+    pub max_open: bool,
 }
 
-impl Default for VaultParams {
-    fn default() -> Self {
+impl Range {
+    /// Any finite value (enumerations: any item).
+    pub const ANY: Range = Range::new(f64::NEG_INFINITY, f64::INFINITY, false, false);
+    /// Finite and > 0.
+    pub const POSITIVE: Range = Range::new(0.0, f64::INFINITY, true, false);
+    /// Finite and ≥ 0.
+    pub const NON_NEGATIVE: Range = Range::new(0.0, f64::INFINITY, false, false);
+
+    /// A range with the given bounds.
+    pub const fn new(min: f64, max: f64, min_open: bool, max_open: bool) -> Self {
         Self {
-            pole_length: 4.2,
-            pole_radius: 0.021,
-            pole_thickness: 0.0025,
-            pole_density: 1887.5,
-            pole_poisson: 0.285,
-            pole_youngs_modulus: 37.5e9,
-            n_elements: 40,
-            vaulter_mass: 80.0,
-            takeoff_speed: 8.0,
-            takeoff_angle: 18f64.to_radians(),
-            // With the reference take-off posture (COM at (−1.041, 0.310) m in x2–y2) a straight pole at 30°
-            // puts the top hand at 2.10 m and the COM at 1.31 m, inside the 1.2–1.4 m measured at take-off.
-            pole_angle: 30f64.to_radians(),
-            motion_source: MotionSource::Reference,
-            switch_angle: 60f64.to_radians(),
-            // The largest value that every pole of the paper's sweep (E = 30–45 GPa) reaches promptly with the
-            // reference vault (at 1.2 the 45 GPa pole releases only after 1.6 s, at 1.25 no pole does); the
-            // Table 2 pole then releases with its chord 8 % short.
-            release_hrel: 1.1,
-            interpolation: Interpolation::MonotoneCubic,
-            gravity: 9.81,
-            pole_velocity: PoleVelocity::Presimulated,
-            time_step: 1e-3,
-            // ABAQUS' implicit default (HHT α = −0.05) corresponds to ρ∞ = (1 + α)/(1 − α) ≈ 0.905. With it the
-            // pole's connector-driven vibration is damped so little that h_max moves by ±1.5 cm with the step
-            // size; ρ∞ = 0.8 gives h_max converged in the step to a few mm and still closes the energy balance
-            // within 0.1 % of the take-off energy (README, "Numerics").
-            rho_inf: 0.8,
-            tolerance: 1e-8,
+            min,
+            max,
+            min_open,
+            max_open,
         }
+    }
+    /// (min, max).
+    pub const fn open(min: f64, max: f64) -> Self {
+        Self::new(min, max, true, true)
+    }
+    /// [min, max].
+    pub const fn closed(min: f64, max: f64) -> Self {
+        Self::new(min, max, false, false)
+    }
+    /// The lower bound, if there is one (the FMI `min` attribute).
+    pub const fn lower(&self) -> Option<f64> {
+        if self.min.is_finite() {
+            Some(self.min)
+        } else {
+            None
+        }
+    }
+    /// The upper bound, if there is one (the FMI `max` attribute).
+    pub const fn upper(&self) -> Option<f64> {
+        if self.max.is_finite() {
+            Some(self.max)
+        } else {
+            None
+        }
+    }
+    /// Whether `v` lies in the range.
+    pub fn contains(&self, v: f64) -> bool {
+        v.is_finite()
+            && if self.min_open { v > self.min } else { v >= self.min }
+            && if self.max_open { v < self.max } else { v <= self.max }
+    }
+    /// Ok, or "must be finite and > 0, got -1" / "must lie in [0, 1], got 1.5".
+    pub fn check(&self, v: f64) -> Result<(), String> {
+        if self.contains(v) {
+            return Ok(());
+        }
+        Err(match (self.lower(), self.upper()) {
+            (None, None) => format!("must be finite, got {v}"),
+            (Some(lo), None) => {
+                let op = if self.min_open { ">" } else { ">=" };
+                format!("must be finite and {op} {lo}, got {v}")
+            }
+            (None, Some(hi)) => {
+                let op = if self.max_open { "<" } else { "<=" };
+                format!("must be finite and {op} {hi}, got {v}")
+            }
+            (Some(lo), Some(hi)) => format!(
+                "must lie in {}{lo}, {hi}{}, got {v}",
+                if self.min_open { '(' } else { '[' },
+                if self.max_open { ')' } else { ']' }
+            ),
+        })
     }
 }
 
-impl VaultParams {
-    /// Checks every parameter; the error names the first one that is out of range.
-    pub fn validate(&self) -> Result<(), VaultError> {
-        fn pos(name: &'static str, v: f64) -> Result<(), VaultError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(VaultError::InvalidParameter {
-                    name,
-                    msg: format!("must be finite and > 0, got {v}"),
-                })
+/// A type a parameter can have: how it is checked, serialised, parsed and exchanged as an FMI value.
+pub trait ParamValue: Copy + PartialEq + fmt::Debug + Sized {
+    /// The FMI type.
+    const KIND: ParamKind;
+    /// The FMI value (a real, or an integer / enumeration item as a real).
+    fn to_f64(self) -> f64;
+    /// From an FMI value (integers and items are checked, not truncated).
+    fn from_f64(v: f64) -> Result<Self, String>;
+    /// From text: a number, or an enumeration item by name or value.
+    fn parse(s: &str) -> Result<Self, String>;
+    /// Ok when the value lies in `range`, or why not.
+    fn check(self, range: &Range) -> Result<(), String>;
+    /// Appends the value to a serialised state.
+    fn write(self, w: &mut Writer);
+    /// Reads a value written by [`write`](Self::write); `name` names it in errors.
+    fn read(r: &mut Reader, name: &str) -> Result<Self, String>;
+}
+
+impl ParamValue for f64 {
+    const KIND: ParamKind = ParamKind::Real;
+    fn to_f64(self) -> f64 {
+        self
+    }
+    fn from_f64(v: f64) -> Result<Self, String> {
+        Ok(v)
+    }
+    fn parse(s: &str) -> Result<Self, String> {
+        s.trim()
+            .parse()
+            .map_err(|_| format!("{s:?} is not a number"))
+    }
+    fn check(self, range: &Range) -> Result<(), String> {
+        range.check(self)
+    }
+    fn write(self, w: &mut Writer) {
+        w.f64(self);
+    }
+    fn read(r: &mut Reader, name: &str) -> Result<Self, String> {
+        r.f64(name)
+    }
+}
+
+impl ParamValue for usize {
+    const KIND: ParamKind = ParamKind::Integer;
+    fn to_f64(self) -> f64 {
+        // The FMI Integer is 32 bits; the valid range is far inside it.
+        i32::try_from(self).unwrap_or(i32::MAX).into()
+    }
+    fn from_f64(v: f64) -> Result<Self, String> {
+        if v < 0.0 {
+            return Err(format!("{v} is negative"));
+        }
+        if v.fract() != 0.0 || v > u32::MAX as f64 {
+            return Err(format!("{v} is not a count"));
+        }
+        Ok(v as usize)
+    }
+    fn parse(s: &str) -> Result<Self, String> {
+        s.trim()
+            .parse()
+            .map_err(|_| format!("{s:?} is not a non-negative integer"))
+    }
+    fn check(self, range: &Range) -> Result<(), String> {
+        range.check(self as f64)
+    }
+    fn write(self, w: &mut Writer) {
+        w.u64(self as u64);
+    }
+    fn read(r: &mut Reader, name: &str) -> Result<Self, String> {
+        r.len(name)
+    }
+}
+
+/// Implements [`ParamValue`] for a fieldless enum whose discriminants are its FMI values.
+macro_rules! enum_param {
+    ($ty:ident, $type_name:literal, [$($item:literal => $variant:ident),+ $(,)?]) => {
+        impl $ty {
+            /// The item with FMI value `v`.
+            pub fn from_i32(v: i32) -> Option<Self> {
+                $( if v == $ty::$variant as i32 { return Some($ty::$variant); } )+
+                None
+            }
+            /// The item's name (lowerCamelCase, as in the FMU's enumeration type).
+            pub fn item_name(self) -> &'static str {
+                match self { $( $ty::$variant => $item, )+ }
             }
         }
-        pos("pole_length", self.pole_length)?;
-        pos("pole_radius", self.pole_radius)?;
-        pos("pole_thickness", self.pole_thickness)?;
+        impl ParamValue for $ty {
+            const KIND: ParamKind =
+                ParamKind::Enumeration($type_name, &[$(($item, $ty::$variant as i32)),+]);
+            fn to_f64(self) -> f64 {
+                f64::from(self as i32)
+            }
+            fn from_f64(v: f64) -> Result<Self, String> {
+                let i = v as i32;
+                if f64::from(i) == v {
+                    if let Some(x) = Self::from_i32(i) {
+                        return Ok(x);
+                    }
+                }
+                Err(not_an_item(Self::KIND, v))
+            }
+            fn parse(s: &str) -> Result<Self, String> {
+                $( if s == $item { return Ok($ty::$variant); } )+
+                match s.trim().parse::<f64>() {
+                    Ok(v) => Self::from_f64(v),
+                    Err(_) => Err(not_an_item(Self::KIND, s)),
+                }
+            }
+            fn check(self, _: &Range) -> Result<(), String> {
+                Ok(())
+            }
+            fn write(self, w: &mut Writer) {
+                w.i32(self as i32);
+            }
+            fn read(r: &mut Reader, name: &str) -> Result<Self, String> {
+                let v = r.i32(name)?;
+                Self::from_i32(v).ok_or_else(|| format!("{name}: {}", not_an_item(Self::KIND, v)))
+            }
+        }
+    };
+}
+
+/// "7 is not an item of MotionSource (1 = reference, 2 = external)".
+fn not_an_item(kind: ParamKind, v: impl fmt::Display) -> String {
+    let ParamKind::Enumeration(type_name, items) = kind else {
+        return format!("{v} is not an item");
+    };
+    let list: Vec<String> = items.iter().map(|(n, i)| format!("{i} = {n}")).collect();
+    format!("{v} is not an item of {type_name} ({})", list.join(", "))
+}
+
+enum_param!(MotionSource, "MotionSource", ["reference" => Reference, "external" => External]);
+enum_param!(PoleVelocity, "PoleVelocity", ["presimulated" => Presimulated, "atRest" => AtRest]);
+enum_param!(Interpolation, "Interpolation", ["linear" => Linear, "monotoneCubic" => MonotoneCubic]);
+
+
+/// THE list of parameters. Calls `$callback! { entries }` with one entry per parameter:
+///
+/// ```text
+/// /// docs of the Rust field
+/// field: Type = default => { vr: 1, name: "fmi.name", unit: Some("m"), display: None,
+///                            range: Range::POSITIVE, description: "FMI description" };
+/// ```
+///
+/// in value-reference order. [`VaultParams`] and the FMU's parameter variables are generated from it.
+macro_rules! for_each_parameter {
+    ($callback:ident) => {
+        $callback! {
+            /// Pole length L (Table 2: 4.2 m).
+            pole_length: f64 = 4.2 => { vr: 1, name: "pole.length", unit: Some("m"), display: None,
+                range: Range::POSITIVE, description: "Pole length L" };
+            /// Outer radius R (Table 2: 21 mm).
+            pole_radius: f64 = 0.021 => { vr: 2, name: "pole.radius", unit: Some("m"), display: Some("mm"),
+                range: Range::POSITIVE, description: "Outer radius R of the pole tube" };
+            /// Wall thickness t (Table 2: 2.5 mm); at most the outer radius.
+            pole_thickness: f64 = 0.0025 => { vr: 3, name: "pole.thickness", unit: Some("m"), display: Some("mm"),
+                range: Range::POSITIVE, description: "Wall thickness t of the pole tube" };
+            /// Density ρ (Table 2: 1887.5 kg/m³).
+            pole_density: f64 = 1887.5 => { vr: 4, name: "pole.density", unit: Some("kg/m3"), display: None,
+                range: Range::POSITIVE, description: "Density of the pole material" };
+            /// Poisson's ratio ν (Table 2: 0.285).
+            pole_poisson: f64 = 0.285 => { vr: 5, name: "pole.poisson", unit: Some("1"), display: None,
+                range: Range::open(-1.0, 0.5), description: "Poisson's ratio of the pole material" };
+            /// Young's modulus E (Table 2: 37.5 GPa).
+            pole_e: f64 = 37.5e9 => { vr: 6, name: "pole.E", unit: Some("Pa"), display: Some("GPa"),
+                range: Range::POSITIVE, description: "Young's modulus E of the pole material" };
+            /// Number of beam elements along the pole.
+            pole_n_elements: usize = 40 => { vr: 7, name: "pole.nElements", unit: None, display: None,
+                range: Range::closed(2.0, 1000.0), description: "Number of beam elements along the pole" };
+            /// Initial chord angle of the pole above the horizontal at the start of the simulation. With the
+            /// reference take-off posture (COM at (−1.041, 0.310) m in x2–y2) a straight pole at 30° puts the
+            /// top hand at 2.10 m and the COM at 1.31 m, inside the 1.2–1.4 m measured at take-off.
+            pole_initial_angle: f64 = 30f64.to_radians() => { vr: 8, name: "pole.initialAngle", unit: Some("rad"),
+                display: Some("deg"), range: Range::open(0.0, ::std::f64::consts::FRAC_PI_2),
+                description: "Chord angle of the pole above the horizontal at take-off (start of the simulation)" };
+            /// Initial pole velocity option (section 2.4).
+            pole_initial_velocity: PoleVelocity = PoleVelocity::Presimulated => { vr: 9, name: "pole.initialVelocity",
+                unit: None, display: None, range: Range::ANY,
+                description: "Initial pole velocity: pre-simulated profile or pole at rest" };
+            /// Point mass of the vaulter (section 2.1: 80 kg).
+            vaulter_mass: f64 = 80.0 => { vr: 10, name: "vaulter.mass", unit: Some("kg"), display: None,
+                range: Range::POSITIVE, description: "Point mass of the vaulter" };
+            /// Take-off speed v0 (Table 3: 8 m/s).
+            vaulter_takeoff_speed: f64 = 8.0 => { vr: 11, name: "vaulter.takeoffSpeed", unit: Some("m/s"), display: None,
+                range: Range::NON_NEGATIVE, description: "Take-off speed v0 of the vaulter's mass" };
+            /// Take-off angle α above the horizontal (Table 3: 18°).
+            vaulter_takeoff_angle: f64 = 18f64.to_radians() => { vr: 12, name: "vaulter.takeoffAngle", unit: Some("rad"),
+                display: Some("deg"), range: Range::open(-::std::f64::consts::FRAC_PI_2, ::std::f64::consts::FRAC_PI_2),
+                description: "Take-off angle of the mass velocity above the horizontal" };
+            /// Source of the relative motion.
+            vaulter_motion_source: MotionSource = MotionSource::Reference => { vr: 13, name: "vaulter.motionSource",
+                unit: None, display: None, range: Range::ANY,
+                description: "Source of the vaulter's relative motion: the built-in reference vault or the inputs" };
+            /// Pole angle φ at which the control switches from f(φ) to f(h_m,rel) (Eq. 4: 60°).
+            control_switch_angle: f64 = 60f64.to_radians() => { vr: 14, name: "control.switchAngle", unit: Some("rad"),
+                display: Some("deg"), range: Range::open(0.0, ::std::f64::consts::FRAC_PI_2),
+                description: "Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)" };
+            /// h_m,rel = h_m / L at which the connector fails and the vaulter releases the pole (section 2.3:
+            /// "when the pole was completely recovered"). 1.1 is the largest value that every pole of the
+            /// paper's sweep (E = 30–45 GPa) reaches promptly with the reference vault (at 1.2 the 45 GPa pole
+            /// releases only after 1.6 s, at 1.25 no pole does); the Table 2 pole then releases with its chord
+            /// 8 % short.
+            control_release_height: f64 = 1.1 => { vr: 15, name: "control.releaseHeight", unit: Some("1"), display: None,
+                range: Range::POSITIVE,
+                description: "Relative height h_m,rel = h_m / L at which the vaulter releases the pole" };
+            /// Gravitational acceleration (section 2.4: 9.81 m/s²).
+            gravity: f64 = 9.81 => { vr: 16, name: "gravity", unit: Some("m/s2"), display: None,
+                range: Range::NON_NEGATIVE, description: "Gravitational acceleration" };
+            /// Internal solver time step (upper bound). Between 1 µs (a communication step of 10 ms is then
+            /// 10,000 internal steps) and 10 s (beyond, Newton fails anyway: the step is discarded).
+            solver_time_step: f64 = 1e-3 => { vr: 17, name: "solver.timeStep", unit: Some("s"), display: None,
+                range: Range::closed(1e-6, 10.0),
+                description: "Internal solver time step (upper bound; the solver may cut it)" };
+            /// Spectral radius at infinite frequency ρ∞ of the generalized-α integrator (1 = no numerical
+            /// damping). ABAQUS' implicit default (HHT α = −0.05) corresponds to ρ∞ = (1 + α)/(1 − α) ≈ 0.905;
+            /// with it the pole's connector-driven vibration is damped so little that h_max moves by ±1.5 cm
+            /// with the step size. ρ∞ = 0.8 gives h_max converged in the step to a few mm and still closes the
+            /// energy balance within 0.1 % of the take-off energy (README, "Numerics").
+            solver_rho_inf: f64 = 0.8 => { vr: 18, name: "solver.rhoInf", unit: Some("1"), display: None,
+                range: Range::closed(0.0, 1.0),
+                description: "Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)" };
+            /// Relative Newton tolerance on the scaled residual and increment.
+            solver_tolerance: f64 = 1e-8 => { vr: 19, name: "solver.tolerance", unit: Some("1"), display: None,
+                range: Range::open(0.0, 1.0),
+                description: "Relative Newton tolerance on the scaled residual and increment" };
+            /// How the reference COM tables f(φ), f(h_m,rel) are interpolated between keyframes. The paper
+            /// interpolates linearly; the default monotone cubic removes the jumps of the prescribed relative
+            /// velocity at the keyframes (with linear tables they cost ~20 J of the energy balance to
+            /// numerical damping).
+            control_interpolation: Interpolation = Interpolation::MonotoneCubic => { vr: 20,
+                name: "control.interpolation", unit: None, display: None, range: Range::ANY,
+                description: "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" };
+        }
+    };
+}
+pub(crate) use for_each_parameter;
+
+/// What documentation and tools need to know of one parameter (see [`PARAMETERS`]).
+#[derive(Clone, Copy, Debug)]
+pub struct ParamInfo {
+    /// Public (FMI) name.
+    pub name: &'static str,
+    /// Rust field of [`VaultParams`] (the snake case of `name`).
+    pub field: &'static str,
+    /// The FMU's value reference.
+    pub vr: u32,
+    /// Type.
+    pub kind: ParamKind,
+    /// Unit (SI), if any.
+    pub unit: Option<&'static str>,
+    /// Display unit, if any.
+    pub display_unit: Option<&'static str>,
+    /// Valid range (reals and integers).
+    pub range: Range,
+    /// One-line description.
+    pub description: &'static str,
+    /// The value as an FMI value (real, or integer / item as a real).
+    pub get: fn(&VaultParams) -> f64,
+    /// Sets the value from an FMI value (integers and items checked).
+    pub set: fn(&mut VaultParams, f64) -> Result<(), String>,
+}
+
+macro_rules! define_params {
+    ($(
+        $(#[$meta:meta])*
+        $field:ident : $ty:ty = $default:expr => {
+            vr: $vr:literal, name: $name:literal, unit: $unit:expr, display: $display:expr,
+            range: $range:expr, description: $desc:literal
+        };
+    )*) => {
+        /// All inputs of one vault simulation. Angles in radians, SI units throughout. Each field is the
+        /// snake case of its public (FMI) name (see the module's naming rule).
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct VaultParams {
+            $( $(#[$meta])* #[doc = concat!("\n\nFMI: `", $name, "` (value reference ", $vr, ").")]
+            pub $field: $ty, )*
+        }
+
+        impl Default for VaultParams {
+            fn default() -> Self {
+                Self { $( $field: $default, )* }
+            }
+        }
+
+        /// Every parameter, in value-reference order.
+        pub const PARAMETERS: &[ParamInfo] = &[$(
+            ParamInfo {
+                name: $name,
+                field: stringify!($field),
+                vr: $vr,
+                kind: <$ty as ParamValue>::KIND,
+                unit: $unit,
+                display_unit: $display,
+                range: $range,
+                description: $desc,
+                get: |p| ParamValue::to_f64(p.$field),
+                set: |p, v| {
+                    p.$field = ParamValue::from_f64(v)?;
+                    Ok(())
+                },
+            },
+        )*];
+
+        impl VaultParams {
+            /// Checks every parameter against its range; the error names the first one out of range by its
+            /// public name.
+            pub fn validate(&self) -> Result<(), VaultError> {
+                $(
+                    ParamValue::check(self.$field, &$range)
+                        .map_err(|msg| VaultError::InvalidParameter { name: $name, msg })?;
+                )*
+                self.validate_together()
+            }
+
+            /// Appends every field (in list order) to a serialised state.
+            pub(crate) fn write(&self, w: &mut Writer) {
+                // No `..`: a field missing from the list would not compile.
+                let VaultParams { $( $field, )* } = self;
+                $( ParamValue::write(*$field, w); )*
+            }
+
+            /// Reads a parameter set written by [`write`](Self::write) (not validated: parameters may be in
+            /// any state before an FMU's initialisation).
+            pub(crate) fn read(r: &mut Reader) -> Result<Self, String> {
+                // Every field named, no `..Default::default()`: a field missing from the list would not compile.
+                Ok(VaultParams { $( $field: <$ty as ParamValue>::read(r, $name)?, )* })
+            }
+
+            /// Sets the parameter with public name `name` from text (a number or an enumeration item): the
+            /// example's `pole.E=36e9` command-line keys.
+            pub fn set_by_name(&mut self, name: &str, text: &str) -> Result<(), VaultError> {
+                match name {
+                    $( $name => {
+                        self.$field = <$ty as ParamValue>::parse(text)
+                            .map_err(|msg| VaultError::InvalidParameter { name: $name, msg })?;
+                    } )*
+                    _ => return Err(VaultError::UnknownParameter(name.to_string())),
+                }
+                Ok(())
+            }
+        }
+    };
+}
+
+for_each_parameter!(define_params);
+
+impl VaultParams {
+    /// The checks that involve more than one parameter.
+    fn validate_together(&self) -> Result<(), VaultError> {
         if self.pole_thickness > self.pole_radius {
             return Err(VaultError::InvalidParameter {
-                name: "pole_thickness",
+                name: "pole.thickness",
                 msg: format!(
-                    "wall {} m is thicker than the outer radius {} m",
+                    "wall {} m is thicker than the outer radius {} m (pole.radius)",
                     self.pole_thickness, self.pole_radius
                 ),
             });
         }
-        pos("pole_density", self.pole_density)?;
-        if !(self.pole_poisson.is_finite() && self.pole_poisson > -1.0 && self.pole_poisson < 0.5) {
-            return Err(VaultError::InvalidParameter {
-                name: "pole_poisson",
-                msg: format!("must lie in (-1, 0.5), got {}", self.pole_poisson),
-            });
-        }
-        pos("pole_youngs_modulus", self.pole_youngs_modulus)?;
-        if !(2..=1000).contains(&self.n_elements) {
-            return Err(VaultError::InvalidParameter {
-                name: "n_elements",
-                msg: format!("must lie in 2..=1000, got {}", self.n_elements),
-            });
-        }
-        pos("vaulter_mass", self.vaulter_mass)?;
-        if !(self.takeoff_speed.is_finite() && self.takeoff_speed >= 0.0) {
-            return Err(VaultError::InvalidParameter {
-                name: "takeoff_speed",
-                msg: format!("must be finite and >= 0, got {}", self.takeoff_speed),
-            });
-        }
-        let half_pi = std::f64::consts::FRAC_PI_2;
-        if !(self.takeoff_angle.is_finite() && self.takeoff_angle.abs() < half_pi) {
-            return Err(VaultError::InvalidParameter {
-                name: "takeoff_angle",
-                msg: format!("must lie in (-90°, 90°), got {} rad", self.takeoff_angle),
-            });
-        }
-        if !(self.pole_angle.is_finite() && self.pole_angle > 0.0 && self.pole_angle < half_pi) {
-            return Err(VaultError::InvalidParameter {
-                name: "pole_angle",
-                msg: format!("must lie in (0°, 90°), got {} rad", self.pole_angle),
-            });
-        }
-        if !(self.switch_angle.is_finite()
-            && self.switch_angle > 0.0
-            && self.switch_angle < half_pi)
-        {
-            return Err(VaultError::InvalidParameter {
-                name: "switch_angle",
-                msg: format!("must lie in (0°, 90°), got {} rad", self.switch_angle),
-            });
-        }
-        pos("release_hrel", self.release_hrel)?;
-        if !(self.gravity.is_finite() && self.gravity >= 0.0) {
-            return Err(VaultError::InvalidParameter {
-                name: "gravity",
-                msg: format!("must be finite and >= 0, got {}", self.gravity),
-            });
-        }
-        pos("time_step", self.time_step)?;
-        if !(self.rho_inf.is_finite() && (0.0..=1.0).contains(&self.rho_inf)) {
-            return Err(VaultError::InvalidParameter {
-                name: "rho_inf",
-                msg: format!("must lie in [0, 1], got {}", self.rho_inf),
-            });
-        }
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(VaultError::InvalidParameter {
-                name: "tolerance",
-                msg: format!("must lie in (0, 1), got {}", self.tolerance),
-            });
-        }
         Ok(())
+    }
+
+    /// The parameter with public name `name`.
+    pub fn info(name: &str) -> Option<&'static ParamInfo> {
+        PARAMETERS.iter().find(|p| p.name == name)
     }
 }
 
-/// Mass hung at mid-span in the flex test (section 2.2: 22.7 kg, 50 lb) and the gravity it is weighed with.
+/// The Rust field name of a public parameter name, by the module's naming rule (`pole.nElements` →
+/// `pole_n_elements`).
+pub fn field_name_of(name: &str) -> String {
+    let mut out = String::with_capacity(name.len() + 4);
+    for c in name.chars() {
+        if c == '.' {
+            out.push('_');
+        } else if c.is_ascii_uppercase() {
+            if !(out.is_empty() || out.ends_with('_')) {
+                out.push('_');
+            }
+            out.push(c.to_ascii_lowercase());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Mass hung at mid-span in the flex test (section 2.2: 22.7 kg, 50 lb).
 pub const FLEX_TEST_MASS: f64 = 22.7;
+/// The gravity the flex test mass is weighed with.
 pub const FLEX_TEST_GRAVITY: f64 = 9.81;
 
 impl VaultParams {
@@ -227,7 +540,7 @@ impl VaultParams {
         crate::engine::TubeSection {
             r_out: self.pole_radius,
             wall: self.pole_thickness,
-            e: self.pole_youngs_modulus,
+            e: self.pole_e,
             nu: self.pole_poisson,
             rho: self.pole_density,
         }
@@ -248,7 +561,7 @@ impl VaultParams {
     pub fn flex_number(&self) -> Result<f64, VaultError> {
         use crate::engine::{Constraint, Model, NewtonSettings, Statics};
         self.validate()?;
-        let n = 2 * self.n_elements.div_ceil(2).max(10);
+        let n = 2 * self.pole_n_elements.div_ceil(2).max(10);
         let l = self.pole_length;
         let mut m = Model::new(0.0);
         let nodes = m.add_beam([0.0, 0.0], [l, 0.0], n, &self.section());
@@ -266,7 +579,8 @@ impl VaultParams {
         };
         let err = |e: crate::engine::SolverError| VaultError::Solver {
             time: 0.0,
-            msg: format!("flex test: {e}"),
+            context: "flex test",
+            source: e,
         };
         let mut st = Statics::new(&m, settings).map_err(err)?;
         let mut q = m.reference_q();
@@ -277,5 +591,132 @@ impl VaultParams {
                 .map_err(err)?;
         }
         Ok(-q[Model::node_dof(nodes[n / 2], 1)] * 100.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A value of every parameter that differs from its default and is valid.
+    pub(crate) fn all_changed() -> VaultParams {
+        let mut p = VaultParams::default();
+        for info in PARAMETERS {
+            let d = (info.get)(&p);
+            let v = match info.kind {
+                ParamKind::Real => {
+                    let r = info.range;
+                    let v = d * 0.9;
+                    assert!(r.contains(v), "{}", info.name);
+                    v
+                }
+                ParamKind::Integer => d + 2.0,
+                ParamKind::Enumeration(_, items) => {
+                    f64::from(items.iter().find(|(_, i)| f64::from(*i) != d).unwrap().1)
+                }
+            };
+            (info.set)(&mut p, v).unwrap();
+        }
+        p
+    }
+
+    #[test]
+    fn field_names_are_the_snake_case_of_the_public_names() {
+        for info in PARAMETERS {
+            assert_eq!(info.field, field_name_of(info.name), "{}", info.name);
+        }
+        assert_eq!(field_name_of("pole.E"), "pole_e");
+        assert_eq!(field_name_of("solver.rhoInf"), "solver_rho_inf");
+    }
+
+    #[test]
+    fn parameters_are_in_value_reference_order_with_unique_names() {
+        for w in PARAMETERS.windows(2) {
+            assert!(w[0].vr < w[1].vr, "{} / {}", w[0].name, w[1].name);
+        }
+        let mut names: Vec<_> = PARAMETERS.iter().map(|p| p.name).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), PARAMETERS.len());
+    }
+
+    #[test]
+    fn defaults_are_valid_and_every_range_is_enforced_under_the_public_name() {
+        VaultParams::default().validate().unwrap();
+        for info in PARAMETERS {
+            let bad = match (info.kind, info.range.lower(), info.range.upper()) {
+                (ParamKind::Enumeration(..), ..) => continue,
+                (_, Some(lo), _) => lo - 1.0,
+                (_, None, Some(hi)) => hi + 1.0,
+                (_, None, None) => f64::NAN,
+            };
+            let mut p = VaultParams::default();
+            if (info.set)(&mut p, bad).is_err() {
+                continue; // a count cannot even hold it
+            }
+            match p.validate() {
+                Err(VaultError::InvalidParameter { name, msg }) => {
+                    assert_eq!(name, info.name);
+                    assert!(msg.contains("must"), "{msg}");
+                }
+                other => panic!("{}: {other:?}", info.name),
+            }
+        }
+        let p = VaultParams {
+            pole_thickness: 0.03,
+            ..VaultParams::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("pole.thickness"));
+    }
+
+    #[test]
+    fn every_field_round_trips_through_the_serialised_form() {
+        let p = all_changed();
+        for info in PARAMETERS {
+            assert_ne!(
+                (info.get)(&p).to_bits(),
+                (info.get)(&VaultParams::default()).to_bits(),
+                "{}",
+                info.name
+            );
+        }
+        p.validate().unwrap();
+        let mut w = Writer::default();
+        p.write(&mut w);
+        let mut r = Reader::new(&w.0);
+        assert_eq!(VaultParams::read(&mut r).unwrap(), p);
+        r.finish("parameters").unwrap();
+        let mut short = Reader::new(&w.0[..w.0.len() - 1]);
+        assert!(VaultParams::read(&mut short)
+            .unwrap_err()
+            .contains("control.interpolation"));
+    }
+
+    #[test]
+    fn text_keys_are_the_public_names() {
+        let mut p = VaultParams::default();
+        p.set_by_name("pole.E", "36e9").unwrap();
+        p.set_by_name("pole.initialVelocity", "atRest").unwrap();
+        p.set_by_name("pole.nElements", "12").unwrap();
+        p.set_by_name("vaulter.motionSource", "2").unwrap();
+        assert_eq!(p.pole_e, 36e9);
+        assert_eq!(p.pole_initial_velocity, PoleVelocity::AtRest);
+        assert_eq!(p.pole_n_elements, 12);
+        assert_eq!(p.vaulter_motion_source, MotionSource::External);
+        let e = p.set_by_name("control.interpolation", "cubic").unwrap_err();
+        assert!(e.to_string().contains("control.interpolation"), "{e}");
+        assert!(e.to_string().contains("1 = linear, 2 = monotoneCubic"), "{e}");
+        assert!(p.set_by_name("E", "1").is_err());
+    }
+
+    #[test]
+    fn counts_and_items_are_checked_not_truncated() {
+        assert_eq!(usize::from_f64(-1.0).unwrap_err(), "-1 is negative");
+        assert!(usize::from_f64(2.5).is_err());
+        assert_eq!(
+            MotionSource::from_f64(7.0).unwrap_err(),
+            "7 is not an item of MotionSource (1 = reference, 2 = external)"
+        );
+        assert_eq!(PoleVelocity::AtRest.item_name(), "atRest");
     }
 }

@@ -100,15 +100,6 @@ pub enum Interpolation {
     MonotoneCubic = 2,
 }
 
-impl Interpolation {
-    pub fn from_i32(v: i32) -> Option<Self> {
-        match v {
-            1 => Some(Self::Linear),
-            2 => Some(Self::MonotoneCubic),
-            _ => None,
-        }
-    }
-}
 
 fn interpolate(table: &[(f64, [f64; 2])], key: f64, mode: Interpolation) -> [f64; 2] {
     let (first, last) = (table[0], table[table.len() - 1]);

@@ -1,7 +1,8 @@
 //! The little-endian binary layout shared by vault states and FMU states: a writer, a reader that checks every
-//! length (a malformed buffer is an error naming what was being read, never a panic), and the parameter set.
+//! length (a malformed buffer is an error naming what was being read, never a panic), and [`Fields`]: one
+//! field list that writes and reads a layout.
 
-use super::{Interpolation, MotionSource, PoleVelocity, VaultParams};
+
 
 /// Appends values to a byte buffer.
 #[derive(Debug, Default)]
@@ -128,95 +129,88 @@ impl<'a> Reader<'a> {
     }
 }
 
-/// Writes every field of the parameter set.
-pub fn write_params(w: &mut Writer, p: &VaultParams) {
-    for v in [
-        p.pole_length,
-        p.pole_radius,
-        p.pole_thickness,
-        p.pole_density,
-        p.pole_poisson,
-        p.pole_youngs_modulus,
-    ] {
-        w.f64(v);
-    }
-    w.u64(p.n_elements as u64);
-    for v in [
-        p.vaulter_mass,
-        p.takeoff_speed,
-        p.takeoff_angle,
-        p.pole_angle,
-    ] {
-        w.f64(v);
-    }
-    w.i32(p.motion_source as i32);
-    for v in [p.switch_angle, p.release_hrel] {
-        w.f64(v);
-    }
-    w.i32(p.interpolation as i32);
-    w.f64(p.gravity);
-    w.i32(p.pole_velocity as i32);
-    for v in [p.time_step, p.rho_inf, p.tolerance] {
-        w.f64(v);
+/// One field list for both directions: a serialised layout is written and read by ONE function that calls
+/// these methods in order on a [`Writer`] (which appends each value) or a [`Reader`] (which overwrites each
+/// value with the one read), so the two directions cannot disagree on the order.
+pub(crate) trait Fields {
+    /// A real.
+    fn f64(&mut self, name: &'static str, v: &mut f64) -> Result<(), String>;
+    /// A counter.
+    fn u64(&mut self, name: &'static str, v: &mut u64) -> Result<(), String>;
+    /// A boolean.
+    fn bool(&mut self, name: &'static str, v: &mut bool) -> Result<(), String>;
+    /// A length-prefixed vector; when reading, its length must be the one `v` already has.
+    fn f64s(&mut self, name: &'static str, v: &mut Vec<f64>) -> Result<(), String>;
+    /// A fixed number of reals.
+    fn f64_array(&mut self, name: &'static str, v: &mut [f64]) -> Result<(), String> {
+        v.iter_mut().try_for_each(|x| self.f64(name, x))
     }
 }
 
-/// Reads a parameter set written by [`write_params`] (not validated: parameters may be in any state before an
-/// FMU's initialisation).
-pub fn read_params(r: &mut Reader) -> Result<VaultParams, String> {
-    let mut p = VaultParams {
-        pole_length: r.f64("pole_length")?,
-        pole_radius: r.f64("pole_radius")?,
-        pole_thickness: r.f64("pole_thickness")?,
-        pole_density: r.f64("pole_density")?,
-        pole_poisson: r.f64("pole_poisson")?,
-        pole_youngs_modulus: r.f64("pole_youngs_modulus")?,
-        ..VaultParams::default()
-    };
-    p.n_elements = r.len("n_elements")?;
-    p.vaulter_mass = r.f64("vaulter_mass")?;
-    p.takeoff_speed = r.f64("takeoff_speed")?;
-    p.takeoff_angle = r.f64("takeoff_angle")?;
-    p.pole_angle = r.f64("pole_angle")?;
-    let v = r.i32("motion_source")?;
-    p.motion_source =
-        MotionSource::from_i32(v).ok_or_else(|| format!("motion_source: {v} is not an item"))?;
-    p.switch_angle = r.f64("switch_angle")?;
-    p.release_hrel = r.f64("release_hrel")?;
-    let v = r.i32("interpolation")?;
-    p.interpolation =
-        Interpolation::from_i32(v).ok_or_else(|| format!("interpolation: {v} is not an item"))?;
-    p.gravity = r.f64("gravity")?;
-    let v = r.i32("pole_velocity")?;
-    p.pole_velocity =
-        PoleVelocity::from_i32(v).ok_or_else(|| format!("pole_velocity: {v} is not an item"))?;
-    p.time_step = r.f64("time_step")?;
-    p.rho_inf = r.f64("rho_inf")?;
-    p.tolerance = r.f64("tolerance")?;
-    Ok(p)
+impl Fields for Writer {
+    fn f64(&mut self, _: &'static str, v: &mut f64) -> Result<(), String> {
+        Writer::f64(self, *v);
+        Ok(())
+    }
+    fn u64(&mut self, _: &'static str, v: &mut u64) -> Result<(), String> {
+        Writer::u64(self, *v);
+        Ok(())
+    }
+    fn bool(&mut self, _: &'static str, v: &mut bool) -> Result<(), String> {
+        Writer::bool(self, *v);
+        Ok(())
+    }
+    fn f64s(&mut self, _: &'static str, v: &mut Vec<f64>) -> Result<(), String> {
+        Writer::f64s(self, v);
+        Ok(())
+    }
+}
+
+impl Fields for Reader<'_> {
+    fn f64(&mut self, name: &'static str, v: &mut f64) -> Result<(), String> {
+        *v = Reader::f64(self, name)?;
+        Ok(())
+    }
+    fn u64(&mut self, name: &'static str, v: &mut u64) -> Result<(), String> {
+        *v = Reader::u64(self, name)?;
+        Ok(())
+    }
+    fn bool(&mut self, name: &'static str, v: &mut bool) -> Result<(), String> {
+        *v = Reader::bool(self, name)?;
+        Ok(())
+    }
+    fn f64s(&mut self, name: &'static str, v: &mut Vec<f64>) -> Result<(), String> {
+        *v = Reader::f64s(self, name, v.len())?;
+        Ok(())
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn layout(f: &mut impl Fields, a: &mut f64, n: &mut u64, b: &mut bool, v: &mut Vec<f64>) -> Result<(), String> {
+        f.f64("a", a)?;
+        f.u64("n", n)?;
+        f.bool("b", b)?;
+        f.f64s("v", v)
+    }
+
     #[test]
-    fn params_round_trip_every_field() {
-        let p = VaultParams {
-            pole_length: 5.1,
-            n_elements: 17,
-            motion_source: MotionSource::External,
-            interpolation: Interpolation::Linear,
-            pole_velocity: PoleVelocity::AtRest,
-            tolerance: 3e-9,
-            ..VaultParams::default()
-        };
+    fn one_layout_both_ways() {
+        let (mut a, mut n, mut b, mut v) = (1.5, 7, true, vec![1.0, 2.0]);
         let mut w = Writer::default();
-        write_params(&mut w, &p);
+        layout(&mut w, &mut a, &mut n, &mut b, &mut v).unwrap();
+        let (mut a2, mut n2, mut b2, mut v2) = (0.0, 0, false, vec![0.0; 2]);
         let mut r = Reader::new(&w.0);
-        assert_eq!(read_params(&mut r).unwrap(), p);
-        r.finish("parameters").unwrap();
-        let mut short = Reader::new(&w.0[..w.0.len() - 1]);
-        assert!(read_params(&mut short).unwrap_err().contains("tolerance"));
+        layout(&mut r, &mut a2, &mut n2, &mut b2, &mut v2).unwrap();
+        r.finish("test").unwrap();
+        assert_eq!((a2, n2, b2, &v2), (a, n, b, &v));
+        let mut wrong = vec![0.0; 3];
+        let mut r = Reader::new(&w.0);
+        let e = layout(&mut r, &mut a2, &mut n2, &mut b2, &mut wrong).unwrap_err();
+        assert!(e.contains("v: expected 3 values, found 2"), "{e}");
+        let mut r = Reader::new(&w.0[..8]);
+        assert!(layout(&mut r, &mut a2, &mut n2, &mut b2, &mut v2).unwrap_err().contains("n"));
     }
 }

@@ -1,0 +1,284 @@
+//! THE control law of the vault (Drücker et al. 2018, section 2.3, Eq. 3–4): the connector holds the mass at
+//! a prescribed position in the tip frame x2–y2, taken from the reference vault as a function of the sensor
+//! readings of Eq. (3),
+//!
+//! ```text
+//! (x_rel, y_rel) = f(φ)          while φ ≤ φ_switch      (phase PoleAngle)
+//!                = f(h_m,rel)    afterwards              (phase RelativeHeight)     — Eq. (4)
+//! ```
+//!
+//! with the readings extrapolated linearly over the step (Eq. 3 is evaluated at the step's end). The switch is
+//! one way. The connector fails — the vaulter releases the pole — when h_m,rel reaches
+//! `control.releaseHeight` (phase Flight). With an external driver the position comes from the inputs and the
+//! release from `input.release`.
+
+use super::sensor::Sensor;
+use super::sim::External;
+use super::{Interpolation, LogKind, MotionSource, ReferenceVault, Vault, VaultParams};
+
+/// Smallest h_m,rel range over which the second part of the reference vault is laid (see
+/// [`Control::switch_to_relative_height`]).
+const MIN_HREL_SPAN: f64 = 0.05;
+
+/// Fraction of a step within which an event is taken at the step's start (also used by `events`).
+pub(crate) const EVENT_SNAP: f64 = 0.1;
+
+/// Phase of the vault.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Connector active, control by the pole angle f(φ) (φ ≤ switch angle).
+    PoleAngle = 1,
+    /// Connector active, control by the relative height f(h_m,rel).
+    RelativeHeight = 2,
+    /// Pole released: the mass flies under gravity only.
+    Flight = 3,
+}
+
+impl Phase {
+    /// The phase with this number (1–3).
+    pub(crate) fn from_u64(v: u64) -> Option<Self> {
+        match v {
+            1 => Some(Self::PoleAngle),
+            2 => Some(Self::RelativeHeight),
+            3 => Some(Self::Flight),
+            _ => None,
+        }
+    }
+}
+
+/// The state of the control: phase, the release, and the map of the second part of the reference vault.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Control {
+    pub(crate) phase: Phase,
+    /// Release time (−1 before the release).
+    pub(crate) release_time: f64,
+    /// Mass position and velocity at the release: x, y, vx, vy.
+    pub(crate) release_state: [f64; 4],
+    /// Whether the apex after the release was passed (and logged).
+    pub(crate) apex_logged: bool,
+    /// Affine map h_m,rel → table h_m,rel of the second part: [h at the switch, table start, scale].
+    pub(crate) hrel_map: [f64; 3],
+}
+
+impl Control {
+    /// At take-off: control by the pole angle.
+    pub(crate) fn start() -> Self {
+        Self {
+            phase: Phase::PoleAngle,
+            release_time: -1.0,
+            release_state: [0.0; 4],
+            apex_logged: false,
+            hrel_map: [0.0, 0.0, 1.0],
+        }
+    }
+
+    /// The h_m,rel at which the second-part table is read.
+    pub(crate) fn table_hrel(&self, hrel: f64) -> f64 {
+        let [h_switch, h_table, scale] = self.hrel_map;
+        h_table + (hrel - h_switch) * scale
+    }
+
+    /// The prescribed relative position at `t_new` (Eq. 4) for a step that starts at `t` with the readings
+    /// `sensor`; `None` in flight.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn target(
+        &self,
+        source: MotionSource,
+        interpolation: Interpolation,
+        reference: &ReferenceVault,
+        ext: &External,
+        sensor: &Sensor,
+        t: f64,
+        t_new: f64,
+    ) -> Option<[f64; 2]> {
+        let dt = t_new - t;
+        Some(match (self.phase, source) {
+            (Phase::Flight, _) => return None,
+            (_, MotionSource::External) => ext.at(t_new),
+            (Phase::PoleAngle, MotionSource::Reference) => {
+                reference.com_by_angle(sensor.phi + sensor.dphi * dt)
+            }
+            (Phase::RelativeHeight, MotionSource::Reference) => reference.com_by_hrel_with(
+                self.table_hrel(sensor.hrel + sensor.dhrel * dt),
+                interpolation,
+            ),
+        })
+    }
+
+    /// Whether the switch of Eq. (4) is due in a step of size h: the reference vault is followed, the phase is
+    /// PoleAngle and φ reaches the switch angle within [`EVENT_SNAP`] of the step.
+    pub(crate) fn switch_due(&self, p: &VaultParams, s: &Sensor, h: f64) -> bool {
+        self.phase == Phase::PoleAngle
+            && p.vaulter_motion_source == MotionSource::Reference
+            && s.phi + s.dphi.max(0.0) * (EVENT_SNAP * h) >= p.control_switch_angle
+    }
+
+    /// The switch to control by h_m,rel. The second part of the reference vault (maximum bend → release) is
+    /// laid over the h_m,rel that this vault actually has left, from the switch to the release value: the
+    /// relative motion is continuous at the switch (whatever h_m,rel a pole of this stiffness reaches there),
+    /// and the release keyframe is reached when the connector fails.
+    pub(crate) fn switch_to_relative_height(
+        &mut self,
+        p: &VaultParams,
+        reference: &ReferenceVault,
+        hrel: f64,
+    ) {
+        self.phase = Phase::RelativeHeight;
+        let table = reference.hrel_table();
+        let (h0, h1) = (table[0].0, table[table.len() - 1].0);
+        let span = (p.control_release_height - hrel).max(MIN_HREL_SPAN);
+        self.hrel_map = [hrel, h0, (h1 - h0) / span];
+    }
+
+    /// The release rule: with the reference vault when h_m,rel reaches the release height within
+    /// [`EVENT_SNAP`] of a step of size h (phase RelativeHeight); with an external driver when it asks.
+    pub(crate) fn release_due(&self, p: &VaultParams, ext: &External, s: &Sensor, h: f64) -> bool {
+        match p.vaulter_motion_source {
+            MotionSource::Reference => {
+                self.phase == Phase::RelativeHeight
+                    && s.hrel + s.dhrel.max(0.0) * (EVENT_SNAP * h) >= p.control_release_height
+            }
+            MotionSource::External => ext.release && self.phase != Phase::Flight,
+        }
+    }
+}
+
+impl Vault {
+    /// Phase switch (Eq. 4, one way) and release at the start of a step of size h.
+    pub(crate) fn control_events(
+        &mut self,
+        sensor: &Sensor,
+        h: f64,
+        log: &mut dyn FnMut(LogKind, &str),
+    ) {
+        let t = self.time();
+        let Sensor { phi, hrel, .. } = *sensor;
+        if self.control.switch_due(&self.params, sensor, h) {
+            self.control
+                .switch_to_relative_height(&self.params, &self.reference, hrel);
+            log(
+                LogKind::Events,
+                &format!("t = {t:.4} s: pole angle {:.2}° passes the switch angle, control by h_m,rel = {hrel:.4}", phi.to_degrees()),
+            );
+        }
+        if self.control.release_due(&self.params, &self.ext, sensor, h) {
+            self.control.phase = Phase::Flight;
+            self.control.release_time = t;
+            self.dynamics.release(&mut self.rig.model, self.rig.conn);
+            let st = &self.dynamics.state;
+            let [mx, my] = self.rig.mass_dofs;
+            self.control.release_state = [st.q[mx], st.q[my], st.v[mx], st.v[my]];
+            log(
+                LogKind::Events,
+                &format!(
+                    "t = {t:.4} s: pole released at h_m,rel = {hrel:.4}, mass at ({:.3}, {:.3}) m moving ({:.3}, {:.3}) m/s",
+                    st.q[mx], st.q[my], st.v[mx], st.v[my]
+                ),
+            );
+        }
+        if self.control.phase == Phase::Flight
+            && !self.control.apex_logged
+            && self.dynamics.state.v[self.rig.mass_dofs[1]] < 0.0
+        {
+            self.control.apex_logged = true;
+            log(
+                LogKind::Events,
+                &format!(
+                    "t = {t:.4} s: h_max = {:.4} m at x = {:.4} m",
+                    self.metrics.h_max, self.metrics.x_at_h_max
+                ),
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sensor(phi_deg: f64, hrel: f64) -> Sensor {
+        Sensor {
+            phi: phi_deg.to_radians(),
+            dphi: 1.0,
+            hrel,
+            dhrel: 1.0,
+        }
+    }
+
+    fn ext(release: bool) -> External {
+        External {
+            rel: [0.1, 0.2],
+            rate: [1.0, -1.0],
+            t0: 0.0,
+            release,
+        }
+    }
+
+    #[test]
+    fn eq4_first_by_angle_then_by_relative_height() {
+        let p = VaultParams::default();
+        let r = ReferenceVault::builtin();
+        let mut c = Control::start();
+        let s = sensor(40.0, 0.5);
+        let by_angle = c
+            .target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &s, 0.0, 0.0)
+            .unwrap();
+        assert_eq!(by_angle, r.com_by_angle(s.phi));
+        // The reading is extrapolated over the step.
+        let later = c
+            .target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &s, 0.0, 0.01)
+            .unwrap();
+        assert_eq!(later, r.com_by_angle(s.phi + 0.01));
+        assert!(!c.switch_due(&p, &sensor(50.0, 0.5), 1e-3));
+        assert!(c.switch_due(&p, &sensor(60.0, 0.5), 1e-3));
+        // After the switch the table continues from where the vault is: the first keyframe at the switch.
+        c.switch_to_relative_height(&p, &r, 0.5);
+        assert_eq!(c.phase, Phase::RelativeHeight);
+        let table = r.hrel_table();
+        assert!((c.table_hrel(0.5) - table[0].0).abs() < 1e-15);
+        assert!((c.table_hrel(p.control_release_height) - table[table.len() - 1].0).abs() < 1e-12);
+        let s = sensor(70.0, 0.5);
+        let by_hrel = c
+            .target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &s, 0.0, 0.0)
+            .unwrap();
+        assert_eq!(by_hrel, r.com_by_hrel_with(table[0].0, p.control_interpolation));
+        assert!(!c.switch_due(&p, &s, 1e-3), "the switch is one way");
+    }
+
+    #[test]
+    fn release_rule() {
+        let p = VaultParams::default();
+        let r = ReferenceVault::builtin();
+        let mut c = Control::start();
+        // Not before the switch, whatever h_m,rel.
+        assert!(!c.release_due(&p, &ext(false), &sensor(50.0, 2.0), 1e-3));
+        c.switch_to_relative_height(&p, &r, 0.6);
+        assert!(!c.release_due(&p, &ext(false), &sensor(80.0, 1.0), 1e-3));
+        assert!(c.release_due(&p, &ext(false), &sensor(80.0, 1.1), 1e-3));
+        // Within EVENT_SNAP of the step: taken now.
+        assert!(c.release_due(&p, &ext(false), &sensor(80.0, 1.1 - 0.05e-3), 1e-3));
+        c.phase = Phase::Flight;
+        assert_eq!(
+            c.target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &sensor(80.0, 1.2), 0.0, 0.1),
+            None
+        );
+    }
+
+    #[test]
+    fn an_external_driver_sets_position_and_release() {
+        let p = VaultParams {
+            vaulter_motion_source: MotionSource::External,
+            ..VaultParams::default()
+        };
+        let r = ReferenceVault::builtin();
+        let c = Control::start();
+        let s = sensor(80.0, 2.0);
+        assert!(!c.switch_due(&p, &s, 1e-3), "no switch with an external driver");
+        assert!(!c.release_due(&p, &ext(false), &s, 1e-3));
+        assert!(c.release_due(&p, &ext(true), &s, 1e-3));
+        let at = c
+            .target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &s, 0.0, 0.5)
+            .unwrap();
+        assert_eq!(at, [0.1 + 0.5, 0.2 - 0.5]);
+    }
+}

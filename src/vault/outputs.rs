@@ -1,0 +1,248 @@
+//! What a vault reports at its current time ([`Outputs`]), computed from the engine's state, and the running
+//! outcome metrics (maximum height and where it was reached, largest chord shortening, largest bending strain)
+//! that the outputs carry.
+
+use super::control::{Control, Phase};
+use super::Vault;
+use crate::engine::constraint::rotated;
+use crate::engine::Model;
+
+/// Number of stations along the pole at which its shape is reported.
+pub const N_SHAPE_STATIONS: usize = 11;
+
+/// Crossbar window behind the box for a valid trial (section 3, IAAF).
+const VALID_X: (f64, f64) = (0.0, 0.8);
+
+/// Everything a vault reports at its current time. SI units, angles in radians.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Outputs {
+    /// Vault time.
+    pub time: f64,
+    /// Mass position (global frame, origin at the box).
+    pub mass_x: f64,
+    /// Mass height.
+    pub mass_y: f64,
+    /// Mass velocity, horizontal.
+    pub mass_vx: f64,
+    /// Mass velocity, vertical.
+    pub mass_vy: f64,
+    /// Mass acceleration, horizontal.
+    pub mass_ax: f64,
+    /// Mass acceleration, vertical.
+    pub mass_ay: f64,
+    /// Pole tip position, horizontal.
+    pub tip_x: f64,
+    /// Pole tip height.
+    pub tip_y: f64,
+    /// φ, Eq. (3).
+    pub chord_angle: f64,
+    /// Distance from the box end to the tip.
+    pub chord_length: f64,
+    /// 1 − chord/L.
+    pub chord_shortening: f64,
+    /// h_m / L, Eq. (3).
+    pub h_rel: f64,
+    /// Relative position of the mass in the tip frame x2–y2 (enforced while connected, measured after).
+    pub x_rel: f64,
+    /// See [`x_rel`](Self::x_rel).
+    pub y_rel: f64,
+    /// Force the connector exerts on the mass (global x).
+    pub connector_fx: f64,
+    /// Force the connector exerts on the mass (global y).
+    pub connector_fy: f64,
+    /// Moment of the connector on the pole tip.
+    pub connector_moment: f64,
+    /// Force of the planting box on the pole (x).
+    pub box_fx: f64,
+    /// Force of the planting box on the pole (y).
+    pub box_fy: f64,
+    /// Kinetic energy of the mass.
+    pub e_kin_mass: f64,
+    /// Kinetic energy of the pole.
+    pub e_kin_pole: f64,
+    /// Strain energy of the pole.
+    pub e_strain: f64,
+    /// Potential energy of mass and pole.
+    pub e_pot: f64,
+    /// Work done on the system by the connector (the vaulter's muscles) since the start.
+    pub w_connector: f64,
+    /// (E_kin + E_strain + E_pot) − (initial) − W_connector.
+    pub e_residual: f64,
+    /// [`Phase`] as its number.
+    pub phase: i32,
+    /// Whether the pole was released.
+    pub released: bool,
+    /// Release time (−1 before the release).
+    pub release_time: f64,
+    /// Position of the mass at the release (0 before it), x.
+    pub release_x: f64,
+    /// … y.
+    pub release_y: f64,
+    /// Velocity of the mass at the release (0 before it), x.
+    pub release_vx: f64,
+    /// … y.
+    pub release_vy: f64,
+    /// Running maximum of the mass height since take-off.
+    pub h_max: f64,
+    /// x-position where [`h_max`](Self::h_max) was reached.
+    pub x_at_h_max: f64,
+    /// 0 ≤ x_at_h_max ≤ 0.8 m (section 3).
+    pub valid: bool,
+    /// Largest chord shortening so far.
+    pub max_chord_shortening: f64,
+    /// Its time.
+    pub time_max_chord_shortening: f64,
+    /// Largest bending strain |κ| R seen so far.
+    pub max_bending_strain: f64,
+    /// Global x of the shape stations from the box to the tip.
+    pub shape_x: [f64; N_SHAPE_STATIONS],
+    /// Global y of the shape stations.
+    pub shape_y: [f64; N_SHAPE_STATIONS],
+}
+
+/// Outcome metrics accumulated during the run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Metrics {
+    pub(crate) h_max: f64,
+    pub(crate) x_at_h_max: f64,
+    pub(crate) max_short: f64,
+    pub(crate) t_max_short: f64,
+    pub(crate) max_strain: f64,
+}
+
+impl Metrics {
+    /// At take-off, with the mass at (x0, y0).
+    pub(crate) fn start(x0: f64, y0: f64) -> Self {
+        Self {
+            h_max: y0,
+            x_at_h_max: x0,
+            max_short: 0.0,
+            t_max_short: 0.0,
+            max_strain: 0.0,
+        }
+    }
+}
+
+/// Whether a maximum height reached at `x` makes a valid trial.
+pub(crate) fn valid_trial(x: f64) -> bool {
+    (VALID_X.0..=VALID_X.1).contains(&x)
+}
+
+impl Vault {
+    /// Updates the running metrics and recomputes the outputs from the engine's state.
+    pub(crate) fn update_outputs(&mut self) {
+        let st = &self.dynamics.state;
+        let l = self.params.pole_length;
+        let d = Model::node_dof(self.rig.tip, 0);
+        let (tx, ty) = (st.q[d], st.q[d + 1]);
+        let [mx, my] = [st.q[self.rig.mass_dofs[0]], st.q[self.rig.mass_dofs[1]]];
+        let chord = tx.hypot(ty);
+        let (phi, _) = super::sensor::pole_angle(tx, ty, 0.0, 0.0);
+        let m = &mut self.metrics;
+        if my > m.h_max {
+            m.h_max = my;
+            m.x_at_h_max = mx;
+        }
+        let short = 1.0 - chord / l;
+        if short > m.max_short {
+            m.max_short = short;
+            m.t_max_short = st.t;
+        }
+        m.max_strain = m.max_strain.max(self.dynamics.bending_strain);
+        // Relative position in x2–y2: R(ψ)ᵀ (p_m − p_tip).
+        let psi = self.rig.psi0 + st.q[d + 2];
+        let (s, c) = psi.sin_cos();
+        let (dx, dy) = (mx - tx, my - ty);
+        let lam_c = self
+            .dynamics
+            .constraint_multipliers(&self.rig.model, self.rig.conn);
+        let (lc0, lc1) = (lam_c[0], lam_c[1]);
+        let rr = rotated(psi, [c * dx + s * dy, -s * dx + c * dy]);
+        let lam_p = [
+            self.dynamics
+                .constraint_multipliers(&self.rig.model, self.rig.pins[0])[0],
+            self.dynamics
+                .constraint_multipliers(&self.rig.model, self.rig.pins[1])[0],
+        ];
+        let e = &self.dynamics.energy;
+        let ctl: &Control = &self.control;
+        let o = &mut self.out;
+        o.time = st.t;
+        o.mass_x = mx;
+        o.mass_y = my;
+        o.mass_vx = st.v[self.rig.mass_dofs[0]];
+        o.mass_vy = st.v[self.rig.mass_dofs[1]];
+        o.mass_ax = st.acc[self.rig.mass_dofs[0]];
+        o.mass_ay = st.acc[self.rig.mass_dofs[1]];
+        o.tip_x = tx;
+        o.tip_y = ty;
+        o.chord_angle = phi;
+        o.chord_length = chord;
+        o.chord_shortening = short;
+        o.h_rel = my / l;
+        o.x_rel = c * dx + s * dy;
+        o.y_rel = -s * dx + c * dy;
+        // Constraint force on the system is −Gᵀλ: on the mass −λ; on the tip rotation −λ·∂g/∂θ = −λ·(−dR/dψ r).
+        o.connector_fx = -lc0;
+        o.connector_fy = -lc1;
+        o.connector_moment = -(lc0 * rr[1] - lc1 * rr[0]);
+        o.box_fx = -lam_p[0];
+        o.box_fy = -lam_p[1];
+        o.e_kin_mass = e.kinetic_masses;
+        o.e_kin_pole = e.kinetic_beams;
+        o.e_strain = e.strain;
+        o.e_pot = e.potential;
+        o.w_connector = e.work_constraints;
+        o.e_residual = e.residual();
+        o.phase = ctl.phase as i32;
+        o.released = ctl.phase == Phase::Flight;
+        o.release_time = ctl.release_time;
+        [o.release_x, o.release_y, o.release_vx, o.release_vy] = ctl.release_state;
+        o.h_max = m.h_max;
+        o.x_at_h_max = m.x_at_h_max;
+        o.valid = valid_trial(m.x_at_h_max);
+        o.max_chord_shortening = m.max_short;
+        o.time_max_chord_shortening = m.t_max_short;
+        o.max_bending_strain = m.max_strain;
+        let n_el = self.rig.model.elements.len();
+        for k in 0..N_SHAPE_STATIONS {
+            let x = k as f64 / (N_SHAPE_STATIONS - 1) as f64 * n_el as f64;
+            let i = (x.floor() as usize).min(n_el - 1);
+            let f = x - i as f64;
+            let (a, b) = (Model::node_dof(i, 0), Model::node_dof(i + 1, 0));
+            o.shape_x[k] = (1.0 - f) * st.q[a] + f * st.q[b];
+            o.shape_y[k] = (1.0 - f) * st.q[a + 1] + f * st.q[b + 1];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vault::{ReferenceVault, VaultParams};
+
+    #[test]
+    fn the_crossbar_window() {
+        assert!(valid_trial(0.0) && valid_trial(0.8) && valid_trial(0.4));
+        assert!(!valid_trial(-0.01) && !valid_trial(0.81));
+    }
+
+    #[test]
+    fn initial_outputs_describe_the_take_off() {
+        let p = VaultParams::default();
+        let v = Vault::new(p.clone(), ReferenceVault::builtin()).unwrap();
+        let o = v.outputs();
+        assert_eq!(o.time, 0.0);
+        // The straight pole at its initial angle: the shape stations on the chord, the tip at its end.
+        assert!((o.chord_angle - p.pole_initial_angle).abs() < 1e-12);
+        assert!((o.chord_length - p.pole_length).abs() < 1e-9);
+        assert_eq!([o.shape_x[0], o.shape_y[0]], [0.0, 0.0]);
+        assert_eq!([o.shape_x[10], o.shape_y[10]], [o.tip_x, o.tip_y]);
+        // The relative position is the reference take-off posture, the metrics start at the mass.
+        let rel = ReferenceVault::builtin().takeoff_com();
+        assert!((o.x_rel - rel[0]).abs() < 1e-9 && (o.y_rel - rel[1]).abs() < 1e-9);
+        assert_eq!((o.h_max, o.x_at_h_max), (o.mass_y, o.mass_x));
+        assert_eq!((o.phase, o.released, o.release_time), (1, false, -1.0));
+        assert!((o.h_rel - o.mass_y / p.pole_length).abs() < 1e-15);
+    }
+}

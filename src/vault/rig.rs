@@ -1,0 +1,136 @@
+//! Construction of the model of section 2 (Drücker et al. 2018): the pole straight at its initial chord angle,
+//! pinned in the box, the vaulter's point mass held at the upper tip by the connector, and where each part sits
+//! in the engine's numbering (tip node, mass dofs, pin and connector constraints).
+//!
+//! The tip frame x2–y2 has x2 along the pole's tangent at the tip (base → tip) and rotates with the tip node:
+//! ψ = π − φ0 + θ_tip; [`Rig::psi0`] is its reference angle π − φ0.
+
+use super::VaultParams;
+use crate::engine::constraint::rotated;
+use crate::engine::{Constraint, Model, NewtonSettings, TubeSection};
+
+/// The model of section 2 — pole, pin, mass and connector — and where its parts sit.
+#[derive(Clone, Debug)]
+pub(crate) struct Rig {
+    pub(crate) model: Model,
+    /// Tip node (node n; node 0 is the base).
+    pub(crate) tip: usize,
+    /// The mass's x and y dofs.
+    pub(crate) mass_dofs: [usize; 2],
+    /// The pin's two constraints (x and y of the base).
+    pub(crate) pins: [usize; 2],
+    /// The connector constraint.
+    pub(crate) conn: usize,
+    /// Reference angle of the tip frame x2 (base → tip).
+    pub(crate) psi0: f64,
+}
+
+impl Rig {
+    /// The pole straight at the initial chord angle, pinned at the base, the mass at `rel0` in x2–y2; the pole
+    /// density scaled by `density_factor` (1, or the pre-simulation's 1e-6).
+    pub(crate) fn new(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> Self {
+        let sec = TubeSection {
+            rho: p.pole_density * density_factor,
+            ..p.section()
+        };
+        let (c, s) = (p.pole_initial_angle.cos(), p.pole_initial_angle.sin());
+        let mut model = Model::new(p.gravity);
+        let nodes = model.add_beam(
+            [0.0, 0.0],
+            [-p.pole_length * c, p.pole_length * s],
+            p.pole_n_elements,
+            &sec,
+        );
+        let tip = *nodes.last().expect("at least two nodes");
+        let pins = model.pin(nodes[0]);
+        let psi0 = std::f64::consts::PI - p.pole_initial_angle;
+        let r = rotated(psi0, rel0);
+        let tp = model.nodes[tip];
+        let mass = model.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
+        let mass_dofs = [model.mass_dof(mass, 0), model.mass_dof(mass, 1)];
+        let node_dofs = [
+            Model::node_dof(tip, 0),
+            Model::node_dof(tip, 1),
+            Model::node_dof(tip, 2),
+        ];
+        let conn = model.add_constraint(Constraint::connector(node_dofs, mass_dofs, psi0, rel0));
+        Self {
+            model,
+            tip,
+            mass_dofs,
+            pins,
+            conn,
+            psi0,
+        }
+    }
+
+    /// The connector's target in x2–y2 and whether it still holds.
+    pub(crate) fn connector(&self) -> ([f64; 2], bool) {
+        match self.model.constraints[self.conn] {
+            Constraint::Connector { rel, active, .. } => (rel, active),
+            _ => unreachable!("constraint {} is the connector", self.conn),
+        }
+    }
+
+    /// Restores the connector's target and whether it holds (from a serialized state).
+    pub(crate) fn set_connector(&mut self, rel: [f64; 2], active: bool) {
+        if let Constraint::Connector {
+            rel: r, active: a, ..
+        } = &mut self.model.constraints[self.conn]
+        {
+            *r = rel;
+            *a = active;
+        }
+    }
+}
+
+/// Sets the target of connector `conn` of `model` (inside the engine's prescribe callback, where only the model
+/// is at hand).
+pub(crate) fn set_connector_target(model: &mut Model, conn: usize, rel: [f64; 2]) {
+    if let Constraint::Connector { rel: r, .. } = &mut model.constraints[conn] {
+        *r = rel;
+    }
+}
+
+/// The Newton settings of the vault's dynamic solver.
+pub(crate) fn settings(p: &VaultParams) -> NewtonSettings {
+    NewtonSettings {
+        tol: p.solver_tolerance,
+        max_iter: 25,
+        max_cuts: 6,
+        length_scale: p.pole_length,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mass_sits_at_the_relative_position_in_the_tip_frame() {
+        let p = VaultParams::default();
+        let rel0 = [-1.0, 0.3];
+        let rig = Rig::new(&p, 1.0, rel0);
+        let n = p.pole_n_elements;
+        assert_eq!(rig.tip, n);
+        assert_eq!(rig.model.nodes.len(), n + 1);
+        let tip = rig.model.nodes[rig.tip];
+        let (c, s) = (p.pole_initial_angle.cos(), p.pole_initial_angle.sin());
+        assert!((tip[0] + p.pole_length * c).abs() < 1e-12 && (tip[1] - p.pole_length * s).abs() < 1e-12);
+        // x2 points from the base to the tip: the mass 1 m behind the hands along the pole lies towards the base.
+        let q = rig.model.reference_q();
+        let m = [q[rig.mass_dofs[0]], q[rig.mass_dofs[1]]];
+        let r = rotated(rig.psi0, rel0);
+        assert!((m[0] - tip[0] - r[0]).abs() < 1e-12 && (m[1] - tip[1] - r[1]).abs() < 1e-12);
+        assert_eq!(rig.connector(), (rel0, true));
+    }
+
+    #[test]
+    fn connector_target_and_state_round_trip() {
+        let mut rig = Rig::new(&VaultParams::default(), 1.0, [0.0, 0.0]);
+        set_connector_target(&mut rig.model, rig.conn, [0.5, -0.25]);
+        assert_eq!(rig.connector(), ([0.5, -0.25], true));
+        rig.set_connector([0.1, 0.2], false);
+        assert_eq!(rig.connector(), ([0.1, 0.2], false));
+    }
+}
