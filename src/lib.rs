@@ -9,6 +9,12 @@
 //!   vault, the φ / h_m,rel motion control, release and flight, initial conditions, outcome metrics.
 //! - [`fmi`]: the FMI 2.0 Co-Simulation C ABI around a [`vault::Vault`].
 
+//!
+//! No `unsafe` outside `fmi::ffi` (the C boundary) and one block of the engine's sparse solver: `vault` and
+//! every module of `fmi` but `ffi` forbid it.
+
 pub mod engine;
 pub mod fmi;
+#[forbid(unsafe_code)]
+#[warn(missing_docs)]
 pub mod vault;

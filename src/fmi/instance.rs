@@ -26,22 +26,32 @@ use crate::vault::{
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
+    /// fmi2OK
     Ok = 0,
+    /// fmi2Warning
     Warning = 1,
+    /// fmi2Discard
     Discard = 2,
+    /// fmi2Error
     Error = 3,
+    /// fmi2Fatal
     Fatal = 4,
+    /// fmi2Pending
     Pending = 5,
 }
 
 /// fmi2Type values.
 pub const MODEL_EXCHANGE: i32 = 0;
+/// fmi2CoSimulation.
 pub const CO_SIMULATION: i32 = 1;
 
 /// fmi2StatusKind values.
 pub const DO_STEP_STATUS: i32 = 0;
+/// fmi2PendingStatus.
 pub const PENDING_STATUS: i32 = 1;
+/// fmi2LastSuccessfulTime.
 pub const LAST_SUCCESSFUL_TIME: i32 = 2;
+/// fmi2Terminated.
 pub const TERMINATED: i32 = 3;
 
 /// The file the reference vault is read from, inside the FMU's `resources/` folder.
@@ -49,6 +59,7 @@ pub const REFERENCE_FILE: &str = "reference_vault.csv";
 
 /// Receives the log messages of an instance (the C logger callback behind [`super::ffi`], or a test's recorder).
 pub trait Logger: Send {
+    /// Receives one message: its status, the category name of [`super::variables::LOG_CATEGORIES`], the text.
     fn log(&self, status: Status, category: &str, message: &str);
 }
 
@@ -78,6 +89,7 @@ use MachineState as S;
 /// Allowed states per function (FMI 2.0, section 4.2.4, Co-Simulation).
 pub mod masks {
     use super::{mask, S};
+    /// fmi2SetDebugLogging.
     pub const SET_DEBUG_LOGGING: u32 = mask(&[
         S::Instantiated,
         S::InitializationMode,
@@ -88,6 +100,7 @@ pub mod masks {
         S::Terminated,
         S::Error,
     ]);
+    /// fmi2Reset.
     pub const RESET: u32 = mask(&[
         S::Instantiated,
         S::InitializationMode,
@@ -97,11 +110,17 @@ pub mod masks {
         S::Terminated,
         S::Error,
     ]);
+    /// fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate and the serialization functions.
     pub const FMU_STATE: u32 = RESET;
+    /// fmi2SetupExperiment.
     pub const SETUP_EXPERIMENT: u32 = mask(&[S::Instantiated]);
+    /// fmi2EnterInitializationMode.
     pub const ENTER_INITIALIZATION_MODE: u32 = mask(&[S::Instantiated]);
+    /// fmi2ExitInitializationMode.
     pub const EXIT_INITIALIZATION_MODE: u32 = mask(&[S::InitializationMode]);
+    /// fmi2Terminate.
     pub const TERMINATE: u32 = mask(&[S::StepComplete, S::StepFailed]);
+    /// fmi2GetReal/Integer/Boolean/String.
     pub const GET_VALUES: u32 = mask(&[
         S::InitializationMode,
         S::StepComplete,
@@ -110,10 +129,14 @@ pub mod masks {
         S::Terminated,
         S::Error,
     ]);
+    /// fmi2SetReal/Integer/Boolean/String.
     pub const SET_VALUES: u32 = mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+    /// fmi2GetDirectionalDerivative.
     pub const GET_DIRECTIONAL_DERIVATIVE: u32 = GET_VALUES;
+    /// fmi2SetRealInputDerivatives.
     pub const SET_REAL_INPUT_DERIVATIVES: u32 =
         mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+    /// fmi2GetRealOutputDerivatives.
     pub const GET_REAL_OUTPUT_DERIVATIVES: u32 = mask(&[
         S::StepComplete,
         S::StepFailed,
@@ -121,8 +144,11 @@ pub mod masks {
         S::Terminated,
         S::Error,
     ]);
+    /// fmi2DoStep.
     pub const DO_STEP: u32 = mask(&[S::StepComplete]);
+    /// fmi2CancelStep.
     pub const CANCEL_STEP: u32 = mask(&[S::StepInProgress]);
+    /// fmi2GetStatus and the typed status functions.
     pub const GET_STATUS: u32 = mask(&[
         S::StepComplete,
         S::StepInProgress,

@@ -2,19 +2,31 @@
 //!
 //! - [`variables`]: THE variable table (value references, types, causality, units, descriptions, access).
 //! - [`model_description`]: `modelDescription.xml` generated from the table.
-//! - [`instance`]: one FMU instance in safe Rust — state machine, variable access, stepping, FMU states, logging.
-//! - [`state`]: the FMU state and its versioned, self-contained serialized form.
+//! - `instance`: one FMU instance in safe Rust ([`Instance`]) — state machine, variable access, stepping, FMU
+//!   states, logging.
+//! - `state`: the FMU state and its versioned, self-contained serialized form ([`FORMAT_VERSION`]).
 //! - [`ffi`]: the 34 exported `extern "C"` functions, the C types, the panic boundary and all unsafe code.
 
+#![warn(missing_docs)]
+
+// The C boundary documents each function by its FMI 2.0 name; its owner tracks missing_docs there.
+#[allow(missing_docs)]
 pub mod ffi;
-pub mod instance;
+#[forbid(unsafe_code)]
+mod instance;
+#[forbid(unsafe_code)]
 pub mod model_description;
-pub mod state;
+#[forbid(unsafe_code)]
+mod state;
+#[forbid(unsafe_code)]
 pub mod variables;
 
-pub use instance::{Instance, Logger, Status};
+pub use instance::{
+    file_uri_to_path, masks, Arg, Instance, Logger, NullArg, StateHandle, Status, CO_SIMULATION,
+    DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE, PENDING_STATUS, REFERENCE_FILE, TERMINATED,
+};
 pub use model_description::{
     guid, model_description_xml, DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, GUID,
 };
-pub use state::MachineState;
+pub use state::{MachineState, FORMAT_VERSION};
 pub use variables::{by_name, by_vr, Variable, MODEL_IDENTIFIER, VARIABLES};

@@ -13,7 +13,9 @@ use super::variables::{
 
 /// DefaultExperiment: start, stop (covers the flight to h_max) and output step.
 pub const DEFAULT_START_TIME: f64 = 0.0;
+/// Stop time of the DefaultExperiment (covers the flight to h_max).
 pub const DEFAULT_STOP_TIME: f64 = 2.5;
+/// Output step of the DefaultExperiment.
 pub const DEFAULT_STEP_SIZE: f64 = 0.01;
 
 /// A real number as xs:double, shortest form that reads back to the same bits.

@@ -29,18 +29,28 @@ use crate::vault::{
 /// The state of the instance state machine of FMI 2.0 Co-Simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MachineState {
+    /// instantiated
     Instantiated = 0,
+    /// initializationMode
     InitializationMode = 1,
+    /// stepComplete
     StepComplete = 2,
+    /// stepInProgress
     StepInProgress = 3,
+    /// stepFailed
     StepFailed = 4,
+    /// stepCanceled
     StepCanceled = 5,
+    /// terminated
     Terminated = 6,
+    /// error
     Error = 7,
+    /// fatal
     Fatal = 8,
 }
 
 impl MachineState {
+    /// Every state, in numeric order.
     pub const ALL: [MachineState; 9] = [
         MachineState::Instantiated,
         MachineState::InitializationMode,
@@ -58,6 +68,7 @@ impl MachineState {
         1 << self as u32
     }
 
+    /// The state's name in the standard (camelCase).
     pub fn name(self) -> &'static str {
         match self {
             MachineState::Instantiated => "instantiated",

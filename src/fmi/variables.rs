@@ -41,13 +41,18 @@ pub const LOG_CATEGORIES: [(LogCategory, &str); 4] = [
 /// A log category of [`LOG_CATEGORIES`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LogCategory {
+    /// logStatusError
     StatusError = 0,
+    /// logStatusWarning
     StatusWarning = 1,
+    /// logEvents
     Events = 2,
+    /// logSolver
     Solver = 3,
 }
 
 impl LogCategory {
+    /// The category's name in modelDescription.xml.
     pub fn name(self) -> &'static str {
         match self {
             LogCategory::StatusError => "logStatusError",
@@ -57,6 +62,7 @@ impl LogCategory {
         }
     }
 
+    /// The category with this name.
     pub fn from_name(name: &str) -> Option<Self> {
         LOG_CATEGORIES
             .iter()
@@ -68,12 +74,19 @@ impl LogCategory {
 /// A unit of UnitDefinitions: name, SI base-unit exponents (kg, m, s, rad), factor, display units
 /// (name, factor, offset).
 pub struct UnitDef {
+    /// Unit name.
     pub name: &'static str,
+    /// Exponent of kg.
     pub kg: i32,
+    /// Exponent of m.
     pub m: i32,
+    /// Exponent of s.
     pub s: i32,
+    /// Exponent of rad.
     pub rad: i32,
+    /// Factor to the SI base units.
     pub factor: f64,
+    /// Display units: name and factor.
     pub display: &'static [(&'static str, f64)],
 }
 
@@ -178,8 +191,11 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
 /// The type of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
+    /// Real
     Real,
+    /// Integer
     Integer,
+    /// Boolean
     Boolean,
     /// Accessed with fmi2Get/SetInteger; the name is the declaredType of [`ENUMERATIONS`].
     Enumeration(&'static str),
@@ -196,15 +212,21 @@ impl VarType {
     }
 }
 
+/// The causality of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
+    /// parameter
     Parameter,
+    /// calculatedParameter
     CalculatedParameter,
+    /// input
     Input,
+    /// output
     Output,
 }
 
 impl Causality {
+    /// The attribute value.
     pub fn name(self) -> &'static str {
         match self {
             Causality::Parameter => "parameter",
@@ -215,15 +237,21 @@ impl Causality {
     }
 }
 
+/// The variability of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variability {
+    /// fixed
     Fixed,
+    /// tunable
     Tunable,
+    /// discrete
     Discrete,
+    /// continuous
     Continuous,
 }
 
 impl Variability {
+    /// The attribute value.
     pub fn name(self) -> &'static str {
         match self {
             Variability::Fixed => "fixed",
@@ -234,13 +262,17 @@ impl Variability {
     }
 }
 
+/// The initial attribute of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Initial {
+    /// exact
     Exact,
+    /// calculated
     Calculated,
 }
 
 impl Initial {
+    /// The attribute value.
     pub fn name(self) -> &'static str {
         match self {
             Initial::Exact => "exact",
@@ -261,6 +293,7 @@ pub struct Calculated {
 }
 
 impl Calculated {
+    /// The calculated parameters of `p` (the flex test is simulated).
     pub fn of(p: &VaultParams) -> Result<Self, VaultError> {
         Ok(Self {
             bending_stiffness: p.bending_stiffness(),
@@ -273,8 +306,11 @@ impl Calculated {
 /// Which input a variable is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum InputSlot {
+    /// input.xRel
     XRel,
+    /// input.yRel
     YRel,
+    /// input.release
     Release,
 }
 
@@ -285,10 +321,15 @@ pub enum InputSlot {
 /// communication point holds from there, and a derivative given once keeps the position moving over the
 /// following steps (until a value or derivative is set again).
 pub struct Inputs {
+    /// input.xRel at `t_set`.
     pub x_rel: f64,
+    /// input.yRel at `t_set`.
     pub y_rel: f64,
+    /// Its derivative der(input.xRel).
     pub dx_rel: f64,
+    /// der(input.yRel).
     pub dy_rel: f64,
+    /// input.release.
     pub release: bool,
     /// The time at which (x_rel, y_rel) hold.
     pub t_set: f64,
@@ -352,25 +393,39 @@ pub enum Binding {
 /// A start value.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Start {
+    /// Of a Real.
     Real(f64),
+    /// Of an Integer or Enumeration.
     Integer(i32),
+    /// Of a Boolean.
     Boolean(bool),
 }
 
 /// One scalar variable.
 pub struct Variable {
+    /// Name (dotted, each part lowerCamelCase).
     pub name: &'static str,
+    /// Value reference.
     pub vr: u32,
+    /// Type.
     pub ty: VarType,
+    /// Causality.
     pub causality: Causality,
+    /// Variability.
     pub variability: Variability,
     /// `None`: the attribute is omitted (inputs, whose only legal initial is the default).
     pub initial: Option<Initial>,
+    /// Unit, if any.
     pub unit: Option<&'static str>,
+    /// Display unit, if any.
     pub display_unit: Option<&'static str>,
+    /// Lower bound, if any.
     pub min: Option<f64>,
+    /// Upper bound, if any.
     pub max: Option<f64>,
+    /// One-line description.
     pub description: &'static str,
+    /// How it is read and written.
     pub binding: Binding,
 }
 

@@ -99,6 +99,7 @@ pub const SHANK: usize = 5;
 /// A→B→C→D→E→F, CCW positive (see the module documentation for the exact geometry).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Posture {
+    /// Relative segment angles θ1–θ6 (rad), as in the reference vault file.
     pub theta: [f64; 6],
 }
 

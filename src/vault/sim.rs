@@ -398,7 +398,10 @@ impl Vault {
             let h = event_step(self.control.phase, &self.params, &sensor, h);
             if self.control.phase == Phase::Flight {
                 // After the release only the mass is followed (as in the paper's Fig. 7): its flight is exact,
-                // and the pole is left where it was released.
+                // and the pole is left where it was released. Up to the apex the steps sample the running
+                // maximum height; past it nothing is left to sample (the mass only falls, the pole is frozen),
+                // so the rest of the call is one closed-form step and a long call is cheap.
+                let h = if self.control.apex_logged { t_end - t } else { h };
                 self.dynamics.advance_free_masses(&self.rig.model, h);
                 self.update_outputs();
                 continue;
@@ -499,6 +502,25 @@ mod tests {
         let mut v = Vault::new_at(VaultParams::default(), r, rel, 1e3).unwrap();
         assert!(v.advance(1e13, &mut |_, _| {}).is_err());
         v.advance(1e3 + 0.01, &mut |_, _| {}).unwrap();
+    }
+
+    #[test]
+    fn a_long_call_after_the_apex_is_one_closed_form_step() {
+        let mut v = Vault::new(VaultParams::default(), ReferenceVault::builtin()).unwrap();
+        let mut k = 0;
+        while !v.finished() {
+            k += 1;
+            v.advance(k as f64 * 0.01, &mut |_, _| {}).unwrap();
+        }
+        let (h_max, steps) = (v.outputs().h_max, v.solver_stats().steps);
+        let start = std::time::Instant::now();
+        v.advance(10_000.0, &mut |_, _| {}).unwrap();
+        assert!(start.elapsed().as_secs_f64() < 0.1);
+        assert_eq!(v.solver_stats().steps, steps + 1);
+        assert_eq!(v.outputs().h_max, h_max);
+        assert!((v.time() - 10_000.0).abs() < 1e-9);
+        // Exact ballistics: the energy balance still closes.
+        assert!(v.outputs().e_residual.abs() < 50.0, "{}", v.outputs().e_residual);
     }
 
     #[test]
