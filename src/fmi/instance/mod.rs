@@ -1,0 +1,323 @@
+//! One FMU instance in safe Rust: the [`Instance`], its C-facing types (status, argument, handle) and its
+//! instantiation (the resources, the reference vault). The jobs live in their own files: `state_machine`
+//! (allowed calls, life cycle), `access` (fmi2Get/Set, derivatives), `step` (fmi2DoStep, status),
+//! `fmu_state` (FMU states) and `logging`. [`super::ffi`] turns C pointers into the slices and references
+//! taken here; nothing in this folder is `unsafe`.
+//!
+//! Every public method checks the state machine first (a mask of allowed states per function, from the
+//! standard's table of Co-Simulation calling sequences), then its arguments. A method that returns
+//! [`Status::Error`] logs why, naming the function and the variable, and moves the instance to the `error` state,
+//! as the standard says; from there fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance continue. After a caught panic
+//! the instance is `fatal` and refuses everything but fmi2FreeInstance.
+
+use std::collections::HashMap;
+use std::ffi::c_void;
+use std::path::PathBuf;
+
+use super::model_description::guid as this_guid;
+use super::state::ModelState;
+use super::variables::Calculated;
+use crate::vault::{ReferenceVault, Vault, VaultParams};
+
+/// fmi2Status.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    /// fmi2OK
+    Ok = 0,
+    /// fmi2Warning
+    Warning = 1,
+    /// fmi2Discard
+    Discard = 2,
+    /// fmi2Error
+    Error = 3,
+    /// fmi2Fatal
+    Fatal = 4,
+    /// fmi2Pending
+    Pending = 5,
+}
+
+/// fmi2Type values.
+pub const MODEL_EXCHANGE: i32 = 0;
+/// fmi2CoSimulation.
+pub const CO_SIMULATION: i32 = 1;
+
+/// fmi2StatusKind values.
+pub const DO_STEP_STATUS: i32 = 0;
+/// fmi2PendingStatus.
+pub const PENDING_STATUS: i32 = 1;
+/// fmi2LastSuccessfulTime.
+pub const LAST_SUCCESSFUL_TIME: i32 = 2;
+/// fmi2Terminated.
+pub const TERMINATED: i32 = 3;
+
+/// The file the reference vault is read from, inside the FMU's `resources/` folder.
+pub const REFERENCE_FILE: &str = "reference_vault.csv";
+
+/// Receives the log messages of an instance (the C logger callback behind [`super::ffi`], or a test's recorder).
+pub trait Logger: Send {
+    /// Receives one message: its status, the category name of [`super::variables::LOG_CATEGORIES`], the text.
+    fn log(&self, status: Status, category: &str, message: &str);
+}
+
+/// An opaque FMU-state handle (fmi2FMUstate). The instance never dereferences it: it is the address of a
+/// snapshot the instance owns and looks up.
+pub type StateHandle = *mut c_void;
+
+/// A C pointer that was NULL although the call needed it; the name is the argument's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NullArg(pub &'static str);
+
+/// An argument that [`super::ffi`] got from C: the slice or reference, or which one was NULL.
+pub type Arg<T> = Result<T, NullArg>;
+mod access;
+mod fmu_state;
+mod logging;
+mod state_machine;
+mod step;
+
+pub(crate) use access::{check_clock, describe};
+pub use state_machine::masks;
+
+use logging::Log;
+
+/// The path of a `file:` URI, percent-decoded (`file:///a/b`, `file://localhost/a/b`, `file:/a/b`).
+pub fn file_uri_to_path(uri: &str) -> Option<PathBuf> {
+    let rest = uri
+        .strip_prefix("file://")
+        .map(|r| r.strip_prefix("localhost").unwrap_or(r))
+        .or_else(|| uri.strip_prefix("file:"))?;
+    if !rest.starts_with('/') {
+        return None;
+    }
+    let b = rest.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = b.get(i + 1..i + 3)?;
+            let s = std::str::from_utf8(hex).ok()?;
+            out.push(u8::from_str_radix(s, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    let s = String::from_utf8(out).ok()?;
+    // On Windows a file URI path reads /C:/dir.
+    #[cfg(windows)]
+    let s = s.strip_prefix('/').map(str::to_owned).unwrap_or(s);
+    Some(PathBuf::from(s))
+}
+/// One FMU instance.
+pub struct Instance {
+    log: Log,
+    reference: ReferenceVault,
+    model: ModelState,
+    /// Outputs during initialization mode: a vault built from the current parameters (dropped when one changes).
+    preview: Option<Vault>,
+    /// The calculated parameters of `params`.
+    calc: Option<(VaultParams, Result<Calculated, String>)>,
+    /// The FMU states handed out, by handle.
+    states: HashMap<usize, Box<ModelState>>,
+}
+impl Instance {
+    /// fmi2Instantiate. Errors are logged and give `None` (the C side returns NULL).
+    pub fn instantiate(
+        name: Option<&str>,
+        fmu_type: i32,
+        guid: Option<&str>,
+        resource_location: Option<&str>,
+        logging_on: bool,
+        logger: Option<Box<dyn Logger>>,
+    ) -> Option<Instance> {
+        let log = Log::new(logger, logging_on);
+        let fail = |msg: String| {
+            log.status(Status::Error, &format!("fmi2Instantiate: {msg}"));
+        };
+        match name {
+            Some(n) if !n.is_empty() => {}
+            _ => {
+                fail("instanceName is NULL or empty".into());
+                return None;
+            }
+        }
+        match fmu_type {
+            CO_SIMULATION => {}
+            MODEL_EXCHANGE => {
+                fail(
+                    "fmuType fmi2ModelExchange is not supported: this FMU is Co-Simulation only"
+                        .into(),
+                );
+                return None;
+            }
+            t => {
+                fail(format!(
+                    "fmuType {t} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ));
+                return None;
+            }
+        }
+        match guid {
+            Some(g) if g == this_guid() => {}
+            Some(g) => {
+                fail(format!("wrong GUID {g:?}; this FMU is {}", this_guid()));
+                return None;
+            }
+            None => {
+                fail(format!("fmuGUID is NULL; this FMU is {}", this_guid()));
+                return None;
+            }
+        }
+        let reference = match Self::load_reference(resource_location) {
+            Ok((r, None)) => r,
+            Ok((r, Some(warning))) => {
+                log.status(Status::Warning, &format!("fmi2Instantiate: {warning}"));
+                r
+            }
+            Err(msg) => {
+                fail(msg);
+                return None;
+            }
+        };
+        Some(Instance {
+            log,
+            reference,
+            model: ModelState::fresh(),
+            preview: None,
+            calc: None,
+            states: HashMap::new(),
+        })
+    }
+
+    /// The reference vault from `<resources>/reference_vault.csv`, or the built-in one with a warning when the
+    /// resources cannot be found. A file that exists but does not parse is an error.
+    fn load_reference(
+        resource_location: Option<&str>,
+    ) -> Result<(ReferenceVault, Option<String>), String> {
+        let fallback = |why: String| {
+            Ok((
+                ReferenceVault::builtin(),
+                Some(format!("{why}; using the built-in reference vault")),
+            ))
+        };
+        let Some(uri) = resource_location else {
+            return fallback("fmuResourceLocation is NULL".into());
+        };
+        let Some(dir) = file_uri_to_path(uri) else {
+            return fallback(format!("fmuResourceLocation {uri:?} is not a file URI"));
+        };
+        let path = dir.join(REFERENCE_FILE);
+        match std::fs::read_to_string(&path) {
+            Ok(text) => ReferenceVault::parse(&text)
+                .map(|r| (r, None))
+                .map_err(|e| format!("{}: {e}", path.display())),
+            Err(e) => fallback(format!("cannot read {}: {e}", path.display())),
+        }
+    }
+}
+
+#[cfg(test)]
+pub(super) mod test_support {
+    use super::*;
+    use std::sync::{Arc, Mutex};
+
+    /// A logger that keeps every message: (status, category, text).
+    #[derive(Clone, Default)]
+    pub(crate) struct Recorder(pub(crate) Arc<Mutex<Vec<(Status, String, String)>>>);
+
+    impl Logger for Recorder {
+        fn log(&self, status: Status, category: &str, message: &str) {
+            self.0
+                .lock()
+                .unwrap()
+                .push((status, category.to_owned(), message.to_owned()));
+        }
+    }
+
+    /// An instance logging to `rec`, without resources (the built-in reference vault).
+    pub(crate) fn new(rec: &Recorder) -> Instance {
+        Instance::instantiate(
+            Some("test"),
+            CO_SIMULATION,
+            Some(this_guid()),
+            None,
+            false,
+            Some(Box::new(rec.clone())),
+        )
+        .expect("instantiate")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_support::{new, Recorder};
+    use super::*;
+
+    #[test]
+    fn instance_is_send() {
+        fn send<T: Send>() {}
+        send::<Instance>();
+    }
+
+    #[test]
+    fn file_uris() {
+        assert_eq!(
+            file_uri_to_path("file:///tmp/a%20b/resources").unwrap(),
+            PathBuf::from("/tmp/a b/resources")
+        );
+        assert_eq!(
+            file_uri_to_path("file:/tmp/x").unwrap(),
+            PathBuf::from("/tmp/x")
+        );
+        assert_eq!(
+            file_uri_to_path("file://localhost/tmp/x/").unwrap(),
+            PathBuf::from("/tmp/x/")
+        );
+        assert!(file_uri_to_path("http://example.org/x").is_none());
+        assert!(file_uri_to_path("file:///bad%2").is_none());
+        assert!(file_uri_to_path("file:relative").is_none());
+    }
+
+    #[test]
+    fn missing_resources_warn_and_fall_back() {
+        let rec = Recorder::default();
+        let _i = new(&rec);
+        let log = rec.0.lock().unwrap();
+        assert_eq!(log.len(), 1);
+        assert_eq!(log[0].0, Status::Warning);
+        assert_eq!(log[0].1, "logStatusWarning");
+        assert!(log[0].2.contains("built-in reference vault"));
+    }
+
+    /// The file behind the resource URI is read (percent-decoded path): no fallback warning. Whether this
+    /// content parses depends on the reference-vault format; if it does not, the error names the file.
+
+    #[test]
+    fn reference_file_is_read_from_the_resource_uri() {
+        let dir = std::env::temp_dir().join(format!("polevault fmi {}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join(REFERENCE_FILE);
+        std::fs::write(&file, "not a reference vault\n").unwrap();
+        let uri = format!("file://{}", dir.display().to_string().replace(' ', "%20"));
+        let rec = Recorder::default();
+        let i = Instance::instantiate(
+            Some("r"),
+            CO_SIMULATION,
+            Some(this_guid()),
+            Some(&uri),
+            false,
+            Some(Box::new(rec.clone())),
+        );
+        let log = rec.0.lock().unwrap().clone();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(!log.iter().any(|m| m.2.contains("built-in")), "{log:?}");
+        if i.is_none() {
+            assert_eq!(log.len(), 1);
+            assert!(log[0].2.contains(&file.display().to_string()), "{log:?}");
+        } else {
+            assert!(log.is_empty(), "{log:?}");
+        }
+    }
+}
