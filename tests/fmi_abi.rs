@@ -6,7 +6,7 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use polevault::fmi::ffi::*;
-use polevault::fmi::{by_name, guid, Status, VARIABLES};
+use polevault::fmi::{by_name, Status, GUID, VARIABLES};
 
 // ------------------------------------------------------------------------------------------ a recording logger
 
@@ -107,7 +107,7 @@ impl Fmu {
     }
 
     fn new() -> Fmu {
-        Self::try_new("test", guid(), CO_SIMULATION, false).expect("instantiate")
+        Self::try_new("test", GUID, CO_SIMULATION, false).expect("instantiate")
     }
 
     fn messages(&self) -> Vec<Msg> {
@@ -252,18 +252,18 @@ fn instantiate_refuses_bad_arguments() {
     assert_eq!(e.last().unwrap().status, Status::Error);
     assert_eq!(e.last().unwrap().category, "logStatusError");
 
-    let e = Fmu::try_new("", guid(), CO_SIMULATION, false).err().unwrap();
+    let e = Fmu::try_new("", GUID, CO_SIMULATION, false).err().unwrap();
     assert!(e.last().unwrap().text.contains("instanceName"), "{e:?}");
 
-    let e = Fmu::try_new("x", guid(), 0, false).err().unwrap();
+    let e = Fmu::try_new("x", GUID, 0, false).err().unwrap();
     assert!(e.last().unwrap().text.contains("ModelExchange"), "{e:?}");
 
-    let e = Fmu::try_new("x", guid(), 7, false).err().unwrap();
+    let e = Fmu::try_new("x", GUID, 7, false).err().unwrap();
     assert!(e.last().unwrap().text.contains("fmuType 7"), "{e:?}");
 
     let sink = Sink::default();
     let functions = callbacks(&sink);
-    let guid = CString::new(guid()).unwrap();
+    let guid = CString::new(GUID).unwrap();
     // SAFETY: NULL strings and NULL callbacks are what is tested; valid otherwise.
     unsafe {
         let c = fmi2Instantiate(null(), 1, guid.as_ptr(), null(), &functions, 0, 0);
@@ -495,7 +495,7 @@ fn fnv1a64(b: &[u8]) -> u64 {
 
 /// Offset of the payload in a serialized state: magic, version, GUID length, GUID, payload length, checksum.
 fn payload_offset() -> usize {
-    8 + 4 + 4 + guid().len() + 8 + 8
+    8 + 4 + 4 + GUID.len() + 8 + 8
 }
 
 /// A serialized state with its state-machine byte replaced (and the checksum fixed).
@@ -1215,7 +1215,7 @@ fn panic_boundary() {
 
 #[test]
 fn logging_categories() {
-    let f = Fmu::try_new("log", guid(), CO_SIMULATION, true).unwrap();
+    let f = Fmu::try_new("log", GUID, CO_SIMULATION, true).unwrap();
     f.init();
     f.clear();
     assert_eq!(f.step(0.0, 0.01), Status::Ok);

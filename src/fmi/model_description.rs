@@ -4,7 +4,6 @@
 
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
-use std::sync::LazyLock;
 
 use super::variables::{
     Causality, Initial, Start, VarType, Variable, ENUMERATIONS, LOG_CATEGORIES,
@@ -96,35 +95,81 @@ fn scalar_variable(x: &mut Xml, v: &Variable) {
     x.close("ScalarVariable");
 }
 
-/// The GUID of this FMU, derived from the model description: the FNV-1a 128 hash of the XML text generated
-/// with an empty `guid` attribute, formatted as a UUID (version 8, "custom"). Any change of the variable table,
-/// the units, the types, a start value or the capabilities changes it; fmi2Instantiate refuses any other.
-pub static GUID: LazyLock<String> = LazyLock::new(|| guid_of(&xml_with_guid("")));
+/// The GUID of this FMU, derived from the model description: the FNV-1a 128 hash of the text of
+/// `modelDescription/modelDescription.xml` with the value of its `guid` attribute left out, formatted as a UUID
+/// (version 8, "custom"), computed at compile time. That file is the generated description (a test checks it
+/// byte for byte against [`model_description_xml`], and regenerating it writes the GUID of the new text), so
+/// any change of the variable table, the units, the types, a start value or the capabilities changes the GUID;
+/// fmi2Instantiate refuses any other.
+pub const GUID: &str = match std::str::from_utf8(&GUID_TEXT) {
+    Ok(s) => s,
+    Err(_) => panic!("the GUID is ASCII"),
+};
 
-/// [`GUID`] as a `&str`.
+/// [`GUID`], for callers that want a function.
 pub fn guid() -> &'static str {
-    &GUID
+    GUID
 }
 
-/// `{xxxxxxxx-xxxx-8xxx-yxxx-xxxxxxxxxxxx}` from the FNV-1a 128 hash of `text`.
-fn guid_of(text: &str) -> String {
-    let mut h: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
-    for &b in text.as_bytes() {
-        h ^= u128::from(b);
-        h = h.wrapping_mul(0x0000_0000_0100_0000_0000_0000_0000_013b);
+const COMMITTED: &str = include_str!("../../modelDescription/modelDescription.xml");
+const GUID_TEXT: [u8; 38] = uuid_text(fnv1a128_without_guid(COMMITTED.as_bytes()));
+
+const FNV128_OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+const FNV128_PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
+
+/// FNV-1a 128 of `text` with the value of the first ` guid="…"` attribute skipped (so the text hashes as if
+/// it were `guid=""`).
+const fn fnv1a128_without_guid(text: &[u8]) -> u128 {
+    const KEY: &[u8] = b" guid=\"";
+    let mut h = FNV128_OFFSET;
+    let mut i = 0;
+    let mut skipped = false;
+    while i < text.len() {
+        h ^= text[i] as u128;
+        h = h.wrapping_mul(FNV128_PRIME);
+        i += 1;
+        if !skipped && i >= KEY.len() {
+            let mut k = 0;
+            while k < KEY.len() && text[i - KEY.len() + k] == KEY[k] {
+                k += 1;
+            }
+            if k == KEY.len() {
+                skipped = true;
+                while i < text.len() && text[i] != b'"' {
+                    i += 1;
+                }
+            }
+        }
     }
-    // RFC 9562: version 8 in bits 48–51 (from the left), variant 0b10 in bits 64–65.
-    h = (h & !(0xf << 76)) | (0x8 << 76);
-    h = (h & !(0x3 << 62)) | (0x2 << 62);
-    let x = format!("{h:032x}");
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &x[0..8],
-        &x[8..12],
-        &x[12..16],
-        &x[16..20],
-        &x[20..32]
-    )
+    h
+}
+
+/// `{xxxxxxxx-xxxx-8xxx-yxxx-xxxxxxxxxxxx}`: RFC 9562 version 8 and variant bits set in `h`.
+const fn uuid_text(h: u128) -> [u8; 38] {
+    let h = (h & !(0xf << 76)) | (0x8 << 76);
+    let h = (h & !(0x3 << 62)) | (0x2 << 62);
+    let hex = b"0123456789abcdef";
+    let mut out = [0u8; 38];
+    out[0] = b'{';
+    out[37] = b'}';
+    let mut pos = 1;
+    let mut nibble = 0;
+    while nibble < 32 {
+        if nibble == 8 || nibble == 12 || nibble == 16 || nibble == 20 {
+            out[pos] = b'-';
+            pos += 1;
+        }
+        out[pos] = hex[((h >> (124 - 4 * nibble)) & 0xf) as usize];
+        pos += 1;
+        nibble += 1;
+    }
+    out
+}
+
+/// The GUID of a description text (as [`GUID`] is of the committed one).
+#[cfg(test)]
+fn guid_of(text: &str) -> String {
+    String::from_utf8(uuid_text(fnv1a128_without_guid(text.as_bytes())).to_vec()).expect("ASCII")
 }
 
 /// The model description of this FMU.
@@ -302,7 +347,9 @@ mod tests {
         );
         let xml = model_description_xml();
         if std::env::var_os("POLEVAULT_WRITE_MODEL_DESCRIPTION").is_some() {
-            std::fs::write(path, &xml).unwrap();
+            // With the GUID of the new text (the build after this one compiles it in).
+            let fresh = xml_with_guid("");
+            std::fs::write(path, xml_with_guid(&guid_of(&fresh))).unwrap();
         }
         let committed = std::fs::read_to_string(path).unwrap_or_default();
         assert!(
@@ -314,15 +361,14 @@ mod tests {
 
     #[test]
     fn the_guid_is_the_hash_of_the_description() {
-        let g = guid();
+        let g = GUID;
         assert_eq!(g.len(), 38);
         assert!(g.starts_with('{') && g.ends_with('}') && g.as_bytes()[15] == b'8', "{g}");
-        let xml = model_description_xml();
-        assert!(xml.contains(&format!("guid=\"{g}\"")));
-        // The hash is over the text without the GUID: recomputing it from the final text minus the attribute
-        // gives the same GUID, and any change of the text gives another.
-        assert_eq!(guid_of(&xml.replace(g, "")), g);
-        let changed = xml.replace("pole.length", "pole.lengths").replace(g, "");
+        // The compiled-in GUID is the hash of the generated text without its GUID: the table and the GUID
+        // cannot disagree (a changed table fails this and the byte-for-byte check until regenerated).
+        assert_eq!(guid_of(&xml_with_guid("")), g);
+        assert_eq!(guid_of(&model_description_xml()), g, "the GUID's own value is left out");
+        let changed = xml_with_guid("").replace("pole.length", "pole.lengths");
         assert_ne!(guid_of(&changed), g);
         assert_ne!(guid_of("a"), guid_of("b"));
     }

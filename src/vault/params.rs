@@ -293,52 +293,52 @@ macro_rules! for_each_parameter {
         $callback! {
             /// Pole length L (Table 2: 4.2 m).
             pole_length: f64 = 4.2 => { vr: 1, name: "pole.length", unit: Some("m"), display: None,
-                range: Range::POSITIVE, description: "Pole length L" };
+                range: $crate::vault::Range::POSITIVE, description: "Pole length L" };
             /// Outer radius R (Table 2: 21 mm).
             pole_radius: f64 = 0.021 => { vr: 2, name: "pole.radius", unit: Some("m"), display: Some("mm"),
-                range: Range::POSITIVE, description: "Outer radius R of the pole tube" };
+                range: $crate::vault::Range::POSITIVE, description: "Outer radius R of the pole tube" };
             /// Wall thickness t (Table 2: 2.5 mm); at most the outer radius.
             pole_thickness: f64 = 0.0025 => { vr: 3, name: "pole.thickness", unit: Some("m"), display: Some("mm"),
-                range: Range::POSITIVE, description: "Wall thickness t of the pole tube" };
+                range: $crate::vault::Range::POSITIVE, description: "Wall thickness t of the pole tube" };
             /// Density ρ (Table 2: 1887.5 kg/m³).
             pole_density: f64 = 1887.5 => { vr: 4, name: "pole.density", unit: Some("kg/m3"), display: None,
-                range: Range::POSITIVE, description: "Density of the pole material" };
+                range: $crate::vault::Range::POSITIVE, description: "Density of the pole material" };
             /// Poisson's ratio ν (Table 2: 0.285).
             pole_poisson: f64 = 0.285 => { vr: 5, name: "pole.poisson", unit: Some("1"), display: None,
-                range: Range::open(-1.0, 0.5), description: "Poisson's ratio of the pole material" };
+                range: $crate::vault::Range::open(-1.0, 0.5), description: "Poisson's ratio of the pole material" };
             /// Young's modulus E (Table 2: 37.5 GPa).
             pole_e: f64 = 37.5e9 => { vr: 6, name: "pole.E", unit: Some("Pa"), display: Some("GPa"),
-                range: Range::POSITIVE, description: "Young's modulus E of the pole material" };
+                range: $crate::vault::Range::POSITIVE, description: "Young's modulus E of the pole material" };
             /// Number of beam elements along the pole.
             pole_n_elements: usize = 40 => { vr: 7, name: "pole.nElements", unit: None, display: None,
-                range: Range::closed(2.0, 1000.0), description: "Number of beam elements along the pole" };
+                range: $crate::vault::Range::closed(2.0, 1000.0), description: "Number of beam elements along the pole" };
             /// Initial chord angle of the pole above the horizontal at the start of the simulation. With the
             /// reference take-off posture (COM at (−1.041, 0.310) m in x2–y2) a straight pole at 30° puts the
             /// top hand at 2.10 m and the COM at 1.31 m, inside the 1.2–1.4 m measured at take-off.
             pole_initial_angle: f64 = 30f64.to_radians() => { vr: 8, name: "pole.initialAngle", unit: Some("rad"),
-                display: Some("deg"), range: Range::open(0.0, ::std::f64::consts::FRAC_PI_2),
+                display: Some("deg"), range: $crate::vault::Range::open(0.0, ::std::f64::consts::FRAC_PI_2),
                 description: "Chord angle of the pole above the horizontal at take-off (start of the simulation)" };
             /// Initial pole velocity option (section 2.4).
-            pole_initial_velocity: PoleVelocity = PoleVelocity::Presimulated => { vr: 9, name: "pole.initialVelocity",
-                unit: None, display: None, range: Range::ANY,
+            pole_initial_velocity: $crate::vault::PoleVelocity = $crate::vault::PoleVelocity::Presimulated => { vr: 9, name: "pole.initialVelocity",
+                unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Initial pole velocity: pre-simulated profile or pole at rest" };
             /// Point mass of the vaulter (section 2.1: 80 kg).
             vaulter_mass: f64 = 80.0 => { vr: 10, name: "vaulter.mass", unit: Some("kg"), display: None,
-                range: Range::POSITIVE, description: "Point mass of the vaulter" };
+                range: $crate::vault::Range::POSITIVE, description: "Point mass of the vaulter" };
             /// Take-off speed v0 (Table 3: 8 m/s).
             vaulter_takeoff_speed: f64 = 8.0 => { vr: 11, name: "vaulter.takeoffSpeed", unit: Some("m/s"), display: None,
-                range: Range::NON_NEGATIVE, description: "Take-off speed v0 of the vaulter's mass" };
+                range: $crate::vault::Range::NON_NEGATIVE, description: "Take-off speed v0 of the vaulter's mass" };
             /// Take-off angle α above the horizontal (Table 3: 18°).
             vaulter_takeoff_angle: f64 = 18f64.to_radians() => { vr: 12, name: "vaulter.takeoffAngle", unit: Some("rad"),
-                display: Some("deg"), range: Range::open(-::std::f64::consts::FRAC_PI_2, ::std::f64::consts::FRAC_PI_2),
+                display: Some("deg"), range: $crate::vault::Range::open(-::std::f64::consts::FRAC_PI_2, ::std::f64::consts::FRAC_PI_2),
                 description: "Take-off angle of the mass velocity above the horizontal" };
             /// Source of the relative motion.
-            vaulter_motion_source: MotionSource = MotionSource::Reference => { vr: 13, name: "vaulter.motionSource",
-                unit: None, display: None, range: Range::ANY,
+            vaulter_motion_source: $crate::vault::MotionSource = $crate::vault::MotionSource::Reference => { vr: 13, name: "vaulter.motionSource",
+                unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Source of the vaulter's relative motion: the built-in reference vault or the inputs" };
             /// Pole angle φ at which the control switches from f(φ) to f(h_m,rel) (Eq. 4: 60°).
             control_switch_angle: f64 = 60f64.to_radians() => { vr: 14, name: "control.switchAngle", unit: Some("rad"),
-                display: Some("deg"), range: Range::open(0.0, ::std::f64::consts::FRAC_PI_2),
+                display: Some("deg"), range: $crate::vault::Range::open(0.0, ::std::f64::consts::FRAC_PI_2),
                 description: "Pole chord angle phi at which the control switches from f(phi) to f(h_m,rel) (Eq. 4)" };
             /// h_m,rel = h_m / L at which the connector fails and the vaulter releases the pole (section 2.3:
             /// "when the pole was completely recovered"). 1.1 is the largest value that every pole of the
@@ -346,15 +346,15 @@ macro_rules! for_each_parameter {
             /// releases only after 1.6 s, at 1.25 no pole does); the Table 2 pole then releases with its chord
             /// 8 % short.
             control_release_height: f64 = 1.1 => { vr: 15, name: "control.releaseHeight", unit: Some("1"), display: None,
-                range: Range::POSITIVE,
+                range: $crate::vault::Range::POSITIVE,
                 description: "Relative height h_m,rel = h_m / L at which the vaulter releases the pole" };
             /// Gravitational acceleration (section 2.4: 9.81 m/s²).
             gravity: f64 = 9.81 => { vr: 16, name: "gravity", unit: Some("m/s2"), display: None,
-                range: Range::NON_NEGATIVE, description: "Gravitational acceleration" };
+                range: $crate::vault::Range::NON_NEGATIVE, description: "Gravitational acceleration" };
             /// Internal solver time step (upper bound). Between 1 µs (a communication step of 10 ms is then
             /// 10,000 internal steps) and 10 s (beyond, Newton fails anyway: the step is discarded).
             solver_time_step: f64 = 1e-3 => { vr: 17, name: "solver.timeStep", unit: Some("s"), display: None,
-                range: Range::closed(1e-6, 10.0),
+                range: $crate::vault::Range::closed(1e-6, 10.0),
                 description: "Internal solver time step (upper bound; the solver may cut it)" };
             /// Spectral radius at infinite frequency ρ∞ of the generalized-α integrator (1 = no numerical
             /// damping). ABAQUS' implicit default (HHT α = −0.05) corresponds to ρ∞ = (1 + α)/(1 − α) ≈ 0.905;
@@ -362,18 +362,18 @@ macro_rules! for_each_parameter {
             /// with the step size. ρ∞ = 0.8 gives h_max converged in the step to a few mm and still closes the
             /// energy balance within 0.1 % of the take-off energy (README, "Numerics").
             solver_rho_inf: f64 = 0.8 => { vr: 18, name: "solver.rhoInf", unit: Some("1"), display: None,
-                range: Range::closed(0.0, 1.0),
+                range: $crate::vault::Range::closed(0.0, 1.0),
                 description: "Spectral radius at infinite frequency of the generalized-alpha integrator (1 = no numerical damping)" };
             /// Relative Newton tolerance on the scaled residual and increment.
             solver_tolerance: f64 = 1e-8 => { vr: 19, name: "solver.tolerance", unit: Some("1"), display: None,
-                range: Range::open(0.0, 1.0),
+                range: $crate::vault::Range::open(0.0, 1.0),
                 description: "Relative Newton tolerance on the scaled residual and increment" };
             /// How the reference COM tables f(φ), f(h_m,rel) are interpolated between keyframes. The paper
             /// interpolates linearly; the default monotone cubic removes the jumps of the prescribed relative
             /// velocity at the keyframes (with linear tables they cost ~20 J of the energy balance to
             /// numerical damping).
-            control_interpolation: Interpolation = Interpolation::MonotoneCubic => { vr: 20,
-                name: "control.interpolation", unit: None, display: None, range: Range::ANY,
+            control_interpolation: $crate::vault::Interpolation = $crate::vault::Interpolation::MonotoneCubic => { vr: 20,
+                name: "control.interpolation", unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" };
         }
     };

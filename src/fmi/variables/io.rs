@@ -1,0 +1,118 @@
+//! The values the table binds besides the parameters and outputs: the calculated parameters (derived from
+//! the parameters, the flex test simulated) and the inputs with their first derivatives.
+
+use crate::vault::{VaultError, VaultParams};
+
+/// The calculated parameters, derived from [`VaultParams`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Calculated {
+    /// EI in N·m².
+    pub bending_stiffness: f64,
+    /// Simulated flex test deflection in cm.
+    pub flex_number: f64,
+    /// Euler buckling load (pinned–pinned) in N.
+    pub buckling_load: f64,
+}
+
+impl Calculated {
+    /// The calculated parameters of `p` (the flex test is simulated).
+    pub fn of(p: &VaultParams) -> Result<Self, VaultError> {
+        Ok(Self {
+            bending_stiffness: p.bending_stiffness(),
+            flex_number: p.flex_number()?,
+            buckling_load: p.buckling_load(),
+        })
+    }
+}
+
+/// Which input a variable is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputSlot {
+    /// input.xRel
+    XRel,
+    /// input.yRel
+    YRel,
+    /// input.release
+    Release,
+}
+
+/// The inputs of the FMU and the time derivatives of the real ones (fmi2SetRealInputDerivatives, order 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// The relative position is a line in time, u(t) = u + u′ (t − t_set): a value or derivative given at a
+/// communication point holds from there, and a derivative given once keeps the position moving over the
+/// following steps (until a value or derivative is set again).
+pub struct Inputs {
+    /// input.xRel at `t_set`.
+    pub x_rel: f64,
+    /// input.yRel at `t_set`.
+    pub y_rel: f64,
+    /// Its derivative der(input.xRel).
+    pub dx_rel: f64,
+    /// der(input.yRel).
+    pub dy_rel: f64,
+    /// input.release.
+    pub release: bool,
+    /// The time at which (x_rel, y_rel) hold.
+    pub t_set: f64,
+}
+
+impl Default for Inputs {
+    /// At rest at the take-off posture of the built-in reference vault, connector holding.
+    fn default() -> Self {
+        let [x_rel, y_rel] = crate::vault::ReferenceVault::builtin().takeoff_com();
+        Self {
+            x_rel,
+            y_rel,
+            dx_rel: 0.0,
+            dy_rel: 0.0,
+            release: false,
+            t_set: 0.0,
+        }
+    }
+}
+
+impl Inputs {
+    /// The relative position at time `t`.
+    pub fn at(&self, t: f64) -> [f64; 2] {
+        let d = t - self.t_set;
+        [self.x_rel + self.dx_rel * d, self.y_rel + self.dy_rel * d]
+    }
+
+    /// Moves the line's origin to `t` (before a value or a derivative changes there).
+    pub fn advance_to(&mut self, t: f64) {
+        [self.x_rel, self.y_rel] = self.at(t);
+        self.t_set = t;
+    }
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn calculated_parameters_match_the_paper() {
+        let c = Calculated::of(&VaultParams::default()).unwrap();
+        assert!((c.bending_stiffness - 2278.0).abs() < 1.0, "{c:?}");
+        // Nonlinear flex test: 15 ± 0.5 cm (linear theory 15.09 cm).
+        assert!((c.flex_number - 15.0).abs() < 0.5, "{c:?}");
+        assert!((c.buckling_load - 1275.0).abs() < 1.0, "{c:?}");
+    }
+
+    #[test]
+    fn inputs_are_a_line_in_time() {
+        let mut i = Inputs {
+            x_rel: 1.0,
+            y_rel: 2.0,
+            dx_rel: 0.5,
+            dy_rel: -1.0,
+            release: false,
+            t_set: 1.0,
+        };
+        assert_eq!(i.at(3.0), [2.0, 0.0]);
+        i.advance_to(3.0);
+        assert_eq!((i.x_rel, i.y_rel, i.t_set), (2.0, 0.0, 3.0));
+        assert_eq!(i.at(4.0), [2.5, -1.0]);
+    }
+}

@@ -1,0 +1,321 @@
+//! THE table: [`VARIABLES`], sorted by value reference. The parameters are generated from the one parameter
+//! list of [`crate::vault::VaultParams`] (the `for_each_parameter!` callback below): name, value reference,
+//! type, unit, range (as min/max), description and the getter/setter all come from there. The calculated
+//! parameters, inputs and outputs follow, one line each.
+
+use super::{Binding, Causality, Initial, InputSlot, VarType, Variability, Variable};
+use crate::vault::{ParamKind, ParamValue};
+
+/// The FMI type of a parameter kind.
+const fn param_type(kind: ParamKind) -> VarType {
+    match kind {
+        ParamKind::Real => VarType::Real,
+        ParamKind::Integer => VarType::Integer,
+        ParamKind::Enumeration(name, _) => VarType::Enumeration(name),
+    }
+}
+
+/// The FMI min / max of a parameter: the bounds of its range (none for enumerations).
+const fn param_bound(kind: ParamKind, bound: Option<f64>) -> Option<f64> {
+    match kind {
+        ParamKind::Enumeration(..) => None,
+        _ => bound,
+    }
+}
+
+macro_rules! calculated {
+    ($vr:expr, $name:expr, $field:ident, $unit:expr, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Real,
+            causality: Causality::CalculatedParameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Calculated),
+            unit: Some($unit),
+            display_unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::Calculated(|c| c.$field),
+        }
+    };
+}
+
+macro_rules! out {
+    ($vr:expr, $name:expr, Real, $variability:ident, $unit:expr, $display:expr, $field:ident, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Real,
+            causality: Causality::Output,
+            variability: Variability::$variability,
+            initial: Some(Initial::Calculated),
+            unit: Some($unit),
+            display_unit: $display,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::OutReal(|o| o.$field),
+        }
+    };
+    ($vr:expr, $name:expr, Integer, $field:ident, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Integer,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: Some(Initial::Calculated),
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::OutInt(|o| o.$field),
+        }
+    };
+    ($vr:expr, $name:expr, Boolean, $field:ident, $desc:expr) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::Boolean,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: Some(Initial::Calculated),
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            binding: Binding::OutBool(|o| o.$field),
+        }
+    };
+}
+
+macro_rules! shape {
+    ($vr:expr, $axis:literal, $field:ident, $i:literal, $n:literal) => {
+        Variable {
+            name: concat!("pole.shape.", $axis, "[", $n, "]"),
+            vr: $vr + $i,
+            ty: VarType::Real,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            unit: Some("m"),
+            display_unit: None,
+            min: None,
+            max: None,
+            description: concat!(
+                "Global ",
+                $axis,
+                " of pole station ",
+                $n,
+                " of 11, equally spaced along the pole from the box (1) to the tip (11)"
+            ),
+            binding: Binding::OutReal(|o| o.$field[$i]),
+        }
+    };
+}
+
+const DEG: Option<&str> = Some("deg");
+
+
+/// Generates [`VARIABLES`]: the parameters from the one list of [`crate::vault::VaultParams`] (called back by
+/// `for_each_parameter!`), then the calculated parameters, inputs and outputs.
+macro_rules! variable_table {
+    ($(
+        $(#[$meta:meta])*
+        $field:ident : $ty:ty = $default:expr => {
+            vr: $vr:literal, name: $name:literal, unit: $unit:expr, display: $display:expr,
+            range: $range:expr, description: $desc:literal
+        };
+    )*) => {
+/// The variables, sorted by value reference.
+pub static VARIABLES: &[Variable] = &[
+    // ---- parameters, from the one list ----
+    $( Variable {
+        name: $name,
+        vr: $vr,
+        ty: param_type(<$ty as ParamValue>::KIND),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        unit: $unit,
+        display_unit: $display,
+        min: param_bound(<$ty as ParamValue>::KIND, $range.lower()),
+        max: param_bound(<$ty as ParamValue>::KIND, $range.upper()),
+        description: $desc,
+        binding: Binding::Param {
+            field: stringify!($field),
+            get: |p| ParamValue::to_f64(p.$field),
+            set: |p, v| {
+                p.$field = ParamValue::from_f64(v)?;
+                Ok(())
+            },
+        },
+    }, )*
+    // ---- calculated parameters ----
+    calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole cross-section"),
+    calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)"),
+    calculated!(102, "pole.bucklingLoad", buckling_load, "N", "Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole"),
+    // ---- inputs ----
+    Variable {
+        name: "input.xRel",
+        vr: 200,
+        ty: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        unit: Some("m"),
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "Vaulter's mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)",
+        binding: Binding::Input(InputSlot::XRel),
+    },
+    Variable {
+        name: "input.yRel",
+        vr: 201,
+        ty: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        unit: Some("m"),
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "Vaulter's mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)",
+        binding: Binding::Input(InputSlot::YRel),
+    },
+    Variable {
+        name: "input.release",
+        vr: 202,
+        ty: VarType::Boolean,
+        causality: Causality::Input,
+        variability: Variability::Discrete,
+        initial: None,
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "true: the vaulter releases the pole at the start of the next step (used when vaulter.motionSource = external)",
+        binding: Binding::Input(InputSlot::Release),
+    },
+    // ---- outputs ----
+    out!(300, "mass.x", Real, Continuous, "m", None, mass_x, "Horizontal position of the vaulter's mass (global frame, origin at the planting box)"),
+    out!(301, "mass.y", Real, Continuous, "m", None, mass_y, "Height of the vaulter's mass above the ground"),
+    out!(302, "mass.vx", Real, Continuous, "m/s", None, mass_vx, "Horizontal velocity of the vaulter's mass"),
+    out!(303, "mass.vy", Real, Continuous, "m/s", None, mass_vy, "Vertical velocity of the vaulter's mass"),
+    out!(304, "mass.ax", Real, Continuous, "m/s2", None, mass_ax, "Horizontal acceleration of the vaulter's mass"),
+    out!(305, "mass.ay", Real, Continuous, "m/s2", None, mass_ay, "Vertical acceleration of the vaulter's mass"),
+    out!(306, "tip.x", Real, Continuous, "m", None, tip_x, "Horizontal position of the pole tip"),
+    out!(307, "tip.y", Real, Continuous, "m", None, tip_y, "Height of the pole tip"),
+    out!(308, "pole.chordAngle", Real, Continuous, "rad", DEG, chord_angle, "Chord angle phi of the pole above the horizontal (Eq. 3)"),
+    out!(309, "pole.chordLength", Real, Continuous, "m", None, chord_length, "Distance from the pole's box end to its tip"),
+    out!(310, "pole.chordShortening", Real, Continuous, "1", None, chord_shortening, "Relative chord shortening 1 - chord / L"),
+    out!(311, "vaulter.hRel", Real, Continuous, "1", None, h_rel, "Relative height h_m,rel = h_m / L of the vaulter's mass (Eq. 3)"),
+    out!(312, "vaulter.xRel", Real, Continuous, "m", None, x_rel, "Enforced position of the mass along the tip-frame axis x2"),
+    out!(313, "vaulter.yRel", Real, Continuous, "m", None, y_rel, "Enforced position of the mass along the tip-frame axis y2"),
+    out!(314, "connector.fx", Real, Continuous, "N", None, connector_fx, "Horizontal force the connector exerts on the vaulter's mass"),
+    out!(315, "connector.fy", Real, Continuous, "N", None, connector_fy, "Vertical force the connector exerts on the vaulter's mass"),
+    out!(316, "connector.moment", Real, Continuous, "N.m", None, connector_moment, "Moment the connector exerts on the pole tip"),
+    out!(317, "box.fx", Real, Continuous, "N", None, box_fx, "Horizontal reaction force of the planting box on the pole"),
+    out!(318, "box.fy", Real, Continuous, "N", None, box_fy, "Vertical reaction force of the planting box on the pole"),
+    out!(319, "energy.kineticMass", Real, Continuous, "J", None, e_kin_mass, "Kinetic energy of the vaulter's mass"),
+    out!(320, "energy.kineticPole", Real, Continuous, "J", None, e_kin_pole, "Kinetic energy of the pole"),
+    out!(321, "energy.strain", Real, Continuous, "J", None, e_strain, "Strain energy stored in the pole"),
+    out!(322, "energy.potential", Real, Continuous, "J", None, e_pot, "Potential energy of mass and pole in the gravity field"),
+    out!(323, "energy.connectorWork", Real, Continuous, "J", None, w_connector, "Work done on the system by the connector (the vaulter's muscles) since the start"),
+    out!(324, "energy.residual", Real, Continuous, "J", None, e_residual, "Energy balance residual: (kinetic + strain + potential) - initial - connector work"),
+    out!(325, "vault.phase", Integer, phase, "Phase of the vault: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight"),
+    out!(326, "vault.released", Boolean, released, "true once the vaulter has released the pole"),
+    out!(327, "vault.releaseTime", Real, Discrete, "s", None, release_time, "Time of the pole release (-1 before it)"),
+    out!(328, "vault.hMax", Real, Continuous, "m", None, h_max, "Running maximum of the mass height since take-off"),
+    out!(329, "vault.xAtHMax", Real, Continuous, "m", None, x_at_h_max, "Horizontal position of the mass where its running maximum height was reached"),
+    out!(330, "vault.valid", Boolean, valid, "Valid trial: the maximum height is reached 0 to 0.8 m behind the box"),
+    out!(331, "pole.maxChordShortening", Real, Continuous, "1", None, max_chord_shortening, "Largest relative chord shortening seen so far"),
+    out!(332, "pole.timeMaxChordShortening", Real, Continuous, "s", None, time_max_chord_shortening, "Time of the largest chord shortening"),
+    out!(333, "pole.maxBendingStrain", Real, Continuous, "1", None, max_bending_strain, "Largest bending strain |kappa| R seen so far"),
+    out!(334, "vault.releaseX", Real, Discrete, "m", None, release_x, "x-position of the mass at the release (0 before it)"),
+    out!(335, "vault.releaseY", Real, Discrete, "m", None, release_y, "Height of the mass at the release (0 before it)"),
+    out!(336, "vault.releaseVx", Real, Discrete, "m/s", None, release_vx, "Horizontal velocity of the mass at the release (0 before it)"),
+    out!(337, "vault.releaseVy", Real, Discrete, "m/s", None, release_vy, "Vertical velocity of the mass at the release (0 before it)"),
+    // ---- outputs: pole shape ----
+    shape!(400, "x", shape_x, 0, "1"),
+    shape!(400, "x", shape_x, 1, "2"),
+    shape!(400, "x", shape_x, 2, "3"),
+    shape!(400, "x", shape_x, 3, "4"),
+    shape!(400, "x", shape_x, 4, "5"),
+    shape!(400, "x", shape_x, 5, "6"),
+    shape!(400, "x", shape_x, 6, "7"),
+    shape!(400, "x", shape_x, 7, "8"),
+    shape!(400, "x", shape_x, 8, "9"),
+    shape!(400, "x", shape_x, 9, "10"),
+    shape!(400, "x", shape_x, 10, "11"),
+    shape!(420, "y", shape_y, 0, "1"),
+    shape!(420, "y", shape_y, 1, "2"),
+    shape!(420, "y", shape_y, 2, "3"),
+    shape!(420, "y", shape_y, 3, "4"),
+    shape!(420, "y", shape_y, 4, "5"),
+    shape!(420, "y", shape_y, 5, "6"),
+    shape!(420, "y", shape_y, 6, "7"),
+    shape!(420, "y", shape_y, 7, "8"),
+    shape!(420, "y", shape_y, 8, "9"),
+    shape!(420, "y", shape_y, 9, "10"),
+    shape!(420, "y", shape_y, 10, "11"),
+];
+    };
+}
+
+crate::vault::for_each_parameter!(variable_table);
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::variables::by_name;
+    use crate::vault::VaultParams;
+
+    #[test]
+    fn every_parameter_is_a_variable_with_its_declaration() {
+        use crate::vault::{field_name_of, PARAMETERS};
+        let mapped: Vec<_> = VARIABLES.iter().filter_map(|v| v.param_field()).collect();
+        assert_eq!(mapped.len(), PARAMETERS.len());
+        for info in PARAMETERS {
+            let v = by_name(info.name).unwrap();
+            assert_eq!(v.vr, info.vr, "{}", info.name);
+            assert_eq!(v.param_field(), Some(info.field));
+            assert_eq!(info.field, field_name_of(v.name));
+            assert_eq!((v.unit, v.display_unit, v.description), (info.unit, info.display_unit, info.description));
+            if !matches!(info.kind, ParamKind::Enumeration(..)) {
+                assert_eq!((v.min, v.max), (info.range.lower(), info.range.upper()), "{}", info.name);
+            }
+        }
+        // A setter writes exactly its own field, and getter and setter agree.
+        for v in VARIABLES {
+            let mut p = VaultParams::default();
+            let Binding::Param { get, set, .. } = v.binding else {
+                continue;
+            };
+            // A Real, an Integer, or the enumeration item that is not the default.
+            let x = match v.ty {
+                VarType::Real => 0.123,
+                VarType::Integer => 17.0,
+                _ => 3.0 - get(&p),
+            };
+            set(&mut p, x).unwrap();
+            assert_eq!(get(&p), x);
+            let changed = VARIABLES
+                .iter()
+                .filter(|w| match w.binding {
+                    Binding::Param { get, .. } => {
+                        get(&p).to_bits() != get(&VaultParams::default()).to_bits()
+                    }
+                    _ => false,
+                })
+                .count();
+            assert_eq!(changed, 1, "{}", v.name);
+        }
+    }
+}
