@@ -226,11 +226,6 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
     VARIABLES.iter().find(|v| v.name == name)
 }
 
-/// The FMI variable that sets the [`VaultParams`] field `field`.
-pub fn by_param_field(field: &str) -> Option<&'static Variable> {
-    VARIABLES.iter().find(|v| v.param_field() == Some(field))
-}
-
 /// Value references of the outputs whose first derivative fmi2GetRealOutputDerivatives provides, with the
 /// derivative.
 pub fn output_derivative(vr: u32, out: &Outputs) -> Option<f64> {
