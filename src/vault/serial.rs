@@ -34,11 +34,6 @@ impl Writer {
             self.f64(x);
         }
     }
-    /// A length-prefixed byte string.
-    pub fn bytes(&mut self, v: &[u8]) {
-        self.u64(v.len() as u64);
-        self.0.extend_from_slice(v);
-    }
 }
 
 /// Reads values back; `what` names the field in the error.
@@ -111,11 +106,6 @@ impl<'a> Reader<'a> {
             return Err(format!("{what}: expected {expect} values, found {n}"));
         }
         (0..n).map(|_| self.f64(what)).collect()
-    }
-    /// A length-prefixed byte string.
-    pub fn bytes(&mut self, what: &str) -> Result<&'a [u8], String> {
-        let n = self.len(what)?;
-        self.take(n, what)
     }
     /// Errors unless every byte was read.
     pub fn finish(&self, what: &str) -> Result<(), String> {
