@@ -8,7 +8,6 @@
 //! - [`vault`]: the vault of the paper on top of the engine — the 6-segment vaulter body model, the reference
 //!   vault, the φ / h_m,rel motion control, release and flight, initial conditions, outcome metrics.
 //! - [`fmi`]: the FMI 2.0 Co-Simulation C ABI around a [`vault::Vault`].
-
 //!
 //! No `unsafe` outside `fmi::ffi` (the C boundary) and one block of the engine's sparse solver: `vault` and
 //! every module of `fmi` but `ffi` forbid it.
