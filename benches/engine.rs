@@ -40,10 +40,10 @@ fn main() {
     );
     for n in [20, 40, 80] {
         let p = VaultParams {
-            n_elements: n,
+            pole_n_elements: n,
             ..VaultParams::default()
         };
-        let dt = p.time_step;
+        let dt = p.solver_time_step;
         let mut v = Vault::new(p, ReferenceVault::builtin()).expect("vault");
         v.advance(0.3, &mut |_, _| {}).expect("advance");
         let (model, dynamics) = v.engine();
@@ -166,7 +166,7 @@ fn main() {
                     c.iter()
                         .map(|&e| {
                             vault_to_apex(VaultParams {
-                                pole_youngs_modulus: e,
+                                pole_e: e,
                                 ..VaultParams::default()
                             })
                             .outputs()

@@ -1390,7 +1390,6 @@ fn returns_within<T: Send + 'static + std::fmt::Debug>(
 /// naming the start time, or the step works.
 #[cfg(not(miri))]
 #[test]
-#[ignore = "needs issue 9 item 1 (model side)"]
 fn timing_huge_start_times_return() {
     for start in [1e13, 2f64.powi(44), 1e14, 1e300] {
         let (setup, step, msg) = returns_within(&format!("startTime {start:e}"), move || {
@@ -1421,7 +1420,6 @@ fn timing_huge_start_times_return() {
 
 #[cfg(not(miri))]
 #[test]
-#[ignore = "needs issue 9 item 1 (model side)"]
 fn timing_a_solver_step_below_the_resolution_of_time_returns() {
     let (st, msg) = returns_within("solver.timeStep 1e-17 at startTime 1", || {
         let f = Fmu::new();
@@ -1445,7 +1443,6 @@ fn timing_a_solver_step_below_the_resolution_of_time_returns() {
 /// the latest, by the next fmi2DoStep), naming the field.
 #[cfg(not(miri))]
 #[test]
-#[ignore = "needs issue 9 item 1 (model side)"]
 fn timing_a_state_with_an_impossible_solver_step_returns() {
     // A distinctive valid time step, to find the field in the serialized state.
     let marker = 1.234_567_890_123e-3;
@@ -1487,7 +1484,6 @@ fn timing_a_state_with_an_impossible_solver_step_returns() {
 
 #[cfg(not(miri))]
 #[test]
-#[ignore = "needs issue 9 item 1 (model side)"]
 fn timing_a_long_step_is_cheap() {
     let (st, msg) = returns_within("fmi2DoStep(10000)", || {
         let f = Fmu::new();
