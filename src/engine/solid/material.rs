@@ -95,6 +95,35 @@ impl NeoHooke {
     }
 }
 
+impl NeoHooke {
+    /// Cauchy stress of Eq. 2 at the deformation gradient `f` (Voigt order (11, 22, 33, 12, 23, 13), tensor
+    /// components), `None` if det F ≤ 0:
+    ///
+    /// ```text
+    ///     σ = J⁻¹ F S Fᵀ = μ J^(-5/3) (b − (tr b)/3 I) + κ (J − 1) I,     b = F Fᵀ
+    /// ```
+    ///
+    /// (Holzapfel 2000, *Nonlinear Solid Mechanics*, §6.5, the decoupled compressible Neo-Hookean solid).
+    pub fn cauchy(&self, f: &[[f64; 3]; 3]) -> Option<[f64; 6]> {
+        let jj = det3(f);
+        if jj.is_nan() || jj <= 0.0 {
+            return None;
+        }
+        let mut b = [0.0; 6];
+        for (v, &(i, j)) in VOIGT.iter().enumerate() {
+            b[v] = f[i][0] * f[j][0] + f[i][1] * f[j][1] + f[i][2] * f[j][2];
+        }
+        let tr3 = (b[0] + b[1] + b[2]) / 3.0;
+        let c = self.mu * jj.powf(-5.0 / 3.0);
+        let p = self.kappa * (jj - 1.0);
+        let mut s = [0.0; 6];
+        for v in 0..6 {
+            s[v] = c * (b[v] - if v < 3 { tr3 } else { 0.0 }) + if v < 3 { p } else { 0.0 };
+        }
+        Some(s)
+    }
+}
+
 /// Determinant of a 3×3 matrix.
 #[inline]
 pub fn det3(a: &[[f64; 3]; 3]) -> f64 {

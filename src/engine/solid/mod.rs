@@ -11,6 +11,8 @@
 //! * [`model`] — unknowns, pattern, assembly, energies.
 //! * [`sparse`] — faer supernodal LLᵀ, symbolic once.
 //! * [`statics`] — Newton on the solid alone.
+//! * [`fields`] — F, E, σ, von Mises, axial (fibre) strain and stress per element and at the wall, extremes.
+//! * [`vtk`] — `.vtu` / `.pvd` export for ParaView (half model mirrored into the full tube).
 
 //! # Plugging into `System` (what the element abstraction must offer)
 //! * **Unknowns**: the group owns `n_dof` unknowns with its own numbering; mesh nodes have 3 (u_x, u_y, u_z)
@@ -30,6 +32,7 @@
 //!   unknowns (6 of them): the coupling to the rest of the model is through those 6 only.
 //! * **Errors**: `Hex8Error::Inverted` (det F ≤ 0) should make the Newton driver cut the step.
 //!
+pub mod fields;
 pub mod hex8;
 pub mod material;
 pub mod mesh;
@@ -37,10 +40,13 @@ pub mod model;
 pub mod sparse;
 pub mod statics;
 pub mod tie;
+pub mod vtk;
 
+pub use fields::{ElementAxes, ElementField, FieldExtremes, SolidFields};
 pub use hex8::{Hex8, Hex8Error, Hex8Eval};
 pub use material::NeoHooke;
 pub use mesh::{TubeMesh, TubeMeshParams};
 pub use model::{AssemblyBuffers, NodeKind, RefFix, SolidEnergies, SolidModel};
 pub use sparse::{SolidLlt, SparseError};
 pub use statics::{SolidSolveError, SolidStaticStats, SolidStatics};
+pub use vtk::{write_pvd, write_vtu, VtkSeries};
