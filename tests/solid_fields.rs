@@ -474,6 +474,31 @@ fn pure_bending_max_axial_strain_is_kappa_r() {
     assert!(zone < 0.03 * l);
     assert!(pct(ex.max_axial_stress, E * kr).abs() < 2.0);
 
+    // the summary is the brute-force extreme of the per-element wall values outside the end zones
+    let brute = fields
+        .cells
+        .iter()
+        .filter(inner)
+        .fold((0.0f64, 0.0f64, 0.0f64), |a, c| {
+            (
+                if c.wall_axial_strain.abs() > a.0.abs() {
+                    c.wall_axial_strain
+                } else {
+                    a.0
+                },
+                if c.wall_axial_stress.abs() > a.1.abs() {
+                    c.wall_axial_stress
+                } else {
+                    a.1
+                },
+                a.2.max(c.wall_von_mises),
+            )
+        });
+    assert_eq!(
+        brute,
+        (ex.max_axial_strain, ex.max_axial_stress, ex.max_von_mises)
+    );
+
     fields.end_zone = 0.0;
     let ex0 = fields.evaluate(&m, &u).unwrap();
     println!(

@@ -24,7 +24,9 @@
 //!   rectangular element `q̂_α` is the coefficient of `h_α(ξ)` in the displacement field, so its normal-strain
 //!   gradient is `δε_ii(ξ) = Σ_α (e_i·q̂_α) ∂h_α/∂ξ_i (ξ) / a_i` (a_i the half-lengths) and its twist shears
 //!   `δγ_mj(ξ) = (e_m·q̂_α) ∂h_α/∂ξ_j / a_j` for the axis m outside the mode's pair (j ∈ pair) — exactly
-//!   the strains whose energy the element's hourglass stiffness carries (the parasitic shears dropped; the
+//!   the strains whose energy the element's hourglass stiffness carries (the parasitic shears dropped; for
+//!   two twist modes that share a shear component the element's mode-diagonal stiffness leaves out their
+//!   coupling — only torsion excites that, absent in the vault's plane; the
 //!   assumed-strain view of Belytschko & Bindeman 1993, "Assumed strain stabilization of the eight node
 //!   hexahedral element", CMAME 105). At a corner ξ_c the fibre stretch is `λ (1 + δε₃₃(ξ_c))` and the
 //!   stress is the centroid stress plus the stress conjugate to the hourglass energy, `E δε_ii` on the

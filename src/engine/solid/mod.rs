@@ -31,6 +31,11 @@
 //!   the solid's unknowns or factorise the solid block with [`SolidLlt`] and condense it onto the reference
 //!   unknowns (6 of them): the coupling to the rest of the model is through those 6 only.
 //! * **Errors**: `Hex8Error::Inverted` (det F ≤ 0) should make the Newton driver cut the step.
+//! * **Fields** (issue 12 item 5): build one [`SolidFields`] per run, call [`SolidFields::evaluate`] with the
+//!   converged unknowns after each step (no allocation; 0.3–1.3 ms at the default mesh on this shared machine,
+//!   i.e. 3–13 % of one Newton iteration) for the per-step outputs (largest axial strain and stress and
+//!   largest von Mises stress with their arc length s, outside the tie end zones); at chosen instants
+//!   [`VtkSeries::write_step`] writes `results/<stem>_NNNN.vtu` and rewrites `results/<stem>.pvd`.
 //!
 pub mod fields;
 pub mod hex8;
