@@ -1,7 +1,10 @@
-//! `documentation/index.html`: what the FMU models, its capabilities, its variables (generated from the model
-//! description, so it cannot drift from it) and how to run it from fmpy.
+//! `documentation/index.html`: what the FMU models, the platforms it carries, its capabilities, its variables
+//! (rendered from the typed variable table, [`crate::model`], from which the model description is generated too,
+//! so the two cannot drift apart) and how to run it from fmpy.
 
-use crate::md::{ModelDescription, Variable};
+use crate::binary::{Checked, Platform};
+use crate::model::{DocModel, DocVariable, MODEL_IDENTIFIER};
+use crate::xml::Header;
 use std::fmt::Write;
 
 /// Escapes text for HTML element content and attribute values.
@@ -83,66 +86,117 @@ fn capability_note(key: &str, value: &str) -> &'static str {
         .unwrap_or("")
 }
 
-fn variable_row(out: &mut String, v: &Variable) {
-    let ty = if v.declared_type.is_empty() {
-        v.type_name.clone()
-    } else {
-        format!("{} ({})", v.type_name, v.declared_type)
-    };
-    let unit = if v.display_unit.is_empty() {
-        v.unit.clone()
-    } else {
-        format!("{} (display {})", v.unit, v.display_unit)
-    };
+const WHAT_IT_MODELS: &str = r#"<h2>What it models</h2>
+<p>A planar finite-element simulation of a pole vault after Drücker, Schneider, Ghothra and Bargmann,
+"Finite element simulation of pole vaulting", <i>Sports Engineering</i> 21:85–93 (2018). The pole is a
+hollow glass-fibre tube modelled with geometrically nonlinear (corotational) beam elements, pinned in the planting
+box and integrated implicitly in time. The vaulter is a point mass joined to the upper pole tip by a connector that
+enforces the mass's position relative to the tip, in the frame x2–y2 that turns with the pole's tangent at the tip.
+In the built-in reference vault that relative position follows the centre of mass of a six-segment body model:
+first as a function of the chord angle φ, and after the switch angle as a function of the relative height
+h<sub>m,rel</sub> = h<sub>m</sub>/L (paper Eq. 3–4). When h<sub>m,rel</sub> reaches the release value the
+connector fails and the mass flies under gravity alone. The FMU reports the running maximum height of the mass
+h<sub>max</sub>, its horizontal position relative to the box (a trial is <i>valid</i> when 0 ≤ x ≤ 0.8 m at
+h<sub>max</sub>), the release time, chord shortening, forces, energies and their balance, and the pole's shape at
+stations along its length. With the motion source set to external, the relative position and the release come
+from the FMU's inputs instead, for an external musculoskeletal model or controller.</p>
+<p>The reference vault's data file is in <code>resources/</code>; the FMU finds it from the
+<code>resourceLocation</code> URI given to <code>fmi2Instantiate</code>.</p>
+"#;
+
+fn variable_row(out: &mut String, v: &DocVariable) {
     let _ = writeln!(
         out,
-        "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-        escape(&v.name),
-        escape(&v.value_reference),
-        escape(&v.causality),
-        escape(&v.variability),
-        escape(&ty),
-        escape(&unit),
+        "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+        escape(v.name),
+        v.value_reference,
+        escape(v.causality),
+        escape(v.variability),
+        escape(&v.type_name),
+        escape(&v.unit),
         escape(&v.start),
-        escape(&v.description)
+        escape(&v.range),
+        escape(v.description)
     );
 }
 
 /// Picks a parameter and a few outputs by name for the fmpy example, so that the example uses real names.
-fn example_names(md: &ModelDescription) -> (String, Vec<String>) {
-    let param = md
+fn example_names(m: &DocModel) -> (String, Vec<String>) {
+    let param = m
         .variables
         .iter()
         .find(|v| v.causality == "parameter" && v.name.ends_with(".E"))
         .or_else(|| {
-            md.variables
+            m.variables
                 .iter()
                 .find(|v| v.causality == "parameter" && v.type_name == "Real")
         })
-        .map(|v| v.name.clone())
+        .map(|v| v.name.to_string())
         .unwrap_or_default();
-    let preferred = ["h_max", "x_at_h_max", "valid", "release_time"];
+    let preferred = [
+        "vault.hMax",
+        "vault.xAtHMax",
+        "vault.valid",
+        "vault.releaseTime",
+    ];
     let mut outs: Vec<String> = preferred
         .iter()
-        .filter(|n| md.variables.iter().any(|v| v.name == **n))
+        .filter(|n| m.variables.iter().any(|v| v.name == **n))
         .map(|n| n.to_string())
         .collect();
     if outs.is_empty() {
-        outs = md
+        outs = m
             .variables
             .iter()
             .filter(|v| v.causality == "output")
             .take(3)
-            .map(|v| v.name.clone())
+            .map(|v| v.name.to_string())
             .collect();
     }
     (param, outs)
 }
 
+fn platform_rows(h: &mut String, binaries: &[Checked]) {
+    h.push_str("<h2>Platforms</h2>\n<table>\n<tr><th>Folder</th><th>Binary</th><th>Checked before packing</th></tr>\n");
+    for b in binaries {
+        let _ = writeln!(
+            h,
+            "<tr><td><code>binaries/{}</code></td><td><code>{}</code><br>{}</td><td>{}</td></tr>",
+            b.platform.folder(),
+            escape(&b.platform.entry(MODEL_IDENTIFIER)),
+            escape(b.platform.describe()),
+            escape(&b.summary())
+        );
+    }
+    h.push_str("</table>\n");
+    let missing: Vec<&str> = Platform::ALL
+        .iter()
+        .filter(|p| !binaries.iter().any(|b| b.platform == **p))
+        .map(|p| p.folder())
+        .collect();
+    if !missing.is_empty() {
+        let _ = writeln!(
+            h,
+            "<p>This FMU carries no binary for {} (it was packed with the host build only; \
+             <code>cargo run --release -p fmu-pack -- --all-platforms</code> builds every platform).</p>",
+            escape(&missing.join(", "))
+        );
+    }
+    if binaries.iter().any(|b| b.platform == Platform::Darwin64) {
+        h.push_str(
+            "<p>The macOS binary is cross-built and checked statically (format, both architectures, exports); \
+             it has not been run on a Mac by the build.</p>\n",
+        );
+    }
+}
+
 /// The whole page.
-pub fn index_html(md: &ModelDescription) -> String {
+pub fn index_html(m: &DocModel, header: &Header, binaries: &[Checked]) -> String {
     let mut h = String::new();
-    let title = format!("{} — FMI 2.0 Co-Simulation FMU", md.model_name);
+    let title = format!(
+        "{} — FMI 2.0 Co-Simulation FMU",
+        header.root_attr("modelName")
+    );
     let _ = write!(
         h,
         r#"<!DOCTYPE html>
@@ -167,67 +221,44 @@ pre {{ background: #f6f6f6; padding: 0.8em; overflow-x: auto; }}
 <tr><th>GUID</th><td><code>{guid}</code></td></tr>
 <tr><th>Generation tool</th><td>{tool}</td></tr>
 <tr><th>Version</th><td>{version}</td></tr>
-<tr><th>Platform</th><td><code>binaries/linux64/{id}.so</code> (x86-64 Linux)</td></tr>
 </table>
 "#,
         title = escape(&title),
-        description = escape(&md.description),
-        fmi = escape(&md.fmi_version),
-        id = escape(md.model_identifier().unwrap_or("")),
-        guid = escape(&md.guid),
-        tool = escape(&md.generation_tool),
-        version = escape(&md.version),
+        description = escape(header.root_attr("description")),
+        fmi = escape(header.root_attr("fmiVersion")),
+        id = escape(MODEL_IDENTIFIER),
+        guid = escape(header.root_attr("guid")),
+        tool = escape(header.root_attr("generationTool")),
+        version = escape(header.root_attr("version")),
     );
+    platform_rows(&mut h, binaries);
 
-    h.push_str(
-        r#"<h2>What it models</h2>
-<p>A planar finite-element simulation of a pole vault after Drücker, Schneider, Ghothra and Bargmann,
-"Finite element simulation of pole vaulting", <i>Sports Engineering</i> 21:85–93 (2018). The pole is a
-hollow glass-fibre tube modelled with geometrically nonlinear (corotational) beam elements, pinned in the planting
-box and integrated implicitly in time. The vaulter is a point mass joined to the upper pole tip by a connector that
-enforces the mass's position relative to the tip, in the frame x2–y2 that turns with the pole's tangent at the tip.
-In the built-in reference vault that relative position follows the centre of mass of a six-segment body model:
-first as a function of the chord angle φ, and after the switch angle as a function of the relative height
-h<sub>m,rel</sub> = h<sub>m</sub>/L (paper Eq. 3–4). When h<sub>m,rel</sub> reaches the release value the
-connector fails and the mass flies under gravity alone. The FMU reports the running maximum height of the mass
-h<sub>max</sub>, its horizontal position relative to the box (a trial is <i>valid</i> when 0 ≤ x ≤ 0.8 m at
-h<sub>max</sub>), the release time, chord shortening, forces, energies and their balance, and the pole's shape at
-stations along its length. With the motion source set to external, the relative position and the release come
-from the FMU's inputs instead, for an external musculoskeletal model or controller.</p>
-<p>The reference vault's data file is in <code>resources/</code>; the FMU finds it from the
-<code>resourceLocation</code> URI given to <code>fmi2Instantiate</code>.</p>
-"#,
-    );
+    h.push_str(WHAT_IT_MODELS);
 
     h.push_str("<h2>Capabilities</h2>\n<table>\n<tr><th>Attribute of &lt;CoSimulation&gt;</th><th>Value</th><th>Meaning</th></tr>\n");
-    if let Some(cs) = &md.co_simulation {
-        for (key, value) in cs {
-            if key == "modelIdentifier" {
-                continue;
-            }
-            let note = capability_note(key, value);
-            let _ = writeln!(
-                h,
-                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td></tr>",
-                escape(key),
-                escape(value),
-                escape(note)
-            );
+    for (key, value) in &header.co_simulation {
+        if key == "modelIdentifier" {
+            continue;
         }
+        let _ = writeln!(
+            h,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td></tr>",
+            escape(key),
+            escape(value),
+            escape(capability_note(key, value))
+        );
     }
     h.push_str("</table>\n<p>Attributes not listed take the FMI 2.0 default (false, or 0 for the derivative order).</p>\n");
 
-    if !md.default_experiment.is_empty() {
-        h.push_str("<h2>Default experiment</h2>\n<table>\n");
-        for (k, v) in &md.default_experiment {
-            let _ = writeln!(h, "<tr><th>{}</th><td>{}</td></tr>", escape(k), escape(v));
-        }
-        h.push_str("</table>\n");
+    h.push_str("<h2>Default experiment</h2>\n<table>\n");
+    for (k, v) in &m.default_experiment {
+        let _ = writeln!(h, "<tr><th>{}</th><td>{v:?}</td></tr>", escape(k));
     }
+    h.push_str("</table>\n");
 
-    if !md.log_categories.is_empty() {
+    if !m.log_categories.is_empty() {
         h.push_str("<h2>Log categories</h2>\n<p>Enable them with <code>fmi2SetDebugLogging</code>; an unknown category is an error.</p>\n<table>\n<tr><th>Category</th><th>Description</th></tr>\n");
-        for (name, desc) in &md.log_categories {
+        for (name, desc) in &m.log_categories {
             let _ = writeln!(
                 h,
                 "<tr><td><code>{}</code></td><td>{}</td></tr>",
@@ -238,9 +269,9 @@ from the FMU's inputs instead, for an external musculoskeletal model or controll
         h.push_str("</table>\n");
     }
 
-    if !md.types.is_empty() {
+    if !m.enumerations.is_empty() {
         h.push_str("<h2>Types</h2>\n<table>\n<tr><th>Type</th><th>Base</th><th>Description</th><th>Items</th></tr>\n");
-        for t in &md.types {
+        for t in &m.enumerations {
             let items: Vec<String> = t
                 .items
                 .iter()
@@ -254,18 +285,17 @@ from the FMU's inputs instead, for an external musculoskeletal model or controll
                 .collect();
             let _ = writeln!(
                 h,
-                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                escape(&t.name),
-                escape(&t.base),
-                escape(&t.description),
+                "<tr><td><code>{}</code></td><td>Enumeration</td><td>{}</td><td>{}</td></tr>",
+                escape(t.name),
+                escape(t.description),
                 items.join("<br>")
             );
         }
         h.push_str("</table>\n");
     }
 
-    if !md.units.is_empty() {
-        let units: Vec<String> = md
+    if !m.units.is_empty() {
+        let units: Vec<String> = m
             .units
             .iter()
             .map(|(u, d)| {
@@ -282,50 +312,57 @@ from the FMU's inputs instead, for an external musculoskeletal model or controll
     let _ = writeln!(
         h,
         "<h2>Variables</h2>\n<p>{} variables. Value references are given for reference only: look variables up by name.</p>",
-        md.variables.len()
+        m.variables.len()
     );
     let groups = [
-        ("Parameters", &["parameter"][..]),
-        ("Calculated parameters", &["calculatedParameter"][..]),
-        ("Inputs", &["input"][..]),
-        ("Outputs", &["output"][..]),
-        ("Other", &["local", "independent", ""][..]),
+        ("Parameters", "parameter"),
+        ("Calculated parameters", "calculatedParameter"),
+        ("Inputs", "input"),
+        ("Outputs", "output"),
     ];
-    for (title, causalities) in groups {
-        let vars: Vec<&Variable> = md
+    for (title, causality) in groups {
+        let vars: Vec<&DocVariable> = m
             .variables
             .iter()
-            .filter(|v| causalities.contains(&v.causality.as_str()))
+            .filter(|v| v.causality == causality)
             .collect();
         if vars.is_empty() {
             continue;
         }
         let _ = writeln!(h, "<h3>{title}</h3>");
-        h.push_str("<table>\n<tr><th>Name</th><th>VR</th><th>Causality</th><th>Variability</th><th>Type</th><th>Unit</th><th>Start</th><th>Description</th></tr>\n");
+        h.push_str("<table>\n<tr><th>Name</th><th>VR</th><th>Causality</th><th>Variability</th><th>Type</th><th>Unit</th><th>Start</th><th>Range</th><th>Description</th></tr>\n");
         for v in vars {
             variable_row(&mut h, v);
         }
         h.push_str("</table>\n");
     }
+    let others: Vec<&DocVariable> = m
+        .variables
+        .iter()
+        .filter(|v| !groups.iter().any(|(_, c)| *c == v.causality))
+        .collect();
+    if !others.is_empty() {
+        h.push_str("<h3>Other</h3>\n<table>\n<tr><th>Name</th><th>VR</th><th>Causality</th><th>Variability</th><th>Type</th><th>Unit</th><th>Start</th><th>Range</th><th>Description</th></tr>\n");
+        for v in others {
+            variable_row(&mut h, v);
+        }
+        h.push_str("</table>\n");
+    }
 
-    let (param, outs) = example_names(md);
-    let stop = md
-        .default_experiment
-        .get("stopTime")
-        .cloned()
-        .unwrap_or_else(|| "2".into());
+    let (param, outs) = example_names(m);
+    let stop = m.default_experiment[1].1;
     let outs_py: Vec<String> = outs.iter().map(|o| format!("'{o}'")).collect();
     let mut example = String::new();
     let _ = writeln!(example, "from fmpy import simulate_fmu\n");
     if param.is_empty() {
         let _ = writeln!(
             example,
-            "result = simulate_fmu('PoleVault.fmu', stop_time={stop},"
+            "result = simulate_fmu('PoleVault.fmu', stop_time={stop:?},"
         );
     } else {
         let _ = writeln!(
             example,
-            "result = simulate_fmu('PoleVault.fmu', stop_time={stop},\n                      start_values={{'{param}': 40e9}},"
+            "result = simulate_fmu('PoleVault.fmu', stop_time={stop:?},\n                      start_values={{'{param}': 40e9}},"
         );
     }
     let _ = writeln!(
@@ -338,8 +375,8 @@ from the FMU's inputs instead, for an external musculoskeletal model or controll
     }
     let _ = write!(
         h,
-        "<h2>Using it from fmpy</h2>\n<pre><code>{}</code></pre>\n<p>Check it with <code>fmpy validate PoleVault.fmu</code>.\
-         The low-level API (<code>fmpy.fmi2.FMU2Slave</code>) gives access to FMU states, serialization, input\
+        "<h2>Using it from fmpy</h2>\n<pre><code>{}</code></pre>\n<p>Check it with <code>fmpy validate PoleVault.fmu</code>. \
+         The low-level API (<code>fmpy.fmi2.FMU2Slave</code>) gives access to FMU states, serialization, input \
          derivatives and debug logging.</p>\n",
         escape(&example)
     );
@@ -350,29 +387,84 @@ from the FMU's inputs instead, for an external musculoskeletal model or controll
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::md;
+    use crate::model;
+
+    fn linux(glibc: &str) -> Checked {
+        let v = crate::binary::GlibcVersion::parse(glibc).unwrap();
+        Checked {
+            platform: Platform::Linux64,
+            format: "ELF",
+            architectures: vec![object::Architecture::X86_64],
+            exports: crate::FMI2_CS_FUNCTIONS
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            glibc: Some(crate::binary::GlibcNeeds {
+                versions: [v].into_iter().collect(),
+                symbols: Default::default(),
+            }),
+            min_macos: vec![],
+        }
+    }
+
+    fn render(binaries: &[Checked]) -> (model::DocModel, String) {
+        let m = model::doc_model();
+        let xml = model::model_description_xml();
+        let header = crate::xml::validate(&xml, model::MODEL_IDENTIFIER, model::GUID).unwrap();
+        let page = index_html(&m, &header, binaries);
+        (m, page)
+    }
 
     #[test]
-    fn page_lists_every_variable_escaped() {
-        let md = md::parse(&md::tests::sample(md::tests::GUID, "PoleVault")).unwrap();
-        let page = index_html(&md);
-        for v in &md.variables {
+    fn page_lists_every_variable_of_the_table() {
+        let (m, page) = render(&[linux("2.17")]);
+        for v in &m.variables {
             assert!(
-                page.contains(&format!("<code>{}</code>", escape(&v.name))),
+                page.contains(&format!(
+                    "<tr><td><code>{}</code></td><td>{}</td>",
+                    escape(v.name),
+                    v.value_reference
+                )),
                 "{}",
                 v.name
             );
+            assert!(page.contains(&escape(v.description)), "{}", v.name);
         }
-        assert!(page.contains("Young&#39;s modulus &lt;E&gt;"));
-        assert!(page.contains("A pole vault &amp; more"));
+        for (cat, _) in &m.log_categories {
+            assert!(page.contains(cat));
+        }
         assert!(page.contains("canSerializeFMUstate"));
-        assert!(page.contains("logEvents"));
         assert!(page.contains("simulate_fmu"));
         assert!(page.contains("&#39;pole.E&#39;: 40e9"));
-        assert!(page.contains("result[&#39;h_max&#39;]"));
+        assert!(page.contains("result[&#39;vault.hMax&#39;]"));
+        assert!(page.contains("stop_time=2.5"));
         assert!(page.contains("Drücker"));
         assert!(page.starts_with("<!DOCTYPE html>"));
         assert!(page.trim_end().ends_with("</html>"));
+    }
+
+    #[test]
+    fn page_lists_the_platforms_present() {
+        let (_, page) = render(&[linux("2.17")]);
+        assert!(page.contains("<code>binaries/linux64/PoleVault.so</code>"));
+        assert!(page.contains("needs glibc &gt;= 2.17"));
+        assert!(page.contains("no binary for win64, darwin64"));
+        assert!(!page.contains("PoleVault.dll"));
+        let mut win = linux("2.17");
+        win.platform = Platform::Win64;
+        win.format = "PE";
+        win.glibc = None;
+        let mut mac = win.clone();
+        mac.platform = Platform::Darwin64;
+        mac.format = "Mach-O universal";
+        mac.architectures.push(object::Architecture::Aarch64);
+        mac.min_macos = vec!["10.12.0 (x86-64)".into(), "11.0.0 (arm64)".into()];
+        let (_, page) = render(&[linux("2.14"), win, mac]);
+        assert!(page.contains("<code>binaries/win64/PoleVault.dll</code>"));
+        assert!(page.contains("<code>binaries/darwin64/PoleVault.dylib</code>"));
+        assert!(page.contains("x86-64 + arm64"));
+        assert!(page.contains("checked statically"));
+        assert!(!page.contains("carries no binary"));
     }
 
     #[test]

@@ -1,15 +1,26 @@
-//! fmu-pack: checks and packs the PoleVault library, its model description, resources and documentation into
-//! `PoleVault.fmu` (FMI 2.0 Co-Simulation).
+//! fmu-pack: checks and packs the PoleVault libraries of every platform, the model description, resources and
+//! documentation into `PoleVault.fmu` (FMI 2.0 Co-Simulation).
+//!
+//! - [`model`]: the one module that reads polevault's API (constants and the typed variable table).
+//! - [`binary`]: static checks of each platform's binary with the `object` crate.
+//! - [`xml`]: validation of the model description with quick-xml.
+//! - [`doc`]: `documentation/index.html`.
+//! - [`pack`]: the checks together and the zip.
+//! - [`build`]: the host build and the cross builds (`--all-platforms`).
 
+pub mod binary;
+pub mod build;
 pub mod doc;
-pub mod elf;
-pub mod md;
+pub mod model;
 pub mod pack;
+pub mod xml;
+
+#[cfg(test)]
+pub(crate) mod testlib;
 
 use std::fmt;
 
-/// `<CoSimulation modelIdentifier="...">` and the name of the library inside the FMU.
-pub const MODEL_IDENTIFIER: &str = "PoleVault";
+pub use model::MODEL_IDENTIFIER;
 
 /// The 34 functions of the FMI 2.0 Co-Simulation ABI (25 common + 9 Co-Simulation); fmpy binds all of them.
 pub const FMI2_CS_FUNCTIONS: [&str; 34] = [

@@ -1,30 +1,30 @@
 //! Checking the inputs of the FMU and zipping them.
 
-use crate::{doc, elf, md, Error, FMI2_CS_FUNCTIONS, MODEL_IDENTIFIER};
+use crate::binary::{self, Checked, GlibcVersion, Platform, Requirements};
+use crate::model::{self, MODEL_IDENTIFIER};
+use crate::{doc, xml, Error, FMI2_CS_FUNCTIONS};
 use std::fs;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 /// The file of the reference vault that `resources/` must contain.
 pub const REFERENCE_VAULT: &str = "reference_vault.csv";
-/// Where the library goes inside the FMU.
-pub fn library_entry() -> String {
-    format!("binaries/linux64/{MODEL_IDENTIFIER}.so")
-}
 
 /// Everything an FMU is made of.
 #[derive(Clone, Debug)]
 pub struct Inputs {
     /// The committed `modelDescription/modelDescription.xml`.
     pub model_description: PathBuf,
-    /// The release cdylib (`libpolevault.so`).
-    pub library: PathBuf,
+    /// The library of each platform folder, at least one, each platform once.
+    pub binaries: Vec<(Platform, PathBuf)>,
     /// The `resources/` folder.
     pub resources: PathBuf,
-    /// What the Rust variable table generates (`polevault::fmi::model_description_xml()`).
+    /// What the Rust variable table generates ([`model::model_description_xml`]).
     pub generated_xml: String,
-    /// The GUID the library was built with (`polevault::fmi::GUID`).
+    /// The GUID the library was built with ([`model::GUID`]).
     pub library_guid: String,
+    /// linux64: the highest glibc symbol version allowed; `None` reports it without enforcing.
+    pub glibc_max: Option<GlibcVersion>,
     /// The `.fmu` to write.
     pub output: PathBuf,
 }
@@ -35,9 +35,13 @@ pub struct Packed {
     pub output: PathBuf,
     /// Entry names and uncompressed sizes, in the order written.
     pub entries: Vec<(String, u64)>,
-    pub model_description: md::ModelDescription,
+    pub header: xml::Header,
+    pub binaries: Vec<Checked>,
     pub fmu_size: u64,
 }
+
+/// An FMU entry: name, contents, unix mode.
+pub type Entry = (String, Vec<u8>, u32);
 
 fn read_file(path: &Path, what: &str, hint: &str) -> Result<Vec<u8>, Error> {
     match fs::read(path) {
@@ -59,11 +63,37 @@ pub fn check_library_guid(library: &[u8], guid: &str, library_path: &Path) -> Re
     let needle = guid.as_bytes();
     if needle.is_empty() || !library.windows(needle.len()).any(|w| w == needle) {
         return Err(Error::new(format!(
-            "GUID mismatch: the library {} does not contain the GUID {guid} of modelDescription.xml; it was built from other sources (rebuild it: cargo build --release --lib -p polevault)",
+            "GUID mismatch: the library {} does not contain the GUID {guid} of modelDescription.xml; it was built from other sources (rebuild it)",
             library_path.display()
         )));
     }
     Ok(())
+}
+
+/// Reads and checks one platform's library.
+pub fn check_binary(
+    platform: Platform,
+    path: &Path,
+    guid: &str,
+    glibc_max: Option<GlibcVersion>,
+) -> Result<(Checked, Vec<u8>), Error> {
+    let bytes = read_file(
+        path,
+        &format!("the {platform} library"),
+        " (build it with `cargo run --release -p fmu-pack`, or pass --lib PATH)",
+    )?;
+    let req = Requirements {
+        exports: &FMI2_CS_FUNCTIONS,
+        glibc_max: if platform == Platform::Linux64 {
+            glibc_max
+        } else {
+            None
+        },
+    };
+    let checked = binary::check(platform, &bytes, &req)
+        .map_err(|e| Error::new(format!("{e} ({})", path.display())))?;
+    check_library_guid(&bytes, guid, path)?;
+    Ok((checked, bytes))
 }
 
 /// Every regular file under `dir`, as (path relative to `dir` with '/' separators, absolute path), sorted.
@@ -103,12 +133,9 @@ fn collect_files(dir: &Path) -> Result<Vec<(String, PathBuf)>, Error> {
     Ok(out)
 }
 
-/// Runs every check; on success returns the parsed model description and the entries of the FMU
-/// (name, contents, unix mode).
-#[allow(clippy::type_complexity)]
-pub fn check_inputs(
-    inputs: &Inputs,
-) -> Result<(md::ModelDescription, Vec<(String, Vec<u8>, u32)>), Error> {
+/// Runs every check; on success returns the model description's header, the checked binaries and the entries of
+/// the FMU.
+pub fn check_inputs(inputs: &Inputs) -> Result<(xml::Header, Vec<Checked>, Vec<Entry>), Error> {
     let committed = read_file(
         &inputs.model_description,
         "modelDescription.xml",
@@ -120,18 +147,28 @@ pub fn check_inputs(
             inputs.model_description.display()
         ))
     })?;
-    let model_description = md::parse(&committed)?;
-    md::check_up_to_date(&committed, &inputs.generated_xml)?;
-    md::check(&model_description, MODEL_IDENTIFIER, &inputs.library_guid)?;
+    let header = xml::validate(&committed, MODEL_IDENTIFIER, &inputs.library_guid)?;
+    xml::check_up_to_date(&committed, &inputs.generated_xml)?;
 
-    let library = read_file(
-        &inputs.library,
-        "the library",
-        " (build it with `cargo build --release --lib -p polevault`, or pass --lib PATH)",
-    )?;
-    elf::check_exports(&library, &FMI2_CS_FUNCTIONS)
-        .map_err(|e| Error::new(format!("{}: {e}", inputs.library.display())))?;
-    check_library_guid(&library, &model_description.guid, &inputs.library)?;
+    if inputs.binaries.is_empty() {
+        return Err(Error::new("no binary to pack".to_string()));
+    }
+    let mut entries: Vec<Entry> =
+        vec![("modelDescription.xml".into(), committed.into_bytes(), 0o644)];
+    let mut binaries = Vec::new();
+    for platform in Platform::ALL {
+        let mut of_platform = inputs.binaries.iter().filter(|(p, _)| *p == platform);
+        let Some((_, path)) = of_platform.next() else {
+            continue;
+        };
+        if of_platform.next().is_some() {
+            return Err(Error::new(format!("two binaries given for {platform}")));
+        }
+        let (checked, bytes) =
+            check_binary(platform, path, header.root_attr("guid"), inputs.glibc_max)?;
+        entries.push((platform.entry(MODEL_IDENTIFIER), bytes, 0o755));
+        binaries.push(checked);
+    }
 
     if !inputs.resources.is_dir() {
         return Err(Error::new(format!(
@@ -146,17 +183,13 @@ pub fn check_inputs(
             reference.display()
         )));
     }
-    let mut entries: Vec<(String, Vec<u8>, u32)> = vec![
-        ("modelDescription.xml".into(), committed.into_bytes(), 0o644),
-        (library_entry(), library, 0o755),
-    ];
     for (rel, path) in collect_files(&inputs.resources)? {
         let bytes = read_file(&path, "a resource", "")?;
         entries.push((format!("resources/{rel}"), bytes, 0o644));
     }
     entries.push((
         "documentation/index.html".into(),
-        doc::index_html(&model_description).into_bytes(),
+        doc::index_html(&model::doc_model(), &header, &binaries).into_bytes(),
         0o644,
     ));
     for (name, bytes, _) in &entries {
@@ -164,12 +197,12 @@ pub fn check_inputs(
             return Err(Error::new(format!("{name} would be empty in the FMU")));
         }
     }
-    Ok((model_description, entries))
+    Ok((header, binaries, entries))
 }
 
 /// Writes the zip (deterministically: fixed timestamps, fixed order) and reads it back to check that every
 /// entry is there with its contents.
-pub fn write_zip(output: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<u64, Error> {
+pub fn write_zip(output: &Path, entries: &[Entry]) -> Result<u64, Error> {
     if let Some(dir) = output.parent() {
         fs::create_dir_all(dir)
             .map_err(|e| Error::new(format!("cannot create {}: {e}", dir.display())))?;
@@ -205,7 +238,7 @@ pub fn write_zip(output: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<u6
 }
 
 /// Reads the archive back: every entry present, byte for byte, and nothing else.
-pub fn verify_zip(path: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<(), Error> {
+pub fn verify_zip(path: &Path, entries: &[Entry]) -> Result<(), Error> {
     let err = |e: String| Error::new(format!("the written FMU {} is broken: {e}", path.display()));
     let file = fs::File::open(path).map_err(|e| err(e.to_string()))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| err(e.to_string()))?;
@@ -232,7 +265,7 @@ pub fn verify_zip(path: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<(),
 
 /// Checks everything, then writes the FMU.
 pub fn pack(inputs: &Inputs) -> Result<Packed, Error> {
-    let (model_description, entries) = check_inputs(inputs)?;
+    let (header, binaries, entries) = check_inputs(inputs)?;
     let fmu_size = write_zip(&inputs.output, &entries)?;
     Ok(Packed {
         output: inputs.output.clone(),
@@ -240,14 +273,15 @@ pub fn pack(inputs: &Inputs) -> Result<Packed, Error> {
             .iter()
             .map(|(n, b, _)| (n.clone(), b.len() as u64))
             .collect(),
-        model_description,
+        header,
+        binaries,
         fmu_size,
     })
 }
 
 /// `--write-model-description`: writes the generated XML over the committed file (creating the folder).
 pub fn write_model_description(path: &Path, generated: &str) -> Result<bool, Error> {
-    md::parse(generated).map_err(|e| {
+    xml::read(generated).map_err(|e| {
         Error::new(format!(
             "model_description_xml() produced an invalid document, not writing it: {e}"
         ))
@@ -267,7 +301,8 @@ pub fn write_model_description(path: &Path, generated: &str) -> Result<bool, Err
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::md::tests::{sample, GUID};
+    use crate::testlib;
+    use crate::xml::tests::{sample, GUID};
 
     struct Fixture {
         _dir: tempfile::TempDir,
@@ -286,16 +321,14 @@ mod tests {
             "# reference vault\nt,x\n0,1\n",
         )
         .unwrap();
-        let mut guid_blob = b"some rodata ".to_vec();
-        guid_blob.extend_from_slice(GUID.as_bytes());
-        let so = elf::synthetic_shared_object(&FMI2_CS_FUNCTIONS, &["malloc"], &guid_blob);
-        fs::write(root.join("libpolevault.so"), so).unwrap();
+        let so = testlib::elf(root, &FMI2_CS_FUNCTIONS, GUID);
         let inputs = Inputs {
             model_description: root.join("modelDescription/modelDescription.xml"),
-            library: root.join("libpolevault.so"),
+            binaries: vec![(Platform::Linux64, so)],
             resources: root.join("resources"),
             generated_xml: xml,
             library_guid: GUID.to_string(),
+            glibc_max: None,
             output: root.join("out/fmu/PoleVault.fmu"),
         };
         Fixture { _dir: dir, inputs }
@@ -324,6 +357,7 @@ mod tests {
                 "documentation/index.html"
             ]
         );
+        assert_eq!(packed.binaries.len(), 1);
         let mut zip = zip::ZipArchive::new(fs::File::open(&packed.output).unwrap()).unwrap();
         let mut xml = String::new();
         zip.by_name("modelDescription.xml")
@@ -339,8 +373,41 @@ mod tests {
             .unwrap()
             .read_to_string(&mut html)
             .unwrap();
-        assert!(html.contains("pole.E"));
+        assert!(html.contains("A pole vault &amp; more"));
+        assert!(html.contains("binaries/linux64/PoleVault.so"));
         assert!(!f.inputs.output.with_extension("fmu.partial").exists());
+    }
+
+    #[test]
+    fn packs_several_platforms_in_folder_order() {
+        let f = fixture();
+        let win = f._dir.path().join("win");
+        fs::create_dir_all(&win).unwrap();
+        let Some(dll) = testlib::pe(&win, &FMI2_CS_FUNCTIONS, GUID) else {
+            return;
+        };
+        let mut i = f.inputs.clone();
+        i.binaries.insert(0, (Platform::Win64, dll.clone()));
+        let packed = pack(&i).unwrap();
+        let names: Vec<&str> = packed.entries.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(
+            names[1..3],
+            [
+                "binaries/linux64/PoleVault.so",
+                "binaries/win64/PoleVault.dll"
+            ]
+        );
+        // A DLL given as the Linux binary is refused before anything is written.
+        let mut i = f.inputs.clone();
+        i.binaries = vec![(Platform::Linux64, dll.clone())];
+        let e = err(&i);
+        assert!(
+            e.contains("binaries/linux64") && e.contains("PE file") && e.contains("lib.dll"),
+            "{e}"
+        );
+        let mut i = f.inputs.clone();
+        i.binaries.push((Platform::Linux64, dll));
+        assert!(err(&i).contains("two binaries given for linux64"));
     }
 
     #[test]
@@ -368,12 +435,15 @@ mod tests {
     fn missing_library_and_model_description_are_named() {
         let f = fixture();
         let mut i = f.inputs.clone();
-        i.library = i.library.with_file_name("nope.so");
+        i.binaries[0].1 = i.binaries[0].1.with_file_name("nope.so");
         let e = err(&i);
         assert!(
-            e.contains("the library not found") && e.contains("nope.so"),
+            e.contains("the linux64 library not found") && e.contains("nope.so"),
             "{e}"
         );
+        let mut i = f.inputs.clone();
+        i.binaries.clear();
+        assert!(err(&i).contains("no binary to pack"));
         let mut i = f.inputs.clone();
         i.model_description = i.model_description.with_file_name("gone.xml");
         let e = err(&i);
@@ -382,27 +452,40 @@ mod tests {
     }
 
     #[test]
-    fn library_without_all_exports_is_rejected() {
+    fn library_without_all_exports_or_above_the_glibc_ceiling_is_rejected() {
         let f = fixture();
-        let mut blob = b"x".to_vec();
-        blob.extend_from_slice(GUID.as_bytes());
-        let so = elf::synthetic_shared_object(&FMI2_CS_FUNCTIONS[..33], &[], &blob);
-        fs::write(&f.inputs.library, so).unwrap();
-        let e = err(&f.inputs);
-        assert!(e.contains(FMI2_CS_FUNCTIONS[33]), "{e}");
-        fs::write(&f.inputs.library, "not an elf").unwrap();
+        let lib = &f.inputs.binaries[0].1;
+        let dir = f._dir.path().join("short");
+        fs::create_dir_all(&dir).unwrap();
+        fs::copy(testlib::elf(&dir, &FMI2_CS_FUNCTIONS[..33], GUID), lib).unwrap();
         let e = err(&f.inputs);
         assert!(
-            e.contains("not an ELF file") && e.contains("libpolevault.so"),
+            e.contains(FMI2_CS_FUNCTIONS[33]) && e.contains("lib.so"),
             "{e}"
         );
+        fs::write(lib, "not an elf").unwrap();
+        let e = err(&f.inputs);
+        assert!(
+            e.contains("not an executable format") && e.contains("lib.so"),
+            "{e}"
+        );
+        fs::copy(testlib::elf(&dir, &FMI2_CS_FUNCTIONS, GUID), lib).unwrap();
+        let mut i = f.inputs.clone();
+        i.glibc_max = Some(GlibcVersion(2, 0, 0));
+        let e = err(&i);
+        assert!(e.contains("but the ceiling is 2.0"), "{e}");
     }
 
     #[test]
     fn library_with_another_guid_is_rejected() {
         let f = fixture();
-        let so = elf::synthetic_shared_object(&FMI2_CS_FUNCTIONS, &[], b"{another-guid}");
-        fs::write(&f.inputs.library, so).unwrap();
+        let dir = f._dir.path().join("other");
+        fs::create_dir_all(&dir).unwrap();
+        fs::copy(
+            testlib::elf(&dir, &FMI2_CS_FUNCTIONS, "{another-guid}"),
+            &f.inputs.binaries[0].1,
+        )
+        .unwrap();
         let e = err(&f.inputs);
         assert!(
             e.contains("GUID mismatch") && e.contains("does not contain"),
@@ -475,7 +558,7 @@ mod tests {
     #[test]
     fn a_corrupted_zip_is_detected() {
         let f = fixture();
-        let (_, entries) = check_inputs(&f.inputs).unwrap();
+        let (_, _, entries) = check_inputs(&f.inputs).unwrap();
         write_zip(&f.inputs.output, &entries).unwrap();
         let mut fewer = entries.clone();
         fewer.pop();

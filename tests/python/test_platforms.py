@@ -1,0 +1,223 @@
+"""The multi-platform FMU of `cargo run --release -p fmu-pack -- --all-platforms`: its three binaries, checked
+statically (fmu-pack's checks, and independently binutils' view of the ELF and PE files), the Windows one run under
+wine with the C driver of tests/platforms/driver.c against the Linux one, and fmpy / fmutool on the whole FMU.
+
+The FMU is the one named by POLEVAULT_PLATFORMS_FMU (.ci/run sets it after building it); without it these tests
+are skipped, since building all platforms takes minutes and tools that the host build does not need. The macOS
+binary cannot run here: it is checked statically only (format, both slices, export trie).
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import zipfile
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT, TARGET
+
+FMU = os.environ.get("POLEVAULT_PLATFORMS_FMU")
+pytestmark = pytest.mark.skipif(
+    not FMU, reason="POLEVAULT_PLATFORMS_FMU not set: build it with `cargo run --release -p fmu-pack -- --all-platforms`"
+)
+
+PLATFORMS = {
+    "linux64": "binaries/linux64/PoleVault.so",
+    "win64": "binaries/win64/PoleVault.dll",
+    "darwin64": "binaries/darwin64/PoleVault.dylib",
+}
+HEADLINE = ["vault.hMax", "vault.xAtHMax", "vault.valid", "vault.releaseTime", "pole.maxChordShortening"]
+GLIBC_CEILING = (2, 17)
+
+
+@pytest.fixture(scope="module")
+def fmu() -> pathlib.Path:
+    path = pathlib.Path(FMU)
+    assert path.is_file(), f"POLEVAULT_PLATFORMS_FMU={FMU} does not exist"
+    return path
+
+
+@pytest.fixture(scope="module")
+def unpacked(fmu, tmp_path_factory) -> pathlib.Path:
+    d = tmp_path_factory.mktemp("fmu")
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(d)
+    return d
+
+
+@pytest.fixture(scope="module")
+def md(fmu):
+    return read_model_description(str(fmu))
+
+
+def test_every_platform_is_in_the_fmu_and_the_documentation(fmu):
+    with zipfile.ZipFile(fmu) as z:
+        names = set(z.namelist())
+        html = z.read("documentation/index.html").decode()
+    for folder, entry in PLATFORMS.items():
+        assert entry in names, f"{entry} missing: {sorted(names)}"
+        assert f"<code>binaries/{folder}</code>" in html
+    assert "carries no binary" not in html
+    assert "x86-64 + arm64" in html
+    assert not [n for n in names if n.startswith("binaries/") and n not in PLATFORMS.values()]
+
+
+def test_fmpy_validation_finds_no_problems(fmu):
+    problems = validate_fmu(str(fmu))
+    assert problems == [], "\n".join(problems)
+
+
+def test_fmutool_check_passes(fmu):
+    exe = shutil.which("fmutool") or os.path.join(os.path.dirname(sys.executable), "fmutool")
+    r = subprocess.run([exe, "-input", str(fmu), "-check"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
+def _fmu_pack(*args):
+    exe = TARGET / "release" / "fmu-pack"
+    assert exe.is_file(), f"{exe} not built"
+    return subprocess.run([str(exe), *args], cwd=ROOT, capture_output=True, text=True, timeout=600)
+
+
+def test_fmu_pack_checks_each_binary(unpacked, tmp_path):
+    """fmu-pack's own checks (object crate) on the packed binaries, repacked from the unpacked FMU."""
+    args = []
+    for folder, entry in PLATFORMS.items():
+        args += ["--binary", f"{folder}={unpacked / entry}"]
+    r = _fmu_pack(*args, "--glibc-max", "2.17", "--out", str(tmp_path / "again.fmu"))
+    assert r.returncode == 0, r.stderr
+    lines = {ln.split()[0]: ln for ln in r.stdout.splitlines() if ln.startswith("  ") and ln.split()[0] in PLATFORMS}
+    assert set(lines) == set(PLATFORMS), r.stdout
+    for folder, line in lines.items():
+        assert "34 FMI functions exported and nothing else" in line, line
+    assert "ELF, x86-64" in lines["linux64"]
+    assert "PE, x86-64" in lines["win64"]
+    assert "Mach-O universal, x86-64 + arm64" in lines["darwin64"]
+    # The linux64 binary is refused against a ceiling below what it needs.
+    m = re.search(r"needs glibc >= (\d+)\.(\d+)", lines["linux64"])
+    assert m, lines["linux64"]
+    need = (int(m.group(1)), int(m.group(2)))
+    assert need <= GLIBC_CEILING
+    below = f"{need[0]}.{need[1] - 1}"
+    r = _fmu_pack("--binary", f"linux64={unpacked / PLATFORMS['linux64']}", "--glibc-max", below,
+                  "--out", str(tmp_path / "x.fmu"))
+    assert r.returncode != 0 and f"ceiling is {below}" in r.stderr, r.stderr
+    # A binary in the wrong folder is refused.
+    r = _fmu_pack("--binary", f"win64={unpacked / PLATFORMS['linux64']}", "--out", str(tmp_path / "y.fmu"))
+    assert r.returncode != 0 and "binaries/win64" in r.stderr and "ELF" in r.stderr, r.stderr
+
+
+def test_linux64_glibc_versions_with_readelf(unpacked):
+    """Independent of fmu-pack: every GLIBC_ version the loader will ask for (.gnu.version_r), by readelf."""
+    readelf = shutil.which("readelf")
+    if not readelf:
+        pytest.skip("readelf (binutils) not installed")
+    out = subprocess.run([readelf, "-V", "-W", str(unpacked / PLATFORMS["linux64"])], capture_output=True,
+                         text=True, check=True).stdout
+    versions = {tuple(int(x) for x in v.split(".")[:2]) for v in re.findall(r"Name: GLIBC_([0-9.]+)", out)}
+    assert versions, out
+    assert max(versions) <= GLIBC_CEILING, f"GLIBC versions {sorted(versions)} exceed {GLIBC_CEILING}"
+    dyn = subprocess.run([readelf, "--dyn-syms", "-W", str(unpacked / PLATFORMS["linux64"])], capture_output=True,
+                         text=True, check=True).stdout
+    defined = sorted({ln.split()[7].split("@")[0] for ln in dyn.splitlines()
+                      if len(ln.split()) >= 8 and ln.split()[4] in ("GLOBAL", "WEAK") and ln.split()[6] != "UND"})
+    assert len(defined) == 34 and all(n.startswith("fmi2") for n in defined), defined
+
+
+def test_win64_export_table_with_objdump(unpacked):
+    objdump = shutil.which("x86_64-w64-mingw32-objdump")
+    if not objdump:
+        pytest.skip("x86_64-w64-mingw32-objdump (binutils-mingw-w64) not installed")
+    out = subprocess.run([objdump, "-p", str(unpacked / PLATFORMS["win64"])], capture_output=True, text=True,
+                         check=True).stdout
+    assert "file format pei-x86-64" in out
+    table = out.split("[Ordinal/Name Pointer] Table", 1)[1].split("\n\n", 1)[0]
+    names = sorted(re.findall(r"\]\s+(\S+)", table))
+    assert len(names) == 34 and all(n.startswith("fmi2") for n in names), names
+
+
+def _compile_driver(compiler: str, out: pathlib.Path) -> pathlib.Path:
+    src = ROOT / "tests" / "platforms" / "driver.c"
+    cmd = [compiler, "-O1", "-Wall", "-Werror", "-o", str(out), str(src)]
+    if "mingw" not in compiler:
+        cmd.append("-ldl")
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def _driver_args(md, unpacked, resources_uri: str) -> list[str]:
+    by_name = {v.name: v for v in md.modelVariables}
+    de = md.defaultExperiment
+    args = [resources_uri, md.guid, repr(float(de.startTime)), repr(float(de.stopTime)), repr(float(de.stepSize))]
+    for name in HEADLINE:
+        v = by_name[name]
+        args.append(f"{name}={v.valueReference}:{'b' if v.type == 'Boolean' else 'r'}")
+    return args
+
+
+def _parse(out: str) -> dict[str, str]:
+    return dict(ln.split(" = ", 1) for ln in out.splitlines() if " = " in ln)
+
+
+def _wine() -> list[str] | None:
+    for cand in ("wine", "wine64", "/usr/lib/wine/wine64"):
+        exe = shutil.which(cand)
+        if exe:
+            return [exe]
+    return None
+
+
+@pytest.fixture(scope="module")
+def native_run(md, unpacked, tmp_path_factory):
+    d = tmp_path_factory.mktemp("native")
+    exe = _compile_driver(os.environ.get("CC", "gcc"), d / "driver")
+    uri = (unpacked / "resources").as_uri()
+    r = subprocess.run([str(exe), str(unpacked / PLATFORMS["linux64"]), *_driver_args(md, unpacked, uri)],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return _parse(r.stdout)
+
+
+@pytest.fixture(scope="module")
+def wine_run(md, unpacked, tmp_path_factory):
+    mingw = shutil.which("x86_64-w64-mingw32-gcc")
+    wine = _wine()
+    if not mingw or not wine:
+        pytest.fail("the wine test needs x86_64-w64-mingw32-gcc and wine: apt-get install -y gcc-mingw-w64-x86-64 "
+                    "wine64 (.ci/run installs them)")
+    d = tmp_path_factory.mktemp("wine")
+    exe = _compile_driver(mingw, d / "driver.exe")
+    # Wine maps the Unix root to drive Z:, and the FMU reads file:///Z:/... as Z:/...
+    uri = "file:///Z:" + (unpacked / "resources").as_posix()
+    env = dict(os.environ, WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=",
+               WINEPREFIX=str(os.environ.get("POLEVAULT_WINEPREFIX", TARGET / "wineprefix")))
+    dll = "Z:" + str(unpacked / PLATFORMS["win64"]).replace("/", "\\")
+    r = subprocess.run([*wine, str(exe), dll, *_driver_args(md, unpacked, uri)], capture_output=True, text=True,
+                       timeout=900, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return _parse(r.stdout)
+
+
+def test_linux64_binary_runs_the_default_experiment(native_run):
+    assert native_run["roundtrip"] == "identical"
+    assert float(native_run["time"]) == pytest.approx(2.5)
+    assert 1.0 < float(native_run["vault.hMax"]) < 10.0, native_run
+
+
+def test_win64_binary_under_wine_matches_linux64(wine_run, native_run):
+    print("wine:", wine_run)
+    print("native:", native_run)
+    assert wine_run["fmiVersion"] == "2.0"
+    assert wine_run["roundtrip"] == "identical"
+    assert wine_run["steps"] == native_run["steps"]
+    assert abs(float(wine_run["vault.hMax"]) - float(native_run["vault.hMax"])) <= 1e-9
+    for name in HEADLINE:
+        assert float(wine_run[name]) == pytest.approx(float(native_run[name]), rel=1e-9, abs=1e-9), name
