@@ -266,6 +266,11 @@ fn compare_exports(
     }
 }
 
+/// Symbols that the Mach-O linker defines in every dylib and zig's linker exports (the image's own Mach-O
+/// header and the `__dso_handle` that C++ runtimes use); they are data, not functions a host could bind, and
+/// are not counted as exports.
+pub const MACHO_LINKER_SYMBOLS: [&str; 2] = ["__mh_dylib_header", "___dso_handle"];
+
 fn export_names<'data>(
     exports: impl IntoIterator<Item = object::Result<object::Export<'data>>>,
     strip_underscore: bool,
@@ -273,6 +278,13 @@ fn export_names<'data>(
     let mut names = Vec::new();
     for e in exports {
         let e = e?;
+        if strip_underscore {
+            if let NameOrOrdinal::Name(n) = e.name() {
+                if MACHO_LINKER_SYMBOLS.iter().any(|s| s.as_bytes() == n) {
+                    continue;
+                }
+            }
+        }
         names.push(match e.name() {
             NameOrOrdinal::Name(n) => {
                 let n = String::from_utf8_lossy(n).into_owned();

@@ -8,7 +8,7 @@ use crate::Error;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-/// The Rust target of each platform for cargo-zigbuild; linux64 carries the glibc baseline in its name.
+/// The Rust target of each platform; linux64 carries the glibc baseline in its name (cargo-zigbuild's syntax).
 pub fn zigbuild_target(p: Platform) -> &'static str {
     match p {
         Platform::Linux64 => "x86_64-unknown-linux-gnu.2.17",
@@ -206,6 +206,14 @@ pub fn ensure_cross_tools(root: &Path) -> Result<CrossTools, Error> {
         venv.display()
     );
 
+    // mingw-w64, the linker of win64 (a Debian package, not installed by fmu-pack)
+    if output(Command::new(MINGW_GCC).arg("--version")).is_none() {
+        return Err(Error::new(format!(
+            "{MINGW_GCC} not found: win64 is linked by mingw-w64 (on Debian/Ubuntu: apt-get install -y \
+             gcc-mingw-w64-x86-64)"
+        )));
+    }
+
     // cargo-zigbuild
     if output(Command::new("cargo-zigbuild").arg("--version")).is_none() {
         run(
@@ -236,7 +244,18 @@ pub fn cross_library_path(root: &Path, p: Platform) -> PathBuf {
     })
 }
 
-/// Builds the library of every platform with cargo-zigbuild (one cargo invocation, all targets).
+/// Which platforms cargo-zigbuild links. win64 is linked by mingw-w64's gcc, rustc's default linker for
+/// `x86_64-pc-windows-gnu`: zig's linker ignores the export list that rustc hands it and exports every global
+/// symbol of the DLL (1920 of them, Rust internals included; the export check refuses that DLL).
+pub fn linked_by_zig(p: Platform) -> bool {
+    p != Platform::Win64
+}
+
+/// The linker of win64.
+pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
+
+/// Builds the library of every platform: cargo-zigbuild for linux64 and darwin64 (one invocation), cargo with
+/// mingw-w64 for win64.
 pub fn cross_libraries(root: &Path, tools: &CrossTools) -> Result<Vec<(Platform, PathBuf)>, Error> {
     let bin = tools.venv.join("bin");
     let path = std::env::join_paths(std::iter::once(bin.clone()).chain(std::env::split_paths(
@@ -245,19 +264,31 @@ pub fn cross_libraries(root: &Path, tools: &CrossTools) -> Result<Vec<(Platform,
     .map_err(|e| Error::new(format!("cannot put {} on PATH: {e}", bin.display())))?;
     let mut cmd = Command::new(cargo());
     cmd.args(["zigbuild", "--release", "--lib", "-p", "polevault"]);
-    for p in Platform::ALL {
-        cmd.args(["--target", zigbuild_target(p)]);
+    let zig_targets: Vec<&str> = Platform::ALL
+        .iter()
+        .filter(|p| linked_by_zig(**p))
+        .map(|p| zigbuild_target(*p))
+        .collect();
+    for t in &zig_targets {
+        cmd.args(["--target", t]);
     }
     cmd.current_dir(root)
         .env("PATH", path)
         .env("VIRTUAL_ENV", &tools.venv);
-    let targets: Vec<&str> = Platform::ALL.iter().map(|p| zigbuild_target(*p)).collect();
     run(
         &mut cmd,
         &format!(
             "cargo zigbuild --release --lib -p polevault --target {}",
-            targets.join(" --target ")
+            zig_targets.join(" --target ")
         ),
+        "",
+    )?;
+    let win = zigbuild_target(Platform::Win64);
+    run(
+        Command::new(cargo())
+            .args(["build", "--release", "--lib", "-p", "polevault", "--target", win])
+            .current_dir(root),
+        &format!("cargo build --release --lib -p polevault --target {win} (linked by {MINGW_GCC})"),
         "",
     )?;
     Platform::ALL

@@ -399,6 +399,7 @@ mod tests {
         );
         // A DLL given as the Linux binary is refused before anything is written.
         let mut i = f.inputs.clone();
+        i.output = i.output.with_file_name("refused.fmu");
         i.binaries = vec![(Platform::Linux64, dll.clone())];
         let e = err(&i);
         assert!(
@@ -406,6 +407,7 @@ mod tests {
             "{e}"
         );
         let mut i = f.inputs.clone();
+        i.output = i.output.with_file_name("refused.fmu");
         i.binaries.push((Platform::Linux64, dll));
         assert!(err(&i).contains("two binaries given for linux64"));
     }
