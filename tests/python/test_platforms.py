@@ -195,6 +195,15 @@ def wine_run(md, unpacked, tmp_path_factory):
                     "wine64 (.ci/run installs them)")
     d = tmp_path_factory.mktemp("wine")
     exe = _compile_driver(mingw, d / "driver.exe")
+    # Stand-ins for two DLLs of Windows 10+ that wine 8.0 lacks (tests/platforms/wine/README.md), beside the driver.
+    shims = ROOT / "tests" / "platforms" / "wine"
+    (d / "empty.c").write_text("void unused(void) {}\n")
+    for cmd in ([mingw, "-shared", "-O1", "-o", str(d / "bcryptprimitives.dll"), str(shims / "bcryptprimitives.c"),
+                 "-ladvapi32"],
+                [mingw, "-shared", "-o", str(d / "api-ms-win-core-synch-l1-2-0.dll"), str(d / "empty.c"),
+                 str(shims / "api-ms-win-core-synch-l1-2-0.def")]):
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
     # Wine maps the Unix root to drive Z:, and the FMU reads file:///Z:/... as Z:/...
     uri = "file:///Z:" + (unpacked / "resources").as_posix()
     env = dict(os.environ, WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=",
