@@ -272,18 +272,13 @@ pub fn cross_libraries(root: &Path, tools: &CrossTools) -> Result<Vec<(Platform,
     for t in &zig_targets {
         cmd.args(["--target", t]);
     }
-    // zig's Mach-O linker, like its PE one, ignores the export list rustc gives it and would export every global
-    // symbol of the dylib. Fat LTO with one codegen unit lets rustc itself internalize everything but the
-    // `#[no_mangle]` FMI functions, so there is nothing else left to export.
     cmd.current_dir(root)
         .env("PATH", path)
-        .env("VIRTUAL_ENV", &tools.venv)
-        .env("CARGO_PROFILE_RELEASE_LTO", "fat")
-        .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "1");
+        .env("VIRTUAL_ENV", &tools.venv);
     run(
         &mut cmd,
         &format!(
-            "cargo zigbuild --release --lib -p polevault --target {} (fat LTO)",
+            "cargo zigbuild --release --lib -p polevault --target {}",
             zig_targets.join(" --target ")
         ),
         "",
@@ -291,15 +286,7 @@ pub fn cross_libraries(root: &Path, tools: &CrossTools) -> Result<Vec<(Platform,
     let win = zigbuild_target(Platform::Win64);
     run(
         Command::new(cargo())
-            .args([
-                "build",
-                "--release",
-                "--lib",
-                "-p",
-                "polevault",
-                "--target",
-                win,
-            ])
+            .args(["build", "--release", "--lib", "-p", "polevault", "--target", win])
             .current_dir(root),
         &format!("cargo build --release --lib -p polevault --target {win} (linked by {MINGW_GCC})"),
         "",
