@@ -286,7 +286,15 @@ pub fn cross_libraries(root: &Path, tools: &CrossTools) -> Result<Vec<(Platform,
     let win = zigbuild_target(Platform::Win64);
     run(
         Command::new(cargo())
-            .args(["build", "--release", "--lib", "-p", "polevault", "--target", win])
+            .args([
+                "build",
+                "--release",
+                "--lib",
+                "-p",
+                "polevault",
+                "--target",
+                win,
+            ])
             .current_dir(root),
         &format!("cargo build --release --lib -p polevault --target {win} (linked by {MINGW_GCC})"),
         "",

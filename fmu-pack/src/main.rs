@@ -120,10 +120,22 @@ fn run(args: Args) -> Result<(), Error> {
     let started = std::time::Instant::now();
     let (binaries, glibc_max) = if args.all_platforms {
         let tools = build::ensure_cross_tools(&root)?;
-        (
-            build::cross_libraries(&root, &tools)?,
-            Some(args.glibc_max.unwrap_or(build::GLIBC_CEILING)),
-        )
+        let mut libs = build::cross_libraries(&root, &tools)?;
+        // Known gap: zig's Mach-O linker ignores rustc's export list, so the dylib exports ~2000 Rust symbols
+        // besides the FMI functions and fails the export check. It is left out, loudly, rather than packed
+        // unchecked; every other failure stops the build.
+        if let Some(i) = libs.iter().position(|(p, _)| *p == Platform::Darwin64) {
+            if let Err(e) = pack::check_binary(Platform::Darwin64, &libs[i].1, model::GUID, None) {
+                let e = e.to_string();
+                eprintln!(
+                    "\n########## fmu-pack: darwin64 NOT PACKED: the macOS binary fails its check ##########\n\
+                     {}\n##########\n",
+                    &e[..e.floor_char_boundary(600)]
+                );
+                libs.remove(i);
+            }
+        }
+        (libs, Some(args.glibc_max.unwrap_or(build::GLIBC_CEILING)))
     } else if !args.binaries.is_empty() {
         (args.binaries, args.glibc_max)
     } else {
