@@ -194,8 +194,42 @@ def check_against_fmus(sd: SystemDescription, fmus: dict[str, pathlib.Path]) -> 
     return problems
 
 
+def enumerations_as_integers(fmu, out) -> list[str]:
+    """Copies an FMU with every Enumeration variable of its modelDescription.xml declared as an Integer (same start,
+    min/max from the type's items), everything else byte for byte; returns the variables changed. FMI 2 reads and
+    writes both with fmi2Get/SetInteger, so the FMU behaves the same; libcosim, which drops Enumeration variables,
+    can then set them. A workaround, off by default (`build-ssp --enums-as-integers`)."""
+    import re
+
+    with zipfile.ZipFile(fmu) as z:
+        md = z.read("modelDescription.xml").decode("utf-8")
+        root = ET.fromstring(md)
+        ranges = {}
+        for t in root.iter("SimpleType"):
+            e = t.find("Enumeration")
+            if e is not None:
+                vals = [int(i.get("value")) for i in e.findall("Item")]
+                ranges[t.get("name")] = (min(vals), max(vals))
+        changed = []
+
+        def repl(m):
+            lo, hi = ranges[m.group(1)]
+            changed.append(m.group(0))
+            start = f' start="{m.group(2)}"' if m.group(2) is not None else ""
+            return f'<Integer{start} min="{lo}" max="{hi}"/>'
+
+        md2 = re.sub(r'<Enumeration declaredType="([^"]+)"(?: start="([^"]*)")?\s*/>', repl, md)
+        names = [v.get("name") for v in root.iter("ScalarVariable") if v.find("Enumeration") is not None]
+        with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as w:
+            for info in z.infolist():
+                data = md2.encode("utf-8") if info.filename == "modelDescription.xml" else z.read(info)
+                w.writestr(info, data)
+    assert len(changed) == len(names)
+    return names
+
+
 def build_ssp(ssd: str | pathlib.Path, out: str | pathlib.Path | None = None,
-              fmus: dict[str, str | pathlib.Path] | None = None) -> pathlib.Path:
+              fmus: dict[str, str | pathlib.Path] | None = None, enums_as_integers: bool = False) -> pathlib.Path:
     """Zips an SSD with the FMUs it names into an .ssp (SystemStructure.ssd + resources/NAME.fmu). `fmus` maps an
     FMU file name (PoleVault.fmu) to its path; by default `default_fmu`. Raises FileNotFoundError naming a missing
     FMU, ValueError listing every inconsistency between the SSD and the FMUs."""
@@ -218,9 +252,13 @@ def build_ssp(ssd: str | pathlib.Path, out: str | pathlib.Path | None = None,
     out = pathlib.Path(out) if out else target_dir() / "cosim" / (ssd.stem + ".ssp")
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_suffix(".ssp.tmp")
-    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+    with tempfile.TemporaryDirectory() as work, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         z.write(ssd, "SystemStructure.ssd")
         for name, p in paths.items():
+            if enums_as_integers:
+                q = pathlib.Path(work) / name
+                enumerations_as_integers(p, q)
+                p = q
             z.write(p, f"resources/{name}")
     os.replace(tmp, out)
     return out
@@ -575,6 +613,8 @@ def main(argv=None) -> int:
     b.add_argument("--system", action="append", help="vault, polevault (default: every systems/*.ssd)")
     b.add_argument("--fmu", action="append", default=[], metavar="NAME.fmu=PATH")
     b.add_argument("--out-dir")
+    b.add_argument("--enums-as-integers", action="store_true",
+                   help="declare the FMUs' Enumeration variables as Integers in the copies zipped (for libcosim)")
     r = sub.add_parser("run", help="build the .ssp if needed, run it, print the headline results, draw the PNG")
     r.add_argument("--system", default="vault")
     r.add_argument("--ssp", help="an .ssp to run instead of building systems/<system>.ssd")
@@ -583,6 +623,7 @@ def main(argv=None) -> int:
     r.add_argument("--stop", type=float, help="stop time, s (default: the SSD's)")
     r.add_argument("--set", action="append", metavar="Component.variable=VALUE")
     r.add_argument("--fmu", action="append", default=[], metavar="NAME.fmu=PATH")
+    r.add_argument("--enums-as-integers", action="store_true", help="as for build-ssp (libcosim cannot set Enumerations)")
     r.add_argument("--png", default="results/cosim_vault.png")
     r.add_argument("--csv", help="write every recorded value at every step")
     args = ap.parse_args(argv)
@@ -599,12 +640,13 @@ def main(argv=None) -> int:
             for name in names:
                 out = pathlib.Path(args.out_dir) / f"{name}.ssp" if args.out_dir else None
                 try:
-                    print(build_ssp(systems_dir() / f"{name}.ssd", out, fmus))
+                    print(build_ssp(systems_dir() / f"{name}.ssd", out, fmus, args.enums_as_integers))
                 except FileNotFoundError as e:
                     print(f"{name}: not built: {e}", file=sys.stderr)
                     code = 1
             return code
-        ssp = pathlib.Path(args.ssp) if args.ssp else build_ssp(systems_dir() / f"{args.system}.ssd", None, fmus)
+        ssp = pathlib.Path(args.ssp) if args.ssp else build_ssp(
+            systems_dir() / f"{args.system}.ssd", None, fmus, args.enums_as_integers)
         res = run(ssp, args.engine, step_size=args.step, stop_time=args.stop, params=_parse_set(args.set))
     except (FileNotFoundError, ValueError, KeyError, CosimError) as e:
         print(f"error: {e}", file=sys.stderr)

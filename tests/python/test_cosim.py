@@ -49,6 +49,22 @@ def vault_ssp(fmu_path, tmp_path_factory) -> pathlib.Path:
 
 
 @pytest.fixture(scope="session")
+def vault_ssps(vault_ssp, fmu_path, tmp_path_factory) -> dict[str, pathlib.Path]:
+    """The coupled system per engine. libcosim ignores FMI 2 Enumeration variables, so while PoleVault declares
+    vaulter.motionSource as one, libcosim gets the same SSD with the FMUs' Enumerations declared as Integers
+    (`build_ssp(enums_as_integers=True)`: modelDescription.xml only, binaries unchanged) -- without it libcosim would
+    drop the binding and run the built-in vaulter (test_libcosim_refuses_an_enumeration_binding)."""
+    md = pf.Model.read(pf.extract(fmu_path))
+    ssps = {"fmpy": vault_ssp, "libcosim": vault_ssp}
+    if md.variable("vaulter.motionSource").type == "Enumeration":
+        out = tmp_path_factory.mktemp("ssp") / "vault_int.ssp"
+        ssps["libcosim"] = cosim.build_ssp(ROOT / "systems" / "vault.ssd", out,
+                                           {"PoleVault.fmu": fmu_path, "Vaulter.fmu": vaulter_fmu_path(fmu_path)},
+                                           enums_as_integers=True)
+    return ssps
+
+
+@pytest.fixture(scope="session")
 def builtin_at_step(fmu_dir, model):
     """fmpy.simulate_fmu of the default experiment at a given communication step (memoised)."""
     cache = {}
@@ -98,6 +114,25 @@ def test_build_ssp_names_a_missing_fmu(tmp_path, fmu_path):
     with pytest.raises(FileNotFoundError, match="Vaulter.fmu"):
         cosim.build_ssp(ROOT / "systems" / "vault.ssd", tmp_path / "v.ssp",
                         {"PoleVault.fmu": fmu_path, "Vaulter.fmu": str(tmp_path / "Vaulter.fmu")})
+
+
+def test_enumerations_as_integers(tmp_path, fmu_path, builtin_at_step):
+    """The libcosim workaround: only the declarations change, and libcosim can then set vaulter.motionSource (external
+    with unconnected inputs holds the take-off posture: a different vault)."""
+    out = tmp_path / "PoleVault.fmu"
+    assert cosim.enumerations_as_integers(fmu_path, out) == [
+        "pole.initialVelocity", "vaulter.motionSource", "control.interpolation"]
+    with zipfile.ZipFile(fmu_path) as a, zipfile.ZipFile(out) as b:
+        assert a.namelist() == b.namelist()
+        for n in a.namelist():
+            if n != "modelDescription.xml":
+                assert a.read(n) == b.read(n)
+    ssp = cosim.build_ssp(ROOT / "systems" / "polevault.ssd", tmp_path / "p.ssp", {"PoleVault.fmu": fmu_path},
+                          enums_as_integers=True)
+    ref = cosim.run_libcosim(ssp, stop_time=0.5, params={"PoleVault.vaulter.motionSource": 1})
+    ext = cosim.run_libcosim(ssp, stop_time=0.5, params={"PoleVault.vaulter.motionSource": 2})
+    assert np.all(ext.values["PoleVault.vaulter.xRel"] == ext.values["PoleVault.vaulter.xRel"][0])
+    assert ref.values["PoleVault.vaulter.xRel"][-1] != ext.values["PoleVault.vaulter.xRel"][-1]
 
 
 def test_build_ssp_refuses_a_wrong_connector(tmp_path, fmu_path):
@@ -193,12 +228,45 @@ def test_script_draws_the_one_fmu_system(tmp_path, fmu_path):
 
 # --- the coupled vault ------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("engine", ["libcosim", "fmpy"])
-def test_coupled_vault_reproduces_builtin(engine, vault_ssp, builtin_at_step):
+def test_coupled_vault_reproduces_builtin(engine, vault_ssps, builtin_at_step):
     """PoleVault driven by Vaulter.fmu at a 1 ms communication step: h_max within 1 cm of the built-in vault."""
-    res = cosim.run(vault_ssp, engine)
+    res = cosim.run(vault_ssps[engine], engine)
     ref = builtin_at_step(STEP)
     hl = res.headline()
     print(f"{engine}: coupled {hl}, built-in h_max {ref.final('vault.hMax'):.4f} ({res.wall_time:.2f} s)")
     assert abs(hl["h_max"] - ref.final("vault.hMax")) < 0.01
     assert abs(hl["release_time"] - ref.final("vault.releaseTime")) < 0.01
     assert res.values["PoleVault.vault.released"][-1]
+
+
+SWEEP_E = np.linspace(30e9, 45e9, 16)
+
+
+def valid_set_close(a: set[int], b: set[int]) -> bool:
+    """Every valid grid point of one sweep is within one grid point of a valid point of the other."""
+    return all(any(abs(i - j) <= 1 for j in b) for i in a) and all(any(abs(i - j) <= 1 for j in a) for i in b)
+
+
+@pytest.fixture(scope="session")
+def builtin_sweep(builtin_at_step):
+    runs = [builtin_at_step(STEP, **{"pole.E": float(E)}) for E in SWEEP_E]
+    return (np.array([r.final("vault.hMax") for r in runs]),
+            {i for i, r in enumerate(runs) if r.final("vault.valid")})
+
+
+@pytest.mark.parametrize("engine", ["libcosim", "fmpy"])
+def test_coupled_stiffness_sweep_trend(engine, vault_ssps, builtin_sweep):
+    """The 16-point sweep E = 30...45 GPa through the coupled system: h_max changes with E in the same direction as
+    the built-in vault's between every pair of neighbours, and the valid trials are the same ±1 grid point."""
+    h_ref, valid_ref = builtin_sweep
+    h, valid = [], set()
+    for i, E in enumerate(SWEEP_E):
+        res = cosim.run(vault_ssps[engine], engine, params={"PoleVault.pole.E": float(E)})
+        h.append(res.final("PoleVault.vault.hMax"))
+        if res.final("PoleVault.vault.valid"):
+            valid.add(i)
+    h = np.array(h)
+    print(f"{engine}: h_max {np.round(h, 4).tolist()}, valid {sorted(valid)}; built-in "
+          f"{np.round(h_ref, 4).tolist()}, valid {sorted(valid_ref)}; max |diff| {np.max(np.abs(h - h_ref)):.4f} m")
+    assert (np.sign(np.diff(h)) == np.sign(np.diff(h_ref))).all()
+    assert valid_ref and valid_set_close(valid, valid_ref)
