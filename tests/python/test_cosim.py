@@ -131,7 +131,7 @@ def test_enumerations_as_integers(tmp_path, fmu_path, builtin_at_step):
                           enums_as_integers=True)
     ref = cosim.run_libcosim(ssp, stop_time=0.5, params={"PoleVault.vaulter.motionSource": 1})
     ext = cosim.run_libcosim(ssp, stop_time=0.5, params={"PoleVault.vaulter.motionSource": 2})
-    assert np.all(ext.values["PoleVault.vaulter.xRel"] == ext.values["PoleVault.vaulter.xRel"][0])
+    np.testing.assert_allclose(ext.values["PoleVault.vaulter.xRel"], -1.04111127707066, rtol=0, atol=1e-9)
     assert ref.values["PoleVault.vaulter.xRel"][-1] != ext.values["PoleVault.vaulter.xRel"][-1]
 
 
