@@ -204,6 +204,35 @@ def test_libcosim_refuses_an_enumeration_binding(tmp_path, fmu_path):
         cosim.run_libcosim(ssp, stop_time=0.01)
 
 
+def test_plain_simulate_ssp_starts_inputs_at_zero(tmp_path, fmu_path):
+    """Why run_fmpy seeds the connectors: fmpy's simulate_ssp starts every connector at 0.0, so the first doStep of
+    PoleVault in external mode gets the relative position (0, 0) instead of the posture it was initialised with, and
+    the FMU discards the 1.086 m jump (here the inputs come from system connectors held at the take-off posture)."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import Parameter, ParameterSet
+
+    text = (ROOT / "systems" / "polevault.ssd").read_text()
+    text = text.replace('description="PoleVault.fmu with its built-in vaulter">', 'description="x">\n'
+                        '<ssd:Connectors><ssd:Connector name="xRel" kind="input"><ssc:Real/></ssd:Connector>'
+                        '<ssd:Connector name="yRel" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors>')
+    text = text.replace('<ssd:Connectors>\n          <ssd:Connector name="mass.x"',
+                        '<ssd:Connectors>\n<ssd:Connector name="input.xRel" kind="input"><ssc:Real/></ssd:Connector>'
+                        '<ssd:Connector name="input.yRel" kind="input"><ssc:Real/></ssd:Connector>\n'
+                        '          <ssd:Connector name="mass.x"')
+    text = text.replace('</ssd:Elements>', '</ssd:Elements><ssd:Connections>'
+                        '<ssd:Connection startConnector="xRel" endElement="PoleVault" endConnector="input.xRel"/>'
+                        '<ssd:Connection startConnector="yRel" endElement="PoleVault" endConnector="input.yRel"/>'
+                        '</ssd:Connections>')
+    ssp = tmp_path / "ext.ssp"
+    with zipfile.ZipFile(ssp, "w") as z:
+        z.writestr("SystemStructure.ssd", text)
+        z.write(fmu_path, "resources/PoleVault.fmu")
+    ps = ParameterSet(name="p", parameters=[Parameter(name="PoleVault.vaulter.motionSource", value="2")])
+    posture = {"xRel": lambda t: -1.04111127707066, "yRel": lambda t: 0.30961981216240925}
+    with pytest.raises(Exception, match="discard"):
+        simulate_ssp(str(ssp), stop_time=0.01, step_size=1e-3, parameter_set=ps, input=posture)
+
+
 def test_tip_frame_angle_is_the_connector_frame(polevault_ssp):
     """ψ from the connector (p_m − p_tip = R(ψ) r) agrees with the pole's last chord to within the chord's
     curvature error, and starts at π − φ0 (the straight pole at 30°)."""
