@@ -594,6 +594,22 @@ def _rot(c: float, s: float, p: np.ndarray) -> np.ndarray:
     return np.array([c * p[0] - s * p[1], s * p[0] + c * p[1]])
 
 
+def compare_builtin(res: Result, params: dict | None = None) -> str:
+    """The built-in vault (PoleVault.fmu alone through fmpy.simulate_fmu, the PoleVault parameters of `params`) at
+    the run's communication step, and the run's differences from it."""
+    from . import fmu as pf
+
+    fmu = default_fmu("PoleVault")
+    start = {k.split(".", 1)[1]: v for k, v in (params or {}).items() if k.startswith("PoleVault.")}
+    ref = pf.simulate(pf.extract(str(fmu)), start_values=start, output_interval=res.step_size,
+                      output=["vault.hMax", "vault.xAtHMax", "vault.valid", "vault.releaseTime"])
+    hl = res.headline()
+    h, x, rt = ref.final("vault.hMax"), ref.final("vault.xAtHMax"), ref.final("vault.releaseTime")
+    return (f"built-in vault at the same step: h_max {h:.4f} m at x {x:.4f} m, valid {ref.final('vault.valid')}, "
+            f"release {rt:.4f} s; this run - built-in: h_max {hl['h_max'] - h:+.4f} m, x {hl['x_at_h_max'] - x:+.4f} m, "
+            f"release {hl['release_time'] - rt:+.4f} s")
+
+
 # --- command line ------------------------------------------------------------------------------------------------
 def _parse_set(items) -> dict:
     out = {}
@@ -624,6 +640,9 @@ def main(argv=None) -> int:
     r.add_argument("--set", action="append", metavar="Component.variable=VALUE")
     r.add_argument("--fmu", action="append", default=[], metavar="NAME.fmu=PATH")
     r.add_argument("--enums-as-integers", action="store_true", help="as for build-ssp (libcosim cannot set Enumerations)")
+    r.add_argument("--compare", action="store_true",
+                   help="also run PoleVault.fmu alone (built-in vaulter, fmpy simulate_fmu) at the same step and print "
+                        "the differences")
     r.add_argument("--png", default="results/cosim_vault.png")
     r.add_argument("--csv", help="write every recorded value at every step")
     args = ap.parse_args(argv)
@@ -655,6 +674,8 @@ def main(argv=None) -> int:
     print(f"{res.system} in {res.engine}, step {res.step_size:g} s, {len(res.time)} steps, {res.wall_time:.2f} s wall")
     print(f"h_max {hl['h_max']:.4f} m at x {hl['x_at_h_max']:.4f} m, valid {hl['valid']}, "
           f"release {hl['release_time']:.4f} s")
+    if args.compare:
+        print(compare_builtin(res, _parse_set(args.set)))
     if args.csv:
         os.makedirs(os.path.dirname(args.csv) or ".", exist_ok=True)
         res.write_csv(args.csv)
