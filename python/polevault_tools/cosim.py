@@ -645,9 +645,10 @@ def main(argv=None) -> int:
                         "the differences")
     r.add_argument("--png", default="results/cosim_vault.png")
     r.add_argument("--csv", help="write every recorded value at every step")
+    argv = list(argv if argv is not None else sys.argv[1:])
+    if not argv or argv[0] not in ("build-ssp", "run", "-h", "--help"):
+        argv = ["run"] + argv  # `polevault-cosim --engine fmpy` is `polevault-cosim run --engine fmpy`
     args = ap.parse_args(argv)
-    if args.cmd is None:
-        args = ap.parse_args(["run"] + list(argv if argv is not None else sys.argv[1:]))
     fmus = {}
     for item in args.fmu:
         k, _, v = item.partition("=")
