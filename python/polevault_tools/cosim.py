@@ -418,6 +418,53 @@ def ssd_parameter_set(ssp, params: dict | None = None):
     return ParameterSet(name="bindings", parameters=[Parameter(name=k, value=v) for k, v in values.items()])
 
 
+class _FmpyLog:
+    """The FMUs' messages during run_fmpy. simulate_ssp instantiates with fmpy's default callbacks, whose logger is
+    fmpy's native proxy: it formats the message and calls one process-wide Python logger, the one registered last by
+    `fmpy.logging.addLoggerProxy` -- after a simulate_fmu(logger=...) that is a callback freed when simulate_fmu
+    returned, and the next message segfaults. run_fmpy therefore registers this one (kept alive here) first."""
+
+    def __init__(self):
+        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+
+        self.records: list[tuple[int, str]] = []
+        self.echo = False
+        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = self._logger
+
+    def _log(self, env, instance, status, category, message):
+        text = f"{(instance or b'').decode('utf-8', 'replace')}: {(message or b'').decode('utf-8', 'replace')}"
+        self.records.append((int(status), text))
+        if self.echo:
+            print(text)
+
+    def install(self):
+        from ctypes import byref
+
+        from fmpy.logging import addLoggerProxy
+
+        self.records.clear()
+        self._callbacks.logger = self._logger  # addLoggerProxy replaced it with the proxy the last time
+        addLoggerProxy(byref(self._callbacks))
+        return self
+
+    def problems(self) -> list[str]:
+        return [t for st, t in self.records if st >= 1]
+
+
+_fmpy_log: _FmpyLog | None = None
+
+
+def fmpy_log() -> _FmpyLog:
+    """The process's _FmpyLog, registered as fmpy's logger (records cleared): call before any fmpy run that
+    instantiates with fmpy's default callbacks."""
+    global _fmpy_log
+    if _fmpy_log is None:
+        _fmpy_log = _FmpyLog()
+    return _fmpy_log.install()
+
+
 @contextlib.contextmanager
 def _seeded_inputs(sd: SystemDescription):
     """fmpy's simulate_ssp starts every connector at 0.0, so an FMU's first doStep sees 0 on each connected input.
@@ -468,6 +515,7 @@ def run_fmpy(ssp, step_size: float | None = None, stop_time: float | None = None
     if seed_inputs is None:
         seed_inputs = bool(sd.connections)
     pset = ssd_parameter_set(ssp, params)
+    log = fmpy_log()
     t0 = _time.perf_counter()
     ctx = _seeded_inputs(sd) if seed_inputs else contextlib.nullcontext()
     try:
@@ -476,7 +524,8 @@ def run_fmpy(ssp, step_size: float | None = None, stop_time: float | None = None
             r = simulate_ssp(str(ssp), start_time=sd.start_time, stop_time=sd.start_time + (n - 0.5) * step,
                              step_size=step, parameter_set=pset)
     except Exception as e:
-        raise CosimError(f"fmpy simulate_ssp failed: {type(e).__name__}: {e}") from e
+        said = " | ".join(log.problems())
+        raise CosimError(f"fmpy simulate_ssp failed: {type(e).__name__}: {e}" + (f" | {said}" if said else "")) from e
     wall = _time.perf_counter() - t0
     if len(r) != n:
         raise CosimError(f"fmpy simulate_ssp made {len(r)} steps, expected {n}")

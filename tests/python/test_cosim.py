@@ -228,9 +228,11 @@ def test_plain_simulate_ssp_starts_inputs_at_zero(tmp_path, fmu_path):
         z.writestr("SystemStructure.ssd", text)
         z.write(fmu_path, "resources/PoleVault.fmu")
     ps = ParameterSet(name="p", parameters=[Parameter(name="PoleVault.vaulter.motionSource", value="2")])
+    log = cosim.fmpy_log()  # fmpy's default logger may point to a freed callback: see cosim._FmpyLog
     posture = {"xRel": lambda t: -1.04111127707066, "yRel": lambda t: 0.30961981216240925}
     with pytest.raises(Exception, match="discard"):
         simulate_ssp(str(ssp), stop_time=0.01, step_size=1e-3, parameter_set=ps, input=posture)
+    assert any("moves 1.086 m in 0.001 s (from (-1.041, 0.310) to (0.000, 0.000))" in t for t in log.problems())
 
 
 def test_tip_frame_angle_is_the_connector_frame(polevault_ssp):
