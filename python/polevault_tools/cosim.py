@@ -566,17 +566,17 @@ def tip_frame_angle(res: Result, pv: str = "PoleVault") -> np.ndarray:
     return chord + corr
 
 
+# Vaulter.fmu's body points body.x/y[1..7] (tip frame, hands at the origin): hands, elbow, shoulder, crown, hip,
+# knee, ankle. The six segments of Table 1 in chain order as (from, to) point numbers: forearm, upper arm, head
+# (crown to the base of the neck at the shoulder, src/vault/body.rs), trunk, thigh, shank.
+BODY_SEGMENTS = [(1, 2), (2, 3), (4, 3), (3, 5), (5, 6), (6, 7)]
+
+
 def segment_names(res: Result, component: str = "Vaulter") -> list[tuple[str, str, str, str]] | None:
-    """The Vaulter's segment end points as (x_start, y_start, x_end, y_end) names in chain order, found among the
-    recorded values: `<prefix>[i].x0`-style names are not guessed; the SSD names them `body.<seg>.x1/y1/x2/y2`
-    (see systems/vault.ssd)."""
-    prefix = f"{component}.body."
-    segs = []
-    for k in res.values:
-        if k.startswith(prefix) and k.endswith(".x1"):
-            s = k[: -len(".x1")]
-            segs.append((f"{s}.x1", f"{s}.y1", f"{s}.x2", f"{s}.y2"))
-    return segs or None
+    """The six segments as (x_from, y_from, x_to, y_to) names of recorded values, or None if the run has no body."""
+    segs = [(f"{component}.body.x[{a}]", f"{component}.body.y[{a}]", f"{component}.body.x[{b}]",
+             f"{component}.body.y[{b}]") for a, b in BODY_SEGMENTS]
+    return segs if all(k in res.values for s in segs for k in s) else None
 
 
 def draw(res: Result, png, every: float = 0.09, pv: str = "PoleVault", vaulter: str = "Vaulter") -> None:
