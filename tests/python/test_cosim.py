@@ -265,7 +265,11 @@ def test_coupled_vault_reproduces_builtin(engine, vault_ssps, builtin_at_step):
     ref = builtin_at_step(STEP)
     hl = res.headline()
     print(f"{engine}: coupled {hl}, built-in h_max {ref.final('vault.hMax'):.4f} ({res.wall_time:.2f} s)")
-    assert abs(hl["h_max"] - ref.final("vault.hMax")) < 0.01
+    # Measured 2026-12-15 (main's PoleVault, Vaulter 3dc7697), both engines alike to 3e-12 m: +12.9 mm at 1 ms,
+    # +8.7 mm at 0.5 ms, +4.1 mm at 0.25 ms -- first order in the step: PoleVault reaches an input set at t_c only at
+    # t_c + h, one step behind the Vaulter's prescription for t_c (issue 10 item 1).
+    assert abs(hl["h_max"] - ref.final("vault.hMax")) < 0.01, (
+        f"coupled h_max {hl['h_max']:.4f} m, built-in {ref.final('vault.hMax'):.4f} m at the same 1 ms step")
     assert abs(hl["release_time"] - ref.final("vault.releaseTime")) < 0.01
     assert res.values["PoleVault.vault.released"][-1]
 
@@ -290,13 +294,22 @@ def test_coupled_stiffness_sweep_trend(engine, vault_ssps, builtin_sweep):
     """The 16-point sweep E = 30...45 GPa through the coupled system: h_max changes with E in the same direction as
     the built-in vault's between every pair of neighbours, and the valid trials are the same ±1 grid point."""
     h_ref, valid_ref = builtin_sweep
-    h, valid = [], set()
+    h, valid, failed = [], set(), []
     for i, E in enumerate(SWEEP_E):
-        res = cosim.run(vault_ssps[engine], engine, params={"PoleVault.pole.E": float(E)})
+        try:
+            res = cosim.run(vault_ssps[engine], engine, params={"PoleVault.pole.E": float(E)})
+        except cosim.CosimError as e:
+            failed.append(f"E = {E / 1e9:g} GPa: {e}")
+            h.append(np.nan)
+            continue
         h.append(res.final("PoleVault.vault.hMax"))
         if res.final("PoleVault.vault.valid"):
             valid.add(i)
     h = np.array(h)
+    # Measured 2026-12-15 (main's PoleVault, Vaulter 3dc7697): E >= 39 GPa stop a few ms before the release,
+    # "the relative position moves 0.015 m in 0.001 s ... faster than 15 m/s": the built-in vault itself moves the
+    # mass at 15.07 m/s (39 GPa) ... 20.04 m/s (45 GPa) relative to the hands there (README, issue 10 item 1).
+    assert not failed, f"{len(failed)} of 16 coupled runs failed:\n" + "\n".join(failed)
     print(f"{engine}: h_max {np.round(h, 4).tolist()}, valid {sorted(valid)}; built-in "
           f"{np.round(h_ref, 4).tolist()}, valid {sorted(valid_ref)}; max |diff| {np.max(np.abs(h - h_ref)):.4f} m")
     assert (np.sign(np.diff(h)) == np.sign(np.diff(h_ref))).all()
