@@ -228,6 +228,24 @@ def enumerations_as_integers(fmu, out) -> list[str]:
     return names
 
 
+def enumeration_bindings(ssd, fmus: dict[str, str | pathlib.Path] | None = None) -> list[str]:
+    """The SSD's parameter bindings of FMI Enumeration variables ("Component.variable"), which libcosim drops."""
+    from fmpy import read_model_description
+
+    sd = SystemDescription.read(ssd)
+    out = []
+    for comp in sd.components:
+        if not comp.parameters:
+            continue
+        given = (fmus or {}).get(comp.fmu_name)
+        path = pathlib.Path(given) if given else default_fmu(pathlib.Path(comp.fmu_name).stem)
+        if not path.is_file():
+            continue
+        types = {v.name: v.type for v in read_model_description(str(path), validate=False).modelVariables}
+        out += [f"{comp.name}.{name}" for name, _, _ in comp.parameters if types.get(name) == "Enumeration"]
+    return out
+
+
 def build_ssp(ssd: str | pathlib.Path, out: str | pathlib.Path | None = None,
               fmus: dict[str, str | pathlib.Path] | None = None, enums_as_integers: bool = False) -> pathlib.Path:
     """Zips an SSD with the FMUs it names into an .ssp (SystemStructure.ssd + resources/NAME.fmu). `fmus` maps an
@@ -572,6 +590,14 @@ def tip_frame_angle(res: Result, pv: str = "PoleVault") -> np.ndarray:
 BODY_SEGMENTS = [(1, 2), (2, 3), (4, 3), (3, 5), (5, 6), (6, 7)]
 
 
+def to_world(res: Result, x, y, psi: np.ndarray | None = None, pv: str = "PoleVault"):
+    """Points (x, y) of the tip frame x2-y2 (hands at the origin), one per sample, in the world frame: tip + R(ψ) p."""
+    psi = tip_frame_angle(res, pv) if psi is None else psi
+    c, s = np.cos(psi), np.sin(psi)
+    v = res.values
+    return v[f"{pv}.tip.x"] + c * x - s * y, v[f"{pv}.tip.y"] + s * x + c * y
+
+
 def segment_names(res: Result, component: str = "Vaulter") -> list[tuple[str, str, str, str]] | None:
     """The six segments as (x_from, y_from, x_to, y_to) names of recorded values, or None if the run has no body."""
     segs = [(f"{component}.body.x[{a}]", f"{component}.body.y[{a}]", f"{component}.body.x[{b}]",
@@ -714,8 +740,16 @@ def main(argv=None) -> int:
                     print(f"{name}: not built: {e}", file=sys.stderr)
                     code = 1
             return code
+        enums = args.enums_as_integers
+        ssd = systems_dir() / f"{args.system}.ssd"
+        if not args.ssp and args.engine == "libcosim" and not enums:
+            dropped = enumeration_bindings(ssd, fmus)
+            if dropped:
+                enums = True
+                print(f"note: libcosim ignores FMI Enumeration variables, and {', '.join(dropped)} is one: the .ssp "
+                      "for libcosim declares the FMUs' Enumerations as Integers (--enums-as-integers)", file=sys.stderr)
         ssp = pathlib.Path(args.ssp) if args.ssp else build_ssp(
-            systems_dir() / f"{args.system}.ssd", None, fmus, args.enums_as_integers)
+            ssd, target_dir() / "cosim" / (ssd.stem + ("_int" if enums else "") + ".ssp"), fmus, enums)
         res = run(ssp, args.engine, step_size=args.step, stop_time=args.stop, params=_parse_set(args.set))
     except (FileNotFoundError, ValueError, KeyError, CosimError) as e:
         print(f"error: {e}", file=sys.stderr)

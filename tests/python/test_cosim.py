@@ -314,3 +314,28 @@ def test_coupled_stiffness_sweep_trend(engine, vault_ssps, builtin_sweep):
           f"{np.round(h_ref, 4).tolist()}, valid {sorted(valid_ref)}; max |diff| {np.max(np.abs(h - h_ref)):.4f} m")
     assert (np.sign(np.diff(h)) == np.sign(np.diff(h_ref))).all()
     assert valid_ref and valid_set_close(valid, valid_ref)
+
+
+def test_coupled_drawing_frame(vault_ssps, tmp_path):
+    """The drawing's transform: the Vaulter's prescribed mass centre, taken from the tip frame to the world with tip.x/y
+    and ψ, is where PoleVault holds the mass (while connected; apart by the one step the prescription is behind), and
+    the drawn body's Table 1 mass centre is near it; the script draws the coupled vault."""
+    res = cosim.run_libcosim(vault_ssps["libcosim"])
+    v = res.values
+    on = ~v["PoleVault.vault.released"]
+    wx, wy = cosim.to_world(res, v["Vaulter.vaulter.xRel"], v["Vaulter.vaulter.yRel"])
+    d = np.hypot(wx - v["PoleVault.mass.x"], wy - v["PoleVault.mass.y"])[on]
+    masses = np.array([3.52, 4.48, 6.48, 39.8, 16.0, 9.76])  # Table 1, src/vault/body.rs
+    cx = sum(m * 0.5 * (v[f"Vaulter.body.x[{a}]"] + v[f"Vaulter.body.x[{b}]"])
+             for m, (a, b) in zip(masses, cosim.BODY_SEGMENTS)) / masses.sum()
+    cy = sum(m * 0.5 * (v[f"Vaulter.body.y[{a}]"] + v[f"Vaulter.body.y[{b}]"])
+             for m, (a, b) in zip(masses, cosim.BODY_SEGMENTS)) / masses.sum()
+    bx, by = cosim.to_world(res, cx, cy)
+    db = np.hypot(bx - v["PoleVault.mass.x"], by - v["PoleVault.mass.y"])[on]
+    print(f"prescribed COM vs mass: max {d.max() * 1e3:.1f} mm; drawn body COM vs mass: median {np.median(db) * 1e3:.1f}"
+          f" mm, max {db.max() * 1e3:.1f} mm")
+    assert d.max() < 0.02
+    assert np.median(db) < 0.01 and db.max() < 0.10  # Vaulter: the drawn posture's COM is within cm of x_rel, y_rel
+    png = tmp_path / "vault.png"
+    cosim.draw(res, png)
+    assert png.stat().st_size > 30_000
