@@ -339,3 +339,14 @@ def test_coupled_drawing_frame(vault_ssps, tmp_path):
     png = tmp_path / "vault.png"
     cosim.draw(res, png)
     assert png.stat().st_size > 30_000
+
+
+def test_script_draws_the_coupled_vault(vault_ssp, tmp_path, fmu_path):
+    """`python scripts/cosim.py` (the newcomer's command): the coupled vault in libcosim, headline and PNG."""
+    env = dict(os.environ, POLEVAULT_FMU=str(fmu_path), VAULTER_FMU=str(vaulter_fmu_path(fmu_path)),
+               CARGO_TARGET_DIR=str(tmp_path / "target"))
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "cosim.py")], cwd=tmp_path, env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "vault in libcosim, step 0.001 s, 2500 steps" in r.stdout and "h_max 7.6" in r.stdout
+    assert (tmp_path / "results" / "cosim_vault.png").stat().st_size > 30_000
