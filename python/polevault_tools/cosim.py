@@ -340,6 +340,38 @@ def _steps(start: float, stop: float, step: float) -> int:
     return n
 
 
+@contextlib.contextmanager
+def _output_to(path):
+    """Redirects file descriptors 1 and 2 (libcosim's log goes to standard output) to `path` for the duration."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    with open(path, "wb") as f:
+        os.dup2(f.fileno(), 1)
+        os.dup2(f.fileno(), 2)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in saved:
+            os.close(fd)
+
+
+def _libcosim_log(path) -> tuple[list[str], list[str]]:
+    """libcosim's log lines: (the FMUs' discard/error messages, the warnings and errors to show)."""
+    try:
+        lines = pathlib.Path(path).read_text(errors="replace").splitlines()
+    except OSError:
+        return [], []
+    fmu = [line[line.index("[FMI status="):] for line in lines
+           if "[FMI status=discard" in line or "[FMI status=error" in line or "[FMI status=fatal" in line]
+    shown = [line for line in lines if "[warning]" in line or "[error]" in line]
+    return fmu, shown
+
+
 # --- libcosim --------------------------------------------------------------------------------------------------
 def run_libcosim(ssp, step_size: float | None = None, stop_time: float | None = None,
                  params: dict | None = None, record: list[str] | None = None, log_level: str = "WARNING") -> Result:
@@ -348,10 +380,6 @@ def run_libcosim(ssp, step_size: float | None = None, stop_time: float | None = 
     observer. `params` ("Component.variable" -> value) are set as initial values on top of the SSD's bindings. The
     step is the SSD's osp:FixedStepAlgorithm unless `step_size` is given; stop the SSD's stopTime unless given."""
     from libcosimpy import CosimLogging
-    from libcosimpy.CosimEnums import CosimVariableType
-    from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimObserver import CosimObserver
-    from libcosimpy._internal import get_last_error_message
 
     sd = SystemDescription.read(ssp)
     step = step_size or sd.step_size
@@ -359,7 +387,36 @@ def run_libcosim(ssp, step_size: float | None = None, stop_time: float | None = 
     if step is None or stop is None:
         raise ValueError("no step size or stop time: give them, or put them in the SSD's DefaultExperiment")
     n = _steps(sd.start_time, stop, step)
-    CosimLogging.log_output_level(getattr(CosimLogging.CosimLogLevel, log_level))
+    # libcosim logs to standard output, and an FMU's discard message at debug level only: log at debug into a file,
+    # show its warnings and errors on stderr afterwards, and put the FMUs' messages into a CosimError
+    CosimLogging.log_output_level(CosimLogging.CosimLogLevel.DEBUG)
+    logfile = tempfile.NamedTemporaryFile(prefix="libcosim-", suffix=".log", delete=False).name
+    try:
+        with _output_to(logfile):
+            try:
+                return _run_libcosim(ssp, sd, step_size, step, n, params, record)
+            finally:
+                import gc
+
+                gc.collect()  # the execution's destructor logs too
+                CosimLogging.log_output_level(getattr(CosimLogging.CosimLogLevel, log_level))
+    except CosimError as e:
+        fmu, _ = _libcosim_log(logfile)
+        raise CosimError(" | ".join([str(e).strip()] + fmu)) from e
+    finally:
+        _, shown = _libcosim_log(logfile)
+        if log_level in ("WARNING", "INFO", "DEBUG", "TRACE"):
+            for line in shown:
+                print(line, file=sys.stderr)
+        os.unlink(logfile)
+
+
+def _run_libcosim(ssp, sd, step_size, step, n, params, record) -> Result:
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy._internal import get_last_error_message
+
     t0 = _time.perf_counter()
     if step_size is None and sd.step_size is not None:
         ex = CosimExecution.from_ssp_file(str(ssp))
@@ -408,7 +465,7 @@ def run_libcosim(ssp, step_size: float | None = None, stop_time: float | None = 
     for i in range(n):
         if not ex.step():
             raise CosimError(f"libcosim stopped in the step from t = {sd.start_time + i * step:.6g} s: "
-                             f"{get_last_error_message()}")
+                             f"{get_last_error_message().strip()}")
         for (index, t), ks in groups.items():
             vals = readers[t][0](index, vrs[(index, t)])
             for k, v in zip(ks, vals):
