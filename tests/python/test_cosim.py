@@ -350,3 +350,9 @@ def test_script_draws_the_coupled_vault(vault_ssp, tmp_path, fmu_path):
     assert r.returncode == 0, r.stderr
     assert "vault in libcosim, step 0.001 s, 2500 steps" in r.stdout and "h_max 7.6" in r.stdout
     assert (tmp_path / "results" / "cosim_vault.png").stat().st_size > 30_000
+
+
+def test_console_script_is_installed():
+    import shutil
+
+    assert shutil.which("polevault-cosim"), "pip install -e python (scripts/venv.sh) installs polevault-cosim"
