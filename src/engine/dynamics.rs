@@ -20,7 +20,7 @@
 //! work done by the constraint forces −Gᵀλ along the path (trapezoidal in q), so that
 //! `E_kin + E_strain + E_pot − E_0 − W_constraints` measures the integrator's energy error.
 
-use super::error::SolverError;
+use super::error::{ElementError, SolverError};
 use super::model::Model;
 use super::newton::{self, NewtonProblem, NewtonSettings, Residual};
 use super::system::{Coefficients, Parts, System};
@@ -141,6 +141,7 @@ pub struct Checkpoint {
     energy: Energies,
     total: StepStats,
     bending_strain: f64,
+    artificial: f64,
     ff_con: Vec<f64>,
     constraints: Vec<Constraint>,
 }
@@ -153,6 +154,7 @@ impl Checkpoint {
             energy: d.energy,
             total: d.total,
             bending_strain: d.bending_strain,
+            artificial: d.artificial,
             ff_con: d.ff_con_prev.clone(),
             constraints: model.constraints.clone(),
         }
@@ -177,6 +179,7 @@ impl Checkpoint {
             energy: Energies::default(),
             total: StepStats::default(),
             bending_strain: 0.0,
+            artificial: 0.0,
             ff_con: Vec::new(),
             constraints: Vec::new(),
         }
@@ -200,6 +203,8 @@ pub struct Dynamics {
     pub energy: Energies,
     /// Largest bending strain in the current configuration.
     pub bending_strain: f64,
+    /// The artificial (hourglass) part of `energy.strain` in the current configuration (continuum pole).
+    artificial: f64,
     /// Statistics of the whole run.
     pub total: StepStats,
     /// Constraint forces Gᵀλ at the current state (for the trapezoidal work of the next step).
@@ -228,11 +233,12 @@ struct Step<'a> {
     c_a: f64,
     c_k: f64,
     strain: f64,
+    artificial: f64,
     max_strain: f64,
 }
 
 impl NewtonProblem for Step<'_> {
-    fn residual(&mut self) -> Residual {
+    fn residual(&mut self) -> Result<Residual, ElementError> {
         let (st, s0, h) = (&mut *self.state, self.s0, self.h);
         let GenAlpha {
             alpha_m: am,
@@ -254,8 +260,9 @@ impl NewtonProblem for Step<'_> {
             stiffness: self.c_k,
         };
         let sys = &mut *self.sys;
-        let info = sys.assemble(self.model, &st.q, &st.lam, &coef, Parts::ResidualAndMatrix);
+        let info = sys.assemble(self.model, &st.q, &st.lam, &coef, Parts::ResidualAndMatrix)?;
         self.strain = info.strain_energy;
+        self.artificial = info.artificial_energy;
         self.max_strain = info.max_bending_strain;
         sys.mass_times(&st.acc, self.mv);
         let mut f_ref = info.f_int_max;
@@ -274,13 +281,13 @@ impl NewtonProblem for Step<'_> {
             g_max = g_max.max(sys.rr[i].abs());
             self.rhs[i] = -sys.rr[i];
         }
-        Residual {
+        Ok(Residual {
             r_max,
             f_ref,
             g_max,
             // Positions carry ε·L, seen through the stiffness EA/l0 and through the inertia c_a·M.
             k_ref: sys.k_max + self.c_a * sys.m_max,
-        }
+        })
     }
 
     fn correct(&mut self) -> Result<f64, SolverError> {
@@ -342,7 +349,8 @@ impl Dynamics {
             &zeros,
             &Coefficients::INERTIA,
             Parts::ResidualAndMatrix,
-        );
+        )
+        .map_err(|e| e.at(t0))?;
         for i in 0..n_dof {
             rhs[i] = -sys.rr[i];
         }
@@ -366,13 +374,16 @@ impl Dynamics {
             return Err(SolverError::NotFinite { time: t0 });
         }
         // Energies at the start.
-        let info = sys.assemble(
-            model,
-            &st.q,
-            &st.lam,
-            &Coefficients::UNIT_STIFFNESS,
-            Parts::Residual,
-        );
+        let info = sys
+            .assemble(
+                model,
+                &st.q,
+                &st.lam,
+                &Coefficients::UNIT_STIFFNESS,
+                Parts::Residual,
+            )
+            .map_err(|e| e.at(t0))?;
+        d.artificial = info.artificial_energy;
         d.ff_con_prev.copy_from_slice(&d.sys.ff_con);
         d.book_energies(info.strain_energy);
         d.bending_strain = info.max_bending_strain;
@@ -404,13 +415,18 @@ impl Dynamics {
             )));
         }
         let mut d = Self::with_state(model, state, energy, total, ga, settings)?;
-        let info = d.sys.assemble(
-            model,
-            &d.state.q,
-            &d.state.lam,
-            &Coefficients::UNIT_STIFFNESS,
-            Parts::Residual,
-        );
+        let t = d.state.t;
+        let info = d
+            .sys
+            .assemble(
+                model,
+                &d.state.q,
+                &d.state.lam,
+                &Coefficients::UNIT_STIFFNESS,
+                Parts::Residual,
+            )
+            .map_err(|e| e.at(t))?;
+        d.artificial = info.artificial_energy;
         d.ff_con_prev.copy_from_slice(&d.sys.ff_con);
         d.bending_strain = info.max_bending_strain;
         Ok(d)
@@ -432,6 +448,7 @@ impl Dynamics {
             energy,
             total,
             bending_strain: 0.0,
+            artificial: 0.0,
             ff_con: vec![0.0; sys.n_dof],
             constraints: model.constraints.clone(),
         };
@@ -446,6 +463,7 @@ impl Dynamics {
             state,
             energy,
             bending_strain: 0.0,
+            artificial: 0.0,
             total,
             call_start: checkpoint.clone(),
             saved: checkpoint,
@@ -465,6 +483,13 @@ impl Dynamics {
     /// Largest bending strain in the current configuration.
     pub fn bending_strain(&self) -> f64 {
         self.bending_strain
+    }
+
+    /// The artificial (hourglass) energy of a continuum pole in the current configuration (J): the part of
+    /// `energies().strain` that is not the Neo-Hookean strain energy (0 for beams). ABAQUS users check that it
+    /// stays under ~1 % of the strain energy.
+    pub fn artificial_energy(&self) -> f64 {
+        self.artificial
     }
 
     /// Counters of the whole run.
@@ -505,7 +530,8 @@ impl Dynamics {
             &zeros,
             &Coefficients::INERTIA,
             Parts::ResidualAndMatrix,
-        );
+        )
+        .map_err(|e| e.at(st.t))?;
         sys.mass_times(&st.v, &mut self.mv);
         rhs[..n_dof].copy_from_slice(&self.mv);
         rhs[n_dof..].copy_from_slice(w);
@@ -542,6 +568,9 @@ impl Dynamics {
             .zip(&self.state.q)
             .map(|(f, q)| f * q)
             .sum::<f64>();
+        if sys.potential_offset != 0.0 {
+            self.energy.potential += sys.potential_offset;
+        }
     }
 
     /// Deactivates constraint `k` between steps (connector failure / release): its multipliers become zero and
@@ -552,7 +581,8 @@ impl Dynamics {
         for eq in 0..model.constraints[k].n_eq() {
             self.state.lam[off + eq] = 0.0;
         }
-        self.sys.assemble(
+        // The current state was accepted by a step (or built), so its elements evaluate: no error here.
+        let _ = self.sys.assemble(
             model,
             &self.state.q,
             &self.state.lam,
@@ -593,10 +623,11 @@ impl Dynamics {
             c_a,
             c_k: 1.0 / c_a,
             strain: 0.0,
+            artificial: 0.0,
             max_strain: 0.0,
         };
         let result = newton::solve(&mut step, &self.settings, s0.t + h);
-        let (strain, max_strain) = (step.strain, step.max_strain);
+        let (strain, artificial, max_strain) = (step.strain, step.artificial, step.max_strain);
         let iters = match result {
             Ok(it) => it,
             Err(e) => {
@@ -617,6 +648,7 @@ impl Dynamics {
         self.energy.work_constraints += dw;
         self.ff_con_prev.copy_from_slice(&self.sys.ff_con);
         self.book_energies(strain);
+        self.artificial = artificial;
         self.bending_strain = max_strain;
         Ok(iters)
     }
@@ -711,6 +743,7 @@ impl Dynamics {
         c.energy = self.energy;
         c.total = self.total;
         c.bending_strain = self.bending_strain;
+        c.artificial = self.artificial;
         c.ff_con.copy_from_slice(&self.ff_con_prev);
         c.constraints.clone_from(&model.constraints);
     }
@@ -721,6 +754,7 @@ impl Dynamics {
         self.energy = c.energy;
         self.total = c.total;
         self.bending_strain = c.bending_strain;
+        self.artificial = c.artificial;
         self.ff_con_prev.copy_from_slice(&c.ff_con);
         model.constraints.clone_from(&c.constraints);
     }

@@ -26,6 +26,40 @@ pub enum SolverError {
     },
     /// The model or the request is not usable.
     Setup(String),
+    /// An element could not be evaluated at an iterate (a hexahedron turned inside out): the step is cut.
+    Element {
+        /// Time of the step's end (0 in statics).
+        time: f64,
+        /// What failed.
+        error: ElementError,
+    },
+}
+
+/// Why an element could not be evaluated at a configuration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ElementError {
+    /// A hexahedron of the continuum pole is inverted: det F ≤ 0.
+    Inverted,
+}
+
+impl fmt::Display for ElementError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ElementError::Inverted => write!(
+                f,
+                "an element of the continuum pole is inverted (det F <= 0)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ElementError {}
+
+impl ElementError {
+    /// The solver error of this element failure at time `time`.
+    pub fn at(self, time: f64) -> SolverError {
+        SolverError::Element { time, error: self }
+    }
 }
 
 impl fmt::Display for SolverError {
@@ -45,6 +79,7 @@ impl fmt::Display for SolverError {
             SolverError::Linear(e) => write!(f, "linear solve failed: {e}"),
             SolverError::NotFinite { time } => write!(f, "non-finite state at t = {time:.6} s"),
             SolverError::Setup(m) => write!(f, "{m}"),
+            SolverError::Element { time, error } => write!(f, "at t = {time:.6} s: {error}"),
         }
     }
 }
@@ -53,6 +88,7 @@ impl std::error::Error for SolverError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             SolverError::Linear(e) => Some(e),
+            SolverError::Element { error, .. } => Some(error),
             _ => None,
         }
     }

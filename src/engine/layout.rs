@@ -30,6 +30,9 @@ pub enum NodeKind {
     Point2d,
     /// Node of a 3D solid element: (x, y, z).
     Solid3d,
+    /// The internal unknowns of an element group (the continuum pole's mesh displacements): a block of any
+    /// length whose dofs have no name here; the group gives them their meaning.
+    Internal,
 }
 
 impl NodeKind {
@@ -39,10 +42,11 @@ impl NodeKind {
             NodeKind::Beam2d => &[Dof::X, Dof::Y, Dof::Theta],
             NodeKind::Point2d => &[Dof::X, Dof::Y],
             NodeKind::Solid3d => &[Dof::X, Dof::Y, Dof::Z],
+            NodeKind::Internal => &[],
         }
     }
 
-    /// Number of dofs of this kind.
+    /// Number of named dofs of this kind (0 for [`NodeKind::Internal`], whose block length is its own).
     pub const fn n_dof(self) -> usize {
         self.dofs().len()
     }
@@ -57,6 +61,7 @@ impl NodeKind {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct DofLayout {
     first: Vec<usize>,
+    len: Vec<usize>,
     kind: Vec<NodeKind>,
     n_dof: usize,
 }
@@ -64,9 +69,19 @@ pub struct DofLayout {
 impl DofLayout {
     /// Appends a block for a new owner of `kind`; returns the block's index.
     pub fn push(&mut self, kind: NodeKind) -> usize {
+        self.push_len(kind, kind.n_dof())
+    }
+
+    /// Appends a block of `n` internal unknowns of an element group; returns the block's index.
+    pub fn push_internal(&mut self, n: usize) -> usize {
+        self.push_len(NodeKind::Internal, n)
+    }
+
+    fn push_len(&mut self, kind: NodeKind, n: usize) -> usize {
         self.first.push(self.n_dof);
+        self.len.push(n);
         self.kind.push(kind);
-        self.n_dof += kind.n_dof();
+        self.n_dof += n;
         self.first.len() - 1
     }
 
@@ -93,7 +108,7 @@ impl DofLayout {
     /// Global dofs of block `b`.
     pub fn range(&self, b: usize) -> Range<usize> {
         let f = self.first[b];
-        f..f + self.kind[b].n_dof()
+        f..f + self.len[b]
     }
 
     /// Global index of `dof` in block `b`; panics if the block's kind has no such dof.
@@ -122,13 +137,16 @@ mod tests {
         let b = l.push(NodeKind::Beam2d);
         let m = l.push(NodeKind::Point2d);
         let s = l.push(NodeKind::Solid3d);
+        let g = l.push_internal(4);
+        assert_eq!(l.range(g), 11..15);
+        assert_eq!(l.block_of(14), g);
         assert_eq!(l.range(a), 0..3);
         assert_eq!(l.range(b), 3..6);
         assert_eq!(l.range(m), 6..8);
         assert_eq!(l.range(s), 8..11);
         assert_eq!(l.dof(b, Dof::Theta), 5);
         assert_eq!(l.dof(s, Dof::Z), 10);
-        assert_eq!(l.n_dof(), 11);
+        assert_eq!(l.n_dof(), 15);
         assert_eq!(
             (0..11).map(|d| l.block_of(d)).collect::<Vec<_>>(),
             [0, 0, 0, 1, 1, 1, 2, 2, 3, 3, 3]

@@ -13,6 +13,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod beam;
+mod continuum;
 mod dynamics;
 mod element;
 mod error;
@@ -22,25 +23,28 @@ mod model;
 mod newton;
 mod section;
 mod statics;
+mod supernodal;
 mod system;
 
 /// The constraint module's old path, kept while `src/vault` still imports `engine::constraint::rotated`:
 /// use [`engine::rotated`](rotated) and [`engine::Constraint`](Constraint) instead.
 #[doc(hidden)]
 pub mod constraint;
-/// The continuum pole (3D Neo-Hookean hexahedra, tube mesher, end ties, supernodal solver): its own namespace,
-/// `engine::solid::Item`, because its node kinds and solver are its own until it joins [`System`].
+/// The continuum pole's parts (3D Neo-Hookean hexahedra, tube mesher, end ties, its own supernodal solver and
+/// statics), `engine::solid::Item`; in a [`Model`] it is a [`ContinuumPole`] (continuum.rs).
 pub mod solid;
 
 pub use beam::{wrap_angle, BeamEval, CorotBeam};
 pub use constraint::{rotated, Constraint};
+pub use continuum::{ContinuumMaterial, ContinuumPole};
 pub use dynamics::{Checkpoint, Dynamics, Energies, GenAlpha, State, StepStats};
 pub use element::{Element, ElementEval};
-pub use error::SolverError;
+pub use error::{ElementError, SolverError};
 pub use layout::{Dof, DofLayout, NodeKind};
 pub use linsolve::{LinsolveError, SparseLdlt, DEFAULT_PIVOT_TOL};
-pub use model::{Model, PointMass};
+pub use model::{Model, PointMass, PoleNodes};
 pub use newton::NewtonSettings;
 pub use section::TubeSection;
 pub use statics::{StaticResult, Statics};
-pub use system::{AssemblyInfo, Coefficients, Parts, System};
+pub use supernodal::SupernodalLdlt;
+pub use system::{AssemblyInfo, Coefficients, Parts, Solver, System};

@@ -10,9 +10,12 @@
 
 use super::beam::CorotBeam;
 use super::constraint::Constraint;
+use super::continuum::{ContinuumMaterial, ContinuumPole};
 use super::element::Element;
+use super::error::SolverError;
 use super::layout::{Dof, DofLayout, NodeKind};
 use super::section::TubeSection;
+use super::solid::TubeMeshParams;
 use std::ops::Range;
 use std::sync::Arc;
 
@@ -23,6 +26,18 @@ pub struct PointMass {
     pub mass: f64,
     /// Reference position.
     pub x0: [f64; 2],
+}
+
+/// The two reference nodes of a continuum pole (model node indices): the base (to pin) and the tip (to carry
+/// the connector), each with (x, y, θ) like a beam node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PoleNodes {
+    /// Node at the base face's centroid.
+    pub base: usize,
+    /// Node at the top face's centroid.
+    pub tip: usize,
+    /// Index of the pole among [`Model::continuum_poles`].
+    pub pole: usize,
 }
 
 /// Nodes, elements, masses, constraints and loads, with the layout of their dofs.
@@ -42,6 +57,8 @@ pub struct Model {
     pub gravity: f64,
     /// Elements of other kinds than the beam (see [`add_element`](Self::add_element)).
     others: Vec<Arc<dyn Element>>,
+    /// Element groups: continuum poles (see [`add_continuum_pole`](Self::add_continuum_pole)).
+    poles: Vec<Arc<ContinuumPole>>,
     layout: DofLayout,
     /// Reference z of each node (0 for the planar beam nodes).
     node_z: Vec<f64>,
@@ -61,6 +78,7 @@ impl Model {
             loads: vec![],
             gravity,
             others: vec![],
+            poles: vec![],
             layout: DofLayout::default(),
             node_z: vec![],
             node_block: vec![],
@@ -133,6 +151,57 @@ impl Model {
             .iter()
             .map(|e| e as &dyn Element)
             .chain(self.others.iter().map(|e| &**e))
+    }
+
+    /// A model holding only a continuum pole (see [`add_continuum_pole`](Self::add_continuum_pole)): the
+    /// counterpart of `Model::new` + [`add_beam`](Self::add_beam) for the vault. Its base node is node 0, its
+    /// tip node 1 (dofs 0..3 and 3..6, as a beam's end nodes would have in a two-node beam); add the pin,
+    /// the point mass and the connector afterwards exactly as for the beam.
+    pub fn continuum_pole(
+        gravity: f64,
+        mesh: TubeMeshParams,
+        mat: ContinuumMaterial,
+        base: [f64; 2],
+        angle: f64,
+    ) -> Result<(Model, PoleNodes), SolverError> {
+        let mut m = Model::new(gravity);
+        let nodes = m.add_continuum_pole(mesh, mat, base, angle)?;
+        Ok((m, nodes))
+    }
+
+    /// Adds a continuum pole (hexahedral Neo-Hookean tube, [`ContinuumPole`]) of length `mesh.length` from
+    /// `base` along the direction at `angle` (rad, from +x): two reference nodes (base, tip) of kind
+    /// [`NodeKind::Beam2d`] and one [`NodeKind::Internal`] block of mesh unknowns after them. Fails if the
+    /// mesh has a degenerate element.
+    pub fn add_continuum_pole(
+        &mut self,
+        mesh: TubeMeshParams,
+        mat: ContinuumMaterial,
+        base: [f64; 2],
+        angle: f64,
+    ) -> Result<PoleNodes, SolverError> {
+        let l = mesh.length;
+        let tip_x = [base[0] + l * angle.cos(), base[1] + l * angle.sin()];
+        let b = self.add_node(NodeKind::Beam2d, [base[0], base[1], 0.0]);
+        let t = self.add_node(NodeKind::Beam2d, [tip_x[0], tip_x[1], 0.0]);
+        let nd = |m: &Self, n| [Dof::X, Dof::Y, Dof::Theta].map(|d| m.dof_of(n, d));
+        let node_dofs = [nd(self, b), nd(self, t)];
+        let first = self.layout.n_dof();
+        let pole = ContinuumPole::new(mesh, mat, base, angle, [b, t], node_dofs, first)
+            .map_err(|e| SolverError::Setup(format!("continuum pole mesh: {e:?}")))?;
+        let block = self.layout.push_internal(pole.internal_dofs().len());
+        debug_assert_eq!(self.layout.range(block), pole.internal_dofs());
+        self.poles.push(Arc::new(pole));
+        Ok(PoleNodes {
+            base: b,
+            tip: t,
+            pole: self.poles.len() - 1,
+        })
+    }
+
+    /// The continuum poles of the model.
+    pub fn continuum_poles(&self) -> &[Arc<ContinuumPole>] {
+        &self.poles
     }
 
     /// Adds a point mass; returns its index. Its dofs follow those added before it.

@@ -67,8 +67,9 @@ pub(crate) struct Residual {
 
 /// One nonlinear solve as the driver sees it.
 pub(crate) trait NewtonProblem {
-    /// Assembles matrix and right-hand side at the current iterate; returns its residual measures.
-    fn residual(&mut self) -> Residual;
+    /// Assembles matrix and right-hand side at the current iterate; returns its residual measures, or the
+    /// element error that makes the iterate unusable (the step is then cut).
+    fn residual(&mut self) -> Result<Residual, super::error::ElementError>;
     /// Factorises, solves and applies the correction; returns the largest dof increment |Δq|∞.
     fn correct(&mut self) -> Result<f64, SolverError>;
 }
@@ -82,7 +83,9 @@ pub(crate) fn solve(
     let (tol, l) = (s.tol, s.length_scale);
     let mut increment = f64::INFINITY;
     for it in 0..=s.max_iter {
-        let r = p.residual();
+        let r = p
+            .residual()
+            .map_err(|error| SolverError::Element { time, error })?;
         let f_ref = r.f_ref.max(TINY_FORCE);
         let residual = r.r_max / f_ref;
         if !residual.is_finite() {

@@ -4,7 +4,7 @@
 //! [`Model::set_fix_value`]), which follows post-buckling paths where the load would snap. The dof rows are
 //! scaled by l0/EA so the saddle-point matrix is well conditioned.
 
-use super::error::SolverError;
+use super::error::{ElementError, SolverError};
 use super::model::Model;
 use super::newton::{self, NewtonProblem, NewtonSettings, Residual};
 use super::system::{AssemblyInfo, Coefficients, Parts, System};
@@ -42,7 +42,7 @@ struct Equilibrium<'a> {
 }
 
 impl NewtonProblem for Equilibrium<'_> {
-    fn residual(&mut self) -> Residual {
+    fn residual(&mut self) -> Result<Residual, ElementError> {
         let sys = &mut *self.sys;
         self.info = sys.assemble(
             self.model,
@@ -50,7 +50,7 @@ impl NewtonProblem for Equilibrium<'_> {
             self.lam,
             &self.coef,
             Parts::ResidualAndMatrix,
-        );
+        )?;
         let (n_dof, c_k, load) = (sys.n_dof, self.coef.stiffness, self.coef.load);
         let mut f_ref = self.info.f_int_max;
         let mut r_max = 0.0f64;
@@ -67,13 +67,13 @@ impl NewtonProblem for Equilibrium<'_> {
             g_max = g_max.max(sys.rr[i].abs());
             self.rhs[i] = -sys.rr[i];
         }
-        Residual {
+        Ok(Residual {
             r_max,
             f_ref,
             g_max,
             // Positions carry ε·L, seen through the stiffness EA/l0.
             k_ref: sys.k_max,
-        }
+        })
     }
 
     fn correct(&mut self) -> Result<f64, SolverError> {

@@ -20,10 +20,13 @@
 //! the [`DofLayout`](super::DofLayout) once, the local vectors and the n × n tangent live in scratch sized for
 //! the largest element, so any mix of element kinds and dof counts assembles the same way.
 
+use super::continuum::{ContinuumPole, GroupScratch};
 use super::element::Element;
+use super::error::ElementError;
 use super::layout::NodeKind;
 use super::linsolve::{LinsolveError, SparseLdlt};
 use super::model::Model;
+use super::supernodal::SupernodalLdlt;
 use super::Constraint;
 
 /// The weights of one assembly: the matrix is `mass · M + stiffness · (K + H)` (with the constraint blocks),
@@ -62,12 +65,87 @@ pub enum Parts {
     ResidualAndMatrix,
 }
 
+/// The linear solver of a system: the band LDLᵀ of the beams (identity ordering on the band + arrowhead
+/// numbering), or, when the model holds a continuum pole, the supernodal LDLᵀ with AMD on the dofs and the
+/// multipliers last ([`SupernodalLdlt`]). Both store the upper triangle and are addressed by slots.
+#[derive(Clone, Debug)]
+pub enum Solver {
+    /// Simplicial up-looking LDLᵀ, identity ordering (the beam models).
+    Band(SparseLdlt),
+    /// Supernodal LDLᵀ, AMD ordering (models with a continuum pole).
+    Supernodal(SupernodalLdlt),
+}
+
+impl Solver {
+    #[inline]
+    fn slot(&self, i: usize, j: usize) -> usize {
+        match self {
+            Solver::Band(l) => l.slot(i, j),
+            Solver::Supernodal(l) => l.slot(i, j),
+        }
+    }
+    #[inline]
+    fn values_mut(&mut self) -> &mut [f64] {
+        match self {
+            Solver::Band(l) => l.values_mut(),
+            Solver::Supernodal(l) => l.values_mut(),
+        }
+    }
+    #[inline]
+    fn clear(&mut self) {
+        match self {
+            Solver::Band(l) => l.clear(),
+            Solver::Supernodal(l) => l.clear(),
+        }
+    }
+    #[inline]
+    fn factorize(&mut self) -> Result<(), LinsolveError> {
+        match self {
+            Solver::Band(l) => l.factorize(),
+            Solver::Supernodal(l) => l.factorize(),
+        }
+    }
+    #[inline]
+    fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        match self {
+            Solver::Band(l) => l.solve_in_place(rhs),
+            Solver::Supernodal(l) => l.solve_in_place(rhs),
+        }
+    }
+    /// Entries of the factor (a measure of fill).
+    pub fn nnz_factor(&self) -> usize {
+        match self {
+            Solver::Band(l) => l.nnz_factor(),
+            Solver::Supernodal(l) => l.nnz_factor(),
+        }
+    }
+    /// Stored values of the matrix (upper triangle).
+    pub fn nnz(&self) -> usize {
+        match self {
+            Solver::Band(l) => l.nnz(),
+            Solver::Supernodal(l) => l.nnz(),
+        }
+    }
+}
+
+/// A continuum pole's share of the system: its global slot of every local tangent value and its scratch.
+#[derive(Clone, Debug)]
+struct GroupSlots {
+    slots: Vec<usize>,
+    scratch: GroupScratch,
+}
+
 /// Assembled system with its slot maps and scratch.
 #[derive(Clone, Debug)]
 pub struct System {
     pub(crate) n_dof: usize,
     pub(crate) n_lag: usize,
-    pub(crate) ldlt: SparseLdlt,
+    pub(crate) ldlt: Solver,
+    /// Per continuum pole of the model: slot map and scratch.
+    groups: Vec<GroupSlots>,
+    /// Constant added to −f_grav·q to give the absolute potential energy (continuum poles' mesh unknowns
+    /// are displacements).
+    pub(crate) potential_offset: f64,
     /// Position of each unknown in the factorisation, and scratch for permuted right-hand sides.
     perm: Vec<usize>,
     perm_buf: Vec<f64>,
@@ -165,8 +243,11 @@ fn add_aug_terms(
 pub struct AssemblyInfo {
     /// Total strain energy of the elements (J).
     pub strain_energy: f64,
-    /// Largest element strain measure (the beams' bending strain |κ| R).
+    /// Largest element strain measure (the beams' bending strain |κ| R; a continuum pole reports none here,
+    /// see [`ContinuumPole::max_axial_strain`]).
     pub max_bending_strain: f64,
+    /// The artificial (hourglass) part of `strain_energy` (J): the continuum pole's hourglass energy.
+    pub artificial_energy: f64,
     /// max |f_int| component (for residual scaling).
     pub f_int_max: f64,
 }
@@ -178,7 +259,13 @@ impl System {
         let n_lag = model.n_lagrange();
         let n = n_dof + n_lag;
         let lag_offsets = model.lagrange_offsets();
-        let perm = elimination_order(model, &lag_offsets);
+        let poles = model.continuum_poles();
+        // With a continuum pole the supernodal solver orders the unknowns itself (multipliers last).
+        let perm = if poles.is_empty() {
+            elimination_order(model, &lag_offsets)
+        } else {
+            (0..n).collect()
+        };
         // Element dofs from their nodes' blocks.
         let mut el_dofs = Vec::new();
         let mut el_dof_off = vec![0];
@@ -211,12 +298,40 @@ impl System {
                 }
             }
         }
+        for p in poles {
+            let (g, sol) = (p.global_dofs(), p.solid());
+            for j in 0..sol.n_dof {
+                for &i in &sol.row_idx[sol.col_ptr[j]..sol.col_ptr[j + 1]] {
+                    pattern.push((g[i], g[j]));
+                }
+            }
+        }
         let pattern: Vec<(usize, usize)> = pattern
             .into_iter()
             .map(|(i, j)| (perm[i], perm[j]))
             .collect();
-        let ldlt = SparseLdlt::new(n, &pattern)?;
+        let ldlt = if poles.is_empty() {
+            Solver::Band(SparseLdlt::new(n, &pattern)?)
+        } else {
+            Solver::Supernodal(SupernodalLdlt::new(n, n_dof, &pattern)?)
+        };
         let slot = |i: usize, j: usize| ldlt.slot(perm[i], perm[j]);
+        let mut potential_offset = 0.0;
+        let mut groups = Vec::with_capacity(poles.len());
+        for p in poles {
+            let (g, sol) = (p.global_dofs(), p.solid());
+            let mut slots = Vec::with_capacity(sol.nnz());
+            for j in 0..sol.n_dof {
+                for &i in &sol.row_idx[sol.col_ptr[j]..sol.col_ptr[j + 1]] {
+                    slots.push(slot(g[i], g[j]));
+                }
+            }
+            potential_offset += p.potential_offset(model.gravity);
+            groups.push(GroupSlots {
+                slots,
+                scratch: p.scratch(),
+            });
+        }
         let mut el_slots = Vec::new();
         let mut el_slot_off = vec![0];
         for e in 0..n_el {
@@ -233,6 +348,11 @@ impl System {
         for (e, el) in model.all_elements().enumerate() {
             let d = el_dof(e);
             el.mass_entries(&mut |a, b, m| mm.push((d[a], d[b], m)));
+        }
+        for p in poles {
+            for (&d, &m) in p.global_dofs().iter().zip(p.lumped_mass()) {
+                mm.push((d, d, m));
+            }
         }
         let mut point_mass_dof = vec![false; n_dof];
         for (k, pm) in model.masses.iter().enumerate() {
@@ -291,6 +411,11 @@ impl System {
         for (k, pm) in model.masses.iter().enumerate() {
             ff_grav[model.mass_dofs(k)[1]] -= pm.mass * model.gravity;
         }
+        for p in poles {
+            for (&d, f) in p.global_dofs().iter().zip(p.gravity_load(model.gravity)) {
+                ff_grav[d] += f;
+            }
+        }
         let mut ff_dead = vec![0.0; n_dof];
         for &(dof, v) in &model.loads {
             ff_dead[dof] += v;
@@ -298,11 +423,14 @@ impl System {
         let k_max = model
             .all_elements()
             .map(|e| e.stiffness_scale())
+            .chain(poles.iter().map(|p| p.stiffness_scale()))
             .fold(0.0, f64::max);
         Ok(Self {
             n_dof,
             n_lag,
             ldlt,
+            groups,
+            potential_offset,
             perm,
             perm_buf: vec![0.0; n],
             el_dofs,
@@ -368,9 +496,17 @@ impl System {
         &self.ff_dead
     }
 
-    /// The sparse factorisation (its pattern, values and factor).
-    pub fn ldlt(&self) -> &SparseLdlt {
+    /// The linear solver (its pattern, values and factor).
+    pub fn solver(&self) -> &Solver {
         &self.ldlt
+    }
+
+    /// The band factorisation of a beam model (None when the model holds a continuum pole).
+    pub fn ldlt(&self) -> Option<&SparseLdlt> {
+        match &self.ldlt {
+            Solver::Band(l) => Some(l),
+            Solver::Supernodal(_) => None,
+        }
     }
 
     /// Numeric factorisation of the assembled matrix.
@@ -513,7 +649,7 @@ impl System {
         lam: &[f64],
         coef: &Coefficients,
         parts: Parts,
-    ) -> AssemblyInfo {
+    ) -> Result<AssemblyInfo, ElementError> {
         let matrix = parts == Parts::ResidualAndMatrix;
         let Coefficients {
             load,
@@ -533,6 +669,18 @@ impl System {
         let mut e = 0;
         self.assemble_elements(model.elements.iter(), &mut e, q, c_k, matrix, &mut info);
         self.assemble_elements(model.other_elements(), &mut e, q, c_k, matrix, &mut info);
+        for (p, g) in model.continuum_poles().iter().zip(self.groups.iter_mut()) {
+            assemble_pole(
+                p,
+                g,
+                &mut self.ldlt,
+                &mut self.rr,
+                q,
+                c_k,
+                matrix,
+                &mut info,
+            )?;
+        }
         if matrix && c_m != 0.0 {
             let vals = self.ldlt.values_mut();
             for (k, &(_, _, m)) in self.mm.iter().enumerate() {
@@ -606,8 +754,46 @@ impl System {
         for i in 0..n_dof {
             self.rr[i] += self.ff_con[i];
         }
-        info
+        Ok(info)
     }
+}
+
+/// Adds a continuum pole's internal force to `rr` and (if `matrix`) c_k times its tangent to the solver's
+/// values: gather its local unknowns, assemble the solid, rotate the reference rows into the global frame,
+/// scatter through the slot map.
+#[allow(clippy::too_many_arguments)]
+fn assemble_pole(
+    p: &ContinuumPole,
+    g: &mut GroupSlots,
+    solver: &mut Solver,
+    rr: &mut [f64],
+    q: &[f64],
+    c_k: f64,
+    matrix: bool,
+    info: &mut AssemblyInfo,
+) -> Result<(), ElementError> {
+    let s = &mut g.scratch;
+    p.gather(q, &mut s.u);
+    let vals = if matrix { Some(&mut s.vals[..]) } else { None };
+    let en = p
+        .solid()
+        .assemble(&s.u, &mut s.ff, vals, &mut s.bufs)
+        .map_err(|_| ElementError::Inverted)?;
+    p.force_to_global(&mut s.ff);
+    for (&d, &f) in p.global_dofs().iter().zip(&s.ff) {
+        rr[d] += f;
+        info.f_int_max = info.f_int_max.max(f.abs());
+    }
+    info.strain_energy += en.strain + en.hourglass;
+    info.artificial_energy += en.hourglass;
+    if matrix {
+        p.tangent_to_global(&mut s.vals);
+        let out = solver.values_mut();
+        for (&sl, &v) in g.slots.iter().zip(&s.vals) {
+            out[sl] += c_k * v;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
