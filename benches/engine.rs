@@ -69,7 +69,8 @@ fn main() {
                     &state.lam,
                     &coef,
                     Parts::ResidualAndMatrix,
-                );
+                )
+                .expect("assemble");
                 rhs.copy_from_slice(sys.residual());
                 sys.factorize().expect("factorize");
                 sys.solve_in_place(black_box(&mut rhs));
@@ -88,7 +89,8 @@ fn main() {
                     &state.lam,
                     &coef,
                     Parts::ResidualAndMatrix,
-                );
+                )
+                .expect("assemble");
             }
             ta.push(t0.elapsed().as_secs_f64() / reps as f64 * 1e6);
             let t0 = Instant::now();

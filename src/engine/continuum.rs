@@ -307,8 +307,7 @@ impl ContinuumPole {
         let [c, s] = self.rot;
         let gl = [-g * s, -g * c];
         let mut f = vec![0.0; self.solid.n_dof];
-        for (a, kind) in self.solid.kinds.iter().enumerate() {
-            let _ = a;
+        for kind in &self.solid.kinds {
             if let super::solid::NodeKind::Free(d) = kind {
                 for k in 0..2 {
                     if d[k] != super::solid::model::NONE {

@@ -325,7 +325,7 @@ mod tests {
         }
         pat.push((25, n_p));
         let mut s = SupernodalLdlt::new(n, n_p, &pat).unwrap();
-        let mut add = |s: &mut SupernodalLdlt, i, j, v| {
+        let add = |s: &mut SupernodalLdlt, i, j, v| {
             let k = s.slot(i, j);
             s.values_mut()[k] += v;
         };

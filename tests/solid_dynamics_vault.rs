@@ -1,0 +1,195 @@
+//! The continuum pole in the vault's configuration, in the engine's `Dynamics`: the Table 2 pole straight at
+//! 30°, pinned at its base node, the 80 kg point mass held by the connector at the reference take-off posture
+//! (COM at (−1.041, 0.310) m in the tip frame x2–y2) with the take-off velocity 8 m/s at 18° (projected onto
+//! the connector, a plastic start as in the vault), gravity, ρ∞ = 0.8, h = 1 ms — and the connector driven
+//! (its relative position moved at constant speed, the vaulter's muscles doing work). Over 0.5 s: the energy
+//! balance (kinetic + strain + potential − initial − connector work) closes within 0.5 % of the take-off
+//! energy, the hourglass energy stays under 1 % of the strain energy, and the continuum's tip follows the
+//! 40-element beam's. The same run with ρ∞ = 1 and the connector held conserves energy to ~1e-4.
+//!
+//! `cargo test --release --test solid_dynamics_vault -- --nocapture`
+
+mod common;
+use common::*;
+use polevault::engine::solid::TubeMeshParams;
+use polevault::engine::{
+    rotated, ContinuumMaterial, Dof, Dynamics, GenAlpha, Model, NewtonSettings,
+};
+
+const L: f64 = 4.2;
+const H: f64 = 1e-3;
+const REL0: [f64; 2] = [-1.041, 0.310];
+/// Travel of the driven connector's relative position over the run (m), on a smooth ramp that starts and
+/// ends at rest: rel(t) = REL0 + DRIVE · (τ − sin(2πτ)/(2π)), τ = t/T.
+const DRIVE: [f64; 2] = [0.15, -0.1];
+
+struct Run {
+    /// Largest |energy residual| / take-off energy.
+    balance: f64,
+    /// Hourglass / physical strain energy at the largest strain energy, and that strain energy.
+    hourglass_share: f64,
+    strain_max: f64,
+    /// Connector work at the end.
+    work: f64,
+    /// Tip position at the end.
+    tip: [f64; 2],
+    steps: usize,
+    iterations: usize,
+    cuts: usize,
+    seconds: f64,
+}
+
+/// Builds the vault rig on `model` (pole already in it, tip node `tip`, base node `base`), runs `t_end`.
+fn swing(mut m: Model, base: usize, tip: usize, rho_inf: f64, drive: bool, t_end: f64) -> Run {
+    let phi = 30f64.to_radians();
+    let psi0 = std::f64::consts::PI - phi;
+    m.pin(base);
+    let r = rotated(psi0, REL0);
+    let tp = m.nodes[tip];
+    let mass = m.add_mass(80.0, [tp[0] + r[0], tp[1] + r[1]]);
+    let conn = m.add_connector(tip, mass, psi0, REL0);
+    let mut v0 = vec![0.0; m.n_dof()];
+    let md = m.mass_dofs(mass);
+    let a = 18f64.to_radians();
+    v0[md[0]] = 8.0 * a.cos();
+    v0[md[1]] = 8.0 * a.sin();
+    let settings = NewtonSettings {
+        tol: 1e-8,
+        max_iter: 25,
+        max_cuts: 6,
+        length_scale: L,
+    };
+    let mut d = Dynamics::new(
+        &m,
+        0.0,
+        m.reference_q(),
+        v0,
+        GenAlpha::new(rho_inf),
+        settings,
+    )
+    .unwrap();
+    d.project_velocities(&m, &vec![0.0; m.n_lagrange()])
+        .unwrap();
+    let e0 = d.energies().kinetic_masses + d.energies().kinetic_beams;
+    let mut run = Run {
+        balance: 0.0,
+        hourglass_share: 0.0,
+        strain_max: 0.0,
+        work: 0.0,
+        tip: [0.0; 2],
+        steps: 0,
+        iterations: 0,
+        cuts: 0,
+        seconds: 0.0,
+    };
+    let t0 = std::time::Instant::now();
+    let steps = (t_end / H).round() as usize;
+    for _ in 0..steps {
+        let st = d
+            .advance(&mut m, H, &mut |m, _, t| {
+                if drive {
+                    let tau = t / t_end;
+                    let w = tau
+                        - (2.0 * std::f64::consts::PI * tau).sin() / (2.0 * std::f64::consts::PI);
+                    m.set_connector_target(conn, [REL0[0] + DRIVE[0] * w, REL0[1] + DRIVE[1] * w]);
+                }
+            })
+            .unwrap();
+        run.steps += st.steps;
+        run.iterations += st.iterations;
+        run.cuts += st.cuts;
+        let e = d.energies();
+        run.balance = run.balance.max(e.residual().abs() / e0);
+        let physical = e.strain - d.artificial_energy();
+        if physical > run.strain_max {
+            run.strain_max = physical;
+            run.hourglass_share = d.artificial_energy() / physical;
+        }
+    }
+    run.seconds = t0.elapsed().as_secs_f64();
+    run.work = d.energies().work_constraints;
+    let q = &d.state().q;
+    run.tip = [q[m.dof_of(tip, Dof::X)], q[m.dof_of(tip, Dof::Y)]];
+    run
+}
+
+fn continuum(t_end: f64, rho_inf: f64, drive: bool, n_circ: usize) -> Run {
+    let sec = table2_section(37.5e9);
+    let mesh = TubeMeshParams {
+        length: L,
+        n_circ,
+        ..TubeMeshParams::paper()
+    };
+    let mat = ContinuumMaterial {
+        e: sec.e,
+        nu: sec.nu,
+        rho: sec.rho,
+    };
+    let phi = 30f64.to_radians();
+    let (m, pn) =
+        Model::continuum_pole(9.81, mesh, mat, [0.0, 0.0], std::f64::consts::PI - phi).unwrap();
+    swing(m, pn.base, pn.tip, rho_inf, drive, t_end)
+}
+
+fn beam40(t_end: f64, rho_inf: f64, drive: bool) -> Run {
+    let sec = table2_section(37.5e9);
+    let phi = 30f64.to_radians();
+    let mut m = Model::new(9.81);
+    let nodes = m.add_beam([0.0, 0.0], [-L * phi.cos(), L * phi.sin()], 40, &sec);
+    swing(m, nodes[0], nodes[40], rho_inf, drive, t_end)
+}
+
+fn report(name: &str, r: &Run) {
+    println!(
+        "{name}: balance {:.2e} of E0, hourglass {:.3} % of strain (max strain {:.1} J), connector work {:.1} J, \
+         tip ({:.4}, {:.4}) m, {} steps, {:.2} iter/step, {} cuts, {:.1} s",
+        r.balance,
+        100.0 * r.hourglass_share,
+        r.strain_max,
+        r.work,
+        r.tip[0],
+        r.tip[1],
+        r.steps,
+        r.iterations as f64 / r.steps as f64,
+        r.cuts,
+        r.seconds
+    );
+}
+
+#[test]
+fn connector_driven_swing_closes_the_energy_balance() {
+    let t_end = 0.5;
+    let n_circ = std::env::var("N_CIRC").map_or(24, |v| v.parse().unwrap());
+    let c = continuum(t_end, 0.8, true, n_circ);
+    report("continuum", &c);
+    let b = beam40(t_end, 0.8, true);
+    report("beam (40)", &b);
+    assert!(
+        c.strain_max > 100.0,
+        "the pole must bend: {} J",
+        c.strain_max
+    );
+    assert!(c.balance < 5e-3, "energy balance {}", c.balance);
+    assert!(
+        c.hourglass_share < 0.01,
+        "hourglass share {}",
+        c.hourglass_share
+    );
+    let dtip = (c.tip[0] - b.tip[0]).hypot(c.tip[1] - b.tip[1]);
+    println!("tip distance continuum–beam after {t_end} s: {dtip:.4} m");
+    assert!(dtip < 0.05, "{dtip}");
+}
+
+#[test]
+fn held_connector_without_damping_conserves_energy() {
+    let c = continuum(0.2, 1.0, false, 24);
+    report("continuum, rho_inf = 1, held", &c);
+    let b = beam40(0.2, 1.0, false);
+    report("beam (40), rho_inf = 1, held", &b);
+    assert!(
+        c.work.abs() < 1e-6 * 2000.0,
+        "a held connector does no work: {}",
+        c.work
+    );
+    assert!(c.balance < 2e-4, "energy balance {}", c.balance);
+}
