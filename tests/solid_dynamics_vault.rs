@@ -101,6 +101,13 @@ fn swing(mut m: Model, base: usize, tip: usize, rho_inf: f64, drive: bool, t_end
         let e = d.energies();
         run.balance = run.balance.max(e.residual().abs() / e0);
         let physical = e.strain - d.artificial_energy();
+        if run.steps % 100 == 0 && physical > 0.0 {
+            println!(
+                "  t = {:.2} s: strain {physical:.1} J, hourglass {:.3} % of it",
+                d.state().t,
+                100.0 * d.artificial_energy() / physical
+            );
+        }
         if physical > run.strain_max {
             run.strain_max = physical;
             run.hourglass_share = d.artificial_energy() / physical;
@@ -114,10 +121,14 @@ fn swing(mut m: Model, base: usize, tip: usize, rho_inf: f64, drive: bool, t_end
 }
 
 fn continuum(t_end: f64, rho_inf: f64, drive: bool, n_circ: usize) -> Run {
+    let n_axial = std::env::var("N_AXIAL").map_or(60, |v| v.parse().unwrap());
+    let n_wall = std::env::var("N_WALL").map_or(1, |v| v.parse().unwrap());
     let sec = table2_section(37.5e9);
     let mesh = TubeMeshParams {
         length: L,
         n_circ,
+        n_axial,
+        n_wall,
         ..TubeMeshParams::paper()
     };
     let mat = ContinuumMaterial {

@@ -387,6 +387,72 @@ impl ContinuumPole {
             .collect()
     }
 
+    /// Writes into the global velocity vector `v` the rigid-section velocity field of a centreline motion:
+    /// `field(s) = (v_c, ω)`, the velocity (global x, y) of the axis point at arc length `s` (m from the base,
+    /// reference configuration) and the rotation rate of its cross-section. Each mesh node at height d above
+    /// the axis gets v_c + ω × d; the reference nodes get (v_c, ω) at s = 0 and L. For the vault's initial
+    /// pole velocity (the pre-simulated profile), as the beam's nodes get it.
+    pub fn set_velocity(&self, v: &mut [f64], field: impl Fn(f64) -> ([f64; 2], f64)) {
+        let [c, s] = self.rot;
+        for (a, kind) in self.solid.kinds.iter().enumerate() {
+            if let super::solid::NodeKind::Free(d) = kind {
+                let x = self.solid.mesh.nodes[a];
+                let (vc, w) = field(x[0]);
+                // offset from the axis: (0, y) in the pole's frame; ω × d in global components
+                let dg = [-s * x[1], c * x[1]];
+                let vg = [vc[0] - w * dg[1], vc[1] + w * dg[0]];
+                let vl = [c * vg[0] + s * vg[1], -s * vg[0] + c * vg[1]];
+                for k in 0..2 {
+                    if d[k] != super::solid::model::NONE {
+                        v[self.gmap[d[k] as usize]] = vl[k];
+                    }
+                }
+                if d[2] != super::solid::model::NONE {
+                    v[self.gmap[d[2] as usize]] = 0.0;
+                }
+            }
+        }
+        for (r, sr) in [(0, 0.0), (1, self.length())] {
+            let (vc, w) = field(sr);
+            let g = &self.gmap[self.n_int + 3 * r..self.n_int + 3 * r + 3];
+            v[g[0]] = vc[0];
+            v[g[1]] = vc[1];
+            v[g[2]] = w;
+        }
+    }
+
+    /// A force `f` (global x, y; N) at the axis of the cross-section nearest to `s` (m from the base, reference
+    /// configuration) as dead loads (global dof, value) spread over the section's nodes with their ring weights
+    /// (the flex test's mid-span load). An end section (tied) puts the whole force on its reference node.
+    pub fn section_loads(&self, s: f64, f: [f64; 2]) -> Vec<(usize, f64)> {
+        let mesh = &self.solid.mesh;
+        let na = mesh.params.n_axial;
+        let ia = (0..=na)
+            .min_by(|&a, &b| {
+                let xa = mesh.nodes[mesh.section_nodes(a).start][0];
+                let xb = mesh.nodes[mesh.section_nodes(b).start][0];
+                (xa - s).abs().total_cmp(&(xb - s).abs())
+            })
+            .unwrap_or(0);
+        if ia == 0 || ia == na {
+            let r = usize::from(ia == na);
+            let g = &self.gmap[self.n_int + 3 * r..self.n_int + 3 * r + 2];
+            return vec![(g[0], f[0]), (g[1], f[1])];
+        }
+        let [c, sn] = self.rot;
+        let fl = [c * f[0] + sn * f[1], -sn * f[0] + c * f[1]];
+        let w = mesh.section_weights();
+        let mut out = vec![];
+        for (j, a) in mesh.section_nodes(ia).enumerate() {
+            for k in 0..2 {
+                if let Some(d) = self.solid.node_dof(a, k) {
+                    out.push((self.gmap[d], w[j] * fl[k]));
+                }
+            }
+        }
+        out
+    }
+
     /// The largest axial (fibre) strain magnitude in the wall and its reference position along the axis
     /// (m from the base): per element, the stretch of the material fibre along the pole's axis,
     /// λ = |F e_x| with the element's mean deformation gradient F = I + Σ_a u_a ⊗ ḡ_a, strain λ − 1 (signed;
