@@ -19,6 +19,13 @@
 //! Elements enter through the [`Element`] trait only: their global dofs are gathered from the nodes' blocks of
 //! the [`DofLayout`](super::DofLayout) once, the local vectors and the n × n tangent live in scratch sized for
 //! the largest element, so any mix of element kinds and dof counts assembles the same way.
+//!
+//! Element groups — a [`ContinuumPole`]: thousands of unknowns, its own upper-triangle pattern, its internal
+//! force and tangent assembled by the solid in one pass — enter through a slot map from the group's pattern
+//! into the global one (computed once) and a scratch of the group's size; their reference nodes are ordinary
+//! nodes, so the constraints reach them as they reach beam nodes. A model with a group is factorised by the
+//! supernodal LDLᵀ with AMD ([`SupernodalLdlt`], multipliers last); a beam model keeps the band solver and
+//! its elimination order ([`Solver`]).
 
 use super::continuum::{ContinuumPole, GroupScratch};
 use super::element::Element;
