@@ -11,8 +11,8 @@
 //! (0.8 % in the small-deflection flex test): at large curvature the wall's own bending (ovalisation of the
 //! section, the Brazier effect) is a strain gradient through the single element layer, which the one-point
 //! element carries by its hourglass stiffness — physical energy booked as artificial. With two elements
-//! through the wall it is 0.81–0.84 % (under the 1 % that ABAQUS users check), at 2.6× the cost; both are
-//! tested. With ρ∞ = 1 and the connector held the balance of this strongly nonlinear run (an impulsive,
+//! through the wall it is 0.82–0.97 % (under the 1 % that ABAQUS users check; 0.25 s with the faster ramp
+//! of that run, strain energy up to 1.47 kJ), at 2.6× the cost; both are tested. With ρ∞ = 1 and the connector held the balance of this strongly nonlinear run (an impulsive,
 //! plastic start) closes to ~1e-3 for both models; free vibration conserves energy to 1.6e-5
 //! (`solid_dynamics_modes.rs`).
 //!
@@ -110,7 +110,7 @@ fn swing(mut m: Model, base: usize, tip: usize, rho_inf: f64, drive: bool, t_end
         let e = d.energies();
         run.balance = run.balance.max(e.residual().abs() / e0);
         let physical = e.strain - d.artificial_energy();
-        if run.steps % 100 == 0 && physical > 0.0 {
+        if run.steps.is_multiple_of(100) && d.artificial_energy() > 0.0 {
             println!(
                 "  t = {:.2} s: strain {physical:.1} J, hourglass {:.3} % of it",
                 d.state().t,
