@@ -140,3 +140,60 @@ fn a_rotated_pole_is_the_same_pole() {
     );
     assert!((ke / (0.5 * w * w * i_base) - 1.0).abs() < 5e-3, "{ke}");
 }
+
+/// An inverted hexahedron (det F ≤ 0) is a typed error of the assembly, which `Dynamics` answers by cutting
+/// the step and, when no cut helps, reports as `SolverError::Element` with the state left at the call's
+/// start.
+#[test]
+fn an_inverted_element_is_a_typed_error_that_cuts_the_step() {
+    use polevault::engine::{
+        Coefficients, Dynamics, ElementError, GenAlpha, Parts, SolverError, System,
+    };
+    let sec = table2_section(37.5e9);
+    let mesh = TubeMeshParams {
+        length: L,
+        ..TubeMeshParams::paper()
+    };
+    let mat = ContinuumMaterial {
+        e: sec.e,
+        nu: sec.nu,
+        rho: sec.rho,
+    };
+    let (mut m, pn) = Model::continuum_pole(0.0, mesh, mat, [0.0, 0.0], 0.0).unwrap();
+    m.pin(pn.base);
+    let pole = m.continuum_poles()[pn.pole].clone();
+    // One mid-span node pushed 1 m along the axis: far through its elements.
+    let a = pole.solid().mesh.section_nodes(30).start;
+    let d = pole.global_dofs()[pole.solid().node_dof(a, 0).unwrap()];
+    let mut q = m.reference_q();
+    q[d] = 1.0;
+    let mut sys = System::new(&m).unwrap();
+    let lam = vec![0.0; m.n_lagrange()];
+    let r = sys.assemble(&m, &q, &lam, &Coefficients::UNIT_STIFFNESS, Parts::Residual);
+    assert_eq!(r.unwrap_err(), ElementError::Inverted);
+    // The same node given 2 km/s: every predictor of every cut step inverts it.
+    let mut v0 = vec![0.0; m.n_dof()];
+    v0[d] = 2000.0;
+    let settings = NewtonSettings {
+        tol: 1e-8,
+        max_iter: 10,
+        max_cuts: 2,
+        length_scale: L,
+    };
+    let mut dy = Dynamics::new(&m, 0.0, m.reference_q(), v0, GenAlpha::new(0.8), settings).unwrap();
+    let q0 = dy.state().q.clone();
+    let err = dy.advance(&mut m, 1e-3, &mut |_, _, _| {}).unwrap_err();
+    println!("{err}");
+    assert!(
+        matches!(
+            err,
+            SolverError::Element {
+                error: ElementError::Inverted,
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    assert_eq!(dy.state().q, q0);
+    assert_eq!(dy.state().t, 0.0);
+}
