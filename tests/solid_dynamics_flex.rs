@@ -70,6 +70,14 @@ fn flex_number_matches_the_beam() {
         pole.ei(),
         sec.ei()
     );
+    // The largest fibre strain: at mid-span, M R / EI at the outer fibre; the element centres sit at the
+    // mid-wall radius, so expect (R − t/2)/R of it.
+    let (eps, at) = pole.max_axial_strain(&qc);
+    let eps_beam = LOAD * L / 4.0 * sec.r_out / sec.ei();
+    let expect = eps_beam * (sec.r_out - sec.wall / 2.0) / sec.r_out;
+    println!("max axial strain {eps:.4e} at {at:.3} m (beam outer fibre {eps_beam:.4e}, mid-wall {expect:.4e})");
+    assert!((eps.abs() / expect - 1.0).abs() < 0.05, "{eps}");
+    assert!((at - L / 2.0).abs() < 0.1, "{at}");
     assert!((flex_beam - 15.02).abs() < 0.01, "{flex_beam}");
     assert!(rel.abs() < 5e-3, "{rel}");
     assert!((pole.ei() / sec.ei() - 1.0).abs() < 1e-12);
