@@ -334,15 +334,21 @@ fn mv(a: &[[f64; 3]; 3], x: &[f64; 3]) -> [f64; 3] {
 pub struct FieldExtremes {
     /// Logarithmic axial strain of largest magnitude (signed).
     pub max_axial_strain: f64,
+    /// Where along the pole (reference arc length from the base, m).
     pub s_axial_strain: f64,
+    /// In which element.
     pub elem_axial_strain: usize,
     /// Axial Cauchy stress of largest magnitude (signed, Pa).
     pub max_axial_stress: f64,
+    /// Where along the pole (reference arc length from the base, m).
     pub s_axial_stress: f64,
+    /// In which element.
     pub elem_axial_stress: usize,
     /// Largest von Mises stress (Pa).
     pub max_von_mises: f64,
+    /// Where along the pole (reference arc length from the base, m).
     pub s_von_mises: f64,
+    /// In which element.
     pub elem_von_mises: usize,
 }
 

@@ -36,8 +36,11 @@ pub const VOIGT: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), 
 /// Stress response at one point: energy density, S (Voigt), ℂ (Voigt, 6×6).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Response {
+    /// Strain energy density Ψ (J/m³).
     pub psi: f64,
+    /// Second Piola–Kirchhoff stress S in Voigt order (Pa).
     pub ss: [f64; 6],
+    /// Material tangent ℂ = ∂S/∂E in Voigt order (Pa).
     pub dd: [[f64; 6]; 6],
 }
 

@@ -68,6 +68,7 @@ impl TubeMeshParams {
 /// The mesh.
 #[derive(Clone, Debug)]
 pub struct TubeMesh {
+    /// The parameters it was made from.
     pub params: TubeMeshParams,
     /// Reference coordinates (m).
     pub nodes: Vec<[f64; 3]>,

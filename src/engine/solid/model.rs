@@ -24,27 +24,34 @@ pub const NONE: u32 = u32::MAX;
 /// Which reference-node unknowns are fixed (zero displacement / rotation).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RefFix {
+    /// x displacement fixed.
     pub ux: bool,
+    /// y displacement fixed.
     pub uy: bool,
+    /// Rotation θ fixed.
     pub th: bool,
 }
 
 impl RefFix {
+    /// Nothing fixed.
     pub const FREE: RefFix = RefFix {
         ux: false,
         uy: false,
         th: false,
     };
+    /// Translations fixed, rotation free.
     pub const PIN: RefFix = RefFix {
         ux: true,
         uy: true,
         th: false,
     };
+    /// Everything fixed.
     pub const CLAMP: RefFix = RefFix {
         ux: true,
         uy: true,
         th: true,
     };
+    /// Only y fixed.
     pub const ROLLER_Y: RefFix = RefFix {
         ux: false,
         uy: true,
@@ -73,17 +80,23 @@ pub struct SolidEnergies {
 /// The continuum pole.
 #[derive(Clone, Debug)]
 pub struct SolidModel {
+    /// The mesh.
     pub mesh: TubeMesh,
+    /// The material (Eq. 2).
     pub mat: NeoHooke,
+    /// The elements, in mesh order.
     pub elems: Vec<Hex8>,
+    /// Per mesh node: own unknowns or tied to a reference node.
     pub kinds: Vec<NodeKind>,
     /// Reference nodes: reference position (x, y) and unknowns (u_x, u_y, θ) (NONE = fixed).
     pub refs: [([f64; 2], [u32; 3]); 2],
+    /// Number of unknowns of the solid (its local numbering).
     pub n_dof: usize,
     /// 2 for the half model, 1 otherwise.
     pub scale: f64,
     /// Upper-triangle CSC pattern.
     pub col_ptr: Vec<usize>,
+    /// Row indices of the upper-triangle CSC pattern.
     pub row_idx: Vec<usize>,
     /// Per element, the value slot of each ordered (p, q) pair of its 24 generalized dofs (NONE = skipped).
     slots: Vec<[u32; 576]>,

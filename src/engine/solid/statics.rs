@@ -10,7 +10,9 @@ use super::sparse::{SolidLlt, SparseError};
 /// Failure of the static solve.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SolidSolveError {
+    /// An element inverted (det F ≤ 0).
     Element(Hex8Error),
+    /// The factorisation failed.
     Linear(SparseError),
     /// No convergence within the iteration limit (last relative residual).
     NoConvergence(f64),
@@ -30,24 +32,33 @@ impl From<SparseError> for SolidSolveError {
 /// Newton statistics of one load level.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SolidStaticStats {
+    /// Newton iterations taken.
     pub iterations: usize,
+    /// Final relative residual.
     pub residual: f64,
+    /// Strain and hourglass energy at the solution.
     pub energies: SolidEnergies,
 }
 
 /// The static solver and its work space.
 #[derive(Debug)]
 pub struct SolidStatics {
+    /// The factorisation (symbolic once).
     pub llt: SolidLlt,
+    /// Values of the tangent in the pattern of the model.
     pub values: Vec<f64>,
+    /// Internal forces, one per unknown.
     pub ff_int: Vec<f64>,
+    /// Residual, one per unknown.
     pub rr: Vec<f64>,
+    /// Per-thread assembly scratch.
     pub bufs: Vec<AssemblyBuffers>,
     /// Relative residual tolerance ‖r‖ / ‖f_ext‖.
     pub tol: f64,
     /// Increment tolerance ‖Δu‖∞ (m or rad): converged when the Newton correction is below it, which is
     /// where the residual stalls at round-off (≈ 1e-7 N at E = 37.5 GPa, mm elements).
     pub du_tol: f64,
+    /// Iteration limit.
     pub max_iter: usize,
 }
 
