@@ -956,7 +956,7 @@ fn derivatives() {
     }
     assert_eq!(d.to_vec(), o);
     for (vrs, order, needle) in [
-        (vr("tip.x"), 1, "has no output derivative"),
+        (vr("vault.phase"), 1, "not a Real output"),
         (vr("mass.x"), 2, "order 2"),
     ] {
         let f = Fmu::new();

@@ -95,6 +95,81 @@ fn scalar_variable(x: &mut Xml, v: &Variable) {
     x.close("ScalarVariable");
 }
 
+/// The `<ModelStructure>`: ModelVariables indices (1-based) of the unknowns and of the knowns each depends on.
+pub struct ModelStructure {
+    /// Every output, with the inputs it depends on directly: none. The inputs act only through fmi2DoStep
+    /// (they shape the relative motion enforced over the next step); an output read after fmi2SetReal and
+    /// before fmi2DoStep is what it was (tested), so a master sees no algebraic loop through this FMU.
+    pub outputs: Vec<(usize, Vec<usize>)>,
+    /// The initial unknowns (the outputs, initial = "calculated", and the calculated parameters) with the
+    /// knowns (parameters and inputs) they are computed from during initialization.
+    pub initial_unknowns: Vec<(usize, Vec<usize>)>,
+}
+
+/// The parameters each calculated parameter is computed from (checked by perturbing every parameter in a
+/// test): EI = E·I(radius, thickness), the buckling load π²EI/L², and the flex test, simulated on a mesh of
+/// the pole (its element count from pole.nElements).
+pub const CALCULATED_DEPENDENCIES: &[(&str, &[&str])] = &[
+    ("pole.EI", &["pole.radius", "pole.thickness", "pole.E"]),
+    (
+        "pole.flexNumber",
+        &["pole.length", "pole.radius", "pole.thickness", "pole.poisson", "pole.E", "pole.nElements"],
+    ),
+    ("pole.bucklingLoad", &["pole.length", "pole.radius", "pole.thickness", "pole.E"]),
+];
+
+/// The inputs the initial outputs depend on: in external mode the vault starts from the relative position on
+/// input.xRel, input.yRel (input.release is read only by fmi2DoStep).
+pub const INITIAL_INPUTS: &[&str] = &["input.xRel", "input.yRel"];
+
+fn deps_text(deps: &[usize]) -> String {
+    deps.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(" ")
+}
+
+/// The model structure of the variable table. The initial outputs come from the vault built by
+/// fmi2ExitInitializationMode, whose initial state (pole, mass, the pre-simulated pole velocity, the
+/// connector) is computed from every parameter, and from the starting posture on [`INITIAL_INPUTS`].
+pub fn model_structure() -> ModelStructure {
+    let index = |name: &str| -> usize {
+        VARIABLES
+            .iter()
+            .position(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+            + 1
+    };
+    let parameters: Vec<usize> = VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Parameter)
+        .map(|(i, _)| i + 1)
+        .collect();
+    let mut outputs = Vec::new();
+    let mut initial_unknowns = Vec::new();
+    for (i, v) in VARIABLES.iter().enumerate() {
+        if v.causality == Causality::Output {
+            outputs.push((i + 1, vec![]));
+            if v.initial == Some(Initial::Calculated) {
+                let mut d = parameters.clone();
+                d.extend(INITIAL_INPUTS.iter().map(|n| index(n)));
+                d.sort_unstable();
+                initial_unknowns.push((i + 1, d));
+            }
+        } else if v.causality == Causality::CalculatedParameter {
+            let (_, names) = CALCULATED_DEPENDENCIES
+                .iter()
+                .find(|(n, _)| *n == v.name)
+                .unwrap_or_else(|| panic!("{} has no entry in CALCULATED_DEPENDENCIES", v.name));
+            let mut d: Vec<usize> = names.iter().map(|n| index(n)).collect();
+            d.sort_unstable();
+            initial_unknowns.push((i + 1, d));
+        }
+    }
+    ModelStructure {
+        outputs,
+        initial_unknowns,
+    }
+}
+
 /// The GUID of this FMU, derived from the model description: the FNV-1a 128 hash of the text of
 /// `modelDescription/modelDescription.xml` with the value of its `guid` attribute left out, formatted as a UUID
 /// (version 8, "custom"), computed at compile time. That file is the generated description (a test checks it
@@ -299,30 +374,17 @@ fn xml_with_guid(guid: &str) -> String {
     }
     x.close("ModelVariables");
 
-    // ModelStructure: Outputs = all outputs; InitialUnknowns = outputs with initial calculated (all of them)
-    // plus calculated parameters, in ModelVariables order. Dependencies are omitted (= all knowns).
-    let index = |pred: &dyn Fn(&Variable) -> bool| -> Vec<usize> {
-        VARIABLES
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| pred(v))
-            .map(|(i, _)| i + 1)
-            .collect()
-    };
-    let outputs = index(&|v| v.causality == Causality::Output);
-    let initial_unknowns = index(&|v| {
-        (v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
-            || v.causality == Causality::CalculatedParameter
-    });
+    // ModelStructure (see `model_structure`): every output with its dependencies, the initial unknowns with
+    // theirs, in ModelVariables order.
     x.open("ModelStructure", &[]);
     x.open("Outputs", &[]);
-    for i in outputs {
-        x.empty("Unknown", &[a("index", i.to_string())]);
+    for (i, deps) in model_structure().outputs {
+        x.empty("Unknown", &[a("index", i.to_string()), a("dependencies", deps_text(&deps))]);
     }
     x.close("Outputs");
     x.open("InitialUnknowns", &[]);
-    for i in initial_unknowns {
-        x.empty("Unknown", &[a("index", i.to_string())]);
+    for (i, deps) in model_structure().initial_unknowns {
+        x.empty("Unknown", &[a("index", i.to_string()), a("dependencies", deps_text(&deps))]);
     }
     x.close("InitialUnknowns");
     x.close("ModelStructure");

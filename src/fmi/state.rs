@@ -102,6 +102,9 @@ pub struct ModelState {
     pub last_successful_time: f64,
     /// Answer of fmi2GetBooleanStatus(fmi2Terminated).
     pub terminate_requested: bool,
+    /// The time and the Real outputs ([`super::variables::real_outputs`] order) at the start of the last
+    /// successful fmi2DoStep (empty before the first): the backward difference of fmi2GetRealOutputDerivatives.
+    pub step_start: (f64, Vec<f64>),
     /// Built by fmi2ExitInitializationMode.
     pub vault: Option<Vault>,
 }
@@ -118,6 +121,7 @@ impl ModelState {
             time: 0.0,
             last_successful_time: 0.0,
             terminate_requested: false,
+            step_start: (0.0, Vec::new()),
             vault: None,
         }
     }
@@ -162,6 +166,8 @@ fn fields(f: &mut impl Fields, s: &mut ModelState) -> Result<(), String> {
     f.f64("der(input.yRel)", &mut i.dy_rel)?;
     f.f64("input time", &mut i.t_set)?;
     f.bool("input.release", &mut i.release)?;
+    f.bool("der(input.xRel) given", &mut i.derivative_given[0])?;
+    f.bool("der(input.yRel) given", &mut i.derivative_given[1])?;
     f.f64("start time", &mut s.start_time)?;
     let mut has_stop = s.stop_time.is_some();
     let mut stop = s.stop_time.unwrap_or(0.0);
@@ -171,6 +177,15 @@ fn fields(f: &mut impl Fields, s: &mut ModelState) -> Result<(), String> {
     f.f64("time", &mut s.time)?;
     f.f64("last successful time", &mut s.last_successful_time)?;
     f.bool("terminated", &mut s.terminate_requested)?;
+    let mut has_start = !s.step_start.1.is_empty();
+    f.bool("step start present", &mut has_start)?;
+    if has_start {
+        s.step_start.1.resize(super::variables::real_outputs().count(), 0.0);
+        f.f64("step start time", &mut s.step_start.0)?;
+        f.f64s("step start outputs", &mut s.step_start.1)?;
+    } else {
+        s.step_start = (0.0, Vec::new());
+    }
     Ok(())
 }
 
@@ -301,6 +316,7 @@ impl ModelState {
             time: self.time,
             last_successful_time: self.last_successful_time,
             terminate_requested: self.terminate_requested,
+            step_start: self.step_start.clone(),
             vault: None,
         }
     }
@@ -318,10 +334,19 @@ impl ModelState {
             ("start time", self.start_time),
             ("time", self.time),
             ("last successful time", self.last_successful_time),
+            ("step start time", self.step_start.0),
         ] {
             if !v.is_finite() {
                 return Err(format!("{name}: {v} is not finite"));
             }
+        }
+        let (t_start, values) = &self.step_start;
+        if !values.is_empty() && (*t_start >= self.time || values.iter().any(|x| !x.is_finite())) {
+            return Err(format!(
+                "the outputs at the start of the last step (t = {t_start} s) are not finite or not before \
+                 the time {} s",
+                self.time
+            ));
         }
         if let Some(stop) = self.stop_time {
             if !(stop.is_finite() && stop >= self.start_time) {

@@ -206,11 +206,11 @@ mod tests {
     }
 
     fn ext(release: bool) -> External {
+        // A line the enforced motion has joined (no transition left at t ≥ 0).
         External {
-            rel: [0.1, 0.2],
             rate: [1.0, -1.0],
-            t0: 0.0,
             release,
+            ..External::at_rest([0.1, 0.2], 0.0)
         }
     }
 

@@ -18,14 +18,17 @@ use super::outputs::Metrics;
 use super::presim::{apply_profile, presimulate, PoleProfile};
 use super::rig::{set_connector_target, settings, Rig};
 use super::sensor::{pole_angle, Sensor, TrackingFilter};
+use super::serial::Fields;
 use super::{MotionSource, Outputs, PoleVelocity, ReferenceVault, VaultError, VaultParams};
 use crate::engine::{Dynamics, Energies, GenAlpha, Model, SolverError, State, StepStats};
 
 /// Largest relative position (m) an external driver may ask of the connector: the chain of Table 1 is 2.53 m
 /// long.
 const MAX_REL_DISTANCE: f64 = 3.0;
-/// Largest relative speed (m/s): no limb moves the body's centre of mass at 15 m/s relative to the hands.
-const MAX_REL_SPEED: f64 = 15.0;
+/// Largest relative speed (m/s) of the enforced motion: a bound on what a body can do, with room above the
+/// built-in reference vault, whose pull-turn moves the mass at up to 14.7 m/s relative to the hands just before
+/// the release.
+const MAX_REL_SPEED: f64 = 20.0;
 /// The largest time resolution (ulp of the time) allowed, as a fraction of the solver time step: 1e-6 keeps
 /// every step's length exact to a millionth (with the default 1 ms step, vault times up to ~8·10⁶ s).
 pub const TIME_RESOLUTION: f64 = 1e-6;
@@ -39,22 +42,198 @@ pub enum LogKind {
     Solver,
 }
 
-/// External motion input: relative position at `t0` and its rate.
+/// Duration (s) of the transition onto a new input line (see [`External`]): fixed, independent of the
+/// communication step, so that neither a retry in smaller steps nor a smaller step sharpens it. 10 ms: the
+/// mismatch of a smooth driver sampled at up to 10 ms (millimetres, a fraction of a m/s) is taken up at
+/// accelerations of the order of the driver's own, and a vault (0.7 s on the pole) barely notices the delay.
+pub const INPUT_TRANSITION_TIME: f64 = 0.01;
+
+/// Two input lines (or positions) closer than this (m, and m/s) are the same line: a master that sets the
+/// value the line already has (e.g. at the sub-steps of a retry) does not start a new transition.
+const SAME_LINE: f64 = 1e-12;
+
+/// The external relative motion (vaulter.motionSource = external) and how it is enforced.
+///
+/// The driver gives, at a communication point t_c, a line u(t) = u_c + u′ (t − t_c): the position inputs
+/// at t_c and their rates (given, or, for an input without a given rate, estimated from the last two samples:
+/// u′ = (u_c − u_prev) / (t_c − t_prev), a first-order extrapolation that has no lag). The connector enforces
+///
+/// ```text
+/// p(t) = u(t) + c(t − t_c),   c(s) = e·H00(s/T) + d·T·H10(s/T) for 0 ≤ s < T,  c(s) = 0 for s ≥ T
+/// ```
+///
+/// with T = [`INPUT_TRANSITION_TIME`], H00, H10 the cubic Hermite basis (c(0) = e, c′(0) = d, c(T) = c′(T) = 0)
+/// and e, d the differences between the motion enforced until t_c (position and rate) and the new line at
+/// t_c: p is continuous with a continuous rate (no impulse on the mass), joins the line T after t_c, and
+/// equals it from the start when the driver continues its previous line. A line that equals the current one
+/// (within [`SAME_LINE`]) changes nothing, so splitting a step changes nothing either.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct External {
+    /// The line: position at `t0`…
     pub(crate) rel: [f64; 2],
+    /// …and its rate.
     pub(crate) rate: [f64; 2],
+    /// The line's origin, where its transition starts.
     pub(crate) t0: f64,
+    /// The transition at `t0`: enforced position minus the line's (e)…
+    pub(crate) offset: [f64; 2],
+    /// …and enforced rate minus the line's (d).
+    pub(crate) offset_rate: [f64; 2],
+    /// The last two position samples (for inputs without a given rate): [previous, last] positions…
+    pub(crate) samples: [[f64; 2]; 2],
+    /// …and their times.
+    pub(crate) sample_times: [f64; 2],
+    /// The driver asked for the release.
     pub(crate) release: bool,
 }
 
 impl External {
-    /// The relative position at time `t`.
-    pub(crate) fn at(&self, t: f64) -> [f64; 2] {
+    /// At rest at `rel` at time `t0` (the start of a vault: the connector takes up the mass without a
+    /// relative velocity).
+    pub(crate) fn at_rest(rel: [f64; 2], t0: f64) -> Self {
+        Self {
+            rel,
+            rate: [0.0; 2],
+            t0,
+            offset: [0.0; 2],
+            offset_rate: [0.0; 2],
+            samples: [rel; 2],
+            sample_times: [t0; 2],
+            release: false,
+        }
+    }
+
+    /// The line alone at time `t`.
+    fn line(&self, t: f64) -> [f64; 2] {
         [
             self.rel[0] + self.rate[0] * (t - self.t0),
             self.rel[1] + self.rate[1] * (t - self.t0),
         ]
+    }
+
+    /// The enforced relative position and its rate at time `t`.
+    pub(crate) fn enforced(&self, t: f64) -> ([f64; 2], [f64; 2]) {
+        let mut p = self.line(t);
+        let mut v = self.rate;
+        let s = t - self.t0;
+        let tt = INPUT_TRANSITION_TIME;
+        if s < tt {
+            let x = (s / tt).max(0.0);
+            let (h00, h10) = ((2.0 * x - 3.0) * x * x + 1.0, x * (x - 1.0) * (x - 1.0));
+            let (dh00, dh10) = (6.0 * x * (x - 1.0) / tt, (3.0 * x - 1.0) * (x - 1.0));
+            for i in 0..2 {
+                p[i] += self.offset[i] * h00 + self.offset_rate[i] * tt * h10;
+                v[i] += self.offset[i] * dh00 + self.offset_rate[i] * dh10;
+            }
+        }
+        (p, v)
+    }
+
+    /// The enforced relative position at time `t`.
+    pub(crate) fn at(&self, t: f64) -> [f64; 2] {
+        self.enforced(t).0
+    }
+
+    /// A new line from the driver at time `t`: position `u` and, per input, its rate (`None`: estimated from
+    /// the samples). The enforced motion stays continuous (see the type's documentation).
+    pub(crate) fn set(&mut self, t: f64, u: [f64; 2], rate: [Option<f64>; 2], release: bool) {
+        // The samples: a second value at the same time replaces the first.
+        if t > self.sample_times[1] {
+            self.samples[0] = self.samples[1];
+            self.sample_times[0] = self.sample_times[1];
+        }
+        self.samples[1] = u;
+        self.sample_times[1] = t;
+        let span = self.sample_times[1] - self.sample_times[0];
+        let mut m = [0.0; 2];
+        for i in 0..2 {
+            m[i] = match rate[i] {
+                Some(r) => r,
+                None if span > 0.0 => (self.samples[1][i] - self.samples[0][i]) / span,
+                None => 0.0,
+            };
+        }
+        let here = self.line(t);
+        let same = (0..2).all(|i| {
+            (u[i] - here[i]).abs() <= SAME_LINE * (1.0 + u[i].abs())
+                && (m[i] - self.rate[i]).abs() <= SAME_LINE * (1.0 + m[i].abs())
+        });
+        if !same {
+            let (p, v) = self.enforced(t);
+            for i in 0..2 {
+                self.offset[i] = p[i] - u[i];
+                self.offset_rate[i] = v[i] - m[i];
+            }
+            self.rel = u;
+            self.rate = m;
+            self.t0 = t;
+        }
+        self.release = release;
+    }
+
+    /// Every field, in THE order of the serialized state.
+    pub(crate) fn fields(&mut self, f: &mut impl Fields) -> Result<(), String> {
+        f.f64_array("external position", &mut self.rel)?;
+        f.f64_array("external rate", &mut self.rate)?;
+        f.f64("external time", &mut self.t0)?;
+        f.f64_array("external transition offset", &mut self.offset)?;
+        f.f64_array("external transition rate", &mut self.offset_rate)?;
+        for s in &mut self.samples {
+            f.f64_array("external samples", s)?;
+        }
+        f.f64_array("external sample times", &mut self.sample_times)?;
+        f.bool("external release", &mut self.release)
+    }
+
+    /// Every real of the record (for the validation of a state read back).
+    pub(crate) fn reals(&self) -> impl Iterator<Item = &f64> {
+        self.rel
+            .iter()
+            .chain(&self.rate)
+            .chain([&self.t0])
+            .chain(&self.offset)
+            .chain(&self.offset_rate)
+            .chain(self.samples.iter().flatten())
+            .chain(&self.sample_times)
+    }
+
+    /// Ok when the motion enforced at `t` is one the connector can follow; the error says what the driver
+    /// should change.
+    fn check(&self, t: f64) -> Result<(), VaultError> {
+        let ([x, y], v) = self.enforced(t);
+        let d = x.hypot(y);
+        if d > MAX_REL_DISTANCE {
+            return Err(VaultError::InvalidInput {
+                name: "input.xRel",
+                msg: format!(
+                    "the enforced relative position ({x:.3}, {y:.3}) m at t = {t} s is {d:.3} m from the hands, more than the body allows ({MAX_REL_DISTANCE} m): keep input.xRel, input.yRel and the line they follow with der(input.xRel), der(input.yRel) within {MAX_REL_DISTANCE} m"
+                ),
+            });
+        }
+        let speed = v[0].hypot(v[1]);
+        if speed > MAX_REL_SPEED {
+            let line = self.rate[0].hypot(self.rate[1]);
+            let what = if line > MAX_REL_SPEED {
+                format!(
+                    "the input line moves at ({:.3}, {:.3}) m/s ({line:.2} m/s; der(input.xRel), der(input.yRel) as given, or for an input without them the change of its value between the last two communication points): lower the input derivatives or the change of the position inputs per communication step",
+                    self.rate[0], self.rate[1]
+                )
+            } else {
+                let e = self.offset[0].hypot(self.offset[1]);
+                let de = self.offset_rate[0].hypot(self.offset_rate[1]);
+                format!(
+                    "the position inputs set at t = {} s lie {e:.4} m (and {de:.3} m/s) off the motion enforced until then, which the FMU takes up in {INPUT_TRANSITION_TIME} s: set input.xRel, input.yRel where the previous input line ends (u + u′·h), change them and their derivatives less from one communication point to the next (the transition from a rate mismatch Δu′ overshoots the new rate by up to Δu′/3)",
+                    self.t0
+                )
+            };
+            return Err(VaultError::InvalidInput {
+                name: "input.xRel",
+                msg: format!(
+                    "the enforced relative motion would reach {speed:.2} m/s at t = {t} s, faster than {MAX_REL_SPEED} m/s: the connector cannot follow; {what}"
+                ),
+            });
+        }
+        Ok(())
     }
 }
 
@@ -188,12 +367,7 @@ impl Vault {
             reference,
             rig,
             dynamics,
-            ext: External {
-                rel: rel0,
-                rate: [0.0; 2],
-                t0,
-                release: false,
-            },
+            ext: External::at_rest(rel0, t0),
             control: Control::start(),
             filter: TrackingFilter::start(t0, 0.0, 0.0),
             metrics: Metrics::start(x0, y0),
@@ -257,10 +431,10 @@ impl Vault {
         self.control.apex_logged
     }
 
-    /// Sets the external relative motion (used when `vaulter.motionSource` is external): position
-    /// (x_rel, y_rel) in the tip frame x2–y2 at the current time and its rate, so that inside the next
-    /// `advance` the position is x_rel + dx_rel·(t − t_now); `release` = true makes the connector fail at the
-    /// start of the next step.
+    /// Sets the external relative motion (used when `vaulter.motionSource` is external) at the current time
+    /// t_c: the line (x_rel, y_rel) + (dx_rel, dy_rel)·(t − t_c) in the tip frame x2–y2, which the connector
+    /// joins smoothly from the motion it enforced until now (see [`External`]); `release` = true makes the
+    /// connector fail at the start of the next step. After the release the inputs are not used and not checked.
     pub fn set_external_input(
         &mut self,
         x_rel: f64,
@@ -269,11 +443,27 @@ impl Vault {
         dy_rel: f64,
         release: bool,
     ) -> Result<(), VaultError> {
+        self.set_external(x_rel, y_rel, [Some(dx_rel), Some(dy_rel)], release)
+    }
+
+    /// [`set_external_input`](Self::set_external_input) with the rate of each input given (`Some`) or not
+    /// (`None`: estimated from the last two positions set, at different times: first-order extrapolation).
+    pub fn set_external(
+        &mut self,
+        x_rel: f64,
+        y_rel: f64,
+        rate: [Option<f64>; 2],
+        release: bool,
+    ) -> Result<(), VaultError> {
+        if self.control.phase == Phase::Flight {
+            // Released: nothing of the inputs is used any more.
+            return Ok(());
+        }
         for (name, v) in [
             ("input.xRel", x_rel),
             ("input.yRel", y_rel),
-            ("der(input.xRel)", dx_rel),
-            ("der(input.yRel)", dy_rel),
+            ("der(input.xRel)", rate[0].unwrap_or(0.0)),
+            ("der(input.yRel)", rate[1].unwrap_or(0.0)),
         ] {
             if !v.is_finite() {
                 return Err(VaultError::InvalidInput {
@@ -283,13 +473,8 @@ impl Vault {
             }
         }
         check_relative_position([x_rel, y_rel])?;
-
-        self.ext = External {
-            rel: [x_rel, y_rel],
-            rate: [dx_rel, dy_rel],
-            t0: self.time(),
-            release,
-        };
+        let t = self.time();
+        self.ext.set(t, [x_rel, y_rel], rate, release);
         Ok(())
     }
 
@@ -308,24 +493,6 @@ impl Vault {
             });
         }
         check_time_resolution("t_end", t_end, self.params.solver_time_step)?;
-        if self.params.vaulter_motion_source == MotionSource::External
-            && self.control.phase != Phase::Flight
-        {
-            // The driver's motion over the whole call must be one the connector can follow.
-            let dt = t_end - t0;
-            let target = self.ext.at(t_end);
-            let cur = [self.out.x_rel, self.out.y_rel];
-            let jump = (target[0] - cur[0]).hypot(target[1] - cur[1]);
-            if dt > 0.0 && jump > MAX_REL_SPEED * dt {
-                return Err(VaultError::InvalidInput {
-                    name: "input.xRel",
-                    msg: format!(
-                        "the relative position moves {jump:.3} m in {dt} s (from ({:.3}, {:.3}) to ({:.3}, {:.3})): faster than {MAX_REL_SPEED} m/s, the connector cannot follow",
-                        cur[0], cur[1], target[0], target[1]
-                    ),
-                });
-            }
-        }
         // Everything a failed call must give back, without allocating: the engine's checkpoint and the
         // vault's own small records.
         self.dynamics.save_checkpoint(&self.rig.model);
@@ -405,6 +572,10 @@ impl Vault {
                 self.dynamics.advance_free_masses(&self.rig.model, h);
                 self.update_outputs();
                 continue;
+            }
+            if self.params.vaulter_motion_source == MotionSource::External {
+                // The motion the connector is about to enforce must be one it can follow.
+                self.ext.check(t + h)?;
             }
             let Self {
                 params,
@@ -525,15 +696,42 @@ mod tests {
 
     #[test]
     fn external_line() {
-        let e = External {
-            rel: [1.0, 2.0],
+        let mut e = External {
             rate: [0.5, -1.0],
-            t0: 2.0,
-            release: false,
+            ..External::at_rest([1.0, 2.0], 2.0)
         };
         assert_eq!(e.at(2.0), [1.0, 2.0]);
         assert_eq!(e.at(4.0), [2.0, 0.0]);
         assert!(check_relative_position([3.5, 0.0]).is_err());
         assert!(check_relative_position([f64::NAN, 0.0]).is_err());
+        // Continuing the line at a later point changes nothing.
+        let before = e;
+        e.set(3.0, [1.5, 1.0], [Some(0.5), Some(-1.0)], false);
+        assert_eq!((e.t0, e.rel, e.offset), (before.t0, before.rel, before.offset));
+        // A new line is joined continuously, position and rate, and exactly after the transition time.
+        e.set(3.0, [1.6, 1.0], [Some(0.0), Some(-1.0)], false);
+        let (p, v) = e.enforced(3.0);
+        assert!((p[0] - 1.5).abs() < 1e-15 && (v[0] - 0.5).abs() < 1e-15, "{p:?} {v:?}");
+        let t1 = 3.0 + INPUT_TRANSITION_TIME;
+        let (p1, v1) = e.enforced(t1);
+        assert!((p1[0] - 1.6).abs() < 1e-15 && v1[0].abs() < 1e-11 && v1[1] == -1.0, "{p1:?} {v1:?}");
+        assert!((p1[1] - (1.0 - INPUT_TRANSITION_TIME)).abs() < 1e-15, "{p1:?}");
+        let (pm, _) = e.enforced(t1 - 1e-9);
+        assert!((pm[0] - 1.6).abs() < 1e-12, "{pm:?}");
+    }
+
+    #[test]
+    fn without_a_rate_the_line_extrapolates_the_last_two_samples() {
+        let mut e = External::at_rest([0.0, 0.0], 0.0);
+        e.set(0.0, [0.0, 0.0], [None, None], false);
+        assert_eq!(e.rate, [0.0, 0.0]);
+        e.set(0.01, [0.01, -0.02], [None, Some(3.0)], false);
+        assert!((e.rate[0] - 1.0).abs() < 1e-12 && e.rate[1] == 3.0, "{:?}", e.rate);
+        // A second value at the same time replaces the first sample.
+        e.set(0.01, [0.02, -0.02], [None, None], false);
+        assert!((e.rate[0] - 2.0).abs() < 1e-12 && (e.rate[1] + 2.0).abs() < 1e-12, "{:?}", e.rate);
+        // A held value stops the extrapolation.
+        e.set(0.02, [0.02, -0.02], [None, None], false);
+        assert_eq!(e.rate, [0.0, 0.0]);
     }
 }

@@ -18,7 +18,7 @@ use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
 
 /// THE version of the serialized layouts, of vault states and of FMU states (which embed a vault's body);
 /// bump it whenever either changes.
-pub(crate) const STATE_VERSION: u32 = 4;
+pub(crate) const STATE_VERSION: u32 = 5;
 
 /// Everything a vault state holds besides the parameters and the reference vault.
 struct Body {
@@ -49,11 +49,7 @@ fn body(f: &mut impl Fields, b: &mut Body, n_nodes: usize) -> Result<(), String>
     }
     f.f64_array("connector target", &mut b.connector_rel)?;
     f.bool("connector active", &mut b.connector_active)?;
-    let x = &mut b.ext;
-    f.f64_array("external position", &mut x.rel)?;
-    f.f64_array("external rate", &mut x.rate)?;
-    f.f64("external time", &mut x.t0)?;
-    f.bool("external release", &mut x.release)?;
+    b.ext.fields(f)?;
     let c = &mut b.control;
     let mut phase = c.phase as u64;
     f.u64("phase", &mut phase)?;
@@ -139,12 +135,7 @@ impl Body {
             stats: [0; 3],
             connector_rel: [0.0; 2],
             connector_active: true,
-            ext: External {
-                rel: [0.0; 2],
-                rate: [0.0; 2],
-                t0: 0.0,
-                release: false,
-            },
+            ext: External::at_rest([0.0; 2], 0.0),
             control: Control::start(),
             filter: TrackingFilter::start(0.0, 0.0, 0.0),
             metrics: Metrics::start(0.0, 0.0),
@@ -172,7 +163,7 @@ impl Body {
         finite("energy", self.energy.iter())?;
         finite(
             "external input",
-            self.ext.rel.iter().chain(&self.ext.rate).chain([&self.ext.t0]),
+            self.ext.reals(),
         )?;
         finite(
             "control and metrics",

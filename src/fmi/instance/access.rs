@@ -300,7 +300,8 @@ impl Instance {
     }
 
     /// fmi2SetRealInputDerivatives: first derivatives of input.xRel and input.yRel, used for a linear input
-    /// inside the next communication steps (until set again).
+    /// inside the next communication steps (until set again). From the first call on, the input's rate is
+    /// the derivative given (otherwise the vault estimates it from the values at the communication points).
     pub fn set_real_input_derivatives(
         &mut self,
         vr: Arg<&[u32]>,
@@ -342,8 +343,14 @@ impl Instance {
                     }
                     inputs.advance_to(s.model.time);
                     match slot {
-                        InputSlot::XRel => inputs.dx_rel = *x,
-                        _ => inputs.dy_rel = *x,
+                        InputSlot::XRel => {
+                            inputs.dx_rel = *x;
+                            inputs.derivative_given[0] = true;
+                        }
+                        _ => {
+                            inputs.dy_rel = *x;
+                            inputs.derivative_given[1] = true;
+                        }
                     }
                 }
                 s.model.inputs = inputs;
@@ -352,7 +359,11 @@ impl Instance {
         )
     }
 
-    /// fmi2GetRealOutputDerivatives: order 1 of mass.x, mass.y (velocity) and mass.vx, mass.vy (acceleration).
+    /// fmi2GetRealOutputDerivatives, order 1 of every Real output: exact for mass.x, mass.y (the velocity)
+    /// and mass.vx, mass.vy (the acceleration); 0 for the discrete ones (constant between events); for the
+    /// other continuous ones the backward difference over the last communication step, (y(t) − y(t − h)) / h,
+    /// and before the first step the forward difference over one solver step (taken on a copy of the vault,
+    /// with the inputs as they are).
     pub fn get_real_output_derivatives(
         &mut self,
         vr: Arg<&[u32]>,
@@ -366,26 +377,63 @@ impl Instance {
                 let (vr, order, values) = (vr?, order?, values?);
                 check_len(vr, order)?;
                 check_len(vr, values)?;
-                let out = s.outputs().map_err(Fail::error)?;
-                for ((r, o), x) in vr.iter().zip(order).zip(values.iter_mut()) {
+                for (r, o) in vr.iter().zip(order) {
                     let v = lookup(*r)?;
-                    let Some(d) = variables::output_derivative(*r, out) else {
+                    if !matches!(v.binding, Binding::OutReal(_)) {
                         return Err(Fail::error(format!(
-                            "{} has no output derivative; only mass.x, mass.y, mass.vx and mass.vy do",
+                            "{} is not a Real output; output derivatives are those of the Real outputs",
                             var_label(v)
                         )));
-                    };
+                    }
                     if *o != 1 {
                         return Err(Fail::error(format!(
                             "{}: derivative order {o} is not supported (maxOutputDerivativeOrder = 1)",
                             var_label(v)
                         )));
                     }
-                    *x = d;
+                }
+                let rates = s.output_rates().map_err(Fail::error)?;
+                let out = s.outputs().map_err(Fail::error)?;
+                let index = |r: u32| variables::real_outputs().position(|(v, _)| v.vr == r);
+                for (r, x) in vr.iter().zip(values.iter_mut()) {
+                    let v = lookup(*r)?;
+                    *x = match variables::output_derivative(*r, out) {
+                        Some(d) => d,
+                        None if v.variability != variables::Variability::Continuous => 0.0,
+                        None => index(*r).map_or(0.0, |k| rates[k]),
+                    };
                 }
                 Ok(Status::Ok)
             },
         )
+    }
+
+    /// The rates of every Real output (`real_outputs` order): backward difference over the last step, or
+    /// forward over one solver step before the first.
+    fn output_rates(&mut self) -> Result<Vec<f64>, String> {
+        let Some(vault) = self.model.vault.as_ref() else {
+            return Err("no vault (output derivatives are available after fmi2ExitInitializationMode)".into());
+        };
+        let now = variables::real_output_values(vault.outputs());
+        let (t0, then) = &self.model.step_start;
+        let t = self.model.time;
+        if !then.is_empty() && t > *t0 {
+            return Ok(now.iter().zip(then).map(|(a, b)| (a - b) / (t - t0)).collect());
+        }
+        let mut ahead = vault.clone();
+        let dt = self.model.params.solver_time_step;
+        if self.model.params.vaulter_motion_source == crate::vault::MotionSource::External {
+            let i = self.model.inputs;
+            let [x, y] = i.at(t);
+            ahead
+                .set_external(x, y, i.rates(), i.release)
+                .map_err(|e| format!("the inputs do not allow a step to estimate the rates: {}", describe(&e)))?;
+        }
+        ahead
+            .advance(ahead.time() + dt, &mut |_, _| {})
+            .map_err(|e| format!("no step to estimate the rates from: {}", describe(&e)))?;
+        let next = variables::real_output_values(ahead.outputs());
+        Ok(next.iter().zip(&now).map(|(a, b)| (a - b) / dt).collect())
     }
 
     /// fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false).

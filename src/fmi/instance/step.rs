@@ -44,9 +44,10 @@ impl Instance {
             let Some(vault) = s.model.vault.as_mut() else {
                 return Err(Fail::error("no vault (internal error)"));
             };
+            let start_values = crate::fmi::variables::real_output_values(vault.outputs());
             let result = (|| {
                 if external {
-                    vault.set_external_input(x_rel, y_rel, i.dx_rel, i.dy_rel, i.release)?;
+                    vault.set_external(x_rel, y_rel, i.rates(), i.release)?;
                 }
                 vault.advance(t_end, &mut |kind, msg| {
                     let cat = kind_category(kind);
@@ -57,6 +58,7 @@ impl Instance {
             })();
             match result {
                 Ok(()) => {
+                    s.model.step_start = (time, start_values);
                     s.model.time = t_end;
                     s.model.last_successful_time = t_end;
                     s.model.terminate_requested = false;
@@ -65,7 +67,8 @@ impl Instance {
                 Err(e @ (VaultError::Solver { .. } | VaultError::InvalidInput { .. })) => {
                     s.model.machine = MachineState::StepFailed;
                     s.model.last_successful_time = time;
-                    s.model.terminate_requested = true;
+                    // Not terminated: the instance goes on from fmi2SetFMUstate (or a retry).
+                    s.model.terminate_requested = false;
                     Err(Fail::discard(format!(
                         "step from {time} s to {t_end} s discarded: {}; the FMU is still at {time} s \
                          (fmi2LastSuccessfulTime); restore a state with fmi2SetFMUstate to retry",
@@ -130,7 +133,9 @@ impl Instance {
         })
     }
 
-    /// fmi2GetBooleanStatus(fmi2Terminated): true after a discarded step.
+    /// fmi2GetBooleanStatus(fmi2Terminated): always false. A discarded step leaves the instance at the start
+    /// of the step, from where the master retries (after fmi2SetFMUstate); and the vault never ends by
+    /// itself (after the apex the flight goes on in closed form to any stop time).
     pub fn get_boolean_status(&mut self, kind: i32, value: Arg<&mut i32>) -> Status {
         self.call("fmi2GetBooleanStatus", masks::GET_STATUS, |s| {
             let value = value?;
@@ -193,7 +198,7 @@ mod tests {
         assert_eq!(t, 0.01);
         let mut term = 0;
         assert_eq!(i.get_boolean_status(TERMINATED, Ok(&mut term)), Status::Ok);
-        assert_eq!(term, 1);
+        assert_eq!(term, 0, "a discarded step does not terminate the instance");
         // The state is that of the start of the step.
         let mut y1 = [0.0];
         assert_eq!(i.get_real(Ok(&[301]), Ok(&mut y1)), Status::Ok);

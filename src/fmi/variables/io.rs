@@ -37,11 +37,13 @@ pub enum InputSlot {
 }
 
 /// The inputs of the FMU and the time derivatives of the real ones (fmi2SetRealInputDerivatives, order 1).
-#[derive(Clone, Copy, Debug, PartialEq)]
 ///
 /// The relative position is a line in time, u(t) = u + u′ (t − t_set): a value or derivative given at a
 /// communication point holds from there, and a derivative given once keeps the position moving over the
-/// following steps (until a value or derivative is set again).
+/// following steps (until a value or derivative is set again). An input whose derivative was never given
+/// has u′ = 0 here (it holds its value, as FMI inputs do); the vault then estimates the rate from its
+/// values at the last two communication points (see `vault::sim::External`).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
     /// input.xRel at `t_set`.
     pub x_rel: f64,
@@ -55,6 +57,9 @@ pub struct Inputs {
     pub release: bool,
     /// The time at which (x_rel, y_rel) hold.
     pub t_set: f64,
+    /// Whether fmi2SetRealInputDerivatives was called for input.xRel, input.yRel (since the instantiation
+    /// or the last fmi2Reset).
+    pub derivative_given: [bool; 2],
 }
 
 impl Default for Inputs {
@@ -68,6 +73,7 @@ impl Default for Inputs {
             dy_rel: 0.0,
             release: false,
             t_set: 0.0,
+            derivative_given: [false; 2],
         }
     }
 }
@@ -77,6 +83,14 @@ impl Inputs {
     pub fn at(&self, t: f64) -> [f64; 2] {
         let d = t - self.t_set;
         [self.x_rel + self.dx_rel * d, self.y_rel + self.dy_rel * d]
+    }
+
+    /// The rates the vault is given: the derivatives where they were given, `None` (estimate) elsewhere.
+    pub fn rates(&self) -> [Option<f64>; 2] {
+        [
+            self.derivative_given[0].then_some(self.dx_rel),
+            self.derivative_given[1].then_some(self.dy_rel),
+        ]
     }
 
     /// Moves the line's origin to `t` (before a value or a derivative changes there).
@@ -109,7 +123,9 @@ mod tests {
             dy_rel: -1.0,
             release: false,
             t_set: 1.0,
+            derivative_given: [true, false],
         };
+        assert_eq!(i.rates(), [Some(0.5), None]);
         assert_eq!(i.at(3.0), [2.0, 0.0]);
         i.advance_to(3.0);
         assert_eq!((i.x_rel, i.y_rel, i.t_set), (2.0, 0.0, 3.0));

@@ -226,8 +226,7 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
     VARIABLES.iter().find(|v| v.name == name)
 }
 
-/// Value references of the outputs whose first derivative fmi2GetRealOutputDerivatives provides, with the
-/// derivative.
+/// The first derivative of a Real output that the vault knows exactly: the mass's velocity and acceleration.
 pub fn output_derivative(vr: u32, out: &Outputs) -> Option<f64> {
     match by_vr(vr)?.name {
         "mass.x" => Some(out.mass_vx),
@@ -238,6 +237,18 @@ pub fn output_derivative(vr: u32, out: &Outputs) -> Option<f64> {
     }
 }
 
+/// Every Real output (its variable and reader), in table order: what an output-derivative record holds.
+pub fn real_outputs() -> impl Iterator<Item = (&'static Variable, fn(&Outputs) -> f64)> {
+    VARIABLES.iter().filter_map(|v| match v.binding {
+        Binding::OutReal(get) => Some((v, get)),
+        _ => None,
+    })
+}
+
+/// The values of every Real output ([`real_outputs`] order).
+pub fn real_output_values(out: &Outputs) -> Vec<f64> {
+    real_outputs().map(|(_, get)| get(out)).collect()
+}
 
 #[cfg(test)]
 mod tests {

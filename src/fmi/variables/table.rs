@@ -171,7 +171,7 @@ pub static VARIABLES: &[Variable] = &[
         display_unit: None,
         min: None,
         max: None,
-        description: "Vaulter's mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)",
+        description: "Vaulter's mass position along the tip-frame axis x2 (vaulter.motionSource = external). Set at communication point t_c, it defines the line u(t) = u_c + u'(t - t_c) over the step: u' = der(input.xRel) once fmi2SetRealInputDerivatives has been called for it, otherwise (u_c - u_prev)/(t_c - t_prev) from its values at the last two communication points. The connector joins the line from the motion it enforced until t_c within 0.01 s (cubic, position and rate continuous; at once if the line continues the previous one). Enforced speed at most 20 m/s, distance at most 3 m. Ignored after the release",
         binding: Binding::Input(InputSlot::XRel),
     },
     Variable {
@@ -185,7 +185,7 @@ pub static VARIABLES: &[Variable] = &[
         display_unit: None,
         min: None,
         max: None,
-        description: "Vaulter's mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)",
+        description: "Vaulter's mass position along the tip-frame axis y2 (vaulter.motionSource = external); as input.xRel, with der(input.yRel)",
         binding: Binding::Input(InputSlot::YRel),
     },
     Variable {
@@ -199,7 +199,7 @@ pub static VARIABLES: &[Variable] = &[
         display_unit: None,
         min: None,
         max: None,
-        description: "true: the vaulter releases the pole at the start of the next step (used when vaulter.motionSource = external)",
+        description: "true: the vaulter releases the pole at the start of the next fmi2DoStep (vaulter.motionSource = external); from then on input.xRel and input.yRel are not used",
         binding: Binding::Input(InputSlot::Release),
     },
     // ---- outputs ----

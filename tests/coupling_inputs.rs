@@ -1,0 +1,368 @@
+//! The input semantics of external mode (issue 10 item 1) through the FMU instance, as a master drives it.
+
+use polevault::fmi::{by_name, Instance, Logger, StateHandle, Status, CO_SIMULATION, GUID};
+use std::sync::{Arc, Mutex};
+
+#[derive(Clone, Default)]
+struct Rec(Arc<Mutex<Vec<String>>>);
+impl Logger for Rec {
+    fn log(&self, _s: Status, _c: &str, m: &str) {
+        self.0.lock().unwrap().push(m.to_owned());
+    }
+}
+
+fn vr(name: &str) -> u32 {
+    by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
+}
+
+struct Fmu {
+    i: Instance,
+    rec: Rec,
+}
+
+impl Fmu {
+    fn new(external: bool, params: &[(&str, f64)], rel0: Option<[f64; 2]>) -> Fmu {
+        let rec = Rec::default();
+        let mut i = Instance::instantiate(
+            Some("coupling"),
+            CO_SIMULATION,
+            Some(GUID),
+            None,
+            false,
+            Some(Box::new(rec.clone())),
+        )
+        .unwrap();
+        if external {
+            assert_eq!(i.set_integer(Ok(&[vr("vaulter.motionSource")]), Ok(&[2])), Status::Ok);
+        }
+        for (n, x) in params {
+            assert_eq!(i.set_real(Ok(&[vr(n)]), Ok(&[*x])), Status::Ok);
+        }
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        if let Some(r) = rel0 {
+            assert_eq!(i.set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&r)), Status::Ok);
+        }
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        Fmu { i, rec }
+    }
+    fn last(&self) -> String {
+        self.rec.0.lock().unwrap().last().cloned().unwrap_or_default()
+    }
+    fn reals(&mut self, names: &[&str]) -> Vec<f64> {
+        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+        let mut v = vec![0.0; vrs.len()];
+        assert_eq!(self.i.get_real(Ok(&vrs), Ok(&mut v)), Status::Ok);
+        v
+    }
+    fn released(&mut self) -> bool {
+        let mut b = [0];
+        assert_eq!(self.i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b)), Status::Ok);
+        b[0] != 0
+    }
+    fn set_pos(&mut self, u: [f64; 2]) {
+        assert_eq!(self.i.set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&u)), Status::Ok);
+    }
+    fn set_der(&mut self, du: [f64; 2]) {
+        assert_eq!(
+            self.i.set_real_input_derivatives(
+                Ok(&[vr("input.xRel"), vr("input.yRel")]),
+                Ok(&[1, 1]),
+                Ok(&du)
+            ),
+            Status::Ok
+        );
+    }
+    fn release(&mut self) {
+        assert_eq!(self.i.set_boolean(Ok(&[vr("input.release")]), Ok(&[1])), Status::Ok);
+    }
+    fn step(&mut self, t: f64, h: f64) -> Status {
+        self.i.do_step(t, h, false)
+    }
+    fn save(&mut self) -> StateHandle {
+        let mut s: StateHandle = std::ptr::null_mut();
+        assert_eq!(self.i.get_fmu_state(Ok(&mut s)), Status::Ok);
+        s
+    }
+}
+
+/// The built-in vault's enforced relative position, recorded every 0.1 ms up to the release.
+struct Signal {
+    dt: f64,
+    x: Vec<[f64; 2]>,
+    t_release: f64,
+}
+
+impl Signal {
+    fn record() -> Signal {
+        let dt = 1e-4;
+        let mut f = Fmu::new(false, &[], None);
+        let mut x = vec![];
+        let mut k = 0;
+        loop {
+            if f.released() {
+                break;
+            }
+            let o = f.reals(&["vaulter.xRel", "vaulter.yRel"]);
+            x.push([o[0], o[1]]);
+            assert_eq!(f.step(k as f64 * dt, dt), Status::Ok);
+            k += 1;
+        }
+        let t_release = f.reals(&["vault.releaseTime"])[0];
+        Signal { dt, x, t_release }
+    }
+    fn at(&self, t: f64) -> [f64; 2] {
+        let s = (t / self.dt).clamp(0.0, (self.x.len() - 1) as f64);
+        let k = (s.floor() as usize).min(self.x.len() - 2);
+        let w = s - k as f64;
+        let (a, b) = (self.x[k], self.x[k + 1]);
+        [a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1])]
+    }
+    fn der(&self, t: f64) -> [f64; 2] {
+        let e = self.dt;
+        let (a, b) = (self.at(t - e), self.at(t + e));
+        [(b[0] - a[0]) / (2.0 * e), (b[1] - a[1]) / (2.0 * e)]
+    }
+}
+
+/// Replays the signal at communication step h (with or without input derivatives), releasing at t_rel.
+fn replay(sig: &Signal, h: f64, derivatives: bool, t_rel: f64) -> (f64, f64, usize) {
+    replay_with(sig, h, derivatives, t_rel, &[])
+}
+
+fn replay_with(sig: &Signal, h: f64, derivatives: bool, t_rel: f64, params: &[(&str, f64)]) -> (f64, f64, usize) {
+    let mut f = Fmu::new(true, params, Some(sig.at(0.0)));
+    let n = (2.0 / h).round() as usize;
+    let mut discards = 0;
+    for k in 0..n {
+        let t = k as f64 * h;
+        if t < t_rel - 1e-9 {
+            f.set_pos(sig.at(t));
+            if derivatives {
+                f.set_der(sig.der(t));
+            }
+        } else {
+            f.release();
+        }
+        let st = f.step(t, h);
+        if st != Status::Ok {
+            discards += 1;
+            println!("h {h}: step at {t} {st:?}: {}", f.last());
+            return (f64::NAN, f64::NAN, discards);
+        }
+    }
+    let o = f.reals(&["vault.hMax", "vault.xAtHMax"]);
+    (o[0], o[1], discards)
+}
+
+fn restore(f: &mut Fmu, s: StateHandle) {
+    assert_eq!(f.i.set_fmu_state(s), Status::Ok);
+}
+
+/// The replayed built-in vault, released at 0.69 s (a communication point of every step size; the built-in
+/// releases at 0.713 s after its fastest pull-turn, 14.7 m/s relative to the hands). Measured (h_max in m):
+///
+/// | step | 0.5 ms | 1 ms | 2 ms | 5 ms | 10 ms |
+/// |---|---|---|---|---|---|
+/// | with derivatives | 7.5592 | 7.5121 | 7.5135 | 7.5167 | 7.4944 |
+/// | values only | 7.5589 | 7.5120 | 7.5122 | 7.5056 | 7.4785 |
+///
+/// Below solver.timeStep (1 ms) the internal step is the communication step: 0.5 ms is a finer integration
+/// (with solver.timeStep = 0.5 ms, 0.5 and 1 ms steps give 7.5538 and 7.5530).
+#[test]
+fn a_replayed_smooth_driver_gives_the_same_vault_at_every_communication_step() {
+    let sig = Signal::record();
+    for derivatives in [true, false] {
+        let (h1, _, _) = replay(&sig, 1e-3, derivatives, 0.69);
+        for (h, tol) in [(2e-3, 0.005), (5e-3, 0.01), (10e-3, if derivatives { 0.025 } else { 0.04 })] {
+            let (hh, _, d) = replay(&sig, h, derivatives, 0.69);
+            assert_eq!(d, 0);
+            assert!((hh - h1).abs() < tol, "derivatives {derivatives}, {h} s: h_max {hh} vs {h1} at 1 ms");
+        }
+    }
+    // Below the solver time step the integration is finer, and with it 0.5 and 1 ms agree.
+    let p = [("solver.timeStep", 0.5e-3)];
+    let (a, _, _) = replay_with(&sig, 0.5e-3, true, 0.69, &p);
+    let (b, _, _) = replay_with(&sig, 1e-3, true, 0.69, &p);
+    assert!((a - b).abs() < 0.002, "{a} vs {b}");
+}
+
+/// A master that restores the state and redoes a step in 2, 5 or 10 sub-steps with the same inputs gets the
+/// same enforced motion (the line does not depend on how the step is split), and one that only repeats the
+/// values succeeds too.
+#[test]
+fn a_step_redone_in_smaller_steps_with_the_same_inputs_succeeds() {
+    let mut f = Fmu::new(true, &[], None);
+    let u0 = f.reals(&["input.xRel", "input.yRel"]);
+    for k in 0..10 {
+        assert_eq!(f.step(k as f64 * 0.01, 0.01), Status::Ok, "{}", f.last());
+    }
+    let t = 0.1;
+    // A new line: 2 cm off the held posture, moving at 1 m/s.
+    let (u, du) = ([u0[0] + 0.02, u0[1]], [1.0, -0.5]);
+    let s = f.save();
+    f.set_pos(u);
+    f.set_der(du);
+    assert_eq!(f.step(t, 0.01), Status::Ok, "{}", f.last());
+    let whole = f.reals(&["vaulter.xRel", "vaulter.yRel", "mass.x", "mass.y"]);
+    for n in [2, 5, 10] {
+        for repeat_values in [false, true] {
+            restore(&mut f, s);
+            let h = 0.01 / n as f64;
+            for j in 0..n {
+                let tj = t + j as f64 * h;
+                if j == 0 || repeat_values {
+                    // The same line, given again at each sub-step (or only at its start).
+                    f.set_pos([u[0] + du[0] * (tj - t), u[1] + du[1] * (tj - t)]);
+                    f.set_der(du);
+                }
+                assert_eq!(f.step(tj, h), Status::Ok, "{n} sub-steps: {}", f.last());
+            }
+            let split = f.reals(&["vaulter.xRel", "vaulter.yRel", "mass.x", "mass.y"]);
+            for k in 0..2 {
+                assert!((split[k] - whole[k]).abs() < 1e-12, "{n}: {split:?} vs {whole:?}");
+            }
+            // The mechanics only differ by the finer integration.
+            for k in 2..4 {
+                assert!((split[k] - whole[k]).abs() < 1e-4, "{n}: {split:?} vs {whole:?}");
+            }
+        }
+        // Values only (no derivative): the first sub-step extrapolates, the next hold; it succeeds.
+        let mut g = Fmu::new(true, &[], None);
+        for k in 0..10 {
+            assert_eq!(g.step(k as f64 * 0.01, 0.01), Status::Ok);
+        }
+        let sg = g.save();
+        for j in 0..n {
+            g.set_pos(u);
+            assert_eq!(g.step(t + j as f64 * 0.01 / n as f64, 0.01 / n as f64), Status::Ok, "{}", g.last());
+        }
+        restore(&mut g, sg);
+    }
+}
+
+/// The limits apply to the motion the connector enforces, and the message says what to change; a discard
+/// leaves the instance able to go on (fmi2Terminated false).
+#[test]
+fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
+    let mut f = Fmu::new(true, &[], None);
+    let u0 = f.reals(&["input.xRel", "input.yRel"]);
+    assert_eq!(f.step(0.0, 0.01), Status::Ok);
+    let s = f.save();
+    let terminated = |f: &mut Fmu| {
+        let mut b = 1;
+        assert_eq!(f.i.get_boolean_status(polevault::fmi::TERMINATED, Ok(&mut b)), Status::Ok);
+        b != 0
+    };
+    // Too fast a line.
+    f.set_der([25.0, 0.0]);
+    assert_eq!(f.step(0.01, 0.01), Status::Discard);
+    let m = f.last();
+    assert!(m.contains("faster than 20 m/s") && m.contains("lower the input derivatives"), "{m}");
+    assert!(!terminated(&mut f));
+    restore(&mut f, s);
+    // A line at 14 m/s is followed: from rest the transition overshoots to at most 14·4/3 = 18.7 m/s.
+    f.set_der([14.0, 0.0]);
+    assert_eq!(f.step(0.01, 0.01), Status::Ok, "{}", f.last());
+    restore(&mut f, s);
+    // A jump of the value without derivatives: the rate estimated from the last two values is too fast.
+    f.set_pos([u0[0] + 0.5, u0[1]]);
+    assert_eq!(f.step(0.01, 0.01), Status::Discard);
+    let m = f.last();
+    assert!(m.contains("50.00 m/s") && m.contains("the change of the position inputs per communication step"), "{m}");
+    assert!(!terminated(&mut f));
+    // With derivatives: the transition onto the new line would be too fast; the message says where to set it.
+    restore(&mut f, s);
+    f.set_pos([u0[0] + 0.5, u0[1]]);
+    f.set_der([0.0, 0.0]);
+    assert_eq!(f.step(0.01, 0.01), Status::Discard);
+    let m = f.last();
+    assert!(m.contains("where the previous input line ends") && m.contains("0.5000 m"), "{m}");
+    // The same jump, smaller steps: the enforced motion is the same, so is the refusal.
+    restore(&mut f, s);
+    f.set_pos([u0[0] + 0.5, u0[1]]);
+    f.set_der([0.0, 0.0]);
+    assert_eq!(f.step(0.01, 0.001), Status::Discard);
+    // A line that leaves the body's reach.
+    restore(&mut f, s);
+    f.set_der([-10.0, 0.0]);
+    let mut t = 0.01;
+    let st = loop {
+        let st = f.step(t, 0.01);
+        if st != Status::Ok {
+            break st;
+        }
+        t += 0.01;
+    };
+    assert_eq!(st, Status::Discard);
+    assert!(f.last().contains("from the hands") && f.last().contains("within 3 m"), "{}", f.last());
+    assert!(t < 0.25, "{t}");
+}
+
+/// After the release the position inputs are not used and not checked: a driver that keeps sending a posture
+/// out of reach gets the vault of one that holds still, bit for bit.
+#[test]
+fn after_the_release_the_position_inputs_are_ignored() {
+    let names: Vec<&str> = polevault::fmi::variables::real_outputs().map(|(v, _)| v.name).collect();
+    let run = |wild: bool| {
+        let mut f = Fmu::new(true, &[], None);
+        for k in 0..10 {
+            assert_eq!(f.step(k as f64 * 0.01, 0.01), Status::Ok);
+        }
+        f.release();
+        assert_eq!(f.step(0.1, 0.01), Status::Ok);
+        assert!(f.released());
+        for k in 11..100 {
+            if wild {
+                f.set_pos([2.9 + k as f64 * 0.5, -3.0]);
+                f.set_der([100.0, 0.0]);
+            }
+            assert_eq!(f.step(k as f64 * 0.01, 0.01), Status::Ok, "{}", f.last());
+        }
+        f.reals(&names).iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    };
+    assert_eq!(run(true), run(false));
+}
+
+/// fmi2GetRealOutputDerivatives answers for every Real output: exact for the mass, 0 for the discrete ones,
+/// the backward difference over the last step for the others (before the first step, forward over one
+/// solver step).
+#[test]
+fn every_real_output_has_a_first_derivative() {
+    use polevault::fmi::variables::{real_outputs, Variability};
+    let vrs: Vec<u32> = real_outputs().map(|(v, _)| v.vr).collect();
+    let names: Vec<&str> = real_outputs().map(|(v, _)| v.name).collect();
+    let orders = vec![1; vrs.len()];
+    for external in [false, true] {
+        let mut f = Fmu::new(external, &[], None);
+        let mut d0 = vec![0.0; vrs.len()];
+        assert_eq!(f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d0)), Status::Ok, "{}", f.last());
+        let y0 = f.reals(&names);
+        assert_eq!(f.step(0.0, 0.001), Status::Ok);
+        let y1 = f.reals(&names);
+        let mut d1 = vec![0.0; vrs.len()];
+        assert_eq!(f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d1)), Status::Ok);
+        for (k, (v, _)) in real_outputs().enumerate() {
+            let fd = (y1[k] - y0[k]) / 0.001;
+            match v.name {
+                "mass.x" | "mass.y" | "mass.vx" | "mass.vy" => {}
+                _ if v.variability != Variability::Continuous => assert_eq!((d0[k], d1[k]), (0.0, 0.0)),
+                _ => {
+                    // Backward difference after the step; before it the forward difference over the same step.
+                    assert_eq!(d1[k], fd, "{}", v.name);
+                    assert!((d0[k] - fd).abs() <= 1e-9 * (1.0 + fd.abs()), "{}: {} vs {fd}", v.name, d0[k]);
+                }
+            }
+        }
+        let mut d = [0.0];
+        assert_eq!(f.i.get_real_output_derivatives(Ok(&[vr("mass.x")]), Ok(&[1]), Ok(&mut d)), Status::Ok);
+        assert_eq!(d[0], f.reals(&["mass.vx"])[0]);
+        // A restored state gives the same derivatives.
+        let s = f.save();
+        assert_eq!(f.step(0.001, 0.001), Status::Ok);
+        restore(&mut f, s);
+        let mut d2 = vec![0.0; vrs.len()];
+        assert_eq!(f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d2)), Status::Ok);
+        assert_eq!(d1, d2);
+    }
+}

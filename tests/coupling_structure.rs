@@ -1,0 +1,116 @@
+//! `<ModelStructure>` checked against what the outputs actually depend on (issue 10 item 5): an input set
+//! without a step changes no output; each calculated parameter moves with exactly the parameters it declares.
+
+use polevault::fmi::model_description::{model_structure, CALCULATED_DEPENDENCIES};
+use polevault::fmi::variables::{Binding, Causality, VarType};
+use polevault::fmi::{by_name, Instance, Logger, Status, CO_SIMULATION, GUID, VARIABLES};
+use polevault::vault::{ParamKind, VaultParams, PARAMETERS};
+
+struct Quiet;
+impl Logger for Quiet {
+    fn log(&self, _: Status, _: &str, _: &str) {}
+}
+
+fn vr(name: &str) -> u32 {
+    by_name(name).unwrap().vr
+}
+
+fn instance() -> Instance {
+    Instance::instantiate(Some("s"), CO_SIMULATION, Some(GUID), None, false, Some(Box::new(Quiet))).unwrap()
+}
+
+fn real_outputs() -> Vec<u32> {
+    VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect()
+}
+
+fn read(i: &mut Instance, vrs: &[u32]) -> Vec<u64> {
+    let mut v = vec![0.0; vrs.len()];
+    assert_eq!(i.get_real(Ok(vrs), Ok(&mut v)), Status::Ok);
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn every_output_declares_no_direct_dependency() {
+    let s = model_structure();
+    let n_out = VARIABLES.iter().filter(|v| v.causality == Causality::Output).count();
+    assert_eq!(s.outputs.len(), n_out);
+    assert!(s.outputs.iter().all(|(_, d)| d.is_empty()));
+    let xml = polevault::fmi::model_description_xml();
+    assert_eq!(xml.matches("<Unknown index=").count(), s.outputs.len() + s.initial_unknowns.len());
+    assert_eq!(xml.matches("dependencies=\"\"").count(), n_out);
+}
+
+/// Inputs set after a step, before the next: every output reads back bit for bit (dependencies="").
+#[test]
+fn inputs_change_no_output_before_the_next_step() {
+    for external in [true, false] {
+        let mut i = instance();
+        if external {
+            assert_eq!(i.set_integer(Ok(&[vr("vaulter.motionSource")]), Ok(&[2])), Status::Ok);
+        }
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        for k in 0..5 {
+            assert_eq!(i.do_step(k as f64 * 0.01, 0.01, false), Status::Ok);
+        }
+        let outs = real_outputs();
+        let before = read(&mut i, &outs);
+        let mut b = [0];
+        assert_eq!(i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b)), Status::Ok);
+        assert_eq!(i.set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&[-0.5, 0.1])), Status::Ok);
+        assert_eq!(
+            i.set_real_input_derivatives(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&[1, 1]), Ok(&[3.0, -2.0])),
+            Status::Ok
+        );
+        assert_eq!(i.set_boolean(Ok(&[vr("input.release")]), Ok(&[1])), Status::Ok);
+        assert_eq!(read(&mut i, &outs), before, "external {external}");
+        let mut b2 = [0];
+        assert_eq!(i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b2)), Status::Ok);
+        assert_eq!(b, b2);
+        // …and they act through the step.
+        assert_eq!(i.do_step(0.05, 0.01, false), Status::Ok);
+        assert_ne!(read(&mut i, &outs), before);
+    }
+}
+
+/// Each calculated parameter changes when, and only when, a parameter it declares changes.
+#[test]
+fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
+    let base = VaultParams::default();
+    for (name, deps) in CALCULATED_DEPENDENCIES {
+        let v = by_name(name).unwrap();
+        let Binding::Calculated(get) = v.binding else {
+            panic!("{name} is not a calculated parameter")
+        };
+        let calc = |p: &VaultParams| get(&polevault::fmi::variables::Calculated::of(p).unwrap());
+        let c0 = calc(&base);
+        for info in PARAMETERS {
+            let Some(w) = by_name(info.name) else { continue };
+            let Binding::Param { get: pget, set, .. } = w.binding else { continue };
+            let x0 = pget(&base);
+            let x1 = match info.kind {
+                ParamKind::Enumeration(..) => 3.0 - x0,
+                _ if info.name == "pole.nElements" => x0 + 4.0,
+                _ => x0 * 1.01,
+            };
+            let mut p = base.clone();
+            set(&mut p, x1).unwrap();
+            if p.validate().is_err() {
+                continue;
+            }
+            let changed = calc(&p) != c0;
+            assert_eq!(
+                changed,
+                deps.contains(&info.name),
+                "{name} {} on {} ({x0} -> {x1})",
+                if changed { "changes" } else { "does not change" },
+                info.name
+            );
+        }
+    }
+}
