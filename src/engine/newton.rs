@@ -9,6 +9,9 @@
 //! floor = ROUND_OFF_FACTOR · ε · k_ref · L / f_ref
 //! ```
 //!
+//! or, from the third correction on, with the increment test replaced by a stalled increment (at least half
+//! the previous one) while |r|∞ / f_ref ≤ STALLED_RESIDUAL · tol: that increment is the solve's round-off.
+//!
 //! with L the length scale, f_ref the largest force magnitude in the balance and k_ref the stiffness through
 //! which position round-off is seen (EA/l0, plus c_a·M in dynamics). A non-finite residual or increment is
 //! divergence and ends the loop at once; so does the iteration limit. The problem's state is left at the last
@@ -20,6 +23,10 @@ use super::error::SolverError;
 /// handful of terms per row and seen through the largest stiffness; 16 ε leaves room for that sum without
 /// accepting a residual that is still falling.
 const ROUND_OFF_FACTOR: f64 = 16.0;
+
+/// A residual this far below the tolerance (as a fraction of it) with increments that stopped falling is
+/// converged: the increments are then the round-off of the solve.
+const STALLED_RESIDUAL: f64 = 0.01;
 
 /// Smallest force scale divided by: keeps the scaled residual finite when every force is zero (an unloaded
 /// model in its reference state), where the absolute residual is then zero as well.
@@ -81,6 +88,7 @@ pub(crate) fn solve(
 ) -> Result<usize, SolverError> {
     let (tol, l) = (s.tol, s.length_scale);
     let mut increment = f64::INFINITY;
+    let mut previous = f64::INFINITY;
     for it in 0..=s.max_iter {
         let r = p.residual();
         let f_ref = r.f_ref.max(TINY_FORCE);
@@ -89,7 +97,15 @@ pub(crate) fn solve(
             return Err(SolverError::NotFinite { time });
         }
         let floor = ROUND_OFF_FACTOR * f64::EPSILON * r.k_ref * l / f_ref;
-        if it > 0 && increment <= tol * l && residual <= tol.max(floor) && r.g_max <= tol * l {
+        // An increment that no longer falls while the residual sits far below the tolerance is round-off of
+        // the linear solve, not a correction: the iterate is converged (issue 10: 25 iterations at a scaled
+        // residual of 2.2e-11 with increments of 5e-7 were rejected).
+        let stalled = it >= 3 && residual <= STALLED_RESIDUAL * tol && increment >= 0.5 * previous;
+        if it > 0
+            && (increment <= tol * l || stalled)
+            && residual <= tol.max(floor)
+            && r.g_max <= tol * l
+        {
             return Ok(it);
         }
         if it == s.max_iter {
@@ -100,10 +116,48 @@ pub(crate) fn solve(
                 increment,
             });
         }
+        previous = increment;
         increment = p.correct()?;
         if !increment.is_finite() {
             return Err(SolverError::NotFinite { time });
         }
     }
     unreachable!("the loop returns on its last iteration")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A problem whose residual and increments follow given sequences.
+    struct Scripted {
+        residual: f64,
+        increments: Vec<f64>,
+        k: usize,
+    }
+
+    impl NewtonProblem for Scripted {
+        fn residual(&mut self) -> Residual {
+            Residual { r_max: self.residual * 1e3, f_ref: 1e3, g_max: 0.0, k_ref: 1.0 }
+        }
+        fn correct(&mut self) -> Result<f64, SolverError> {
+            self.k += 1;
+            Ok(self.increments[(self.k - 1).min(self.increments.len() - 1)])
+        }
+    }
+
+    fn run(residual: f64, increments: &[f64]) -> Result<usize, SolverError> {
+        let s = NewtonSettings { length_scale: 4.2, ..NewtonSettings::default() };
+        solve(&mut Scripted { residual, increments: increments.to_vec(), k: 0 }, &s, 0.0)
+    }
+
+    #[test]
+    fn a_stalled_increment_at_a_residual_far_below_the_tolerance_is_converged() {
+        // The case of issue 10: scaled residual 2.2e-11, increments stuck at 5e-7 (tol·L = 4.2e-8).
+        assert_eq!(run(2.2e-11, &[5.0e-7]).unwrap(), 3);
+        // Falling increments are followed to the tolerance as before.
+        assert_eq!(run(2.2e-11, &[1e-3, 1e-5, 1e-7, 1e-9]).unwrap(), 4);
+        // A residual only just below the tolerance does not excuse large increments.
+        assert!(matches!(run(5e-9, &[5.0e-7]), Err(SolverError::NotConverged { .. })));
+    }
 }
