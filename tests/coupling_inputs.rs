@@ -164,16 +164,19 @@ fn restore(f: &mut Fmu, s: StateHandle) {
 ///
 /// | step | 0.5 ms | 1 ms | 2 ms | 5 ms | 10 ms |
 /// |---|---|---|---|---|---|
-/// | with derivatives | 7.5592 | 7.5121 | 7.5135 | 7.5167 | 7.4944 |
-/// | values only | 7.5589 | 7.5120 | 7.5122 | 7.5056 | 7.4785 |
+/// | with derivatives | 7.5119 | 7.5121 | 7.5135 | 7.5167 | 7.4944 |
+/// | values only | 7.5119 | 7.5120 | 7.5122 | 7.5056 | 7.4785 |
 ///
-/// Below solver.timeStep (1 ms) the internal step is the communication step: 0.5 ms is a finer integration
-/// (with solver.timeStep = 0.5 ms, 0.5 and 1 ms steps give 7.5538 and 7.5530).
+/// Below solver.timeStep (1 ms) the solver stays on its grid of 1 ms steps (before, the 0.5 ms steps were a
+/// finer integration: 7.5592; with solver.timeStep = 0.5 ms, 0.5 and 1 ms steps give 7.5538 and 7.5530).
 #[test]
 fn a_replayed_smooth_driver_gives_the_same_vault_at_every_communication_step() {
     let sig = Signal::record();
     for derivatives in [true, false] {
         let (h1, _, _) = replay(&sig, 1e-3, derivatives, 0.69);
+        // Below solver.timeStep (1 ms) the solver stays on its grid: the same vault.
+        let (h05, _, _) = replay(&sig, 0.5e-3, derivatives, 0.69);
+        assert!((h05 - h1).abs() < 0.001, "derivatives {derivatives}: 0.5 ms {h05} vs 1 ms {h1}");
         for (h, tol) in [(2e-3, 0.005), (5e-3, 0.01), (10e-3, if derivatives { 0.025 } else { 0.04 })] {
             let (hh, _, d) = replay(&sig, h, derivatives, 0.69);
             assert_eq!(d, 0);
@@ -297,6 +300,56 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
     assert_eq!(st, Status::Discard);
     assert!(f.last().contains("from the hands") && f.last().contains("within 3 m"), "{}", f.last());
     assert!(t < 0.25, "{t}");
+}
+
+/// Communication points between the solver's grid points: a state taken there, serialized and restored in a
+/// new instance continues bit for bit; irregular steps below solver.timeStep give the vault of 1 ms steps.
+#[test]
+fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
+    let drive = |f: &mut Fmu, t: f64| {
+        let u = [-1.041 + 0.3 * t, 0.310 - 0.2 * t];
+        f.set_pos(u);
+        f.set_der([0.3, -0.2]);
+    };
+    let names: Vec<&str> = polevault::fmi::variables::real_outputs().map(|(v, _)| v.name).collect();
+    let bits = |f: &mut Fmu| f.reals(&names).iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    // 0.3 + 0.7 ms pairs vs 1 ms steps, to 0.2 s: on the grid points they agree.
+    let mut a = Fmu::new(true, &[], Some([-1.041, 0.310]));
+    let mut b = Fmu::new(true, &[], Some([-1.041, 0.310]));
+    for k in 0..200 {
+        let t = k as f64 * 1e-3;
+        drive(&mut a, t);
+        assert_eq!(a.step(t, 1e-3), Status::Ok);
+        drive(&mut b, t);
+        assert_eq!(b.step(t, 0.3e-3), Status::Ok, "{}", b.last());
+        assert_eq!(b.step(t + 0.3e-3, 0.7e-3), Status::Ok, "{}", b.last());
+    }
+    let (ya, yb) = (a.reals(&["mass.x", "mass.y", "vault.hMax"]), b.reals(&["mass.x", "mass.y", "vault.hMax"]));
+    for k in 0..3 {
+        assert!((ya[k] - yb[k]).abs() < 1e-9, "{ya:?} vs {yb:?}");
+    }
+    // A state between grid points, serialized into a new instance.
+    drive(&mut b, 0.2);
+    assert_eq!(b.step(0.2, 0.4e-3), Status::Ok);
+    let s = b.save();
+    let mut n = 0;
+    assert_eq!(b.i.serialized_fmu_state_size(s, Ok(&mut n)), Status::Ok);
+    let mut buf = vec![0u8; n];
+    assert_eq!(b.i.serialize_fmu_state(s, Ok(&mut buf)), Status::Ok);
+    let mut c = Fmu::new(true, &[], Some([-1.041, 0.310]));
+    let mut sc: StateHandle = std::ptr::null_mut();
+    assert_eq!(c.i.deserialize_fmu_state(Ok(&buf), Ok(&mut sc)), Status::Ok, "{}", c.last());
+    restore(&mut c, sc);
+    assert_eq!(bits(&mut c), bits(&mut b));
+    for f in [&mut b, &mut c] {
+        let mut t = 0.2004;
+        for _ in 0..20 {
+            drive(f, t);
+            assert_eq!(f.step(t, 0.6e-3), Status::Ok);
+            t += 0.6e-3;
+        }
+    }
+    assert_eq!(bits(&mut c), bits(&mut b));
 }
 
 /// After the release the position inputs are not used and not checked: a driver that keeps sending a posture

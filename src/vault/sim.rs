@@ -250,6 +250,12 @@ pub struct Vault {
     pub(crate) metrics: Metrics,
     pub(crate) profile: Option<PoleProfile>,
     pub(crate) out: Outputs,
+    /// The time from which the solver steps of an external drive are counted: the grid t_grid + k·solver.timeStep.
+    pub(crate) grid_origin: f64,
+    /// With an external driver, after a call that ended between two grid points: the vault at the last grid
+    /// point (what the next call continues from), while `self` is the step from there to the end of the call
+    /// (what the outputs show). See [`Vault::advance`].
+    pub(crate) grid: Option<Box<Vault>>,
 }
 
 pub(crate) fn solver_err(context: &'static str, time: f64) -> impl Fn(SolverError) -> VaultError {
@@ -373,6 +379,8 @@ impl Vault {
             metrics: Metrics::start(x0, y0),
             profile,
             out: Outputs::default(),
+            grid_origin: t0,
+            grid: None,
         };
         let z = v.raw_sensor();
         // Start on the steady state of a ramp with the initial rate (estimate = reading).
@@ -480,7 +488,67 @@ impl Vault {
 
     /// Advances to `t_end` in internal steps of at most `solver.timeStep`. On error the state is exactly as
     /// before the call.
+    ///
+    /// With an external driver (before the release) the solver steps stay on the grid grid_origin +
+    /// k·solver.timeStep whatever the calls: a call that ends between two grid points steps to the last one,
+    /// then takes a step from there to `t_end` for the outputs, which the next call drops to continue from the
+    /// grid point (the connector is enforced at the ends of the steps only, so the motion enforced over the
+    /// grid steps is the driver's whatever the communication step). Communication steps shorter than
+    /// solver.timeStep therefore do not refine the integration. A release asked at such a point keeps the
+    /// step to it (the release happens there).
     pub fn advance(
+        &mut self,
+        t_end: f64,
+        log: &mut dyn FnMut(LogKind, &str),
+    ) -> Result<(), VaultError> {
+        if self.params.vaulter_motion_source != MotionSource::External || self.control.phase == Phase::Flight {
+            return self.advance_direct(t_end, log);
+        }
+        let t0 = self.time();
+        if !(t_end.is_finite() && t_end >= t0) {
+            return Err(VaultError::InvalidInput {
+                name: "t_end",
+                msg: format!("{t_end} is before the time {t0}"),
+            });
+        }
+        let backup = self.clone();
+        let r = self.advance_on_grid(t_end, log);
+        if r.is_err() {
+            *self = backup;
+        }
+        r
+    }
+
+    fn advance_on_grid(
+        &mut self,
+        t_end: f64,
+        log: &mut dyn FnMut(LogKind, &str),
+    ) -> Result<(), VaultError> {
+        if let Some(mut committed) = self.grid.take() {
+            if !self.ext.release {
+                // Back to the last grid point, with the inputs as they are now.
+                committed.ext = self.ext;
+                *self = *committed;
+            }
+        }
+        let dt = self.params.solver_time_step;
+        let k = ((t_end - self.grid_origin) / dt + 1e-6).floor();
+        let t_grid = self.grid_origin + k * dt;
+        if (t_end - t_grid).abs() <= 1e-6 * dt || t_grid < self.time() - 1e-6 * dt {
+            // On the grid (or the vault is off it, after a restored state of another build): plain steps.
+            return self.advance_direct(t_end, log);
+        }
+        if t_grid > self.time() + 1e-6 * dt {
+            self.advance_direct(t_grid, log)?;
+        }
+        let committed = Box::new(self.clone());
+        self.advance_direct(t_end, log)?;
+        self.grid = Some(committed);
+        Ok(())
+    }
+
+    /// [`advance`](Self::advance) in equal steps of at most `solver.timeStep` from the current time.
+    fn advance_direct(
         &mut self,
         t_end: f64,
         log: &mut dyn FnMut(LogKind, &str),

@@ -235,6 +235,14 @@ impl Vault {
     pub(crate) fn write_body(&self, w: &mut Writer) {
         let mut b = Body::of(self);
         body(w, &mut b, 0).expect("writing cannot fail");
+        w.f64(self.grid_origin);
+        match &self.grid {
+            Some(g) => {
+                w.bool(true);
+                g.write_body(w);
+            }
+            None => w.bool(false),
+        }
     }
 
     /// Reads a body written by [`write_body`](Self::write_body) for the parameters `p`, validating both.
@@ -285,7 +293,20 @@ impl Vault {
             metrics: b.metrics,
             profile: b.profile,
             out: Outputs::default(),
+            grid_origin: 0.0,
+            grid: None,
         };
+        v.grid_origin = r.f64("grid origin").map_err(state_err)?;
+        if !v.grid_origin.is_finite() {
+            return Err(VaultError::State(format!("grid origin: {} is not finite", v.grid_origin)));
+        }
+        if r.bool("grid vault present").map_err(state_err)? {
+            let g = Self::read_body(r, v.params.clone(), v.reference.clone())?;
+            if g.grid.is_some() || g.time() > v.time() {
+                return Err(VaultError::State("grid vault: nested, or after the vault's time".into()));
+            }
+            v.grid = Some(Box::new(g));
+        }
         // The running metrics are restored, so recomputing the outputs from the configuration changes none.
         v.update_outputs();
         Ok(v)
