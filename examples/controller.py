@@ -105,11 +105,13 @@ class Controller:
             return _table(HREL_TABLE, hrel)
         return _table(PHI_TABLE, phi_deg - self.delay)
 
-    def wants_release(self, hrel: float) -> bool:
-        """Let go when h_m,rel passes the release height, or when it falls back 5 % of L below its maximum in the
-        second part (the vault has stalled)."""
+    def wants_release(self, hrel: float, hrel_rate: float = 0.0, h: float = 0.0) -> bool:
+        """Let go at the communication point nearest to where h_m,rel passes the release height (predicted with
+        its rate over the coming step of length h: release now if the crossing falls in its first half), or when
+        h_m,rel falls back 5 % of L below its maximum in the second part (the vault has stalled)."""
         self.hrel_max = max(self.hrel_max, hrel)
-        return hrel >= self.release_height or (self.second_part and hrel < self.hrel_max - 0.05)
+        predicted = hrel + max(hrel_rate, 0.0) * 0.5 * h
+        return predicted >= self.release_height or (self.second_part and hrel < self.hrel_max - 0.05)
 
     def limit_rate(self, velocity):
         """The commanded velocity relative to the hands, at most max_speed."""
@@ -241,9 +243,12 @@ def run(fmu_path, step=0.001, swing_delay=0.0, release_height=1.1, max_speed=10.
         # posture) and then follows the line set in each step, so that it never jumps at a communication point
         cur = np.array(m.real("input.xRel", "input.yRel"))
         target_prev = None
+        hrel_prev = None
         while t < stop - 1e-12:
             h = min(step, stop - t)
             phi, hrel = m.real("pole.chordAngle", "vaulter.hRel")
+            hrel_rate = 0.0 if hrel_prev is None else (hrel - hrel_prev) / step
+            hrel_prev = hrel
             if not released:
                 target = np.array(ctl.posture(math.degrees(phi), hrel))
                 # where the law will want the vaulter at t_c + h (linear extrapolation of the target), reached on a
@@ -251,7 +256,7 @@ def run(fmu_path, step=0.001, swing_delay=0.0, release_height=1.1, max_speed=10.
                 predicted = target if target_prev is None else 2 * target - target_prev
                 target_prev = target
                 du = ctl.limit_rate((predicted - cur) / h)
-                if ctl.wants_release(hrel):
+                if ctl.wants_release(hrel, hrel_rate, h):
                     m.release()
                     released = True
                     du = np.zeros(2)

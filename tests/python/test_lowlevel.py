@@ -542,13 +542,16 @@ def test_failing_step_gives_discard_and_the_instance_recovers(slaves, model, ste
     assert s.last_successful_time() == pytest.approx(s.time, abs=1e-12)
 
 
-def test_simulate_fmu_stops_cleanly_at_a_discard(fmu_dir, model):
-    """fmpy asks fmi2GetBooleanStatus(fmi2Terminated) after fmi2Discard; the FMU answers true, so fmpy stops
-    cleanly at the last successful time, and the message reaches the logger."""
-    run = pf.simulate(fmu_dir, model=model, start_values={"solver.timeStep": 10.0}, output_interval=2.0,
-                      output=["vault.hMax"])
-    assert run.result["time"][-1] < float(model.md.defaultExperiment.stopTime)
-    assert run.log.errors()
+def test_simulate_fmu_reports_a_discard_as_a_failure(fmu_dir, model):
+    """After fmi2Discard the FMU answers fmi2Terminated = false (the instance can go on: restore and retry), so
+    fmpy's simulate_fmu, which does not retry, raises instead of writing truncated results as if the run had ended;
+    the FMU's message reaches the logger."""
+    from fmpy.fmi1 import FMICallException  # fmpy raises the same class for FMI 2.0 calls
+
+    with pytest.raises(FMICallException) as e:
+        pf.simulate(fmu_dir, model=model, start_values={"solver.timeStep": 10.0}, output_interval=2.0,
+                    output=["vault.hMax"])
+    assert e.value.fmu_log.errors()
 
 
 # --- external inputs and their derivatives -------------------------------------------------------------------------
