@@ -54,7 +54,7 @@ def test_controller_runs_to_the_end_with_a_plausible_h_max(fmu_path, step):
 def test_communication_step_changes_h_max_little(fmu_path):
     _, a = _run(fmu_path, "--step", "0.001")
     _, b = _run(fmu_path, "--step", "0.005")
-    assert abs(a["h"] - b["h"]) < 0.1, (a, b)  # 4.7 cm measured
+    assert abs(a["h"] - b["h"]) < 0.06, (a, b)  # 3.5 cm measured (7.8733 m at 1 ms, 7.9080 m at 5 ms)
 
 
 def test_swing_delay_changes_the_vault(fmu_path):
