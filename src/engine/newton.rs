@@ -140,8 +140,8 @@ mod tests {
     }
 
     impl NewtonProblem for Scripted {
-        fn residual(&mut self) -> Residual {
-            Residual { r_max: self.residual * 1e3, f_ref: 1e3, g_max: 0.0, k_ref: 1.0 }
+        fn residual(&mut self) -> Result<Residual, crate::engine::error::ElementError> {
+            Ok(Residual { r_max: self.residual * 1e3, f_ref: 1e3, g_max: 0.0, k_ref: 1.0 })
         }
         fn correct(&mut self) -> Result<f64, SolverError> {
             self.k += 1;
