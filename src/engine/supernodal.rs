@@ -30,26 +30,46 @@
 
 use super::linsolve::LinsolveError;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::linalg::cholesky::ldlt::factor::{LdltError, LdltRegularization};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::perm::PermRef;
 use faer::sparse::linalg::amd;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LdltRef, SymbolicCholesky,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky,
     SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::{FaerError, SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
 
-/// Supernodal LDLᵀ of a symmetric saddle-point matrix with a fixed pattern (see the module docs).
-pub struct SupernodalLdlt {
+/// Which factor a [`Supernodal`] computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Factor {
+    /// LDLᵀ without pivoting (saddle-point matrices).
+    Ldlt,
+    /// Cholesky LLᵀ (positive-definite matrices; a failure means the matrix is not).
+    Llt,
+}
+
+/// Why a numeric factorisation failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum NumericFailure {
+    /// LDLᵀ met an exactly zero pivot at this (permuted) index.
+    ZeroPivot(usize),
+    /// LLᵀ met a non-positive pivot.
+    NotPositiveDefinite,
+}
+
+/// faer's forced-supernodal factor of a fixed upper-triangle CSC pattern (sorted rows): symbolic analysis
+/// once in [`new`](Self::new), numeric refactorisation and solves in buffers allocated up front. The one
+/// wrapper over faer's supernodal kernels, used by [`SupernodalLdlt`] (System) and by the solid-only
+/// [`SolidLlt`](super::solid::SolidLlt).
+pub(crate) struct Supernodal {
     n: usize,
-    n_primal: usize,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
-    values: Vec<f64>,
-    diag_slot: Vec<usize>,
+    factor: Factor,
     /// Immutable after `new`; shared by clones.
     symbolic: Arc<SymbolicCholesky<usize>>,
     l_values: Vec<f64>,
@@ -58,15 +78,13 @@ pub struct SupernodalLdlt {
     factored: bool,
 }
 
-impl Clone for SupernodalLdlt {
+impl Clone for Supernodal {
     fn clone(&self) -> Self {
-        SupernodalLdlt {
+        Supernodal {
             n: self.n,
-            n_primal: self.n_primal,
             col_ptr: self.col_ptr.clone(),
             row_idx: self.row_idx.clone(),
-            values: self.values.clone(),
-            diag_slot: self.diag_slot.clone(),
+            factor: self.factor,
             symbolic: Arc::clone(&self.symbolic),
             l_values: self.l_values.clone(),
             stack_req: self.stack_req,
@@ -76,13 +94,164 @@ impl Clone for SupernodalLdlt {
     }
 }
 
+impl Supernodal {
+    /// Symbolic analysis of the n×n upper-triangle pattern `(col_ptr, row_idx)` with `ordering`.
+    pub(crate) fn new(
+        n: usize,
+        col_ptr: Vec<usize>,
+        row_idx: Vec<usize>,
+        ordering: SymmetricOrdering<'_, usize>,
+        factor: Factor,
+    ) -> Result<Self, FaerError> {
+        let a = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_cholesky(a, Side::Upper, ordering, params)?;
+        let numeric_req = match factor {
+            Factor::Ldlt => {
+                symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default())
+            }
+            Factor::Llt => {
+                symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+            }
+        };
+        let stack_req = StackReq::any_of(&[
+            numeric_req,
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        let l_values = vec![0.0; symbolic.len_val()];
+        Ok(Supernodal {
+            n,
+            col_ptr,
+            row_idx,
+            factor,
+            symbolic: Arc::new(symbolic),
+            l_values,
+            stack_req,
+            stack: MemBuffer::new(stack_req),
+            factored: false,
+        })
+    }
+
+    /// Dimension n.
+    #[inline]
+    pub(crate) fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Number of entries of the pattern (upper triangle incl. diagonal).
+    #[inline]
+    pub(crate) fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// Number of stored entries of the factor (a measure of fill).
+    #[inline]
+    pub(crate) fn nnz_factor(&self) -> usize {
+        self.l_values.len()
+    }
+
+    /// Forgets the factorisation (the values changed).
+    #[inline]
+    pub(crate) fn invalidate(&mut self) {
+        self.factored = false;
+    }
+
+    /// Whether the last [`factorize`](Self::factorize) succeeded and was not invalidated since.
+    #[inline]
+    pub(crate) fn is_factored(&self) -> bool {
+        self.factored
+    }
+
+    /// The factor's values.
+    #[inline]
+    pub(crate) fn factor_values(&self) -> &[f64] {
+        &self.l_values
+    }
+
+    /// Numeric factorisation of the matrix with upper-triangle `values`, reusing the symbolic analysis; no
+    /// heap allocation.
+    pub(crate) fn factorize(&mut self, values: &[f64]) -> Result<(), NumericFailure> {
+        self.factored = false;
+        let sym = SymbolicSparseColMatRef::new_checked(
+            self.n,
+            self.n,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
+        let a = SparseColMatRef::new(sym, values);
+        let stack = MemStack::new(&mut self.stack);
+        match self.factor {
+            Factor::Ldlt => {
+                self.symbolic
+                    .factorize_numeric_ldlt(
+                        &mut self.l_values,
+                        a,
+                        Side::Upper,
+                        LdltRegularization::default(),
+                        Par::Seq,
+                        stack,
+                        Default::default(),
+                    )
+                    .map_err(|e| match e {
+                        LdltError::ZeroPivot { index } => NumericFailure::ZeroPivot(index),
+                    })?;
+            }
+            Factor::Llt => {
+                self.symbolic
+                    .factorize_numeric_llt(
+                        &mut self.l_values,
+                        a,
+                        Side::Upper,
+                        LltRegularization::default(),
+                        Par::Seq,
+                        stack,
+                        Default::default(),
+                    )
+                    .map_err(|_| NumericFailure::NotPositiveDefinite)?;
+            }
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    /// Solves A x = rhs in place with the last factorisation (NaN if there is none).
+    pub(crate) fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        assert_eq!(rhs.len(), self.n);
+        if !self.factored {
+            rhs.fill(f64::NAN);
+            return;
+        }
+        let x = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
+        let stack = MemStack::new(&mut self.stack);
+        match self.factor {
+            Factor::Ldlt => LdltRef::new(&self.symbolic, &self.l_values)
+                .solve_in_place_with_conj(Conj::No, x, Par::Seq, stack),
+            Factor::Llt => LltRef::new(&self.symbolic, &self.l_values)
+                .solve_in_place_with_conj(Conj::No, x, Par::Seq, stack),
+        }
+    }
+}
+
+/// Supernodal LDLᵀ of a symmetric saddle-point matrix with a fixed pattern (see the module docs).
+#[derive(Clone)]
+pub struct SupernodalLdlt {
+    n_primal: usize,
+    values: Vec<f64>,
+    diag_slot: Vec<usize>,
+    core: Supernodal,
+}
+
 impl std::fmt::Debug for SupernodalLdlt {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SupernodalLdlt")
-            .field("n", &self.n)
+            .field("n", &self.core.dim())
             .field("n_primal", &self.n_primal)
             .field("nnz", &self.values.len())
-            .field("nnz_factor", &self.l_values.len())
+            .field("nnz_factor", &self.core.nnz_factor())
             .finish()
     }
 }
@@ -174,39 +343,28 @@ impl SupernodalLdlt {
         for (k, &i) in fwd.iter().enumerate() {
             inv[i] = k;
         }
-        let a = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-        let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-            ..Default::default()
-        };
         let perm = PermRef::new_checked(&fwd, &inv, n);
-        let symbolic =
-            factorize_symbolic_cholesky(a, Side::Upper, SymmetricOrdering::Custom(perm), params)
-                .map_err(|e| LinsolveError::Pattern(format!("symbolic analysis failed: {e:?}")))?;
-        let stack_req = StackReq::any_of(&[
-            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        let l_values = vec![0.0; symbolic.len_val()];
-        Ok(SupernodalLdlt {
+        let nnz = row_idx.len();
+        let core = Supernodal::new(
             n,
-            n_primal,
-            values: vec![0.0; row_idx.len()],
             col_ptr,
             row_idx,
+            SymmetricOrdering::Custom(perm),
+            Factor::Ldlt,
+        )
+        .map_err(|e| LinsolveError::Pattern(format!("symbolic analysis failed: {e:?}")))?;
+        Ok(SupernodalLdlt {
+            n_primal,
+            values: vec![0.0; nnz],
             diag_slot,
-            symbolic: Arc::new(symbolic),
-            l_values,
-            stack_req,
-            stack: MemBuffer::new(stack_req),
-            factored: false,
+            core,
         })
     }
 
     /// Dimension n.
     #[inline]
     pub fn dim(&self) -> usize {
-        self.n
+        self.core.dim()
     }
 
     /// Number of stored values (upper triangle incl. diagonal).
@@ -218,7 +376,7 @@ impl SupernodalLdlt {
     /// Number of stored entries of the factor (a measure of fill).
     #[inline]
     pub fn nnz_factor(&self) -> usize {
-        self.l_values.len()
+        self.core.nnz_factor()
     }
 
     /// Index into [`values_mut`](Self::values_mut) of entry (i, j) = (j, i). Panics if not in the pattern.
@@ -228,8 +386,8 @@ impl SupernodalLdlt {
         if r == c {
             return self.diag_slot[c];
         }
-        let (a, b) = (self.col_ptr[c], self.col_ptr[c + 1]);
-        match self.row_idx[a..b].binary_search(&r) {
+        let (a, b) = (self.core.col_ptr[c], self.core.col_ptr[c + 1]);
+        match self.core.row_idx[a..b].binary_search(&r) {
             Ok(p) => a + p,
             Err(_) => panic!("SupernodalLdlt::slot: entry ({i}, {j}) is not in the pattern"),
         }
@@ -239,13 +397,13 @@ impl SupernodalLdlt {
     #[inline]
     pub fn clear(&mut self) {
         self.values.fill(0.0);
-        self.factored = false;
+        self.core.invalidate();
     }
 
     /// The stored values, indexed by [`slot`](Self::slot).
     #[inline]
     pub fn values_mut(&mut self) -> &mut [f64] {
-        self.factored = false;
+        self.core.invalidate();
         &mut self.values
     }
 
@@ -257,56 +415,29 @@ impl SupernodalLdlt {
 
     /// Numeric LDLᵀ of the current values, reusing the symbolic analysis; no heap allocation.
     pub fn factorize(&mut self) -> Result<(), LinsolveError> {
-        self.factored = false;
+        self.core.invalidate();
         if !self.values.iter().all(|v| v.is_finite()) {
             return Err(LinsolveError::NotFinite);
         }
-        let sym = SymbolicSparseColMatRef::new_checked(
-            self.n,
-            self.n,
-            &self.col_ptr,
-            None,
-            &self.row_idx,
-        );
-        let a = SparseColMatRef::new(sym, &self.values);
-        let stack = MemStack::new(&mut self.stack);
-        self.symbolic
-            .factorize_numeric_ldlt(
-                &mut self.l_values,
-                a,
-                Side::Upper,
-                LdltRegularization::default(),
-                Par::Seq,
-                stack,
-                Default::default(),
-            )
-            .map_err(|e| match e {
-                faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index } => {
-                    LinsolveError::Singular { pivot: index }
-                }
-            })?;
-        if !self.l_values.iter().all(|v| v.is_finite()) {
+        self.core.factorize(&self.values).map_err(|e| match e {
+            NumericFailure::ZeroPivot(pivot) => LinsolveError::Singular { pivot },
+            NumericFailure::NotPositiveDefinite => unreachable!("an LDLᵀ factor"),
+        })?;
+        if !self.core.factor_values().iter().all(|v| v.is_finite()) {
+            self.core.invalidate();
             return Err(LinsolveError::NotFinite);
         }
-        self.factored = true;
         Ok(())
     }
 
     /// Whether the values have been factorised since the last change.
     pub fn is_factored(&self) -> bool {
-        self.factored
+        self.core.is_factored()
     }
 
     /// Solves A x = rhs in place with the last factorisation (NaN if there is none).
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
-        assert_eq!(rhs.len(), self.n);
-        if !self.factored {
-            rhs.fill(f64::NAN);
-            return;
-        }
-        let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
-        let x = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
-        ldlt.solve_in_place_with_conj(Conj::No, x, Par::Seq, MemStack::new(&mut self.stack));
+        self.core.solve_in_place(rhs);
     }
 }
 
@@ -343,8 +474,8 @@ mod tests {
         // residual A x − b with the upper-triangle storage
         let mut r = vec![0.0; n];
         for j in 0..n {
-            for p in s.col_ptr[j]..s.col_ptr[j + 1] {
-                let i = s.row_idx[p];
+            for p in s.core.col_ptr[j]..s.core.col_ptr[j + 1] {
+                let i = s.core.row_idx[p];
                 let v = s.values[p];
                 r[i] += v * x[j];
                 if i != j {
