@@ -276,11 +276,7 @@ impl NewtonProblem for Step<'_> {
             r_max = r_max.max(r.abs());
             self.rhs[i] = -self.c_k * r + sys.rr_aug[i];
         }
-        let mut g_max = 0.0f64;
-        for i in n_dof..self.rhs.len() {
-            g_max = g_max.max(sys.rr[i].abs());
-            self.rhs[i] = -sys.rr[i];
-        }
+        let g_max = sys.constraint_rhs(self.rhs);
         Ok(Residual {
             r_max,
             f_ref,
@@ -291,18 +287,8 @@ impl NewtonProblem for Step<'_> {
     }
 
     fn correct(&mut self) -> Result<f64, SolverError> {
-        self.sys.factorize()?;
-        self.sys.solve_in_place(self.rhs);
-        let n_dof = self.sys.n_dof;
-        let mut increment = 0.0f64;
-        for i in 0..n_dof {
-            self.state.q[i] += self.rhs[i];
-            increment = increment.max(self.rhs[i].abs());
-        }
-        for (k, l) in self.state.lam.iter_mut().enumerate() {
-            *l += self.rhs[n_dof + k] / self.c_k;
-        }
-        Ok(increment)
+        self.sys
+            .apply_correction(self.rhs, &mut self.state.q, &mut self.state.lam, self.c_k)
     }
 }
 
@@ -374,19 +360,8 @@ impl Dynamics {
             return Err(SolverError::NotFinite { time: t0 });
         }
         // Energies at the start.
-        let info = sys
-            .assemble(
-                model,
-                &st.q,
-                &st.lam,
-                &Coefficients::UNIT_STIFFNESS,
-                Parts::Residual,
-            )
-            .map_err(|e| e.at(t0))?;
-        d.artificial = info.artificial_energy;
-        d.ff_con_prev.copy_from_slice(&d.sys.ff_con);
-        d.book_energies(info.strain_energy);
-        d.bending_strain = info.max_bending_strain;
+        let strain = d.evaluate_state(model)?;
+        d.book_energies(strain);
         d.energy.initial = d.energy.mechanical();
         d.energy.work_constraints = 0.0;
         Ok(d)
@@ -415,21 +390,28 @@ impl Dynamics {
             )));
         }
         let mut d = Self::with_state(model, state, energy, total, ga, settings)?;
-        let t = d.state.t;
-        let info = d
+        d.evaluate_state(model)?;
+        Ok(d)
+    }
+
+    /// Evaluates the current state (residual only, unit stiffness) into what a step continues from: the
+    /// artificial energy, the constraint forces and the largest bending strain; returns the strain energy.
+    fn evaluate_state(&mut self, model: &Model) -> Result<f64, SolverError> {
+        let t = self.state.t;
+        let info = self
             .sys
             .assemble(
                 model,
-                &d.state.q,
-                &d.state.lam,
+                &self.state.q,
+                &self.state.lam,
                 &Coefficients::UNIT_STIFFNESS,
                 Parts::Residual,
             )
             .map_err(|e| e.at(t))?;
-        d.artificial = info.artificial_energy;
-        d.ff_con_prev.copy_from_slice(&d.sys.ff_con);
-        d.bending_strain = info.max_bending_strain;
-        Ok(d)
+        self.artificial = info.artificial_energy;
+        self.ff_con_prev.copy_from_slice(&self.sys.ff_con);
+        self.bending_strain = info.max_bending_strain;
+        Ok(info.strain_energy)
     }
 
     /// The solver around `state` with its buffers; nothing evaluated yet.

@@ -62,11 +62,7 @@ impl NewtonProblem for Equilibrium<'_> {
             r_max = r_max.max(sys.rr[i].abs());
             self.rhs[i] = -c_k * sys.rr[i] + sys.rr_aug[i];
         }
-        let mut g_max = 0.0f64;
-        for i in n_dof..self.rhs.len() {
-            g_max = g_max.max(sys.rr[i].abs());
-            self.rhs[i] = -sys.rr[i];
-        }
+        let g_max = sys.constraint_rhs(self.rhs);
         Ok(Residual {
             r_max,
             f_ref,
@@ -77,18 +73,8 @@ impl NewtonProblem for Equilibrium<'_> {
     }
 
     fn correct(&mut self) -> Result<f64, SolverError> {
-        self.sys.factorize()?;
-        self.sys.solve_in_place(self.rhs);
-        let n_dof = self.sys.n_dof;
-        let mut increment = 0.0f64;
-        for i in 0..n_dof {
-            self.q[i] += self.rhs[i];
-            increment = increment.max(self.rhs[i].abs());
-        }
-        for (k, l) in self.lam.iter_mut().enumerate() {
-            *l += self.rhs[n_dof + k] / self.coef.stiffness;
-        }
-        Ok(increment)
+        self.sys
+            .apply_correction(self.rhs, self.q, self.lam, self.coef.stiffness)
     }
 }
 

@@ -29,7 +29,7 @@
 
 use super::continuum::{ContinuumPole, GroupScratch};
 use super::element::Element;
-use super::error::ElementError;
+use super::error::{ElementError, SolverError};
 use super::layout::NodeKind;
 use super::linsolve::{LinsolveError, SparseLdlt};
 use super::model::Model;
@@ -530,6 +530,40 @@ impl System {
         for (i, &p) in self.perm.iter().enumerate() {
             rhs[i] = self.perm_buf[p];
         }
+    }
+
+    /// The constraint rows of a Newton right-hand side, `rhs[n_dof..] = −g` from the assembled residual;
+    /// returns |g|∞.
+    pub(crate) fn constraint_rhs(&self, rhs: &mut [f64]) -> f64 {
+        let mut g_max = 0.0f64;
+        for i in self.n_dof..rhs.len() {
+            g_max = g_max.max(self.rr[i].abs());
+            rhs[i] = -self.rr[i];
+        }
+        g_max
+    }
+
+    /// The Newton correction shared by statics and dynamics: factorises, solves `rhs` in place and applies
+    /// it, `q += Δq`, `λ += Δλ / c_k` (the dof rows were scaled by `c_k`); returns |Δq|∞.
+    pub(crate) fn apply_correction(
+        &mut self,
+        rhs: &mut [f64],
+        q: &mut [f64],
+        lam: &mut [f64],
+        c_k: f64,
+    ) -> Result<f64, SolverError> {
+        self.factorize()?;
+        self.solve_in_place(rhs);
+        let n_dof = self.n_dof;
+        let mut increment = 0.0f64;
+        for i in 0..n_dof {
+            q[i] += rhs[i];
+            increment = increment.max(rhs[i].abs());
+        }
+        for (k, l) in lam.iter_mut().enumerate() {
+            *l += rhs[n_dof + k] / c_k;
+        }
+        Ok(increment)
     }
 
     /// y = M x (x, y of length n_dof).
