@@ -141,7 +141,12 @@ mod tests {
 
     impl NewtonProblem for Scripted {
         fn residual(&mut self) -> Result<Residual, crate::engine::error::ElementError> {
-            Ok(Residual { r_max: self.residual * 1e3, f_ref: 1e3, g_max: 0.0, k_ref: 1.0 })
+            Ok(Residual {
+                r_max: self.residual * 1e3,
+                f_ref: 1e3,
+                g_max: 0.0,
+                k_ref: 1.0,
+            })
         }
         fn correct(&mut self) -> Result<f64, SolverError> {
             self.k += 1;
@@ -150,8 +155,19 @@ mod tests {
     }
 
     fn run(residual: f64, increments: &[f64]) -> Result<usize, SolverError> {
-        let s = NewtonSettings { length_scale: 4.2, ..NewtonSettings::default() };
-        solve(&mut Scripted { residual, increments: increments.to_vec(), k: 0 }, &s, 0.0)
+        let s = NewtonSettings {
+            length_scale: 4.2,
+            ..NewtonSettings::default()
+        };
+        solve(
+            &mut Scripted {
+                residual,
+                increments: increments.to_vec(),
+                k: 0,
+            },
+            &s,
+            0.0,
+        )
     }
 
     #[test]
@@ -161,6 +177,9 @@ mod tests {
         // Falling increments are followed to the tolerance as before.
         assert_eq!(run(2.2e-11, &[1e-3, 1e-5, 1e-7, 1e-9]).unwrap(), 4);
         // A residual only just below the tolerance does not excuse large increments.
-        assert!(matches!(run(5e-9, &[5.0e-7]), Err(SolverError::NotConverged { .. })));
+        assert!(matches!(
+            run(5e-9, &[5.0e-7]),
+            Err(SolverError::NotConverged { .. })
+        ));
     }
 }

@@ -228,10 +228,18 @@ impl Supernodal {
         let x = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
         let stack = MemStack::new(&mut self.stack);
         match self.factor {
-            Factor::Ldlt => LdltRef::new(&self.symbolic, &self.l_values)
-                .solve_in_place_with_conj(Conj::No, x, Par::Seq, stack),
-            Factor::Llt => LltRef::new(&self.symbolic, &self.l_values)
-                .solve_in_place_with_conj(Conj::No, x, Par::Seq, stack),
+            Factor::Ldlt => LdltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                x,
+                Par::Seq,
+                stack,
+            ),
+            Factor::Llt => LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                x,
+                Par::Seq,
+                stack,
+            ),
         }
     }
 }
