@@ -7,29 +7,14 @@
 
 mod common;
 use common::*;
-use polevault::engine::solid::TubeMeshParams;
-use polevault::engine::{Constraint, ContinuumMaterial, Dof, Model, NewtonSettings, Statics};
+use polevault::engine::{Constraint, Dof, Model, NewtonSettings};
 
 const L: f64 = 4.2;
 const LOAD: f64 = 22.7 * 9.81;
 
-fn settings() -> NewtonSettings {
-    NewtonSettings {
-        tol: 1e-10,
-        max_iter: 40,
-        max_cuts: 0,
-        length_scale: L,
-    }
-}
-
+/// Equilibrium under the full load, in four load steps.
 fn solve(m: &Model) -> Vec<f64> {
-    let mut st = Statics::new(m, settings()).unwrap();
-    let mut q = m.reference_q();
-    let mut lam = vec![0.0; m.n_lagrange()];
-    for k in 1..=4 {
-        st.solve(m, &mut q, &mut lam, k as f64 / 4.0).unwrap();
-    }
-    q
+    solve_incremental(m, 1.0, 4, L).0
 }
 
 #[test]
@@ -43,19 +28,8 @@ fn flex_number_matches_the_beam() {
     let qb = solve(&mb);
     let flex_beam = -qb[mb.dof_of(nodes[n / 2], Dof::Y)] * 100.0;
 
-    let mesh = TubeMeshParams {
-        length: L,
-        ..TubeMeshParams::paper()
-    };
-    let mat = ContinuumMaterial {
-        e: sec.e,
-        nu: sec.nu,
-        rho: sec.rho,
-    };
-    let (mut mc, pn) = Model::continuum_pole(0.0, mesh, mat, [0.0, 0.0], 0.0).unwrap();
-    mc.pin(pn.base);
+    let (mut mc, pn, pole) = pinned_continuum_pole(&sec, L);
     mc.add_constraint(Constraint::fix(mc.dof_of(pn.tip, Dof::Y), 0.0));
-    let pole = mc.continuum_poles()[pn.pole].clone();
     mc.loads.extend(pole.section_loads(L / 2.0, [0.0, -LOAD]));
     let t0 = std::time::Instant::now();
     let qc = solve(&mc);
@@ -89,15 +63,7 @@ fn flex_number_matches_the_beam() {
 #[test]
 fn a_rotated_pole_is_the_same_pole() {
     let sec = table2_section(37.5e9);
-    let mesh = TubeMeshParams {
-        length: L,
-        ..TubeMeshParams::paper()
-    };
-    let mat = ContinuumMaterial {
-        e: sec.e,
-        nu: sec.nu,
-        rho: sec.rho,
-    };
+    let (mesh, mat) = (paper_mesh(L), continuum_material(&sec));
     let flex = |angle: f64, base: [f64; 2]| {
         let (mut m, pn) = Model::continuum_pole(0.0, mesh, mat, base, angle).unwrap();
         m.pin(pn.base);
@@ -158,18 +124,7 @@ fn an_inverted_element_is_a_typed_error_that_cuts_the_step() {
         Coefficients, Dynamics, ElementError, GenAlpha, Parts, SolverError, System,
     };
     let sec = table2_section(37.5e9);
-    let mesh = TubeMeshParams {
-        length: L,
-        ..TubeMeshParams::paper()
-    };
-    let mat = ContinuumMaterial {
-        e: sec.e,
-        nu: sec.nu,
-        rho: sec.rho,
-    };
-    let (mut m, pn) = Model::continuum_pole(0.0, mesh, mat, [0.0, 0.0], 0.0).unwrap();
-    m.pin(pn.base);
-    let pole = m.continuum_poles()[pn.pole].clone();
+    let (mut m, _, pole) = pinned_continuum_pole(&sec, L);
     // One mid-span node pushed 1 m along the axis: far through its elements.
     let a = pole.solid().mesh.section_nodes(30).start;
     let d = pole.global_dofs()[pole.solid().node_dof(a, 0).unwrap()];

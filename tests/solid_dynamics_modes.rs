@@ -9,8 +9,7 @@
 
 mod common;
 use common::*;
-use polevault::engine::solid::TubeMeshParams;
-use polevault::engine::{ContinuumMaterial, Dof, Dynamics, GenAlpha, Model, NewtonSettings};
+use polevault::engine::{Dof, Dynamics, GenAlpha, Model, NewtonSettings};
 use std::f64::consts::PI;
 
 const L: f64 = 4.2;
@@ -124,18 +123,7 @@ fn pinned_free_frequencies_match_the_beam() {
     let t_beam = t0.elapsed().as_secs_f64();
 
     // The continuum pole along +x, pinned at its base node.
-    let mesh = TubeMeshParams {
-        length: L,
-        ..TubeMeshParams::paper()
-    };
-    let mat = ContinuumMaterial {
-        e: sec.e,
-        nu: sec.nu,
-        rho: sec.rho,
-    };
-    let (mut mc, pn) = Model::continuum_pole(0.0, mesh, mat, [0.0, 0.0], 0.0).unwrap();
-    mc.pin(pn.base);
-    let pole = mc.continuum_poles()[pn.pole].clone();
+    let (mut mc, pn, pole) = pinned_continuum_pole(&sec, L);
     let mut v0 = vec![0.0; mc.n_dof()];
     let sol = pole.solid();
     for a in 0..sol.mesh.nodes.len() {

@@ -7,18 +7,13 @@
 // Numeric kernels index several arrays with one loop variable.
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+use common::*;
 use polevault::engine::solid::{NeoHooke, RefFix, SolidLlt, SolidModel, TubeMesh, TubeMeshParams};
-use polevault::engine::TubeSection;
 
 #[test]
 fn pinned_free_bending_frequencies() {
-    let s = TubeSection {
-        r_out: 0.021,
-        wall: 0.0025,
-        e: 37.5e9,
-        nu: 0.285,
-        rho: 1887.5,
-    };
+    let s = table2_section(37.5e9);
     let p = TubeMeshParams::paper();
     let mat = NeoHooke::from_e_nu(s.e, s.nu, s.rho);
     let m = SolidModel::new(TubeMesh::new(p), mat, [RefFix::PIN, RefFix::FREE]).unwrap();
@@ -102,13 +97,7 @@ fn pinned_free_bending_frequencies() {
 /// Mass of the mesh = ρ A L (the exact-section radii give the exact area), gravity = −g ρ A L.
 #[test]
 fn mass_and_gravity() {
-    let s = TubeSection {
-        r_out: 0.021,
-        wall: 0.0025,
-        e: 37.5e9,
-        nu: 0.285,
-        rho: 1887.5,
-    };
+    let s = table2_section(37.5e9);
     let p = TubeMeshParams::paper();
     let m = SolidModel::new(
         TubeMesh::new(p),

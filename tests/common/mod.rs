@@ -1,7 +1,11 @@
 //! Shared builders for the engine tests.
 #![allow(dead_code)]
 
-use polevault::engine::{Model, NewtonSettings, Statics, TubeSection};
+use polevault::engine::solid::TubeMeshParams;
+use polevault::engine::{
+    ContinuumMaterial, ContinuumPole, Model, NewtonSettings, PoleNodes, Statics, TubeSection,
+};
+use std::sync::Arc;
 
 /// The pole of Table 2 (Drücker et al. 2018) with Young's modulus `e`.
 pub fn table2_section(e: f64) -> TubeSection {
@@ -42,4 +46,32 @@ pub fn solve_incremental(
             .unwrap();
     }
     (q, lam)
+}
+
+/// The continuum material of the section `sec`.
+pub fn continuum_material(sec: &TubeSection) -> ContinuumMaterial {
+    ContinuumMaterial {
+        e: sec.e,
+        nu: sec.nu,
+        rho: sec.rho,
+    }
+}
+
+/// The paper's tube mesh with length `l`.
+pub fn paper_mesh(l: f64) -> TubeMeshParams {
+    TubeMeshParams {
+        length: l,
+        ..TubeMeshParams::paper()
+    }
+}
+
+/// The paper's continuum tube of length `l` with the material of `sec`, along +x from the origin, no
+/// gravity, its base node pinned: the model, its reference nodes and a copy of the pole.
+pub fn pinned_continuum_pole(sec: &TubeSection, l: f64) -> (Model, PoleNodes, Arc<ContinuumPole>) {
+    let (mut m, pn) =
+        Model::continuum_pole(0.0, paper_mesh(l), continuum_material(sec), [0.0, 0.0], 0.0)
+            .unwrap();
+    m.pin(pn.base);
+    let pole = m.continuum_poles()[pn.pole].clone();
+    (m, pn, pole)
 }
