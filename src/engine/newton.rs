@@ -81,10 +81,34 @@ pub(crate) trait NewtonProblem {
     fn correct(&mut self) -> Result<f64, SolverError>;
 }
 
+/// The convergence test the driver applies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Convergence {
+    /// The engine's test of the module docs (statics and dynamics of a [`Model`](super::Model)).
+    Scaled,
+    /// The stand-alone continuum's test (`solid::SolidStatics`): `r_max / f_ref < tol` at any iterate (the
+    /// problem reports Euclidean norms), or, from the second correction on, an increment below `increment`
+    /// (where the residual stalls at round-off).
+    Relative {
+        /// The increment tolerance |Δu|∞ (m).
+        increment: f64,
+    },
+}
+
 /// Runs Newton on `p` until convergence; returns the number of corrections. `time` labels the errors.
 pub(crate) fn solve(
     p: &mut impl NewtonProblem,
     s: &NewtonSettings,
+    time: f64,
+) -> Result<usize, SolverError> {
+    solve_with(p, s, Convergence::Scaled, time)
+}
+
+/// [`solve`] with the convergence test `rule`.
+pub(crate) fn solve_with(
+    p: &mut impl NewtonProblem,
+    s: &NewtonSettings,
+    rule: Convergence,
     time: f64,
 ) -> Result<usize, SolverError> {
     let (tol, l) = (s.tol, s.length_scale);
@@ -104,11 +128,18 @@ pub(crate) fn solve(
         // the linear solve, not a correction: the iterate is converged (issue 10: 25 iterations at a scaled
         // residual of 2.2e-11 with increments of 5e-7 were rejected).
         let stalled = it >= 3 && residual <= STALLED_RESIDUAL * tol && increment >= 0.5 * previous;
-        if it > 0
-            && (increment <= tol * l || stalled)
-            && residual <= tol.max(floor)
-            && r.g_max <= tol * l
-        {
+        let converged = match rule {
+            Convergence::Scaled => {
+                it > 0
+                    && (increment <= tol * l || stalled)
+                    && residual <= tol.max(floor)
+                    && r.g_max <= tol * l
+            }
+            Convergence::Relative { increment: du_tol } => {
+                residual < tol || (it >= 2 && increment < du_tol)
+            }
+        };
+        if converged {
             return Ok(it);
         }
         if it == s.max_iter {

@@ -1,11 +1,14 @@
 //! Static Newton–Raphson on the continuum pole alone (for the tests, the flex test and the benchmark):
 //! `r(u) = λ f_ext − f_int(u) = 0`, full Newton with the consistent tangent, load stepping by the caller.
-//! One symbolic analysis in [`SolidStatics::new`]; per iteration one assembly, one numeric LLᵀ
-//! refactorisation and one solve, all in preallocated buffers.
+//! A thin layer over the engine's one Newton driver (`newton.rs`, its `Relative` convergence test on
+//! Euclidean norms); per iteration one assembly, one numeric LLᵀ refactorisation and one solve, all in
+//! preallocated buffers. A model with a continuum pole in the engine's `Statics` is the coupled path.
 
 use super::hex8::Hex8Error;
 use super::model::{AssemblyBuffers, SolidEnergies, SolidModel};
 use super::sparse::{SolidLlt, SparseError};
+use crate::engine::error::{ElementError, SolverError};
+use crate::engine::newton::{self, Convergence, NewtonProblem, NewtonSettings, Residual};
 
 /// Failure of the static solve.
 #[derive(Clone, Debug, PartialEq)]
@@ -16,6 +19,8 @@ pub enum SolidSolveError {
     Linear(SparseError),
     /// No convergence within the iteration limit (last relative residual).
     NoConvergence(f64),
+    /// A non-finite residual or increment.
+    NotFinite,
 }
 
 impl From<Hex8Error> for SolidSolveError {
@@ -34,7 +39,7 @@ impl From<SparseError> for SolidSolveError {
 pub struct SolidStaticStats {
     /// Newton iterations taken.
     pub iterations: usize,
-    /// Final relative residual.
+    /// Relative residual ‖f_ext − f_int‖ / ‖f_ext‖ at the last assembly.
     pub residual: f64,
     /// Strain and hourglass energy at the solution.
     pub energies: SolidEnergies,
@@ -104,32 +109,95 @@ impl SolidStatics {
         u: &mut [f64],
         f_ext: &[f64],
     ) -> Result<SolidStaticStats, SolidSolveError> {
-        let fnorm = f_ext.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-30);
-        let mut last = f64::INFINITY;
-        for it in 0..self.max_iter {
-            let (rn, en) = self.iteration(m, u, f_ext)?;
-            last = rn / fnorm;
-            if last < self.tol {
-                return Ok(SolidStaticStats {
-                    iterations: it,
-                    residual: last,
-                    energies: en,
-                });
-            }
-            let mut dmax: f64 = 0.0;
-            for (ui, du) in u.iter_mut().zip(&self.rr) {
-                *ui += du;
-                dmax = dmax.max(du.abs());
-            }
-            if dmax < self.du_tol && it > 0 {
-                let en = m.assemble(u, &mut self.ff_int, None, &mut self.bufs)?;
-                return Ok(SolidStaticStats {
-                    iterations: it + 1,
-                    residual: last,
-                    energies: en,
-                });
+        let settings = NewtonSettings {
+            tol: self.tol,
+            max_iter: self.max_iter,
+            max_cuts: 0,
+            length_scale: 1.0,
+        };
+        let rule = Convergence::Relative {
+            increment: self.du_tol,
+        };
+        let mut p = Load {
+            st: self,
+            m,
+            u,
+            f_ext,
+            f_norm: f_ext.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-30),
+            last: f64::INFINITY,
+            energies: SolidEnergies::default(),
+            failure: None,
+        };
+        match newton::solve_with(&mut p, &settings, rule, 0.0) {
+            Ok(iterations) => Ok(SolidStaticStats {
+                iterations,
+                residual: p.last,
+                energies: p.energies,
+            }),
+            Err(e) => Err(p.failure.take().unwrap_or(match e {
+                SolverError::NotConverged { .. } => SolidSolveError::NoConvergence(p.last),
+                _ => SolidSolveError::NotFinite,
+            })),
+        }
+    }
+}
+
+/// One static solve as the Newton driver sees it.
+struct Load<'a> {
+    st: &'a mut SolidStatics,
+    m: &'a SolidModel,
+    u: &'a mut [f64],
+    f_ext: &'a [f64],
+    /// ‖f_ext‖ (at least 1e-30).
+    f_norm: f64,
+    /// The relative residual of the last assembly.
+    last: f64,
+    /// The energies of the last assembly.
+    energies: SolidEnergies,
+    /// The continuum's own error, which the driver only sees as its engine-level kind.
+    failure: Option<SolidSolveError>,
+}
+
+impl NewtonProblem for Load<'_> {
+    fn residual(&mut self) -> Result<Residual, ElementError> {
+        let st = &mut *self.st;
+        match self
+            .m
+            .assemble(self.u, &mut st.ff_int, Some(&mut st.values), &mut st.bufs)
+        {
+            Ok(en) => self.energies = en,
+            Err(e) => {
+                self.failure = Some(SolidSolveError::Element(e));
+                return Err(ElementError::Inverted);
             }
         }
-        Err(SolidSolveError::NoConvergence(last))
+        let mut rn = 0.0;
+        for ((r, fe), fi) in st.rr.iter_mut().zip(self.f_ext).zip(&st.ff_int) {
+            *r = fe - fi;
+            rn += *r * *r;
+        }
+        let r_max = rn.sqrt();
+        self.last = r_max / self.f_norm;
+        Ok(Residual {
+            r_max,
+            f_ref: self.f_norm,
+            g_max: 0.0,
+            k_ref: 0.0,
+        })
+    }
+
+    fn correct(&mut self) -> Result<f64, SolverError> {
+        let st = &mut *self.st;
+        if let Err(e) = st.llt.factorize(&st.values) {
+            self.failure = Some(SolidSolveError::Linear(e));
+            return Err(SolverError::Setup("the continuum's LLᵀ failed".into()));
+        }
+        st.llt.solve_in_place(&mut st.rr);
+        let mut dmax: f64 = 0.0;
+        for (ui, du) in self.u.iter_mut().zip(&st.rr) {
+            *ui += du;
+            dmax = dmax.max(du.abs());
+        }
+        Ok(dmax)
     }
 }
