@@ -113,6 +113,25 @@ impl fmt::Display for LinsolveError {
 
 impl std::error::Error for LinsolveError {}
 
+/// Slot of entry (i, j) = (j, i) in an upper-triangle CSC pattern (sorted rows) whose diagonal entries sit
+/// at `diag_slot`: O(1) for the diagonal, binary search over the column otherwise; `None` if not in the
+/// pattern. Shared by the band and the supernodal solver.
+#[inline]
+pub(crate) fn upper_slot(
+    col_ptr: &[usize],
+    row_idx: &[usize],
+    diag_slot: &[usize],
+    i: usize,
+    j: usize,
+) -> Option<usize> {
+    let (r, c) = if i <= j { (i, j) } else { (j, i) };
+    if r == c {
+        return Some(diag_slot[c]);
+    }
+    let (a, b) = (col_ptr[c], col_ptr[c + 1]);
+    row_idx[a..b].binary_search(&r).ok().map(|p| a + p)
+}
+
 /// Sparse LDLᵀ factorisation of a symmetric matrix with a fixed pattern: symbolic analysis once in
 /// [`new`](Self::new), then any number of assemble → [`factorize`](Self::factorize) →
 /// [`solve_in_place`](Self::solve_in_place) cycles without heap allocation.
@@ -311,15 +330,9 @@ impl SparseLdlt {
     /// If (i, j) is not in the pattern.
     #[inline]
     pub fn slot(&self, i: usize, j: usize) -> usize {
-        let (r, c) = if i <= j { (i, j) } else { (j, i) };
-        if r == c {
-            return self.diag_slot[c];
-        }
-        let (a, b) = (self.col_ptr[c], self.col_ptr[c + 1]);
-        match self.row_idx[a..b].binary_search(&r) {
-            Ok(p) => a + p,
-            Err(_) => panic!("SparseLdlt::slot: entry ({i}, {j}) is not in the sparsity pattern"),
-        }
+        upper_slot(&self.col_ptr, &self.row_idx, &self.diag_slot, i, j).unwrap_or_else(|| {
+            panic!("SparseLdlt::slot: entry ({i}, {j}) is not in the sparsity pattern")
+        })
     }
 
     /// Zero all values (start of an assembly).

@@ -28,7 +28,7 @@
 //! Storage and slots are those of the band solver: the upper triangle in compressed columns, sorted rows,
 //! diagonal always present, values addressed by [`slot`](SupernodalLdlt::slot).
 
-use super::linsolve::LinsolveError;
+use super::linsolve::{upper_slot, LinsolveError};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::{LdltError, LdltRegularization};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -390,15 +390,14 @@ impl SupernodalLdlt {
     /// Index into [`values_mut`](Self::values_mut) of entry (i, j) = (j, i). Panics if not in the pattern.
     #[inline]
     pub fn slot(&self, i: usize, j: usize) -> usize {
-        let (r, c) = (i.min(j), i.max(j));
-        if r == c {
-            return self.diag_slot[c];
-        }
-        let (a, b) = (self.core.col_ptr[c], self.core.col_ptr[c + 1]);
-        match self.core.row_idx[a..b].binary_search(&r) {
-            Ok(p) => a + p,
-            Err(_) => panic!("SupernodalLdlt::slot: entry ({i}, {j}) is not in the pattern"),
-        }
+        upper_slot(
+            &self.core.col_ptr,
+            &self.core.row_idx,
+            &self.diag_slot,
+            i,
+            j,
+        )
+        .unwrap_or_else(|| panic!("SupernodalLdlt::slot: entry ({i}, {j}) is not in the pattern"))
     }
 
     /// Zero all values.
