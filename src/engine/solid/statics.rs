@@ -91,14 +91,26 @@ impl SolidStatics {
         u: &[f64],
         f_ext: &[f64],
     ) -> Result<(f64, SolidEnergies), SolidSolveError> {
+        let (rn, en) = self.residual(m, u, f_ext)?;
+        self.llt.factorize(&self.values)?;
+        self.llt.solve_in_place(&mut self.rr);
+        Ok((rn, en))
+    }
+
+    /// Assembles tangent and internal forces at `u` and the residual `rr = f_ext − f_int`; returns
+    /// ‖f_ext − f_int‖ and the energies.
+    fn residual(
+        &mut self,
+        m: &SolidModel,
+        u: &[f64],
+        f_ext: &[f64],
+    ) -> Result<(f64, SolidEnergies), Hex8Error> {
         let en = m.assemble(u, &mut self.ff_int, Some(&mut self.values), &mut self.bufs)?;
         let mut rn = 0.0;
         for ((r, fe), fi) in self.rr.iter_mut().zip(f_ext).zip(&self.ff_int) {
             *r = fe - fi;
             rn += *r * *r;
         }
-        self.llt.factorize(&self.values)?;
-        self.llt.solve_in_place(&mut self.rr);
         Ok((rn.sqrt(), en))
     }
 
@@ -160,23 +172,16 @@ struct Load<'a> {
 
 impl NewtonProblem for Load<'_> {
     fn residual(&mut self) -> Result<Residual, ElementError> {
-        let st = &mut *self.st;
-        match self
-            .m
-            .assemble(self.u, &mut st.ff_int, Some(&mut st.values), &mut st.bufs)
-        {
-            Ok(en) => self.energies = en,
+        let r_max = match self.st.residual(self.m, self.u, self.f_ext) {
+            Ok((rn, en)) => {
+                self.energies = en;
+                rn
+            }
             Err(e) => {
                 self.failure = Some(SolidSolveError::Element(e));
                 return Err(ElementError::Inverted);
             }
-        }
-        let mut rn = 0.0;
-        for ((r, fe), fi) in st.rr.iter_mut().zip(self.f_ext).zip(&st.ff_int) {
-            *r = fe - fi;
-            rn += *r * *r;
-        }
-        let r_max = rn.sqrt();
+        };
         self.last = r_max / self.f_norm;
         Ok(Residual {
             r_max,
