@@ -53,7 +53,10 @@ use std::ptr;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-use super::instance::{Arg, Instance, Logger, NullArg, StateHandle, Status};
+use super::abi::Fmi2Instance;
+use super::instance::{Arg, Logger, NullArg, StateHandle, Status};
+#[cfg(feature = "fmi2-exports")]
+use super::instance::Instance;
 
 pub type fmi2Component = *mut c_void;
 pub type fmi2ComponentEnvironment = *mut c_void;
@@ -387,20 +390,19 @@ impl StateTable {
 /// else; the rest is reached through `&Component` only after the check and, for the mutable parts, through
 /// the lock.
 #[repr(C)]
-struct Component {
+struct Component<I> {
     magic: u64,
     /// 0 while no call is in progress, else the token of the thread in the call.
     owner: AtomicU64,
     log: Option<Arc<CLogger>>,
-    inner: UnsafeCell<Inner>,
+    inner: UnsafeCell<Inner<I>>,
 }
 
-struct Inner {
-    instance: Instance,
+struct Inner<I> {
+    instance: I,
     states: StateTable,
 }
 
-const MAGIC: u64 = 0x504f_4c45_5641_554c; // "POLEVAUL"
 
 static NEXT_THREAD: AtomicU64 = AtomicU64::new(1);
 thread_local! {
@@ -412,18 +414,18 @@ fn thread_token() -> u64 {
 }
 
 /// A call in progress on a component: the lock, released on drop.
-struct Locked<'a> {
-    comp: &'a Component,
+struct Locked<'a, I> {
+    comp: &'a Component<I>,
 }
 
-impl Drop for Locked<'_> {
+impl<I> Drop for Locked<'_, I> {
     fn drop(&mut self) {
         self.comp.owner.store(0, Ordering::Release);
     }
 }
 
-impl Locked<'_> {
-    fn parts(&mut self) -> (&mut Inner, Option<&CLogger>) {
+impl<I> Locked<'_, I> {
+    fn parts(&mut self) -> (&mut Inner<I>, Option<&CLogger>) {
         // SAFETY: this `Locked` holds the component's lock, so no other reference to `inner` exists; the
         // borrow is tied to `self`.
         let inner = unsafe { &mut *self.comp.inner.get() };
@@ -444,8 +446,8 @@ enum Refused {
 /// # Safety
 /// `c` is NULL, or points to readable memory of at least `size_of::<u64>()` bytes (what fmi2Instantiate
 /// returned and did not free, by the contract; anything else is read only for its first 8 bytes).
-unsafe fn enter<'a>(c: fmi2Component, func: &str) -> Result<Locked<'a>, Refused> {
-    let p = c as *const Component;
+unsafe fn enter<'a, I: Fmi2Instance>(c: fmi2Component, func: &str) -> Result<Locked<'a, I>, Refused> {
+    let p = c as *const Component<I>;
     if p.is_null() || !p.is_aligned() {
         return Err(Refused::NotAComponent);
     }
@@ -453,12 +455,12 @@ unsafe fn enter<'a>(c: fmi2Component, func: &str) -> Result<Locked<'a>, Refused>
     // valid) and is written only by fmi2FreeInstance, under the lock, just before the memory is freed. No
     // reference to the component is formed before the magic matches.
     let magic = unsafe { ptr::read(ptr::addr_of!((*p).magic)) };
-    if magic != MAGIC {
+    if magic != I::MAGIC {
         return Err(Refused::NotAComponent);
     }
     // SAFETY: the magic says this is a live `Component` from fmi2Instantiate. A shared reference is sound
     // while other threads use it too: everything mutable in it is atomic or behind `UnsafeCell` + lock.
-    let comp: &'a Component = unsafe { &*p };
+    let comp: &'a Component<I> = unsafe { &*p };
     let me = thread_token();
     match comp
         .owner
@@ -498,8 +500,8 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// What a call closure gets: the instance, its state table and the tools to refuse arguments.
-struct Call<'a> {
-    i: &'a mut Instance,
+struct Call<'a, I> {
+    i: &'a mut I,
     states: &'a mut StateTable,
     log: Option<&'a CLogger>,
 }
@@ -507,7 +509,7 @@ struct Call<'a> {
 /// The tag of a [`NullArg`] that stands for an argument this layer refused.
 const REFUSED_ARG: &str = "<refused by the C boundary>";
 
-impl Call<'_> {
+impl<I> Call<'_, I> {
     /// An argument the instance will refuse, with `why` as its message (after "<function>: ").
     fn refuse_arg<T>(&self, why: String) -> Arg<T> {
         if let Some(l) = self.log {
@@ -548,13 +550,13 @@ impl Call<'_> {
 ///
 /// # Safety
 /// As for [`enter`].
-unsafe fn guard_call(
+unsafe fn guard_call<I: Fmi2Instance>(
     c: fmi2Component,
     func: &'static str,
-    f: impl FnOnce(&mut Call) -> Status,
+    f: impl FnOnce(&mut Call<I>) -> Status,
 ) -> fmi2Status {
     // SAFETY: forwarded contract of this function.
-    let mut locked = match unsafe { enter(c, func) } {
+    let mut locked = match unsafe { enter::<I>(c, func) } {
         Ok(l) => l,
         Err(_) => return fmi2Error,
     };
@@ -589,13 +591,27 @@ unsafe fn guard_call(
 ///
 /// # Safety
 /// As for [`enter`].
+pub unsafe fn guard_of<I: Fmi2Instance>(
+    c: fmi2Component,
+    func: &'static str,
+    f: impl FnOnce(&mut I) -> fmi2Status,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { guard_call::<I>(c, func, |call| f(call.i).status().unwrap_or(Status::Error)) }
+}
+
+/// [`guard_of`] for PoleVault's [`Instance`].
+///
+/// # Safety
+/// As for [`enter`].
+#[cfg(feature = "fmi2-exports")]
 pub unsafe fn guard(
     c: fmi2Component,
     func: &'static str,
     f: impl FnOnce(&mut Instance) -> fmi2Status,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { guard_call(c, func, |call| f(call.i).status().unwrap_or(Status::Error)) }
+    unsafe { guard_of::<Instance>(c, func, f) }
 }
 
 // ================================================================= reading and writing host memory
@@ -612,7 +628,7 @@ fn fits<T>(n: usize) -> bool {
 /// # Safety
 /// A non-NULL `p` points to `n` initialised values that stay valid and unaliased by writes for `'a`; `T` is a
 /// plain number or pointer type (every initialised bit pattern valid).
-unsafe fn slice<'a, T>(call: &Call, p: *const T, n: usize, name: &'static str) -> Arg<&'a [T]> {
+unsafe fn slice<'a, T, I>(call: &Call<I>, p: *const T, n: usize, name: &'static str) -> Arg<&'a [T]> {
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
@@ -649,12 +665,12 @@ fn out_ptr<T>(p: *mut T, name: &'static str) -> Arg<*mut T> {
 ///
 /// # Safety
 /// A non-NULL `p` is aligned and writable for one `T`.
-unsafe fn with_out<T: Copy>(
-    call: &mut Call,
+unsafe fn with_out<T: Copy, I>(
+    call: &mut Call<I>,
     p: *mut T,
     name: &'static str,
     init: T,
-    f: impl FnOnce(&mut Instance, Arg<&mut T>) -> Status,
+    f: impl FnOnce(&mut I, Arg<&mut T>) -> Status,
 ) -> Status {
     let mut local = init;
     let arg = out_ptr(p, name).map(|_| &mut local);
@@ -672,14 +688,14 @@ unsafe fn with_out<T: Copy>(
 /// # Safety
 /// Non-NULL arrays have `nvr` elements (`vr` and `extra` initialised, `value` writable).
 #[allow(clippy::too_many_arguments)]
-unsafe fn get_chunked<T: Copy + Default, E: Copy>(
-    call: &mut Call,
+unsafe fn get_chunked<T: Copy + Default, E: Copy, I>(
+    call: &mut Call<I>,
     vr: *const fmi2ValueReference,
     extra: Option<(*const E, &'static str)>,
     nvr: usize,
     value: *mut T,
     write: bool,
-    f: impl Fn(&mut Instance, Arg<&[u32]>, Option<Arg<&[E]>>, Arg<&mut [T]>) -> Status,
+    f: impl Fn(&mut I, Arg<&[u32]>, Option<Arg<&[E]>>, Arg<&mut [T]>) -> Status,
 ) -> Status {
     if nvr == 0 {
         return f(call.i, Ok(&[]), extra.map(|_| Ok(&[][..])), Ok(&mut []));
@@ -782,20 +798,22 @@ fn try_cstring(s: &CStr) -> Option<CString> {
     CString::from_vec_with_nul(v).ok()
 }
 
+/// The generic FMI 2.0 functions: [`fmi2_exports!`](crate::fmi2_exports) forwards to these.
+pub mod imp {
+#![allow(clippy::missing_safety_doc)]
+use super::*;
+
 // ================================================================= functions without an instance
 
-#[no_mangle]
-pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+pub fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
-#[no_mangle]
-pub extern "C" fn fmi2GetVersion() -> *const c_char {
+pub fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
+pub unsafe fn fmi2Instantiate<I: Fmi2Instance>(
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
@@ -873,7 +891,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 redirect: Mutex::new(None),
             })
         });
-        let instance = Instance::instantiate(
+        let instance = I::instantiate(
             name_text.as_deref(),
             fmuType,
             guid.as_deref(),
@@ -883,7 +901,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 .map(|l| Box::new(SharedLogger(l)) as Box<dyn Logger>),
         )?;
         let comp = Box::new(Component {
-            magic: MAGIC,
+            magic: I::MAGIC,
             owner: AtomicU64::new(0),
             log,
             inner: UnsafeCell::new(Inner {
@@ -896,17 +914,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
     result.ok().flatten().unwrap_or(ptr::null_mut())
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+pub unsafe fn fmi2FreeInstance<I: Fmi2Instance>(c: fmi2Component) {
     // SAFETY: `c` is NULL or a live component (standard contract); after this call it is dangling and the
     // importer must not use it.
-    let Ok(locked) = (unsafe { enter(c, "fmi2FreeInstance") }) else {
+    let Ok(locked) = (unsafe { enter::<I>(c, "fmi2FreeInstance") }) else {
         // Not a component, or in a call on another thread: then it is not freed (the refusal is logged).
         return;
     };
     // The lock is never released: the memory goes away. The shared reference is not used after this.
     std::mem::forget(locked);
-    let p = c as *mut Component;
+    let p = c as *mut Component<I>;
     // SAFETY: `p` is the pointer `Box::into_raw` returned in fmi2Instantiate, we hold the lock and no
     // reference into the component is alive; zeroing the magic makes a later use of the dangling pointer more
     // likely to be refused (it is still the caller's error).
@@ -918,8 +935,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 
 // ================================================================= common functions
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
+pub unsafe fn fmi2SetDebugLogging<I: Fmi2Instance>(
     c: fmi2Component,
     loggingOn: fmi2Boolean,
     nCategories: usize,
@@ -927,7 +943,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     // SAFETY: standard contract for `c`, and `categories` has `nCategories` NUL-terminated strings.
     unsafe {
-        guard_call(c, "fmi2SetDebugLogging", |call| {
+        guard_call::<I>(c, "fmi2SetDebugLogging", |call| {
             let on = loggingOn != fmi2False;
             if nCategories == 0 {
                 return call.i.set_debug_logging(on, Ok(&[]));
@@ -957,8 +973,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
+pub unsafe fn fmi2SetupExperiment<I: Fmi2Instance>(
     c: fmi2Component,
     toleranceDefined: fmi2Boolean,
     tolerance: fmi2Real,
@@ -968,7 +983,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 ) -> fmi2Status {
     // SAFETY: standard contract for `c`.
     unsafe {
-        guard_call(c, "fmi2SetupExperiment", |call| {
+        guard_call::<I>(c, "fmi2SetupExperiment", |call| {
             call.i.setup_experiment(
                 toleranceDefined != fmi2False,
                 tolerance,
@@ -980,40 +995,35 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2EnterInitializationMode<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
     // SAFETY: standard contract for `c`.
     unsafe {
-        guard_call(c, "fmi2EnterInitializationMode", |call| {
+        guard_call::<I>(c, "fmi2EnterInitializationMode", |call| {
             call.i.enter_initialization_mode()
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2ExitInitializationMode<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
     // SAFETY: standard contract for `c`.
     unsafe {
-        guard_call(c, "fmi2ExitInitializationMode", |call| {
+        guard_call::<I>(c, "fmi2ExitInitializationMode", |call| {
             call.i.exit_initialization_mode()
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2Terminate<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
     // SAFETY: standard contract for `c`.
-    unsafe { guard_call(c, "fmi2Terminate", |call| call.i.terminate()) }
+    unsafe { guard_call::<I>(c, "fmi2Terminate", |call| call.i.terminate()) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2Reset<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
     // SAFETY: standard contract for `c`.
-    unsafe { guard_call(c, "fmi2Reset", |call| call.i.reset()) }
+    unsafe { guard_call::<I>(c, "fmi2Reset", |call| call.i.reset()) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
+pub unsafe fn fmi2GetReal<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -1021,16 +1031,15 @@ pub unsafe extern "C" fn fmi2GetReal(
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
     unsafe {
-        guard_call(c, "fmi2GetReal", |call| {
-            get_chunked::<f64, ()>(call, vr, None, nvr, value, true, |i, v, _, o| {
+        guard_call::<I>(c, "fmi2GetReal", |call| {
+            get_chunked::<f64, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
                 i.get_real(v, o)
             })
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
+pub unsafe fn fmi2GetInteger<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -1038,16 +1047,15 @@ pub unsafe extern "C" fn fmi2GetInteger(
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
     unsafe {
-        guard_call(c, "fmi2GetInteger", |call| {
-            get_chunked::<i32, ()>(call, vr, None, nvr, value, true, |i, v, _, o| {
+        guard_call::<I>(c, "fmi2GetInteger", |call| {
+            get_chunked::<i32, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
                 i.get_integer(v, o)
             })
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
+pub unsafe fn fmi2GetBoolean<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -1055,16 +1063,15 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
     unsafe {
-        guard_call(c, "fmi2GetBoolean", |call| {
-            get_chunked::<i32, ()>(call, vr, None, nvr, value, true, |i, v, _, o| {
+        guard_call::<I>(c, "fmi2GetBoolean", |call| {
+            get_chunked::<i32, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
                 i.get_boolean(v, o)
             })
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
+pub unsafe fn fmi2GetString<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -1073,8 +1080,8 @@ pub unsafe extern "C" fn fmi2GetString(
     // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements. The FMU has no String
     // variables: nothing is ever written to `value` (a zero-sized buffer stands for it).
     unsafe {
-        guard_call(c, "fmi2GetString", |call| {
-            get_chunked::<(), ()>(
+        guard_call::<I>(c, "fmi2GetString", |call| {
+            get_chunked::<(), (), I>(
                 call,
                 vr,
                 None,
@@ -1088,23 +1095,23 @@ pub unsafe extern "C" fn fmi2GetString(
 }
 
 /// An [`Instance`] set function.
-type SetFn<T> = fn(&mut Instance, Arg<&[u32]>, Arg<&[T]>) -> Status;
+type SetFn<I, T> = fn(&mut I, Arg<&[u32]>, Arg<&[T]>) -> Status;
 
 /// The set functions: the whole arrays as slices (a set is validated as a whole and commits all or nothing).
 ///
 /// # Safety
 /// Non-NULL arrays have `nvr` initialised elements.
-unsafe fn set_values<T: Copy>(
+unsafe fn set_values<T: Copy, I: Fmi2Instance>(
     c: fmi2Component,
     func: &'static str,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const T,
-    f: SetFn<T>,
+    f: SetFn<I, T>,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard_call(c, func, |call| {
+        guard_call::<I>(c, func, |call| {
             let v = slice(call, vr, nvr, "vr[]");
             let x = slice(call, value, nvr, "value[]");
             f(call.i, v, x)
@@ -1112,41 +1119,37 @@ unsafe fn set_values<T: Copy>(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
+pub unsafe fn fmi2SetReal<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe { set_values(c, "fmi2SetReal", vr, nvr, value, Instance::set_real) }
+    unsafe { set_values(c, "fmi2SetReal", vr, nvr, value, I::set_real) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
+pub unsafe fn fmi2SetInteger<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe { set_values(c, "fmi2SetInteger", vr, nvr, value, Instance::set_integer) }
+    unsafe { set_values(c, "fmi2SetInteger", vr, nvr, value, I::set_integer) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
+pub unsafe fn fmi2SetBoolean<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe { set_values(c, "fmi2SetBoolean", vr, nvr, value, Instance::set_boolean) }
+    unsafe { set_values(c, "fmi2SetBoolean", vr, nvr, value, I::set_boolean) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
+pub unsafe fn fmi2SetString<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -1155,7 +1158,7 @@ pub unsafe extern "C" fn fmi2SetString(
     // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements (the strings are not read:
     // the FMU has no String variables).
     unsafe {
-        set_values(c, "fmi2SetString", vr, nvr, value, |i, v, x| {
+        set_values(c, "fmi2SetString", vr, nvr, value, |i: &mut I, v, x| {
             i.set_string(v, x)
         })
     }
@@ -1173,14 +1176,13 @@ unsafe fn read_handle(p: *mut fmi2FMUstate) -> fmi2FMUstate {
     unsafe { ptr::read(p) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(
+pub unsafe fn fmi2GetFMUstate<I: Fmi2Instance>(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `FMUstate` is NULL or points to a writable, initialised handle.
     unsafe {
-        guard_call(c, "fmi2GetFMUstate", |call| {
+        guard_call::<I>(c, "fmi2GetFMUstate", |call| {
             if FMUstate.is_null() {
                 return call.i.get_fmu_state(Err(NullArg("FMUstate")));
             }
@@ -1212,25 +1214,23 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+pub unsafe fn fmi2SetFMUstate<I: Fmi2Instance>(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     // SAFETY: standard contract for `c`; the handle is only looked up, never dereferenced.
     unsafe {
-        guard_call(c, "fmi2SetFMUstate", |call| {
+        guard_call::<I>(c, "fmi2SetFMUstate", |call| {
             let (inner, _) = call.state(FMUstate);
             call.i.set_fmu_state(inner)
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(
+pub unsafe fn fmi2FreeFMUstate<I: Fmi2Instance>(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `FMUstate` is NULL or points to a writable, initialised handle.
     unsafe {
-        guard_call(c, "fmi2FreeFMUstate", |call| {
+        guard_call::<I>(c, "fmi2FreeFMUstate", |call| {
             if FMUstate.is_null() {
                 return call.i.free_fmu_state(Err(NullArg("FMUstate")));
             }
@@ -1254,15 +1254,14 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+pub unsafe fn fmi2SerializedFMUstateSize<I: Fmi2Instance>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `size` is NULL or writable; the handle is only looked up.
     unsafe {
-        guard_call(c, "fmi2SerializedFMUstateSize", |call| {
+        guard_call::<I>(c, "fmi2SerializedFMUstateSize", |call| {
             let (inner, _) = call.state(FMUstate);
             with_out(call, size, "size", 0usize, |i, s| {
                 i.serialized_fmu_state_size(inner, s)
@@ -1271,8 +1270,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
+pub unsafe fn fmi2SerializeFMUstate<I: Fmi2Instance>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
     serializedState: *mut fmi2Byte,
@@ -1281,7 +1279,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     // SAFETY: standard contract: `c` is live, `serializedState` has `size` writable bytes (maybe
     // uninitialised: they are only written, with `copy_nonoverlapping`, never read or borrowed).
     unsafe {
-        guard_call(c, "fmi2SerializeFMUstate", |call| {
+        guard_call::<I>(c, "fmi2SerializeFMUstate", |call| {
             let (inner, _) = call.state(FMUstate);
             if size == 0 {
                 return call.i.serialize_fmu_state(inner, Ok(&mut []));
@@ -1318,8 +1316,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+pub unsafe fn fmi2DeSerializeFMUstate<I: Fmi2Instance>(
     c: fmi2Component,
     serializedState: *const fmi2Byte,
     size: usize,
@@ -1328,7 +1325,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     // SAFETY: standard contract: `c` is live, `serializedState` has `size` initialised bytes, `FMUstate` is
     // NULL or writable (it is only written).
     unsafe {
-        guard_call(c, "fmi2DeSerializeFMUstate", |call| {
+        guard_call::<I>(c, "fmi2DeSerializeFMUstate", |call| {
             let bytes = slice(
                 call,
                 serializedState.cast::<u8>(),
@@ -1362,8 +1359,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe fn fmi2GetDirectionalDerivative<I: Fmi2Instance>(
     c: fmi2Component,
     _vUnknown_ref: *const fmi2ValueReference,
     _nUnknown: usize,
@@ -1374,7 +1370,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ) -> fmi2Status {
     // SAFETY: standard contract for `c`; the arrays are not read.
     unsafe {
-        guard_call(c, "fmi2GetDirectionalDerivative", |call| {
+        guard_call::<I>(c, "fmi2GetDirectionalDerivative", |call| {
             call.i.get_directional_derivative()
         })
     }
@@ -1382,8 +1378,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 
 // ================================================================= Co-Simulation functions
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe fn fmi2SetRealInputDerivatives<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -1392,7 +1387,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `vr`, `order` and `value` have `nvr` elements.
     unsafe {
-        guard_call(c, "fmi2SetRealInputDerivatives", |call| {
+        guard_call::<I>(c, "fmi2SetRealInputDerivatives", |call| {
             let v = slice(call, vr, nvr, "vr[]");
             let o = slice(call, order, nvr, "order[]");
             let x = slice(call, value, nvr, "value[]");
@@ -1401,8 +1396,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe fn fmi2GetRealOutputDerivatives<I: Fmi2Instance>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -1411,8 +1405,8 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `vr`, `order` and `value` have `nvr` elements.
     unsafe {
-        guard_call(c, "fmi2GetRealOutputDerivatives", |call| {
-            get_chunked::<f64, c_int>(
+        guard_call::<I>(c, "fmi2GetRealOutputDerivatives", |call| {
+            get_chunked::<f64, c_int, I>(
                 call,
                 vr,
                 Some((order, "order[]")),
@@ -1425,8 +1419,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
+pub unsafe fn fmi2DoStep<I: Fmi2Instance>(
     c: fmi2Component,
     currentCommunicationPoint: fmi2Real,
     communicationStepSize: fmi2Real,
@@ -1434,7 +1427,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 ) -> fmi2Status {
     // SAFETY: standard contract for `c`.
     unsafe {
-        guard_call(c, "fmi2DoStep", |call| {
+        guard_call::<I>(c, "fmi2DoStep", |call| {
             call.i.do_step(
                 currentCommunicationPoint,
                 communicationStepSize,
@@ -1444,21 +1437,19 @@ pub unsafe extern "C" fn fmi2DoStep(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2CancelStep<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
     // SAFETY: standard contract for `c`.
-    unsafe { guard_call(c, "fmi2CancelStep", |call| call.i.cancel_step()) }
+    unsafe { guard_call::<I>(c, "fmi2CancelStep", |call| call.i.cancel_step()) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(
+pub unsafe fn fmi2GetStatus<I: Fmi2Instance>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `value` is NULL or writable (an int: no validity invariant).
     unsafe {
-        guard_call(c, "fmi2GetStatus", |call| {
+        guard_call::<I>(c, "fmi2GetStatus", |call| {
             let mut local = Status::Ok;
             let arg = out_ptr(value, "value").map(|_| &mut local);
             let st = call.i.get_status(s, arg);
@@ -1470,50 +1461,46 @@ pub unsafe extern "C" fn fmi2GetStatus(
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(
+pub unsafe fn fmi2GetRealStatus<I: Fmi2Instance>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
     unsafe {
-        guard_call(c, "fmi2GetRealStatus", |call| {
+        guard_call::<I>(c, "fmi2GetRealStatus", |call| {
             with_out(call, value, "value", 0.0, |i, v| i.get_real_status(s, v))
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
+pub unsafe fn fmi2GetIntegerStatus<I: Fmi2Instance>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
     unsafe {
-        guard_call(c, "fmi2GetIntegerStatus", |call| {
+        guard_call::<I>(c, "fmi2GetIntegerStatus", |call| {
             with_out(call, value, "value", 0, |i, v| i.get_integer_status(s, v))
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
+pub unsafe fn fmi2GetBooleanStatus<I: Fmi2Instance>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
     unsafe {
-        guard_call(c, "fmi2GetBooleanStatus", |call| {
+        guard_call::<I>(c, "fmi2GetBooleanStatus", |call| {
             with_out(call, value, "value", 0, |i, v| i.get_boolean_status(s, v))
         })
     }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
+pub unsafe fn fmi2GetStringStatus<I: Fmi2Instance>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2String,
@@ -1521,7 +1508,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     // SAFETY: standard contract: `c` is live, `value` is NULL or writable. Nothing is ever written to it (no
     // string status exists): a zero-sized local stands for it.
     unsafe {
-        guard_call(c, "fmi2GetStringStatus", |call| {
+        guard_call::<I>(c, "fmi2GetStringStatus", |call| {
             let mut local = ();
             let arg = out_ptr(value, "value").map(|_| &mut local);
             call.i.get_string_status(s, arg)
@@ -1529,14 +1516,207 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     }
 }
 
+}
+
 /// Live FMU states of the instance behind `c` as the handle table counts them (for tests), `None` for a
 /// pointer that is no component or one busy in a call.
 ///
 /// # Safety
 /// As for the exported functions.
-pub unsafe fn live_fmu_states(c: fmi2Component) -> Option<usize> {
+pub unsafe fn live_fmu_states_of<I: Fmi2Instance>(c: fmi2Component) -> Option<usize> {
     // SAFETY: forwarded contract.
-    let mut locked = unsafe { enter(c, "live_fmu_states") }.ok()?;
+    let mut locked = unsafe { enter::<I>(c, "live_fmu_states") }.ok()?;
     let (inner, _) = locked.parts();
     Some(inner.states.live())
 }
+
+/// [`live_fmu_states_of`] for PoleVault's [`Instance`].
+///
+/// # Safety
+/// As for the exported functions.
+#[cfg(feature = "fmi2-exports")]
+pub unsafe fn live_fmu_states(c: fmi2Component) -> Option<usize> {
+    // SAFETY: forwarded contract.
+    unsafe { live_fmu_states_of::<Instance>(c) }
+}
+
+/// The 34 exported functions of FMI 2.0 Co-Simulation for the instance type `$instance` (an
+/// [`Fmi2Instance`]): thin `extern "C"` forwarders to the generic functions of [`imp`], which hold all the
+/// code. Invoke it once, at the root of exactly one cdylib per model (`polevault::fmi2_exports!(MyInstance);`);
+/// a library that links two invocations fails to link (duplicate symbols), which is what the standard wants.
+#[macro_export]
+macro_rules! fmi2_exports {
+    ($instance:ty) => {
+        #[no_mangle]
+        pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
+            $crate::fmi::ffi::imp::fmi2GetTypesPlatform()
+        }
+        #[no_mangle]
+        pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
+            $crate::fmi::ffi::imp::fmi2GetVersion()
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Instantiate(instanceName: $crate::fmi::ffi::fmi2String, fmuType: $crate::fmi::ffi::fmi2Type, fmuGUID: $crate::fmi::ffi::fmi2String, fmuResourceLocation: $crate::fmi::ffi::fmi2String, functions: *const $crate::fmi::ffi::fmi2CallbackFunctions, _visible: $crate::fmi::ffi::fmi2Boolean, loggingOn: $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Component {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2Instantiate::<$instance>(instanceName, fmuType, fmuGUID, fmuResourceLocation, functions, _visible, loggingOn) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2FreeInstance(c: $crate::fmi::ffi::fmi2Component) {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2FreeInstance::<$instance>(c) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetDebugLogging(c: $crate::fmi::ffi::fmi2Component, loggingOn: $crate::fmi::ffi::fmi2Boolean, nCategories: usize, categories: *const $crate::fmi::ffi::fmi2String) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SetDebugLogging::<$instance>(c, loggingOn, nCategories, categories) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetupExperiment(c: $crate::fmi::ffi::fmi2Component, toleranceDefined: $crate::fmi::ffi::fmi2Boolean, tolerance: $crate::fmi::ffi::fmi2Real, startTime: $crate::fmi::ffi::fmi2Real, stopTimeDefined: $crate::fmi::ffi::fmi2Boolean, stopTime: $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SetupExperiment::<$instance>(c, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2EnterInitializationMode(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2EnterInitializationMode::<$instance>(c) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2ExitInitializationMode(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2ExitInitializationMode::<$instance>(c) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Terminate(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2Terminate::<$instance>(c) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2Reset(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2Reset::<$instance>(c) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetReal(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetReal::<$instance>(c, vr, nvr, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetInteger(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::fmi::ffi::fmi2Integer) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetInteger::<$instance>(c, vr, nvr, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetBoolean(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetBoolean::<$instance>(c, vr, nvr, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetString(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::fmi::ffi::fmi2String) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetString::<$instance>(c, vr, nvr, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetReal(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SetReal::<$instance>(c, vr, nvr, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetInteger(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::fmi::ffi::fmi2Integer) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SetInteger::<$instance>(c, vr, nvr, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetBoolean(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SetBoolean::<$instance>(c, vr, nvr, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetString(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::fmi::ffi::fmi2String) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SetString::<$instance>(c, vr, nvr, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetFMUstate(c: $crate::fmi::ffi::fmi2Component, FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetFMUstate::<$instance>(c, FMUstate) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetFMUstate(c: $crate::fmi::ffi::fmi2Component, FMUstate: $crate::fmi::ffi::fmi2FMUstate) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SetFMUstate::<$instance>(c, FMUstate) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2FreeFMUstate(c: $crate::fmi::ffi::fmi2Component, FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2FreeFMUstate::<$instance>(c, FMUstate) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: $crate::fmi::ffi::fmi2Component, FMUstate: $crate::fmi::ffi::fmi2FMUstate, size: *mut usize) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SerializedFMUstateSize::<$instance>(c, FMUstate, size) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SerializeFMUstate(c: $crate::fmi::ffi::fmi2Component, FMUstate: $crate::fmi::ffi::fmi2FMUstate, serializedState: *mut $crate::fmi::ffi::fmi2Byte, size: usize) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SerializeFMUstate::<$instance>(c, FMUstate, serializedState, size) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: $crate::fmi::ffi::fmi2Component, serializedState: *const $crate::fmi::ffi::fmi2Byte, size: usize, FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2DeSerializeFMUstate::<$instance>(c, serializedState, size, FMUstate) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: $crate::fmi::ffi::fmi2Component, _vUnknown_ref: *const $crate::fmi::ffi::fmi2ValueReference, _nUnknown: usize, _vKnown_ref: *const $crate::fmi::ffi::fmi2ValueReference, _nKnown: usize, _dvKnown: *const $crate::fmi::ffi::fmi2Real, _dvUnknown: *mut $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetDirectionalDerivative::<$instance>(c, _vUnknown_ref, _nUnknown, _vKnown_ref, _nKnown, _dvKnown, _dvUnknown) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, order: *const $crate::fmi::ffi::fmi2Integer, value: *const $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2SetRealInputDerivatives::<$instance>(c, vr, nvr, order, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, order: *const $crate::fmi::ffi::fmi2Integer, value: *mut $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetRealOutputDerivatives::<$instance>(c, vr, nvr, order, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2DoStep(c: $crate::fmi::ffi::fmi2Component, currentCommunicationPoint: $crate::fmi::ffi::fmi2Real, communicationStepSize: $crate::fmi::ffi::fmi2Real, noSetFMUStatePriorToCurrentPoint: $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2DoStep::<$instance>(c, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2CancelStep(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2CancelStep::<$instance>(c) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2Status) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetStatus::<$instance>(c, s, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetRealStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetRealStatus::<$instance>(c, s, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetIntegerStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2Integer) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetIntegerStatus::<$instance>(c, s, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetBooleanStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetBooleanStatus::<$instance>(c, s, value) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn fmi2GetStringStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2String) -> $crate::fmi::ffi::fmi2Status {
+            // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
+            unsafe { $crate::fmi::ffi::imp::fmi2GetStringStatus::<$instance>(c, s, value) }
+        }
+    };
+}
+
+#[cfg(feature = "fmi2-exports")]
+crate::fmi2_exports!(crate::fmi::Instance);

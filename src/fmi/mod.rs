@@ -13,6 +13,10 @@
 #[allow(missing_docs)]
 pub mod ffi;
 #[forbid(unsafe_code)]
+pub mod abi;
+#[forbid(unsafe_code)]
+pub mod cosim;
+#[forbid(unsafe_code)]
 mod instance;
 #[forbid(unsafe_code)]
 pub mod model_description;
@@ -21,6 +25,7 @@ mod state;
 #[forbid(unsafe_code)]
 pub mod variables;
 
+pub use abi::Fmi2Instance;
 pub use instance::{
     file_uri_to_path, masks, Arg, Instance, Logger, NullArg, StateHandle, Status, CO_SIMULATION,
     DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE, PENDING_STATUS, REFERENCE_FILE, TERMINATED,

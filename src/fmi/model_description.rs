@@ -166,6 +166,12 @@ const fn uuid_text(h: u128) -> [u8; 38] {
     out
 }
 
+/// The GUID text of a model description (FNV-1a 128 without the `guid` value, as a version-8 UUID), at compile
+/// time: what [`GUID`] is of PoleVault's committed description, for other models' (Vaulter.fmu's) descriptions.
+pub const fn guid_of_text(text: &[u8]) -> [u8; 38] {
+    uuid_text(fnv1a128_without_guid(text))
+}
+
 /// The GUID of a description text (as [`GUID`] is of the committed one).
 #[cfg(test)]
 fn guid_of(text: &str) -> String {
