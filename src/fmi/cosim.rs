@@ -23,7 +23,7 @@ use super::instance::{
     DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE, PENDING_STATUS, TERMINATED,
 };
 use super::state::MachineState;
-use super::variables::{Causality, Initial, UnitDef, VarType, Variability};
+use super::variables::{Causality, EnumItem, Initial, UnitDef, VarType, Variability};
 use crate::vault::serial::{Reader, Writer};
 
 /// One scalar variable of a [`CoSimModel`]'s table.
@@ -72,6 +72,8 @@ pub struct Description {
     pub generation_tool: &'static str,
     /// Units used by the variables.
     pub units: &'static [UnitDef],
+    /// Enumeration types (TypeDefinitions) the variables declare: name, description, items.
+    pub enumerations: &'static [(&'static str, &'static str, &'static [EnumItem])],
     /// Log categories beyond logStatusError and logStatusWarning (name, description).
     pub log_categories: &'static [(&'static str, &'static str)],
     /// DefaultExperiment: start, stop, step.
@@ -1031,6 +1033,23 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
         x.close("Unit");
     }
     x.close("UnitDefinitions");
+    if !d.enumerations.is_empty() {
+        x.el("TypeDefinitions", &[], false);
+        for (name, description, items) in d.enumerations {
+            x.el("SimpleType", &[a("name", *name), a("description", *description)], false);
+            x.el("Enumeration", &[], false);
+            for (item, value, desc) in *items {
+                x.el(
+                    "Item",
+                    &[a("name", *item), a("value", value.to_string()), a("description", *desc)],
+                    true,
+                );
+            }
+            x.close("Enumeration");
+            x.close("SimpleType");
+        }
+        x.close("TypeDefinitions");
+    }
     x.el("LogCategories", &[], false);
     let mut cats = vec![
         ("logStatusError", "Errors: illegal call sequences, invalid arguments (status fmi2Error / fmi2Fatal)."),
@@ -1067,7 +1086,11 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
         let mut t = Vec::new();
         let elem = match v.ty {
             VarType::Real => "Real",
-            VarType::Integer | VarType::Enumeration(_) => "Integer",
+            VarType::Integer => "Integer",
+            VarType::Enumeration(declared) => {
+                t.push(a("declaredType", declared));
+                "Enumeration"
+            }
             VarType::Boolean => "Boolean",
         };
         let fmt = |b: f64| if v.ty == VarType::Real { real(b) } else { (b as i64).to_string() };

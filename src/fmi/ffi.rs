@@ -1718,5 +1718,9 @@ macro_rules! fmi2_exports {
     };
 }
 
+/// Whether this library exports PoleVault.fmu's functions (feature `fmi2-exports`): a cdylib of another model
+/// linking it must see `false`.
+pub const POLEVAULT_EXPORTS: bool = cfg!(feature = "fmi2-exports");
+
 #[cfg(feature = "fmi2-exports")]
 crate::fmi2_exports!(crate::fmi::Instance);

@@ -30,7 +30,7 @@ mod sim;
 mod state;
 
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};
-pub use control::Phase;
+pub use control::{Events, Phase, Readings, Technique};
 pub use outputs::{Outputs, N_SHAPE_STATIONS};
 pub(crate) use params::for_each_parameter;
 pub use params::{
