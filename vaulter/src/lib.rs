@@ -16,8 +16,9 @@
 //! the last two communication points; then the switch and the release rule at t, the event location inside
 //! the step (the readings extrapolated linearly, as Eq. 3 is), and Eq. (4) at t + h. The outputs after the
 //! step are the prescription at t + h: no output depends directly on an input (`dependencies=""`), so a
-//! master sees no algebraic loop. `vaulter.release` at t + h is true once the rule has fired, or when it fires
-//! at t + h by the same look-ahead the built-in vault uses at the start of its step.
+//! master sees no algebraic loop. `vaulter.release` at t + h is true once the rule has fired, or when the
+//! readings extrapolated to t + h reach `control.releaseHeight` within half a step after it: a master that
+//! applies the release at communication points then releases at the one nearest the release time.
 //!
 //! With `vaulter.useJointAngles = true` the posture is the inputs θ1…θ6 (rad, extrapolated over the step with
 //! their derivatives, or held) and x_rel, y_rel are its Eq. (1) mass centre; the phase and release logic still
@@ -595,11 +596,13 @@ impl CoSimModel for Vaulter {
             rem -= hs;
         }
         let mut out = self.compute(&tech, &r, rem, dtheta);
-        // The release at the end of the step by the rule's look-ahead at the next step's start.
+        // The release at the end of the step: the rule at t + h, its look-ahead widened from a tenth to half a
+        // step (5 h × EVENT_SNAP), so that a master applying vaulter.release at communication points releases
+        // at the one nearest the release the built-in vault locates inside its step.
         if tech.phase() == Phase::RelativeHeight {
             let mut probe = tech;
             let ahead = Readings { phi: r.phi + r.dphi * rem, hrel: r.hrel + r.dhrel * rem, ..r };
-            if probe.events(&p, &self.reference, &ahead, h).released {
+            if probe.events(&p, &self.reference, &ahead, 5.0 * h).released {
                 out.release = true;
             }
         }
@@ -710,3 +713,80 @@ const _: () = assert!(
     "polevault's fmi2-exports feature is on: build Vaulter on its own, `cargo build -p vaulter` (the features of a \
      workspace build unify and two sets of fmi2* symbols cannot be linked into one library)"
 );
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn guid_of(text: &str) -> String {
+        String::from_utf8(polevault::fmi::model_description::guid_of_text(text.as_bytes()).to_vec()).unwrap()
+    }
+
+    /// The committed file is the generated one. Regenerate it with
+    /// `VAULTER_WRITE_MODEL_DESCRIPTION=1 cargo test -p vaulter --lib committed` (then build again: the GUID
+    /// is compiled in from the file).
+    #[test]
+    fn committed_model_description_is_generated() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml");
+        if std::env::var_os("VAULTER_WRITE_MODEL_DESCRIPTION").is_some() {
+            let fresh = model_description_xml_with_guid("");
+            std::fs::write(path, model_description_xml_with_guid(&guid_of(&fresh))).unwrap();
+        }
+        let committed = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            committed == model_description_xml(),
+            "vaulter/modelDescription/modelDescription.xml differs from the table; regenerate it with \
+             VAULTER_WRITE_MODEL_DESCRIPTION=1 cargo test -p vaulter --lib committed"
+        );
+        assert_eq!(guid_of(&committed), GUID);
+        assert_eq!(guid_of(&model_description_xml_with_guid("")), GUID);
+        assert_ne!(GUID, polevault::fmi::GUID);
+    }
+
+    #[test]
+    fn table_is_sorted_and_named_like_polevault() {
+        for w in VARIABLES.windows(2) {
+            assert!(w[0].vr < w[1].vr, "{}", w[1].name);
+        }
+        assert_eq!(ENUMERATIONS[2].0, "Interpolation");
+        // Parameters named as PoleVault.fmu names them, with the same defaults.
+        for name in ["control.switchAngle", "control.releaseHeight", "control.interpolation"] {
+            let ours = VARIABLES.iter().find(|v| v.name == name).unwrap();
+            let theirs = polevault::fmi::by_name(name).unwrap();
+            assert_eq!(ours.ty, theirs.ty, "{name}");
+            let info = polevault::vault::VaultParams::info(name).unwrap();
+            assert_eq!(ours.start, Some((info.get)(&VaultParams::default())), "{name}");
+        }
+        // The coupling: PoleVault outputs -> Vaulter inputs, Vaulter outputs -> PoleVault inputs.
+        use polevault::fmi::variables::Causality as C;
+        for name in ["pole.chordAngle", "vaulter.hRel"] {
+            assert_eq!(polevault::fmi::by_name(name).unwrap().causality, C::Output);
+            assert_eq!(VARIABLES.iter().find(|v| v.name == name).unwrap().causality, C::Input);
+        }
+        for (ours, theirs) in [("vaulter.xRel", "input.xRel"), ("vaulter.yRel", "input.yRel"), ("vaulter.release", "input.release")] {
+            let (o, t) = (VARIABLES.iter().find(|v| v.name == ours).unwrap(), polevault::fmi::by_name(theirs).unwrap());
+            assert_eq!((o.causality, t.causality), (C::Output, C::Input));
+            assert_eq!((o.ty, o.unit), (t.ty, t.unit), "{ours} -> {theirs}");
+        }
+        // Start values of the joint angles: the take-off keyframe.
+        let r = ReferenceVault::builtin();
+        let k0 = &r.keyframes()[0];
+        for (a, b) in TAKEOFF_DEG.iter().zip(k0.posture.theta) {
+            assert!((a * RAD - b).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn model_state_round_trips() {
+        let mut m = Vaulter::builtin();
+        m.initialize(0.0).unwrap();
+        m.do_step(0.0, 1e-3, &mut |_| {}).unwrap();
+        let data = m.save();
+        let back = Vaulter::load(&Vaulter::builtin(), &data).unwrap();
+        assert_eq!(back.save(), data);
+        let mut bad = data.clone();
+        bad[31] = 7.0; // phase
+        assert!(Vaulter::load(&Vaulter::builtin(), &bad).is_err());
+        assert!(Vaulter::load(&Vaulter::builtin(), &data[1..]).is_err());
+    }
+}
