@@ -511,7 +511,7 @@ impl CoSimModel for Vaulter {
                 self.params.control_switch_angle = x;
             }
             vr::RELEASE_HEIGHT => {
-                if !(x > 0.0) {
+                if x.is_nan() || x <= 0.0 {
                     return Err(format!("{x} is not > 0"));
                 }
                 self.params.control_release_height = x;
@@ -674,7 +674,8 @@ impl CoSimModel for Vaulter {
         m.technique = if flag(d[30], "started")? { Some(Technique::from_array(&ta)?) } else { None };
         let o = &d[39..];
         let phase = o[5];
-        if ![1.0, 2.0, 3.0].contains(&phase) && !(phase == 0.0 && m.technique.is_none()) {
+        let valid = [1.0, 2.0, 3.0].contains(&phase) || (phase == 0.0 && m.technique.is_none());
+        if !valid {
             return Err(format!("vault.phase {phase} is not a phase"));
         }
         let mut points = [[0.0; 2]; 7];
