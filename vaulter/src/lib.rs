@@ -693,10 +693,11 @@ impl CoSimModel for Vaulter {
     }
 }
 
-/// The FMU instance type: the generic slave of polevault's FMI layer around [`Vaulter`].
+/// The FMU instance type: the generic slave of polevault's FMI layer around [`Vaulter`]. The exports are in
+/// `vaulter-fmu` (`polevault::fmi2_exports!(vaulter::Instance)`), so that this crate (the model and its table)
+/// can be linked by tools such as fmu-pack.
 pub type Instance = Slave<Vaulter>;
 
-polevault::fmi2_exports!(crate::Instance);
 
 /// Vaulter.fmu's modelDescription.xml, generated from [`VARIABLES`], with [`GUID`].
 pub fn model_description_xml() -> String {
@@ -707,13 +708,6 @@ pub fn model_description_xml() -> String {
 pub fn model_description_xml_with_guid(guid: &str) -> String {
     polevault::fmi::cosim::model_description_xml::<Vaulter>(guid)
 }
-
-// Polevault must be linked without its own fmi2 exports (see the workspace Cargo.toml).
-const _: () = assert!(
-    !polevault::fmi::ffi::POLEVAULT_EXPORTS,
-    "polevault's fmi2-exports feature is on: build Vaulter on its own, `cargo build -p vaulter` (the features of a \
-     workspace build unify and two sets of fmi2* symbols cannot be linked into one library)"
-);
 
 #[cfg(test)]
 mod tests {

@@ -11,8 +11,8 @@ use polevault::fmi::ffi::{
     fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status, fmi2String,
 };
 use polevault::vault::{ReferenceVault, Vault, VaultParams};
-use vaulter::vr;
-use vaulter::*;
+use vaulter_fmu::vr;
+use vaulter_fmu::*;
 
 #[derive(Default)]
 struct Sink(Mutex<Vec<(i32, String)>>);
