@@ -8,6 +8,8 @@ source scripts/venv.sh
 export MPLBACKEND=Agg
 echo "==> cargo run --release -p fmu-pack"
 cargo run --release -p fmu-pack
+echo "==> cargo run --release -p fmu-pack --bin pack-vaulter"
+cargo run --release -p fmu-pack --bin pack-vaulter
 FMU="${CARGO_TARGET_DIR:-target}/fmu/PoleVault.fmu"
 echo "==> polevault-reference $FMU"
 polevault-reference "$FMU" --out results

@@ -1,0 +1,104 @@
+//! `cargo run --release -p fmu-pack --bin pack-vaulter`: builds Vaulter.fmu's library on its own
+//! (`cargo build --release --lib -p vaulter-fmu`: it links polevault without PoleVault's fmi2 exports, so it
+//! cannot be built in the same cargo run as PoleVault), checks it and `vaulter/modelDescription/` like
+//! PoleVault's, and writes `<target dir>/fmu/Vaulter.fmu` (modelDescription.xml, binaries/linux64/Vaulter.so,
+//! resources/reference_vault.csv). Host platform only; documentation/ is not generated for Vaulter yet.
+//!
+//! Kept apart from `main.rs` on purpose: the one place where fmu-pack knows Vaulter.fmu.
+
+use fmu_pack::binary::Platform;
+use fmu_pack::{build, pack, xml, Error};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode, Stdio};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("fmu-pack lives in the workspace")
+        .to_path_buf()
+}
+
+/// `cargo build --release --lib -p vaulter-fmu`, and the path of libvaulter_fmu.so it reports.
+fn library(root: &Path) -> Result<PathBuf, Error> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    eprintln!("pack-vaulter: cargo build --release --lib -p vaulter-fmu");
+    let out = Command::new(&cargo)
+        .args(["build", "--release", "--lib", "-p", "vaulter-fmu", "--message-format=json-render-diagnostics"])
+        .current_dir(root)
+        .stderr(Stdio::inherit())
+        .output()
+        .map_err(|e| Error::new(format!("cannot run {cargo}: {e}")))?;
+    if !out.status.success() {
+        return Err(Error::new(format!("cargo build --release --lib -p vaulter-fmu failed ({})", out.status)));
+    }
+    let wanted = "libvaulter_fmu.so\"";
+    for line in String::from_utf8_lossy(&out.stdout).lines().filter(|l| l.contains("compiler-artifact")) {
+        if let Some(end) = line.find(wanted) {
+            if let Some(start) = line[..end].rfind('"') {
+                let p = PathBuf::from(&line[start + 1..end + wanted.len() - 1]);
+                if p.is_file() {
+                    return Ok(p);
+                }
+            }
+        }
+    }
+    let fallback = build::target_dir(root).join("release/libvaulter_fmu.so");
+    fallback
+        .is_file()
+        .then_some(fallback)
+        .ok_or_else(|| Error::new("cargo built vaulter-fmu but reported no libvaulter_fmu.so".into()))
+}
+
+fn run() -> Result<(), Error> {
+    let root = root();
+    let lib = match std::env::args().nth(1).as_deref() {
+        Some("--lib") => PathBuf::from(std::env::args().nth(2).ok_or_else(|| Error::new("--lib needs a path".into()))?),
+        Some(other) => return Err(Error::new(format!("unknown argument {other:?} (only --lib PATH)"))),
+        None => library(&root)?,
+    };
+    let md_path = root.join("vaulter/modelDescription/modelDescription.xml");
+    let committed = std::fs::read_to_string(&md_path)
+        .map_err(|e| Error::new(format!("cannot read {}: {e}", md_path.display())))?;
+    if committed != vaulter::model_description_xml() {
+        return Err(Error::new(format!(
+            "{} differs from the Vaulter table; regenerate it: VAULTER_WRITE_MODEL_DESCRIPTION=1 cargo test -p vaulter --lib committed",
+            md_path.display()
+        )));
+    }
+    let header = xml::validate(&committed, vaulter::MODEL_IDENTIFIER, vaulter::GUID)?;
+    let (checked, bytes) = pack::check_binary(Platform::Linux64, &lib, vaulter::GUID, None)?;
+    let reference = root.join("resources").join(vaulter::REFERENCE_FILE);
+    let csv = std::fs::read(&reference)
+        .map_err(|e| Error::new(format!("cannot read {}: {e}", reference.display())))?;
+    let entries: Vec<pack::Entry> = vec![
+        ("modelDescription.xml".into(), committed.into_bytes(), 0o644),
+        (Platform::Linux64.entry(vaulter::MODEL_IDENTIFIER), bytes, 0o755),
+        (format!("resources/{}", vaulter::REFERENCE_FILE), csv, 0o644),
+    ];
+    let dir = build::target_dir(&root).join("fmu");
+    std::fs::create_dir_all(&dir).map_err(|e| Error::new(format!("cannot create {}: {e}", dir.display())))?;
+    let out = dir.join(format!("{}.fmu", vaulter::MODEL_IDENTIFIER));
+    let size = pack::write_zip(&out, &entries)?;
+    pack::verify_zip(&out, &entries)?;
+    println!(
+        "pack-vaulter: wrote {} ({size} bytes, {} variables, GUID {})\n  linux64   {}",
+        out.display(),
+        header.variables,
+        header.root_attr("guid"),
+        checked.summary()
+    );
+    for (name, data, _) in &entries {
+        println!("  {:>10}  {name}", data.len());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("pack-vaulter: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
