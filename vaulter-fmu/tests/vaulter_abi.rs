@@ -305,6 +305,24 @@ fn joint_angle_inputs_override_the_technique() {
     assert_eq!(unsafe { fmi2GetRealOutputDerivatives(f.c, &r, 1, &1, &mut d) }, OK);
     assert_eq!(d, vx);
     assert!(x > -1.09091 && vx > 0.0, "{x} {vx}");
+    // Every continuous Real output has its first derivative: the ankle's against the next step's motion.
+    let outs: Vec<u32> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == polevault::fmi::variables::Causality::Output && v.ty == polevault::fmi::variables::VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let mut ders = vec![f64::NAN; outs.len()];
+    let ones = vec![1; outs.len()];
+    // SAFETY: arrays of the length passed.
+    assert_eq!(unsafe { fmi2GetRealOutputDerivatives(f.c, outs.as_ptr(), outs.len(), ones.as_ptr(), ders.as_mut_ptr()) }, OK);
+    let k = outs.iter().position(|r| *r == vr::BODY_X1 + 6).unwrap();
+    let x0 = f.real(vr::BODY_X1 + 6);
+    // The master moves the input on: θ5 = 0.01 rad at t = 0.01 s, still at 1 rad/s.
+    assert_eq!(f.set_real(&[vr::THETA1 + 4], &[0.01]), OK);
+    assert_eq!(f.der(vr::THETA1 + 4, 1.0), OK);
+    assert_eq!(f.step(0.01, 1e-4), OK);
+    let fd = (f.real(vr::BODY_X1 + 6) - x0) / 1e-4;
+    assert!((fd - ders[k]).abs() < 1e-3 * ders[k].abs().max(1.0), "{fd} vs {}", ders[k]);
 }
 
 #[test]
@@ -402,4 +420,30 @@ fn fuzzed_calls_return_statuses() {
         }
         assert_eq!(f.step(0.0, 1e-3), OK);
     }
+}
+
+/// `dependencies=""`: setting the inputs without a step changes no output (checked on every Real output).
+#[test]
+fn outputs_do_not_depend_directly_on_inputs() {
+    use polevault::fmi::variables::{Causality, VarType};
+    let f = Fmu::new();
+    // SAFETY: live instance.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), OK);
+        assert_eq!(fmi2ExitInitializationMode(f.c), OK);
+    }
+    assert_eq!(f.set_real(&[vr::PHI, vr::HREL], &[0.6, 0.35]), OK);
+    assert_eq!(f.step(0.0, 1e-3), OK);
+    let outs: Vec<u32> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let read = || outs.iter().map(|r| f.real(*r).to_bits()).collect::<Vec<_>>();
+    let before = (read(), f.boolean(vr::RELEASE), f.integer(vr::PHASE));
+    let inputs: Vec<u32> = VARIABLES.iter().filter(|v| v.causality == Causality::Input).map(|v| v.vr).collect();
+    assert_eq!(f.set_real(&inputs, &vec![1.3; inputs.len()]), OK);
+    assert_eq!(f.der(vr::HREL, 5.0), OK);
+    assert_eq!((read(), f.boolean(vr::RELEASE), f.integer(vr::PHASE)), before);
 }

@@ -132,6 +132,8 @@ const fn output(name: &'static str, vr: u32, unit: &'static str, description: &'
     ModelVariable {
         unit: Some(unit),
         description,
+        // Every continuous Real output has its first derivative (fmi2GetRealOutputDerivatives).
+        has_derivative: true,
         ..base(name, vr, VarType::Real, Causality::Output, Variability::Continuous)
     }
 }
@@ -199,11 +201,9 @@ pub static VARIABLES: &[ModelVariable] = &[
     theta!("5", 4),
     theta!("6", 5),
     ModelVariable {
-        has_derivative: true,
         ..output("vaulter.xRel", vr::X_REL, "m", "Prescribed mass-centre position along the tip-frame axis x2 (to PoleVault.fmu's input.xRel)")
     },
     ModelVariable {
-        has_derivative: true,
         ..output("vaulter.yRel", vr::Y_REL, "m", "Prescribed mass-centre position along the tip-frame axis y2 (to PoleVault.fmu's input.yRel)")
     },
     output("vaulter.vxRel", vr::VX_REL, "m/s", "Time derivative of vaulter.xRel"),
@@ -293,10 +293,16 @@ pub struct Out {
     pub phase: i32,
     /// The 7 body points in x2–y2.
     pub points: [[f64; 2]; 7],
+    /// Time derivative of vrel (the output derivative of vaulter.vxRel, vaulter.vyRel).
+    pub arel: [f64; 2],
+    /// Time derivatives of the body points.
+    pub dpoints: [[f64; 2]; 7],
 }
 
 /// Time step of the central differences of the output derivatives (s).
 const DIFF_DT: f64 = 1e-6;
+/// Time step of the second difference of the acceleration (s): larger, for rounding.
+const DIFF2_DT: f64 = 1e-4;
 
 /// The posture of a keyframe table at `key`: the angles interpolated linearly between the bracketing
 /// keyframes, clamped at the ends.
@@ -373,28 +379,34 @@ impl Vaulter {
         };
         if t.phase() == Phase::Flight {
             // After the release the vaulter is no longer on the pole: the last prescription holds.
-            return Out { vrel: [0.0; 2], ..self.out_flight() };
+            return Out { vrel: [0.0; 2], arel: [0.0; 2], dpoints: [[0.0; 2]; 7], ..self.out_flight() };
         }
-        if self.use_joint_angles {
-            let at = |s: f64| {
+        // The Real outputs a time s after the readings: the COM and the body points.
+        let shape = |s: f64| -> ([f64; 2], [[f64; 2]; 7]) {
+            if self.use_joint_angles {
                 let mut th = self.theta;
                 for (k, x) in th.iter_mut().enumerate() {
                     *x += theta_rate[k] * s;
                 }
-                Posture { theta: th }
-            };
-            let posture = at(dt);
-            out.rel = com(&posture);
-            let (a, b) = (com(&at(dt + DIFF_DT)), com(&at(dt - DIFF_DT)));
-            out.vrel = [(a[0] - b[0]) / (2.0 * DIFF_DT), (a[1] - b[1]) / (2.0 * DIFF_DT)];
-            out.points = points_of(&posture);
-        } else {
-            let target = |s: f64| t.target(p, &self.reference, r, s).expect("not in flight");
-            out.rel = target(dt);
-            let (a, b) = (target(dt + DIFF_DT), target(dt - DIFF_DT));
-            out.vrel = [(a[0] - b[0]) / (2.0 * DIFF_DT), (a[1] - b[1]) / (2.0 * DIFF_DT)];
-            let (phase, key) = t.table_key(r, dt).expect("not in flight");
-            out.points = points_of(&posture_at(&self.reference, phase, key));
+                let posture = Posture { theta: th };
+                (com(&posture), points_of(&posture))
+            } else {
+                let rel = t.target(p, &self.reference, r, s).expect("not in flight");
+                let (phase, key) = t.table_key(r, s).expect("not in flight");
+                (rel, points_of(&posture_at(&self.reference, phase, key)))
+            }
+        };
+        let (rel, points) = shape(dt);
+        let ((ra, pa), (rb, pb)) = (shape(dt + DIFF_DT), shape(dt - DIFF_DT));
+        let ((r2a, _), (r2b, _)) = (shape(dt + DIFF2_DT), shape(dt - DIFF2_DT));
+        let d = |a: f64, b: f64| (a - b) / (2.0 * DIFF_DT);
+        out.rel = rel;
+        out.points = points;
+        out.vrel = [d(ra[0], rb[0]), d(ra[1], rb[1])];
+        let dd = |a: f64, c: f64, b: f64| (a - 2.0 * c + b) / (DIFF2_DT * DIFF2_DT);
+        out.arel = [dd(r2a[0], rel[0], r2b[0]), dd(r2a[1], rel[1], r2b[1])];
+        for k in 0..7 {
+            out.dpoints[k] = [d(pa[k][0], pb[k][0]), d(pa[k][1], pb[k][1])];
         }
         out
     }
@@ -552,9 +564,14 @@ impl CoSimModel for Vaulter {
     }
 
     fn output_derivative(&self, v: &ModelVariable) -> Result<f64, String> {
+        let o = &self.out;
         match v.vr {
-            vr::X_REL => Ok(self.out.vrel[0]),
-            vr::Y_REL => Ok(self.out.vrel[1]),
+            vr::X_REL => Ok(o.vrel[0]),
+            vr::Y_REL => Ok(o.vrel[1]),
+            vr::VX_REL => Ok(o.arel[0]),
+            vr::VY_REL => Ok(o.arel[1]),
+            r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => Ok(o.dpoints[(r - vr::BODY_X1) as usize][0]),
+            r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => Ok(o.dpoints[(r - vr::BODY_Y1) as usize][1]),
             r => Err(format!("vr {r} has no derivative")),
         }
     }
@@ -637,11 +654,15 @@ impl CoSimModel for Vaulter {
         for p in &o.points {
             v.extend_from_slice(p);
         }
+        v.extend_from_slice(&o.arel);
+        for p in &o.dpoints {
+            v.extend_from_slice(p);
+        }
         v
     }
 
     fn load(fresh: &Self, d: &[f64]) -> Result<Self, String> {
-        const N: usize = 6 + 6 + 1 + 8 + 1 + 8 + 1 + 8 + 6 + 14;
+        const N: usize = 6 + 6 + 1 + 8 + 1 + 8 + 1 + 8 + 6 + 14 + 2 + 14;
         if d.len() != N {
             return Err(format!("{} numbers, a Vaulter state has {N}", d.len()));
         }
@@ -679,8 +700,10 @@ impl CoSimModel for Vaulter {
             return Err(format!("vault.phase {phase} is not a phase"));
         }
         let mut points = [[0.0; 2]; 7];
-        for (k, p) in points.iter_mut().enumerate() {
-            *p = [o[6 + 2 * k], o[7 + 2 * k]];
+        let mut dpoints = [[0.0; 2]; 7];
+        for k in 0..7 {
+            points[k] = [o[6 + 2 * k], o[7 + 2 * k]];
+            dpoints[k] = [o[22 + 2 * k], o[23 + 2 * k]];
         }
         m.out = Out {
             rel: [o[0], o[1]],
@@ -688,6 +711,8 @@ impl CoSimModel for Vaulter {
             release: flag(o[4], "vaulter.release")?,
             phase: phase as i32,
             points,
+            arel: [o[20], o[21]],
+            dpoints,
         };
         Ok(m)
     }
