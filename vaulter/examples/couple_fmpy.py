@@ -10,8 +10,6 @@ Measured (1 ms): built-in h_max 7.6583 m, coupled 7.6577 m; 0.5 ms: 7.6567 / 7.6
 import sys
 from fmpy import read_model_description, extract
 from fmpy.fmi2 import FMU2Slave
-PV_FMU, VA_FMU = sys.argv[1], sys.argv[2]
-h = float(sys.argv[3]) if len(sys.argv) > 3 else 1e-3
 T = 2.5
 def load(path, name):
     md = read_model_description(path)
@@ -19,42 +17,52 @@ def load(path, name):
     s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     s.instantiate(loggingOn=False)
     return md, s, {v.name: v.valueReference for v in md.modelVariables}
-pmd, pv, P = load(PV_FMU, 'pv')
-vmd, va, V = load(VA_FMU, 'va')
-# reference run
-rmd, ref, R = load(PV_FMU, 'ref')
-ref.setupExperiment(startTime=0.0); ref.enterInitializationMode(); ref.exitInitializationMode()
-t = 0.0
-while t < T - 1e-9:
-    ref.doStep(t, h); t += h
-href = ref.getReal([R['vault.hMax']])[0]; rel_t = ref.getReal([R['vault.releaseTime']])[0]
-L = 4.2
-pv.setInteger([P['vaulter.motionSource']], [2])
-for s_ in (pv, va):
-    s_.setupExperiment(startTime=0.0); s_.enterInitializationMode()
-# initial: PV starts from input position; take Vaulter's initial output (from PV's initial phi, hrel)
-phi0, hrel0 = pv.getReal([P['pole.chordAngle'], P['vaulter.hRel']])
-va.setReal([V['pole.chordAngle'], V['vaulter.hRel']], [phi0, hrel0])
-x0, y0 = va.getReal([V['vaulter.xRel'], V['vaulter.yRel']])
-pv.setReal([P['input.xRel'], P['input.yRel']], [x0, y0])
-pv.exitInitializationMode(); va.exitInitializationMode()
-t = 0.0; released_at = None
-while t < T - 1e-9:
-    x, y, vx, vy = va.getReal([V['vaulter.xRel'], V['vaulter.yRel'], V['vaulter.vxRel'], V['vaulter.vyRel']])
-    rel = va.getBoolean([V['vaulter.release']])[0]
-    if rel and released_at is None: released_at = t
-    if released_at is None:
-        pv.setReal([P['input.xRel'], P['input.yRel']], [x, y])
-        pv.setRealInputDerivatives([P['input.xRel'], P['input.yRel']], [1, 1], [vx, vy])
-    else:
-        # After the release PoleVault.fmu still checks the position inputs (issue 10 item 1): hold them.
-        pv.setRealInputDerivatives([P['input.xRel'], P['input.yRel']], [1, 1], [0.0, 0.0])
-    pv.setBoolean([P['input.release']], [bool(rel)])
-    phi, hrel, mvy = pv.getReal([P['pole.chordAngle'], P['vaulter.hRel'], P['mass.vy']])
-    va.setReal([V['pole.chordAngle'], V['vaulter.hRel']], [phi, hrel])
-    va.setRealInputDerivatives([V['vaulter.hRel']], [1], [mvy / L])
-    pv.doStep(t, h)
-    va.doStep(t, h)
-    t += h
-hmax = pv.getReal([P['vault.hMax']])[0]
-print(f"h = {h*1e3:g} ms: built-in h_max = {href:.4f} m (release {rel_t:.4f} s); coupled PoleVault+Vaulter h_max = {hmax:.4f} m (release {released_at}), diff {100*(hmax-href):.2f} cm")
+
+def couple(PV_FMU, VA_FMU, h=1e-3):
+    """(built-in h_max, its release time, coupled h_max, the communication point Vaulter.release turned true)."""
+    pmd, pv, P = load(PV_FMU, 'pv')
+    vmd, va, V = load(VA_FMU, 'va')
+    # reference run
+    rmd, ref, R = load(PV_FMU, 'ref')
+    ref.setupExperiment(startTime=0.0); ref.enterInitializationMode(); ref.exitInitializationMode()
+    t = 0.0
+    while t < T - 1e-9:
+        ref.doStep(t, h); t += h
+    href = ref.getReal([R['vault.hMax']])[0]; rel_t = ref.getReal([R['vault.releaseTime']])[0]
+    L = 4.2
+    pv.setInteger([P['vaulter.motionSource']], [2])
+    for s_ in (pv, va):
+        s_.setupExperiment(startTime=0.0); s_.enterInitializationMode()
+    # initial: PV starts from input position; take Vaulter's initial output (from PV's initial phi, hrel)
+    phi0, hrel0 = pv.getReal([P['pole.chordAngle'], P['vaulter.hRel']])
+    va.setReal([V['pole.chordAngle'], V['vaulter.hRel']], [phi0, hrel0])
+    x0, y0 = va.getReal([V['vaulter.xRel'], V['vaulter.yRel']])
+    pv.setReal([P['input.xRel'], P['input.yRel']], [x0, y0])
+    pv.exitInitializationMode(); va.exitInitializationMode()
+    t = 0.0; released_at = None
+    while t < T - 1e-9:
+        x, y, vx, vy = va.getReal([V['vaulter.xRel'], V['vaulter.yRel'], V['vaulter.vxRel'], V['vaulter.vyRel']])
+        rel = va.getBoolean([V['vaulter.release']])[0]
+        if rel and released_at is None: released_at = t
+        if released_at is None:
+            pv.setReal([P['input.xRel'], P['input.yRel']], [x, y])
+            pv.setRealInputDerivatives([P['input.xRel'], P['input.yRel']], [1, 1], [vx, vy])
+        else:
+            # After the release PoleVault.fmu still checks the position inputs (issue 10 item 1): hold them.
+            pv.setRealInputDerivatives([P['input.xRel'], P['input.yRel']], [1, 1], [0.0, 0.0])
+        pv.setBoolean([P['input.release']], [bool(rel)])
+        phi, hrel, mvy = pv.getReal([P['pole.chordAngle'], P['vaulter.hRel'], P['mass.vy']])
+        va.setReal([V['pole.chordAngle'], V['vaulter.hRel']], [phi, hrel])
+        va.setRealInputDerivatives([V['vaulter.hRel']], [1], [mvy / L])
+        pv.doStep(t, h)
+        va.doStep(t, h)
+        t += h
+    hmax = pv.getReal([P['vault.hMax']])[0]
+    return href, rel_t, hmax, released_at
+
+
+if __name__ == "__main__":
+    PV_FMU, VA_FMU = sys.argv[1], sys.argv[2]
+    h = float(sys.argv[3]) if len(sys.argv) > 3 else 1e-3
+    href, rel_t, hmax, released_at = couple(PV_FMU, VA_FMU, h)
+    print(f"h = {h*1e3:g} ms: built-in h_max = {href:.4f} m (release {rel_t:.4f} s); coupled PoleVault+Vaulter h_max = {hmax:.4f} m (release {released_at}), diff {100*(hmax-href):.2f} cm")

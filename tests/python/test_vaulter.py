@@ -1,0 +1,42 @@
+"""Vaulter.fmu (issue 10 item 2): packed by `fmu-pack --bin pack-vaulter`, valid for fmpy and fmutool, and
+PoleVault.fmu driven by it (vaulter.motionSource = external) reproduces the built-in vault."""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+import subprocess
+
+import pytest
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT, TARGET
+
+
+@pytest.fixture(scope="session")
+def vaulter_fmu() -> str:
+    cmd = ["cargo", "run", "--release", "-p", "fmu-pack", "--bin", "pack-vaulter"]
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 0, f"{' '.join(cmd)}:\n{r.stdout[-3000:]}\n{r.stderr[-6000:]}"
+    return str(TARGET / "fmu" / "Vaulter.fmu")
+
+
+def test_vaulter_fmu_is_valid(vaulter_fmu):
+    assert validate_fmu(vaulter_fmu) == []
+
+
+@pytest.mark.skipif(shutil.which("fmutool") is None, reason="fmutool not installed")
+def test_fmutool_check_is_clean(vaulter_fmu):
+    r = subprocess.run(["fmutool", "-input", vaulter_fmu, "-check"], capture_output=True, text=True)
+    out = r.stdout + r.stderr
+    assert r.returncode == 0 and "No semantic error" in out and "ERROR" not in out, out
+
+
+def test_coupled_vault_reproduces_the_builtin_vault(fmu_path, vaulter_fmu):
+    spec = importlib.util.spec_from_file_location("couple", ROOT / "vaulter" / "examples" / "couple_fmpy.py")
+    couple = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(couple)
+    href, release_time, hmax, released_at = couple.couple(fmu_path, vaulter_fmu, 1e-3)
+    # Measured: 7.6583 m built in, 7.6577 m coupled; release at the communication point nearest 0.7132 s.
+    assert abs(hmax - href) < 0.01, (hmax, href)
+    assert abs(released_at - release_time) <= 0.5e-3 + 1e-9, (released_at, release_time)
