@@ -5,7 +5,13 @@
 //! - `instance`: one FMU instance in safe Rust ([`Instance`]) — state machine, variable access, stepping, FMU
 //!   states, logging.
 //! - `state`: the FMU state and its versioned, self-contained serialized form ([`FORMAT_VERSION`]).
-//! - [`ffi`]: the 34 exported `extern "C"` functions, the C types, the panic boundary and all unsafe code.
+//! - [`ffi`]: the 34 FMI functions, generic over [`Fmi2Instance`] and exported per cdylib by
+//!   [`fmi2_exports!`](crate::fmi2_exports) (PoleVault's with the default feature `fmi2-exports`), the C types,
+//!   the panic boundary and all unsafe code.
+//! - [`abi`]: [`Fmi2Instance`], what an instance offers the C boundary (implemented by [`Instance`] and by
+//!   [`cosim::Slave`]).
+//! - [`cosim`]: a generic Co-Simulation slave for a [`cosim::CoSimModel`] (the model-specific part: table, get/set,
+//!   step, state as numbers) and its modelDescription generator — Vaulter.fmu (`vaulter/`) is one.
 
 #![warn(missing_docs)]
 
