@@ -1,6 +1,6 @@
 //! THE interface between the C boundary ([`super::ffi`]) and an FMU instance in safe Rust: the trait
 //! [`Fmi2Instance`], one method per FMI 2.0 Co-Simulation function, taking slices and references instead of C
-//! pointers (an argument the boundary found NULL or refused is an `Err(`[`NullArg`]`)`, which the instance
+//! pointers (an argument the boundary found NULL or refused is an `Err(`[`NullArg`](super::NullArg)`)`, which the instance
 //! reports and refuses like any bad argument).
 //!
 //! [`super::ffi`] is generic over this trait: the 34 exports, the panic boundary, the per-instance lock, the
