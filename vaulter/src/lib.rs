@@ -24,8 +24,8 @@
 //! their derivatives, or held) and x_rel, y_rel are its Eq. (1) mass centre; the phase and release logic still
 //! run on φ and h_m,rel. With the built-in technique the COM follows the Eq. (4) tables exactly and the
 //! drawn posture is the keyframe angles interpolated linearly at the same table key (the tables interpolate
-//! the COM, not the angles, so the drawn body's own COM is within a few cm of x_rel, y_rel between keyframes
-//! and exact at them).
+//! the COM, not the angles, so the drawn body's own Eq. (1) COM is off x_rel, y_rel between keyframes — measured
+//! on a sweep through both tables: up to 0.7 cm by φ, 8.9 cm by h_m,rel — and exact at them).
 
 #![forbid(unsafe_op_in_unsafe_fn)]
 
