@@ -5,13 +5,23 @@
 //! - `instance`: one FMU instance in safe Rust ([`Instance`]) — state machine, variable access, stepping, FMU
 //!   states, logging.
 //! - `state`: the FMU state and its versioned, self-contained serialized form ([`FORMAT_VERSION`]).
-//! - [`ffi`]: the 34 exported `extern "C"` functions, the C types, the panic boundary and all unsafe code.
+//! - [`ffi`]: the 34 FMI functions, generic over [`Fmi2Instance`] and exported per cdylib by
+//!   [`fmi2_exports!`](crate::fmi2_exports) (PoleVault's with the default feature `fmi2-exports`), the C types,
+//!   the panic boundary and all unsafe code.
+//! - [`abi`]: [`Fmi2Instance`], what an instance offers the C boundary (implemented by [`Instance`] and by
+//!   [`cosim::Slave`]).
+//! - [`cosim`]: a generic Co-Simulation slave for a [`cosim::CoSimModel`] (the model-specific part: table, get/set,
+//!   step, state as numbers) and its modelDescription generator — Vaulter.fmu (`vaulter/`) is one.
 
 #![warn(missing_docs)]
 
 // The C boundary documents each function by its FMI 2.0 name; its owner tracks missing_docs there.
 #[allow(missing_docs)]
 pub mod ffi;
+#[forbid(unsafe_code)]
+pub mod abi;
+#[forbid(unsafe_code)]
+pub mod cosim;
 #[forbid(unsafe_code)]
 mod instance;
 #[forbid(unsafe_code)]
@@ -21,6 +31,7 @@ mod state;
 #[forbid(unsafe_code)]
 pub mod variables;
 
+pub use abi::Fmi2Instance;
 pub use instance::{
     file_uri_to_path, masks, Arg, Instance, Logger, NullArg, StateHandle, Status, CO_SIMULATION,
     DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE, PENDING_STATUS, REFERENCE_FILE, TERMINATED,
