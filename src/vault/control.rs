@@ -256,7 +256,7 @@ impl Technique {
             self.control.switch_to_relative_height(p, reference, r.hrel);
             e.switched = true;
         }
-        let no_driver = External { rel: [0.0; 2], rate: [0.0; 2], t0: 0.0, release: false };
+        let no_driver = External::at_rest([0.0; 2], 0.0);
         if self.control.release_due(p, &no_driver, &s, h) {
             self.control.phase = Phase::Flight;
             e.released = true;
@@ -271,7 +271,7 @@ impl Technique {
 
     /// Eq. (4): the prescribed COM position in x2–y2 a time `dt` after the readings `r`; `None` in flight.
     pub fn target(&self, p: &VaultParams, reference: &ReferenceVault, r: &Readings, dt: f64) -> Option<[f64; 2]> {
-        let no_driver = External { rel: [0.0; 2], rate: [0.0; 2], t0: 0.0, release: false };
+        let no_driver = External::at_rest([0.0; 2], 0.0);
         self.control.target(
             MotionSource::Reference,
             p.control_interpolation,
