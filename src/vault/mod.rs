@@ -6,6 +6,7 @@
 //! - `body`, `reference`: the 6-segment vaulter of Table 1 and the reference vault (keyframe tables).
 //! - `sim`: the [`Vault`] — construction of the initial state and the stepping loop.
 //! - `rig`: the engine model (pole, pin, mass, connector) and where its parts sit.
+//! - `profile`: the pole as built — taper, stiffness bump, pre-bend, the flex test and the calibration of E.
 //! - `presim`: the pre-simulation of section 2.4 and the cubic fit of the initial pole velocity.
 //! - `sensor`: the Eq. (3) readings φ, h_m,rel and the tracking filter of φ.
 //! - `control`: THE control law — phases, Eq. (4) f(φ) / f(h_m,rel), the switch and the release rule.
@@ -22,6 +23,7 @@ mod history;
 mod outputs;
 mod params;
 mod presim;
+mod profile;
 mod reference;
 mod rig;
 mod sensor;
@@ -34,10 +36,11 @@ pub use control::Phase;
 pub use outputs::{Outputs, N_SHAPE_STATIONS};
 pub(crate) use params::for_each_parameter;
 pub use params::{
-    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleVelocity, Range, VaultParams,
+    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleVelocity, Range, StiffnessFrom, VaultParams,
     FLEX_TEST_GRAVITY, FLEX_TEST_MASS, PARAMETERS,
 };
 pub use presim::PoleProfile;
+pub use profile::MAX_PRE_BEND;
 pub use reference::{Interpolation, Keyframe, ReferenceVault};
 pub use sensor::SENSOR_TIME_CONSTANT;
 pub(crate) use sim::check_time_resolution;

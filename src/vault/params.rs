@@ -47,6 +47,15 @@ pub enum PoleVelocity {
     AtRest = 2,
 }
 
+/// Where the pole's stiffness comes from (issue 13 item 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StiffnessFrom {
+    /// `pole.E` as given.
+    YoungsModulus = 1,
+    /// `pole.E` calibrated so that the simulated flex test gives `pole.flexTarget`.
+    FlexNumber = 2,
+}
+
 /// What kind of value a parameter holds (its FMI type).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ParamKind {
@@ -277,6 +286,7 @@ fn not_an_item(kind: ParamKind, v: impl fmt::Display) -> String {
 enum_param!(MotionSource, "MotionSource", ["reference" => Reference, "external" => External]);
 enum_param!(PoleVelocity, "PoleVelocity", ["presimulated" => Presimulated, "atRest" => AtRest]);
 enum_param!(Interpolation, "Interpolation", ["linear" => Linear, "monotoneCubic" => MonotoneCubic]);
+enum_param!(StiffnessFrom, "StiffnessFrom", ["youngsModulus" => YoungsModulus, "flexNumber" => FlexNumber]);
 
 
 /// THE list of parameters. Calls `$callback! { entries }` with one entry per parameter:
@@ -375,6 +385,74 @@ macro_rules! for_each_parameter {
             control_interpolation: $crate::vault::Interpolation = $crate::vault::Interpolation::MonotoneCubic => { vr: 20,
                 name: "control.interpolation", unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" };
+            /// Where the pole's stiffness comes from: `pole.E` as given (the paper), or `pole.E` found from the
+            /// simulated flex test so that the flex number is `pole.flexTarget` (issue 13 item 1). FMI variables
+            /// cannot change causality, so `pole.E` stays a parameter (ignored in the flexNumber mode) and the
+            /// modulus actually used is the calculated parameter `pole.modulusUsed`.
+            pole_stiffness_from: $crate::vault::StiffnessFrom = $crate::vault::StiffnessFrom::YoungsModulus => { vr: 21,
+                name: "pole.stiffnessFrom", unit: None, display: None, range: $crate::vault::Range::ANY,
+                description: "Where the pole stiffness comes from: pole.E as given, or pole.E calibrated to the flex number pole.flexTarget" };
+            /// The flex number (cm) the pole must have when `pole.stiffnessFrom` = flexNumber: the modulus (the
+            /// stiffness scale of the whole profile) is found from the simulated flex test to 1e-10 relative.
+            /// The default is the Table 2 pole's simulated flex number rounded to 0.1 cm.
+            pole_flex_target: f64 = 15.0 => { vr: 22, name: "pole.flexTarget", unit: Some("cm"), display: None,
+                range: $crate::vault::Range::POSITIVE,
+                description: "Flex number (cm) the pole is calibrated to when pole.stiffnessFrom = flexNumber" };
+            /// Mass hung at mid-span in the flex test (section 2.2: 22.7 kg, 50 lb).
+            flex_test_mass: f64 = 22.7 => { vr: 23, name: "flexTest.mass", unit: Some("kg"), display: None,
+                range: $crate::vault::Range::POSITIVE, description: "Mass hung at mid-span in the flex test" };
+            /// Distance of each support of the flex test from its pole end (0: pinned at the ends, section 2.2);
+            /// the span is the pole length minus twice this.
+            flex_test_overhang: f64 = 0.0 => { vr: 24, name: "flexTest.overhang", unit: Some("m"), display: None,
+                range: $crate::vault::Range::NON_NEGATIVE,
+                description: "Distance of each flex-test support from its pole end (span = length - 2 overhang)" };
+            /// Outer radius at the tip as a fraction of `pole.radius` (the base); linear in between (1: uniform).
+            pole_radius_tip_ratio: f64 = 1.0 => { vr: 25, name: "pole.radiusTipRatio", unit: Some("1"), display: None,
+                range: $crate::vault::Range::new(0.0, 2.0, true, false),
+                description: "Outer radius at the tip over pole.radius at the base (linear taper; 1 = uniform)" };
+            /// Wall thickness at the tip as a fraction of `pole.thickness`; linear in between (1: uniform).
+            pole_thickness_tip_ratio: f64 = 1.0 => { vr: 26, name: "pole.thicknessTipRatio", unit: Some("1"), display: None,
+                range: $crate::vault::Range::new(0.0, 2.0, true, false),
+                description: "Wall thickness at the tip over pole.thickness at the base (linear taper; 1 = uniform)" };
+            /// Amplitude A of the stiffer middle: the modulus is multiplied by 1 + A (1 + cos(2π (u − u_c)/w))/2
+            /// within |u − u_c| < w/2, u the fraction of the length (a raised cosine; 0: none).
+            pole_stiffness_bump: f64 = 0.0 => { vr: 27, name: "pole.stiffnessBump", unit: Some("1"), display: None,
+                range: $crate::vault::Range::closed(-0.9, 10.0),
+                description: "Amplitude A of the raised-cosine stiffness multiplier 1 + A at its centre (0 = none)" };
+            /// Width w of the stiffness bump as a fraction of the length.
+            pole_stiffness_bump_width: f64 = 0.5 => { vr: 28, name: "pole.stiffnessBumpWidth", unit: Some("1"), display: None,
+                range: $crate::vault::Range::new(0.0, 2.0, true, false),
+                description: "Width of the raised-cosine stiffness bump as a fraction of the pole length" };
+            /// Centre u_c of the stiffness bump as a fraction of the length from the base.
+            pole_stiffness_bump_center: f64 = 0.5 => { vr: 29, name: "pole.stiffnessBumpCenter", unit: Some("1"), display: None,
+                range: $crate::vault::Range::closed(0.0, 1.0),
+                description: "Centre of the stiffness bump as a fraction of the pole length from the base" };
+            /// Pre-bend: the unloaded pole's sag at mid-chord, a half sine across its chord; positive bows the
+            /// pole upwards and forwards, the side the reference vault bends it. 0: straight (the paper).
+            pole_pre_bend: f64 = 0.0 => { vr: 30, name: "pole.preBend", unit: Some("m"), display: Some("mm"),
+                range: $crate::vault::Range::ANY,
+                description: "Sag at mid-chord of the unloaded pole (half sine; > 0 on the side the vault bends it)" };
+            /// Loss factor η of the pole material: stiffness-proportional (Rayleigh β) damping of the beam's
+            /// deformation rates, β = η / (2π f), so that the loss factor is η at `pole.lossFrequency` (and
+            /// rises in proportion above it). 0: elastic (the paper).
+            pole_loss_factor: f64 = 0.0 => { vr: 31, name: "pole.lossFactor", unit: Some("1"), display: None,
+                range: $crate::vault::Range::closed(0.0, 2.0),
+                description: "Material loss factor of the pole at pole.lossFrequency (stiffness-proportional damping; 0 = elastic)" };
+            /// The frequency at which the pole's damping has the loss factor `pole.lossFactor`; default 1 Hz,
+            /// the order of the vault's bend-and-recoil cycle.
+            pole_loss_frequency: f64 = 1.0 => { vr: 32, name: "pole.lossFrequency", unit: Some("Hz"), display: None,
+                range: $crate::vault::Range::POSITIVE,
+                description: "Frequency at which the pole damping has the loss factor pole.lossFactor" };
+            /// Fraction of the take-off kinetic energy of the mass lost at the plant (the mass's velocity is
+            /// scaled by √(1 − f) before the connector takes the mass up). 0: none (the paper).
+            vaulter_plant_loss: f64 = 0.0 => { vr: 33, name: "vaulter.plantLoss", unit: Some("1"), display: None,
+                range: $crate::vault::Range::new(0.0, 1.0, false, true),
+                description: "Fraction of the take-off kinetic energy of the mass lost at the plant" };
+            /// Friction moment in the box: the base rotation rate θ̇ is resisted by M_f tanh(θ̇ / 0.05 rad/s) (a
+            /// Coulomb moment, regularised). 0: frictionless pin (the paper).
+            box_friction_moment: f64 = 0.0 => { vr: 34, name: "box.frictionMoment", unit: Some("N.m"), display: None,
+                range: $crate::vault::Range::NON_NEGATIVE,
+                description: "Coulomb friction moment resisting the pole's rotation in the box (0 = frictionless)" };
         }
     };
 }
@@ -501,6 +579,36 @@ impl VaultParams {
                 ),
             });
         }
+        let (t_tip, r_tip) = (
+            self.pole_thickness * self.pole_thickness_tip_ratio,
+            self.pole_radius * self.pole_radius_tip_ratio,
+        );
+        if t_tip > r_tip {
+            return Err(VaultError::InvalidParameter {
+                name: "pole.thicknessTipRatio",
+                msg: format!("the wall at the tip ({t_tip} m) is thicker than the outer radius there ({r_tip} m, pole.radiusTipRatio)"),
+            });
+        }
+        if 2.0 * self.flex_test_overhang >= self.pole_length {
+            return Err(VaultError::InvalidParameter {
+                name: "flexTest.overhang",
+                msg: format!(
+                    "two overhangs of {} m leave no span on a pole of {} m (pole.length)",
+                    self.flex_test_overhang, self.pole_length
+                ),
+            });
+        }
+        if self.pole_pre_bend.abs() > super::profile::MAX_PRE_BEND * self.pole_length {
+            return Err(VaultError::InvalidParameter {
+                name: "pole.preBend",
+                msg: format!(
+                    "a sag of {} m is more than {} of the pole length {} m",
+                    self.pole_pre_bend,
+                    super::profile::MAX_PRE_BEND,
+                    self.pole_length
+                ),
+            });
+        }
         Ok(())
     }
 
@@ -529,70 +637,10 @@ pub fn field_name_of(name: &str) -> String {
     out
 }
 
-/// Mass hung at mid-span in the flex test (section 2.2: 22.7 kg, 50 lb).
+/// Mass hung at mid-span in the flex test (section 2.2: 22.7 kg, 50 lb): the default of `flexTest.mass`.
 pub const FLEX_TEST_MASS: f64 = 22.7;
 /// The gravity the flex test mass is weighed with.
 pub const FLEX_TEST_GRAVITY: f64 = 9.81;
-
-impl VaultParams {
-    /// The pole's cross-section and material.
-    pub fn section(&self) -> crate::engine::TubeSection {
-        crate::engine::TubeSection {
-            r_out: self.pole_radius,
-            wall: self.pole_thickness,
-            e: self.pole_e,
-            nu: self.pole_poisson,
-            rho: self.pole_density,
-        }
-    }
-
-    /// Bending stiffness EI (N·m²), the paper's EI_eff.
-    pub fn bending_stiffness(&self) -> f64 {
-        self.section().ei()
-    }
-
-    /// Euler buckling load of the pinned–pinned pole π²EI/L² (N).
-    pub fn buckling_load(&self) -> f64 {
-        std::f64::consts::PI.powi(2) * self.bending_stiffness() / self.pole_length.powi(2)
-    }
-
-    /// The simulated flex test (section 2.2): the pole pin-supported at both ends (one end free to slide),
-    /// 22.7 kg at mid-span, no self-weight; the nonlinear static mid-span deflection in cm is the flex number.
-    pub fn flex_number(&self) -> Result<f64, VaultError> {
-        use crate::engine::{Constraint, Model, NewtonSettings, Statics};
-        self.validate()?;
-        let n = 2 * self.pole_n_elements.div_ceil(2).max(10);
-        let l = self.pole_length;
-        let mut m = Model::new(0.0);
-        let nodes = m.add_beam([0.0, 0.0], [l, 0.0], n, &self.section());
-        m.pin(nodes[0]);
-        m.add_constraint(Constraint::fix(Model::node_dof(nodes[n], 1), 0.0));
-        m.loads.push((
-            Model::node_dof(nodes[n / 2], 1),
-            -FLEX_TEST_MASS * FLEX_TEST_GRAVITY,
-        ));
-        let settings = NewtonSettings {
-            tol: 1e-10,
-            max_iter: 40,
-            max_cuts: 0,
-            length_scale: l,
-        };
-        let err = |e: crate::engine::SolverError| VaultError::Solver {
-            time: 0.0,
-            context: "flex test",
-            source: e,
-        };
-        let mut st = Statics::new(&m, settings).map_err(err)?;
-        let mut q = m.reference_q();
-        let mut lam = vec![0.0; m.n_lagrange()];
-        const STEPS: usize = 4;
-        for k in 1..=STEPS {
-            st.solve(&m, &mut q, &mut lam, k as f64 / STEPS as f64)
-                .map_err(err)?;
-        }
-        Ok(-q[Model::node_dof(nodes[n / 2], 1)] * 100.0)
-    }
-}
 
 #[cfg(test)]
 mod tests {
@@ -606,7 +654,7 @@ mod tests {
             let v = match info.kind {
                 ParamKind::Real => {
                     let r = info.range;
-                    let v = d * 0.9;
+                    let v = if d == 0.0 { 0.1 } else { d * 0.9 };
                     assert!(r.contains(v), "{}", info.name);
                     v
                 }
@@ -689,7 +737,7 @@ mod tests {
         let mut short = Reader::new(&w.0[..w.0.len() - 1]);
         assert!(VaultParams::read(&mut short)
             .unwrap_err()
-            .contains("control.interpolation"));
+            .contains("box.frictionMoment"));
     }
 
     #[test]

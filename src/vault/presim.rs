@@ -49,6 +49,7 @@ impl PoleProfile {
 /// Runs the pre-simulation with the mass at `rel0` in x2–y2 moving at `v0`, and fits the profile.
 pub(crate) fn presimulate(
     p: &VaultParams,
+    e: f64,
     rel0: [f64; 2],
     v0: [f64; 2],
 ) -> Result<PoleProfile, VaultError> {
@@ -56,7 +57,7 @@ pub(crate) fn presimulate(
         mut model,
         mass_dofs,
         ..
-    } = Rig::new(p, PRESIM_DENSITY_FACTOR, rel0);
+    } = Rig::new(p, e, PRESIM_DENSITY_FACTOR, rel0);
     let err = |time: f64| {
         move |source| VaultError::Solver {
             time,
@@ -158,8 +159,16 @@ pub(crate) fn apply_profile(model: &Model, p: &VaultParams, pr: &PoleProfile, ve
             (vel[dof(b, 0)] - vel[dof(a, 0)]) / h,
             (vel[dof(b, 1)] - vel[dof(a, 1)]) / h,
         ];
-        // θ̇ = t × dv/ds with t = (−c, s).
-        vel[dof(i, 2)] = -c * dv[1] - s * dv[0];
+        if p.pole_pre_bend == 0.0 {
+            // θ̇ = t × dv/ds with t = (−c, s).
+            vel[dof(i, 2)] = -c * dv[1] - s * dv[0];
+        } else {
+            // The pre-bent pole's own tangent.
+            let (xa, xb) = (model.nodes[a], model.nodes[b]);
+            let (tx, ty) = (xb[0] - xa[0], xb[1] - xa[1]);
+            let tl = tx.hypot(ty);
+            vel[dof(i, 2)] = (tx * dv[1] - ty * dv[0]) / tl;
+        }
     }
 }
 
@@ -219,7 +228,7 @@ mod tests {
         let p = VaultParams::default();
         let rel0 = crate::vault::ReferenceVault::builtin().takeoff_com();
         let v0 = [8.0 * 18f64.to_radians().cos(), 8.0 * 18f64.to_radians().sin()];
-        let pr = presimulate(&p, rel0, v0).unwrap();
+        let pr = presimulate(&p, p.pole_e, rel0, v0).unwrap();
         assert_eq!(pr.presim_speed.len(), p.pole_n_elements + 1);
         assert!(pr.presim_speed[0].abs() < 1e-9, "the base is pinned");
         assert!(pr.v_tip > 1.0 && pr.v_max > 0.0 && pr.v_tip.is_finite(), "{}", pr.v_tip);

@@ -5,9 +5,10 @@
 //! The tip frame x2–y2 has x2 along the pole's tangent at the tip (base → tip) and rotates with the tip node:
 //! ψ = π − φ0 + θ_tip; [`Rig::psi0`] is its reference angle π − φ0.
 
+use super::profile::{add_pole, centre_line, stations};
 use super::VaultParams;
 use crate::engine::constraint::rotated;
-use crate::engine::{Constraint, Model, NewtonSettings, TubeSection};
+use crate::engine::{Constraint, Model, NewtonSettings};
 
 /// The model of section 2 — pole, pin, mass and connector — and where its parts sit.
 #[derive(Clone, Debug)]
@@ -26,24 +27,27 @@ pub(crate) struct Rig {
 }
 
 impl Rig {
-    /// The pole straight at the initial chord angle, pinned at the base, the mass at `rel0` in x2–y2; the pole
+    /// The pole at the initial chord angle (straight, or pre-bent with its profile, see `profile`), base
+    /// modulus `e` (`VaultParams::pole_modulus`), pinned at the base, the mass at `rel0` in x2–y2; the pole
     /// density scaled by `density_factor` (1, or the pre-simulation's 1e-6).
-    pub(crate) fn new(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> Self {
-        let sec = TubeSection {
-            rho: p.pole_density * density_factor,
-            ..p.section()
-        };
+    pub(crate) fn new(p: &VaultParams, e: f64, density_factor: f64, rel0: [f64; 2]) -> Self {
         let (c, s) = (p.pole_initial_angle.cos(), p.pole_initial_angle.sin());
         let mut model = Model::new(p.gravity);
-        let nodes = model.add_beam(
-            [0.0, 0.0],
-            [-p.pole_length * c, p.pole_length * s],
-            p.pole_n_elements,
-            &sec,
-        );
+        let st = stations(p.pole_n_elements);
+        let chord_end = [-p.pole_length * c, p.pole_length * s];
+        // The pre-bend bows the pole upwards and forwards (+x, +y: the normal (s, c) of the chord direction
+        // (−c, s)), as the vault bends it.
+        let pts = centre_line(p, &st, [0.0, 0.0], chord_end, [s, c]);
+        let nodes = add_pole(&mut model, p, e, density_factor, &st, &pts);
         let tip = *nodes.last().expect("at least two nodes");
         let pins = model.pin(nodes[0]);
-        let psi0 = std::f64::consts::PI - p.pole_initial_angle;
+        // x2 along the tangent at the tip: the chord of a straight pole, the last element of a pre-bent one.
+        let psi0 = if p.pole_pre_bend == 0.0 {
+            std::f64::consts::PI - p.pole_initial_angle
+        } else {
+            let (a, b) = (pts[pts.len() - 2], pts[pts.len() - 1]);
+            (b[1] - a[1]).atan2(b[0] - a[0])
+        };
         let r = rotated(psi0, rel0);
         let tp = model.nodes[tip];
         let mass = model.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
@@ -110,7 +114,7 @@ mod tests {
     fn mass_sits_at_the_relative_position_in_the_tip_frame() {
         let p = VaultParams::default();
         let rel0 = [-1.0, 0.3];
-        let rig = Rig::new(&p, 1.0, rel0);
+        let rig = Rig::new(&p, p.pole_e, 1.0, rel0);
         let n = p.pole_n_elements;
         assert_eq!(rig.tip, n);
         assert_eq!(rig.model.nodes.len(), n + 1);
@@ -127,7 +131,7 @@ mod tests {
 
     #[test]
     fn connector_target_and_state_round_trip() {
-        let mut rig = Rig::new(&VaultParams::default(), 1.0, [0.0, 0.0]);
+        let mut rig = Rig::new(&VaultParams::default(), 37.5e9, 1.0, [0.0, 0.0]);
         set_connector_target(&mut rig.model, rig.conn, [0.5, -0.25]);
         assert_eq!(rig.connector(), ([0.5, -0.25], true));
         rig.set_connector([0.1, 0.2], false);

@@ -159,11 +159,12 @@ impl Vault {
             params.vaulter_takeoff_speed * params.vaulter_takeoff_angle.cos(),
             params.vaulter_takeoff_speed * params.vaulter_takeoff_angle.sin(),
         ];
+        let e = params.pole_modulus()?;
         let profile = match params.pole_initial_velocity {
             PoleVelocity::AtRest => None,
-            PoleVelocity::Presimulated => Some(presimulate(&params, rel0, v0)?),
+            PoleVelocity::Presimulated => Some(presimulate(&params, e, rel0, v0)?),
         };
-        let rig = Rig::new(&params, 1.0, rel0);
+        let rig = Rig::new(&params, e, 1.0, rel0);
         let (model, mass_dofs) = (&rig.model, rig.mass_dofs);
         let q0 = model.reference_q();
         let mut vel = vec![0.0; model.n_dof()];

@@ -254,7 +254,7 @@ impl Vault {
     ) -> Result<Self, VaultError> {
         p.validate()?;
         let state_err = VaultError::State;
-        let mut rig = Rig::new(&p, 1.0, reference.takeoff_com());
+        let mut rig = Rig::new(&p, p.pole_modulus()?, 1.0, reference.takeoff_com());
         let mut b = Body::sized(&rig);
         body(r, &mut b, rig.model.nodes.len()).map_err(state_err)?;
         b.validate(&p).map_err(state_err)?;

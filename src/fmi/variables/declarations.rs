@@ -2,7 +2,7 @@
 //! categories (fmi2SetDebugLogging), the units (UnitDefinitions) and the enumeration types (TypeDefinitions),
 //! whose items are those of the Rust enums.
 
-use crate::vault::{Interpolation, MotionSource, PoleVelocity};
+use crate::vault::{Interpolation, MotionSource, PoleVelocity, StiffnessFrom};
 
 /// The log categories the FMU declares and filters by (fmi2SetDebugLogging).
 pub const LOG_CATEGORIES: [(LogCategory, &str); 4] = [
@@ -111,6 +111,7 @@ pub const UNITS: &[UnitDef] = &[
         ..unit("Pa", 1, -1, -2)
     },
     unit("J", 1, 2, -2),
+    unit("Hz", 0, 0, -1),
     UnitDef {
         rad: 1,
         display: &[("deg", 57.29577951308232)],
@@ -172,6 +173,22 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
             ),
         ],
     ),
+    (
+        "StiffnessFrom",
+        "Where the pole stiffness comes from",
+        &[
+            (
+                "youngsModulus",
+                StiffnessFrom::YoungsModulus as i32,
+                "pole.E as given (the paper)",
+            ),
+            (
+                "flexNumber",
+                StiffnessFrom::FlexNumber as i32,
+                "pole.E calibrated so that the simulated flex test gives pole.flexTarget",
+            ),
+        ],
+    ),
 ];
 
 
@@ -202,6 +219,7 @@ mod tests {
                 "MotionSource" => MotionSource::KIND,
                 "PoleVelocity" => PoleVelocity::KIND,
                 "Interpolation" => Interpolation::KIND,
+                "StiffnessFrom" => StiffnessFrom::KIND,
                 _ => panic!("unknown enumeration {name}"),
             };
             let ParamKind::Enumeration(rust_name, rust_items) = kind else {

@@ -12,15 +12,20 @@ pub struct Calculated {
     pub flex_number: f64,
     /// Euler buckling load (pinned–pinned) in N.
     pub buckling_load: f64,
+    /// The base modulus the pole is built with (pole.E, or calibrated to pole.flexTarget) in Pa.
+    pub modulus_used: f64,
 }
 
 impl Calculated {
     /// The calculated parameters of `p` (the flex test is simulated).
     pub fn of(p: &VaultParams) -> Result<Self, VaultError> {
+        p.validate()?;
+        let e = p.pole_modulus()?;
         Ok(Self {
-            bending_stiffness: p.bending_stiffness(),
-            flex_number: p.flex_number()?,
-            buckling_load: p.buckling_load(),
+            bending_stiffness: p.section_at(e, 0.5).ei(),
+            flex_number: p.flex_number_for(e)?,
+            buckling_load: std::f64::consts::PI.powi(2) * p.section_at(e, 0.5).ei() / p.pole_length.powi(2),
+            modulus_used: e,
         })
     }
 }
@@ -98,6 +103,17 @@ mod tests {
         // Nonlinear flex test: 15 ± 0.5 cm (linear theory 15.09 cm).
         assert!((c.flex_number - 15.0).abs() < 0.5, "{c:?}");
         assert!((c.buckling_load - 1275.0).abs() < 1.0, "{c:?}");
+        assert_eq!(c.modulus_used, 37.5e9);
+        // Calibrated to a flex number: the same pole, found back from its flex number.
+        let p = VaultParams {
+            pole_stiffness_from: crate::vault::StiffnessFrom::FlexNumber,
+            pole_flex_target: c.flex_number,
+            pole_e: 30e9,
+            ..VaultParams::default()
+        };
+        let d = Calculated::of(&p).unwrap();
+        assert!((d.modulus_used / 37.5e9 - 1.0).abs() < 1e-6, "{d:?}");
+        assert!((d.flex_number - c.flex_number).abs() < 1e-6, "{d:?}");
     }
 
     #[test]

@@ -156,9 +156,10 @@ pub static VARIABLES: &[Variable] = &[
         },
     }, )*
     // ---- calculated parameters ----
-    calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole cross-section"),
-    calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)"),
-    calculated!(102, "pole.bucklingLoad", buckling_load, "N", "Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole"),
+    calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole at mid-length (modulus used, profile)"),
+    calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (flexTest.mass at mid-span, pinned supports flexTest.overhang from the ends)"),
+    calculated!(102, "pole.bucklingLoad", buckling_load, "N", "Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole (mid-length EI)"),
+    calculated!(103, "pole.modulusUsed", modulus_used, "Pa", "Base Young's modulus the pole is built with: pole.E, or calibrated so that the flex number is pole.flexTarget"),
     // ---- inputs ----
     Variable {
         name: "input.xRel",

@@ -1,0 +1,193 @@
+//! Real poles (issue 13 items 1–2): a pole given by its flex number, tapered and pre-bent poles, a stiffer
+//! middle. The numbers are checked against independent calculations made here.
+
+use polevault::engine::{Element, TubeSection};
+use polevault::vault::{ReferenceVault, StiffnessFrom, Vault, VaultParams, FLEX_TEST_GRAVITY};
+
+fn by_flex(p: &VaultParams, target: f64) -> VaultParams {
+    VaultParams {
+        pole_stiffness_from: StiffnessFrom::FlexNumber,
+        pole_flex_target: target,
+        ..p.clone()
+    }
+}
+
+/// A real-looking pole: tip radius 80 %, tip wall 90 %, a 30 % stiffer middle over half the length.
+fn tapered() -> VaultParams {
+    VaultParams {
+        pole_radius_tip_ratio: 0.8,
+        pole_thickness_tip_ratio: 0.9,
+        pole_stiffness_bump: 0.3,
+        pole_stiffness_bump_width: 0.5,
+        ..VaultParams::default()
+    }
+}
+
+#[test]
+fn calibration_round_trip_e_to_flex_to_e() {
+    for base in [VaultParams::default(), tapered(), VaultParams { flex_test_overhang: 0.3, ..tapered() }] {
+        for e in [30e9, 37.5e9, 45e9] {
+            let p = VaultParams { pole_e: e, ..base.clone() };
+            let f = p.flex_number().unwrap();
+            // Start the search from another modulus: pole.E is only the first guess in this mode.
+            let q = VaultParams { pole_e: 20e9, ..by_flex(&p, f) };
+            let e_back = q.pole_modulus().unwrap();
+            let f_back = q.flex_number().unwrap();
+            println!("E {e:.4e} → flex {f:.6} cm → E {e_back:.10e} (flex {f_back:.9} cm)");
+            assert!((e_back / e - 1.0).abs() < 1e-6, "{e} → {f} → {e_back}");
+            assert!((f_back - f).abs() < 1e-4, "{f_back} vs {f}");
+        }
+    }
+}
+
+#[test]
+fn flex_test_span_and_load_are_parameters() {
+    let p = VaultParams::default();
+    let f = p.flex_number().unwrap();
+    // Half the load: nearly half the deflection (the test is nonlinear, a little less than linear).
+    let half = VaultParams { flex_test_mass: 0.5 * p.flex_test_mass, ..p.clone() }.flex_number().unwrap();
+    assert!((half / f - 0.5).abs() < 2e-3, "{half} vs {f}");
+    // A span shortened by 2 × 0.3 m: the deflection ∝ span³ (linear theory, ±0.5 %).
+    let o = 0.3;
+    let short = VaultParams { flex_test_overhang: o, ..p.clone() }.flex_number().unwrap();
+    let ratio = ((p.pole_length - 2.0 * o) / p.pole_length).powi(3);
+    assert!((short / f / ratio - 1.0).abs() < 5e-3, "{short} vs {f} × {ratio}");
+}
+
+/// Mid-span deflection (cm) of the flex test of `p` with modulus `e` from the beam equation: w'' = −M/EI(x)
+/// integrated twice by the trapezoidal rule on a fine grid, w(0) = w(L) = 0, plus the shear deflection
+/// ∫ V v / κGA dx of the unit-load method (the beam code is a Timoshenko beam).
+fn beam_equation_flex(p: &VaultParams, e: f64) -> f64 {
+    let l = p.pole_length;
+    let load = p.flex_test_mass * FLEX_TEST_GRAVITY;
+    let n = 200_000;
+    let h = l / n as f64;
+    let sec = |x: f64| -> TubeSection { p.section_at(e, x / l) };
+    let curv = |x: f64| {
+        let m = if x <= 0.5 * l { 0.5 * load * x } else { 0.5 * load * (l - x) };
+        m / sec(x).ei()
+    };
+    let (mut theta, mut w, mut w_mid) = (0.0, 0.0, 0.0);
+    let mut k_prev = curv(0.0);
+    let mut shear = 0.0;
+    for i in 1..=n {
+        let x = i as f64 * h;
+        let k = curv(x);
+        let theta_new = theta + 0.5 * h * (k_prev + k);
+        w += 0.5 * h * (theta + theta_new);
+        theta = theta_new;
+        k_prev = k;
+        if i == n / 2 {
+            w_mid = w;
+        }
+        let xm = x - 0.5 * h;
+        shear += h * 0.25 * load / sec(xm).gas();
+    }
+    // W(x) = ∫∫ κ with W(0) = W'(0) = 0; the supports take off the line W(L) x/L.
+    (0.5 * w - w_mid + shear) * 100.0
+}
+
+#[test]
+fn a_tapered_pole_s_flex_number_against_the_beam_equation() {
+    for p in [VaultParams::default(), tapered(), VaultParams { pole_stiffness_bump_center: 0.3, ..tapered() }] {
+        let e = p.pole_e;
+        // The simulated test is nonlinear; at a tenth of the load it is linear to 1e-4 (found: 5e-5 to 1.0e-4).
+        let light = VaultParams { flex_test_mass: 2.27, pole_n_elements: 200, ..p.clone() };
+        let fe = light.flex_number().unwrap();
+        let be = beam_equation_flex(&light, e);
+        println!("flex at 2.27 kg: FE {fe:.6} cm, beam equation {be:.6} cm ({:+.2e})", fe / be - 1.0);
+        assert!((fe / be - 1.0).abs() < 3e-4, "FE {fe} vs beam equation {be}");
+        // The flex number itself (22.7 kg, the default 40 elements): the large deflection stiffens the test,
+        // 0.5–1.0 % below the linear value (found: −0.53 %, −0.90 %, −1.01 %).
+        let fe = p.flex_number().unwrap();
+        let be = beam_equation_flex(&p, e);
+        println!("flex number: FE {fe:.4} cm, beam equation {be:.4} cm ({:+.2e})", fe / be - 1.0);
+        assert!(fe < be && fe / be > 0.985, "FE {fe} vs beam equation {be}");
+    }
+    // The taper and the bump matter: the tapered pole is softer than the uniform one by more than 10 %.
+    let (u, t) = (VaultParams::default().flex_number().unwrap(), tapered().flex_number().unwrap());
+    assert!(t > 1.1 * u, "{t} vs {u}");
+}
+
+#[test]
+fn a_pre_bent_pole_is_unloaded_in_its_initial_shape_with_the_sag_as_set() {
+    let sag = 0.12;
+    let p = VaultParams { pole_pre_bend: sag, pole_initial_velocity: polevault::vault::PoleVelocity::AtRest, ..VaultParams::default() };
+    let v = Vault::new(p.clone(), ReferenceVault::builtin()).unwrap();
+    let (model, _) = v.engine();
+    let n = p.pole_n_elements;
+    let nodes = &model.nodes[..=n];
+    let (base, tip) = (nodes[0], nodes[n]);
+    let chord = (tip[0] - base[0]).hypot(tip[1] - base[1]);
+    // The chord at the initial angle, the centre line still L long.
+    let phi = (tip[1] - base[1]).atan2(base[0] - tip[0]);
+    assert!((phi - p.pole_initial_angle).abs() < 1e-12, "{phi}");
+    let arc: f64 = nodes.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
+    assert!((arc - p.pole_length).abs() < 1e-9, "{arc}");
+    // Distances from the chord: the half sine, its peak at mid-chord equal to the sag.
+    let d = [(tip[0] - base[0]) / chord, (tip[1] - base[1]) / chord];
+    let off = |x: [f64; 2]| d[0] * (x[1] - base[1]) - d[1] * (x[0] - base[0]);
+    assert!((off(nodes[n / 2]).abs() - sag).abs() < 1e-12, "{}", off(nodes[n / 2]));
+    for (i, x) in nodes.iter().enumerate() {
+        let along = d[0] * (x[0] - base[0]) + d[1] * (x[1] - base[1]);
+        let expect = sag * (std::f64::consts::PI * along / chord).sin();
+        assert!((off(*x).abs() - expect).abs() < 1e-9, "node {i}: {} vs {expect}", off(*x));
+    }
+    // No internal force in the initial configuration: every element at its reference, force and energy zero.
+    let q = model.reference_q();
+    for el in &model.elements {
+        let mut qe = [0.0; 6];
+        for (k, &nd) in el.nodes.iter().enumerate() {
+            for j in 0..3 {
+                qe[3 * k + j] = q[3 * nd + j];
+            }
+        }
+        let mut ff = [0.0f64; 6];
+        let ev = Element::calc_f_int(el, &qe, &mut ff);
+        assert!(ff.iter().all(|f| f.abs() < 1e-6), "{ff:?}");
+        assert!(ev.energy.abs() < 1e-12);
+    }
+    // The sag is on the side the reference vault bends the pole: compare with the straight pole's bend at its
+    // largest chord shortening.
+    let sign_of_bend = {
+        let mut s = Vault::new(VaultParams::default(), ReferenceVault::builtin()).unwrap();
+        let mut k = 0;
+        let mut best = (0.0, 0.0);
+        while !s.outputs().released && k < 300 {
+            k += 1;
+            s.advance(k as f64 * 0.01, &mut |_, _| {}).unwrap();
+            let o = s.outputs();
+            if o.chord_shortening > best.0 {
+                let (b, t, m) = ([o.shape_x[0], o.shape_y[0]], [o.tip_x, o.tip_y], [o.shape_x[5], o.shape_y[5]]);
+                best = (o.chord_shortening, (t[0] - b[0]) * (m[1] - b[1]) - (t[1] - b[1]) * (m[0] - b[0]));
+            }
+        }
+        best.1.signum()
+    };
+    assert_eq!(off(nodes[n / 2]).signum(), sign_of_bend);
+}
+
+#[test]
+fn a_pole_given_by_its_flex_number_vaults_as_the_same_pole_given_by_e() {
+    let p = VaultParams { pole_e: 40e9, ..VaultParams::default() };
+    let f = p.flex_number().unwrap();
+    let q = VaultParams { pole_e: 30e9, ..by_flex(&p, f) };
+    let run = |p: VaultParams| {
+        let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
+        v.advance(2.5, &mut |_, _| {}).unwrap();
+        v.outputs().h_max
+    };
+    let (a, b) = (run(p), run(q));
+    assert!((a - b).abs() < 1e-6, "{a} vs {b}");
+}
+
+#[test]
+fn a_pre_bent_tapered_pole_vaults_and_closes_its_energy_balance() {
+    let p = VaultParams { pole_pre_bend: 0.1, ..tapered() };
+    let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
+    v.advance(2.5, &mut |_, _| {}).unwrap();
+    let o = v.outputs();
+    println!("pre-bent tapered pole: h_max {:.3} m at x {:.3} m, residual {:.2} J", o.h_max, o.x_at_h_max, o.e_residual);
+    assert!(o.released && o.h_max > 3.0, "{o:?}");
+    assert!(o.e_residual.abs() < 0.005 * 0.5 * 80.0 * 64.0, "{}", o.e_residual);
+}
