@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{65c7eb6e-f36f-8d53-95fb-333a5ea419da}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{9a0d186c-19d8-88b7-addd-b1188b4d2d39}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PoleVault" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -345,7 +345,7 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="energy.residual" valueReference="324" description="Energy balance residual: (kinetic + strain + potential) - initial - connector work" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="energy.residual" valueReference="324" description="Energy balance residual: (kinetic + strain + potential) - initial - connector work + damping + friction" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
     <!-- index 67 -->
@@ -401,90 +401,102 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 80 -->
+    <ScalarVariable name="energy.damping" valueReference="338" description="Energy dissipated by the pole&apos;s material damping since the start (pole.lossFactor)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="energy.friction" valueReference="339" description="Energy dissipated by friction in the box since the start (box.frictionMoment)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="energy.plantLoss" valueReference="340" description="Kinetic energy of the mass lost at the plant (vaulter.plantLoss), before the initial energy" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 83 -->
     <ScalarVariable name="pole.shape.x[1]" valueReference="400" description="Global x of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 81 -->
+    <!-- index 84 -->
     <ScalarVariable name="pole.shape.x[2]" valueReference="401" description="Global x of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 82 -->
+    <!-- index 85 -->
     <ScalarVariable name="pole.shape.x[3]" valueReference="402" description="Global x of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 83 -->
+    <!-- index 86 -->
     <ScalarVariable name="pole.shape.x[4]" valueReference="403" description="Global x of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 84 -->
+    <!-- index 87 -->
     <ScalarVariable name="pole.shape.x[5]" valueReference="404" description="Global x of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 85 -->
+    <!-- index 88 -->
     <ScalarVariable name="pole.shape.x[6]" valueReference="405" description="Global x of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 86 -->
+    <!-- index 89 -->
     <ScalarVariable name="pole.shape.x[7]" valueReference="406" description="Global x of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 87 -->
+    <!-- index 90 -->
     <ScalarVariable name="pole.shape.x[8]" valueReference="407" description="Global x of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 88 -->
+    <!-- index 91 -->
     <ScalarVariable name="pole.shape.x[9]" valueReference="408" description="Global x of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 89 -->
+    <!-- index 92 -->
     <ScalarVariable name="pole.shape.x[10]" valueReference="409" description="Global x of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 90 -->
+    <!-- index 93 -->
     <ScalarVariable name="pole.shape.x[11]" valueReference="410" description="Global x of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 91 -->
+    <!-- index 94 -->
     <ScalarVariable name="pole.shape.y[1]" valueReference="420" description="Global y of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 92 -->
+    <!-- index 95 -->
     <ScalarVariable name="pole.shape.y[2]" valueReference="421" description="Global y of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 93 -->
+    <!-- index 96 -->
     <ScalarVariable name="pole.shape.y[3]" valueReference="422" description="Global y of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 94 -->
+    <!-- index 97 -->
     <ScalarVariable name="pole.shape.y[4]" valueReference="423" description="Global y of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 95 -->
+    <!-- index 98 -->
     <ScalarVariable name="pole.shape.y[5]" valueReference="424" description="Global y of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 96 -->
+    <!-- index 99 -->
     <ScalarVariable name="pole.shape.y[6]" valueReference="425" description="Global y of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 97 -->
+    <!-- index 100 -->
     <ScalarVariable name="pole.shape.y[7]" valueReference="426" description="Global y of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 98 -->
+    <!-- index 101 -->
     <ScalarVariable name="pole.shape.y[8]" valueReference="427" description="Global y of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 99 -->
+    <!-- index 102 -->
     <ScalarVariable name="pole.shape.y[9]" valueReference="428" description="Global y of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 100 -->
+    <!-- index 103 -->
     <ScalarVariable name="pole.shape.y[10]" valueReference="429" description="Global y of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 101 -->
+    <!-- index 104 -->
     <ScalarVariable name="pole.shape.y[11]" valueReference="430" description="Global y of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
@@ -551,6 +563,9 @@
       <Unknown index="99"/>
       <Unknown index="100"/>
       <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="35"/>
@@ -617,6 +632,9 @@
       <Unknown index="99"/>
       <Unknown index="100"/>
       <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

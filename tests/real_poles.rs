@@ -191,3 +191,120 @@ fn a_pre_bent_tapered_pole_vaults_and_closes_its_energy_balance() {
     assert!(o.released && o.h_max > 3.0, "{o:?}");
     assert!(o.e_residual.abs() < 0.005 * 0.5 * 80.0 * 64.0, "{}", o.e_residual);
 }
+
+// ---- losses (issue 13 item 3) ----
+
+use polevault::engine::{Dissipation, Dynamics, GenAlpha, Model, NewtonSettings};
+
+/// The bend (mid-span off the chord) of a pinned–free pole (no gravity) vibrating in its first flexible mode,
+/// with stiffness-proportional damping β, sampled every step for `t_end` s.
+fn pinned_free_tip(p: &VaultParams, beta: f64, t_end: f64, h: f64) -> Vec<f64> {
+    let n = 20;
+    let l = p.pole_length;
+    let mut m = Model::new(0.0);
+    let nodes = m.add_beam([0.0, 0.0], [l, 0.0], n, &p.section());
+    m.pin(nodes[0]);
+    // The first flexible mode of the pinned–free Euler beam: φ = sin(kx) + (sin kL / sinh kL) sinh(kx),
+    // kL = 3.9266 (tan kL = tanh kL); 1 mm/s at the tip.
+    let kl: f64 = 3.926602;
+    let k = kl / l;
+    let r = kl.sin() / kl.sinh();
+    let phi = |x: f64| (k * x).sin() + r * (k * x).sinh();
+    let dphi = |x: f64| k * ((k * x).cos() + r * (k * x).cosh());
+    let scale = 1e-3 / phi(l);
+    let mut v = vec![0.0; m.n_dof()];
+    for (i, x) in m.nodes.iter().enumerate() {
+        v[3 * i + 1] = scale * phi(x[0]);
+        v[3 * i + 2] = scale * dphi(x[0]);
+    }
+    let settings = NewtonSettings { tol: 1e-9, max_iter: 25, max_cuts: 0, length_scale: l };
+    let d = Dissipation::new(&m, beta, None);
+    let mut dy = Dynamics::with_dissipation(&m, 0.0, m.reference_q(), v, GenAlpha::new(1.0), settings, Some(d)).unwrap();
+    let steps = (t_end / h).round() as usize;
+    let mut y = Vec::with_capacity(steps);
+    for _ in 0..steps {
+        dy.try_step(&m, h).unwrap();
+        // The bend: mid-span off the base–tip chord (free of the rigid rotation the pin allows).
+        let q = &dy.state().q;
+        y.push(q[3 * (n / 2) + 1] - 0.5 * q[3 * n + 1]);
+    }
+    y
+}
+
+/// Indices of the positive local maxima of `y`.
+fn peaks(y: &[f64]) -> Vec<usize> {
+    (1..y.len() - 1).filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1] && y[i] > 0.0).collect()
+}
+
+#[test]
+fn damping_decays_a_free_vibration_at_the_set_loss_factor() {
+    let h = 2e-4;
+    let p = VaultParams::default();
+    // The frequency of the model's first flexible mode, from the undamped vibration.
+    let y0 = pinned_free_tip(&p, 0.0, 0.6, h);
+    let pk = peaks(&y0);
+    let period = (pk[pk.len() - 1] - pk[0]) as f64 * h / (pk.len() - 1) as f64;
+    let f1 = 1.0 / period;
+    // Undamped: the amplitude stays (the integrator, ρ∞ = 1, adds no damping).
+    let a = (y0[pk[0]], y0[pk[pk.len() - 1]]);
+    assert!((a.1 / a.0 - 1.0).abs() < 0.01, "{a:?}");
+    for eta in [0.02, 0.05, 0.1] {
+        let q = VaultParams { pole_loss_factor: eta, pole_loss_frequency: f1, ..p.clone() };
+        let y = pinned_free_tip(&q, q.damping_beta(), 0.6, h);
+        let pk = peaks(&y);
+        let cycles = (pk.len() - 1) as f64;
+        let delta = (y[pk[0]] / y[pk[pk.len() - 1]]).ln() / cycles;
+        let zeta = delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt();
+        let eta_measured = 2.0 * zeta;
+        println!("f1 = {f1:.3} Hz, η set {eta}, measured {eta_measured:.5} over {cycles} cycles");
+        assert!((eta_measured / eta - 1.0).abs() < 0.05, "η set {eta}, measured {eta_measured}");
+    }
+}
+
+const TAKEOFF_KE: f64 = 0.5 * 80.0 * 64.0;
+
+fn vault(p: VaultParams) -> polevault::vault::Outputs {
+    let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
+    let mut worst = 0.0f64;
+    let mut k = 0;
+    while !v.finished() && k < 400 {
+        k += 1;
+        v.advance(k as f64 * 0.01, &mut |_, _| {}).unwrap();
+        worst = worst.max(v.outputs().e_residual.abs());
+    }
+    let o = v.outputs().clone();
+    assert!(worst < 0.005 * TAKEOFF_KE, "energy balance open by {worst} J");
+    o
+}
+
+#[test]
+fn each_loss_lowers_h_max_and_the_balance_books_it() {
+    // A pole of the paper's sweep that clears validly (35 GPa; the Table 2 pole is a failed trial whose
+    // h_max is reached in front of the box, where less energy can even mean a higher apex).
+    let pole = VaultParams { pole_e: 35e9, ..VaultParams::default() };
+    let base = vault(pole.clone());
+    assert!(base.valid);
+    assert_eq!((base.e_damping, base.e_friction, base.e_plant_loss), (0.0, 0.0, 0.0));
+    let cases: [(&str, VaultParams); 3] = [
+        ("damping", VaultParams { pole_loss_factor: 0.1, ..pole.clone() }),
+        ("plant", VaultParams { vaulter_plant_loss: 0.05, ..pole.clone() }),
+        ("friction", VaultParams { box_friction_moment: 60.0, ..pole.clone() }),
+    ];
+    for (name, p) in cases {
+        let o = vault(p.clone());
+        let booked = match name {
+            "damping" => o.e_damping,
+            "plant" => o.e_plant_loss,
+            _ => o.e_friction,
+        };
+        println!(
+            "{name}: h_max {:.4} m (paper's {:.4} m), booked {booked:.1} J, residual {:.2} J, connector {:.0} J",
+            o.h_max, base.h_max, o.e_residual, o.w_connector
+        );
+        assert!(o.h_max < base.h_max - 0.005, "{name}: {} vs {}", o.h_max, base.h_max);
+        assert!(booked > 1.0, "{name}: {booked}");
+        if name == "plant" {
+            assert!((booked - 0.05 * TAKEOFF_KE).abs() < 1e-9);
+        }
+    }
+}

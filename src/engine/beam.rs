@@ -94,6 +94,11 @@ impl CorotBeam {
         self.k_axial
     }
 
+    /// The local stiffness [EA/l0, k11, k12]: f_l = [EA/l0 u, k11 θ1l + k12 θ2l, k12 θ1l + k11 θ2l].
+    pub fn local_stiffness(&self) -> [f64; 3] {
+        [self.k_axial, self.k11, self.k12]
+    }
+
     #[inline]
     fn geometry(&self, qe: &[f64; 6]) -> (f64, f64, f64, [f64; 3]) {
         let dx = qe[3] - qe[0];

@@ -24,6 +24,7 @@ use super::error::SolverError;
 use super::model::Model;
 use super::newton::{self, NewtonProblem, NewtonSettings, Residual};
 use super::system::{Coefficients, Parts, System};
+use super::damping::Dissipation;
 use super::Constraint;
 
 /// The end of an `advance` is reached when the time is within this fraction of the step of it (round-off of
@@ -108,6 +109,10 @@ pub struct Energies {
     pub work_constraints: f64,
     /// Kinetic + strain + potential at the start.
     pub initial: f64,
+    /// Energy dissipated by material damping since the start (≥ 0; see `damping.rs`).
+    pub work_damping: f64,
+    /// Energy dissipated by friction since the start (≥ 0).
+    pub work_friction: f64,
 }
 
 impl Energies {
@@ -117,7 +122,7 @@ impl Energies {
     }
     /// Balance residual: mechanical − initial − constraint work (zero for an exact integrator).
     pub fn residual(&self) -> f64 {
-        self.mechanical() - self.initial - self.work_constraints
+        self.mechanical() - self.initial - self.work_constraints + self.work_damping + self.work_friction
     }
 }
 
@@ -212,6 +217,10 @@ pub struct Dynamics {
     // Scratch, allocated once.
     rhs: Vec<f64>,
     mv: Vec<f64>,
+    /// Dissipative forces (None: the elastic system) and their scratch: v_{n+1}, damping and friction
+    /// forces at the end and at the start of a step.
+    dissipation: Option<Dissipation>,
+    diss_buf: [Vec<f64>; 3],
 }
 
 /// One generalized-α step as a Newton problem in (q_{n+1}, λ_{n+1}).
@@ -229,6 +238,9 @@ struct Step<'a> {
     c_k: f64,
     strain: f64,
     max_strain: f64,
+    /// Dissipation and its scratch (v_{n+1}, f_damp, f_fric).
+    diss: Option<&'a Dissipation>,
+    diss_buf: &'a mut [Vec<f64>; 3],
 }
 
 impl NewtonProblem for Step<'_> {
@@ -257,6 +269,23 @@ impl NewtonProblem for Step<'_> {
         let info = sys.assemble(self.model, &st.q, &st.lam, &coef, Parts::ResidualAndMatrix);
         self.strain = info.strain_energy;
         self.max_strain = info.max_bending_strain;
+        if let Some(d) = self.diss {
+            // Dissipative forces at (q_{n+1}, v_{n+1}); their tangent ∂f/∂v γ/(βh), scaled like K by c_k.
+            let gamma = self.ga.gamma;
+            let [v, fd, ff] = &mut *self.diss_buf;
+            fd.iter_mut().for_each(|x| *x = 0.0);
+            ff.iter_mut().for_each(|x| *x = 0.0);
+            for i in 0..n_dof {
+                v[i] = s0.v[i] + h * (1.0 - gamma) * s0.a[i] + h * gamma * st.a[i];
+            }
+            let w = self.c_k * gamma / (beta * h);
+            let mut add = |e: usize, kk: &[f64; 36]| sys.add_element_block(e, kk, w);
+            d.damping(self.model, &st.q, v, fd, Some(&mut add));
+            d.friction_force(self.model, &s0.q, &s0.v, ff);
+            for i in 0..n_dof {
+                sys.rr[i] += fd[i] + ff[i];
+            }
+        }
         sys.mass_times(&st.acc, self.mv);
         let mut f_ref = info.f_int_max;
         let mut r_max = 0.0f64;
@@ -309,6 +338,18 @@ impl Dynamics {
         v0: Vec<f64>,
         ga: GenAlpha,
         settings: NewtonSettings,
+    ) -> Result<Self, SolverError> {
+        Self::new_with(model, t0, q0, v0, ga, settings, None)
+    }
+
+    fn new_with(
+        model: &Model,
+        t0: f64,
+        q0: Vec<f64>,
+        v0: Vec<f64>,
+        ga: GenAlpha,
+        settings: NewtonSettings,
+        dissipation: Option<Dissipation>,
     ) -> Result<Self, SolverError> {
         let n_dof = model.n_dof();
         if q0.len() != n_dof || v0.len() != n_dof {
@@ -378,6 +419,7 @@ impl Dynamics {
         d.bending_strain = info.max_bending_strain;
         d.energy.initial = d.energy.mechanical();
         d.energy.work_constraints = 0.0;
+        d.set_dissipation(dissipation);
         Ok(d)
     }
 
@@ -441,6 +483,8 @@ impl Dynamics {
             ff_con_prev: vec![0.0; sys.n_dof],
             rhs: vec![0.0; n],
             mv: vec![0.0; sys.n_dof],
+            dissipation: None,
+            diss_buf: [vec![0.0; sys.n_dof], vec![0.0; sys.n_dof], vec![0.0; sys.n_dof]],
             sys,
             prev: state.clone(),
             state,
@@ -450,6 +494,32 @@ impl Dynamics {
             call_start: checkpoint.clone(),
             saved: checkpoint,
         })
+    }
+
+    /// Sets the dissipative forces (None: none, the default) from the next step on. They act implicitly in
+    /// the steps (at v_{n+1}); the initial accelerations of [`new`](Self::new) are always the elastic ones:
+    /// initial velocities with local bending rates between the nodes (a fitted profile) would otherwise give
+    /// the short elements' overdamped high modes (β ω ≫ 1) accelerations of 10⁵ rad/s².
+    pub fn set_dissipation(&mut self, d: Option<Dissipation>) {
+        self.dissipation = d.filter(Dissipation::is_active);
+    }
+
+    /// [`new`](Self::new), then [`set_dissipation`](Self::set_dissipation).
+    pub fn with_dissipation(
+        model: &Model,
+        t0: f64,
+        q0: Vec<f64>,
+        v0: Vec<f64>,
+        ga: GenAlpha,
+        settings: NewtonSettings,
+        d: Option<Dissipation>,
+    ) -> Result<Self, SolverError> {
+        Self::new_with(model, t0, q0, v0, ga, settings, d.filter(Dissipation::is_active))
+    }
+
+    /// The dissipative forces, if any.
+    pub fn dissipation(&self) -> Option<&Dissipation> {
+        self.dissipation.as_ref()
     }
 
     /// The current state.
@@ -516,13 +586,14 @@ impl Dynamics {
             return Err(SolverError::NotFinite { time: st.t });
         }
         st.v.copy_from_slice(&rhs[..n_dof]);
-        let fresh = Self::new(
+        let fresh = Self::new_with(
             model,
             self.state.t,
             self.state.q.clone(),
             self.state.v.clone(),
             self.ga,
             self.settings,
+            self.dissipation.take(),
         )?;
         *self = Self {
             total: self.total,
@@ -594,6 +665,8 @@ impl Dynamics {
             c_k: 1.0 / c_a,
             strain: 0.0,
             max_strain: 0.0,
+            diss: self.dissipation.as_ref(),
+            diss_buf: &mut self.diss_buf,
         };
         let result = newton::solve(&mut step, &self.settings, s0.t + h);
         let (strain, max_strain) = (step.strain, step.max_strain);
@@ -615,6 +688,20 @@ impl Dynamics {
             dw -= 0.5 * (self.ff_con_prev[i] + sys.ff_con[i]) * (state.q[i] - s0.q[i]);
         }
         self.energy.work_constraints += dw;
+        if let Some(d) = &self.dissipation {
+            // Work of the dissipative forces along Δq, with the forces the step applied: the damping at
+            // (q_{n+1}, v_{n+1}), the friction at (q_n, v_n). (A trapezoid would take the force at v_n too, which for a velocity the
+            // first step relaxes at once — an overdamped high mode, a friction stick — is not the force the
+            // step felt.)
+            let [_, fd, ff] = &mut self.diss_buf;
+            fd.iter_mut().for_each(|x| *x = 0.0);
+            ff.iter_mut().for_each(|x| *x = 0.0);
+            d.damping(model, &state.q, &state.v, fd, None);
+            d.friction_force(model, &s0.q, &s0.v, ff);
+            let dq = |f: &[f64]| (0..sys.n_dof).map(|i| f[i] * (state.q[i] - s0.q[i])).sum::<f64>();
+            self.energy.work_damping += dq(fd);
+            self.energy.work_friction += dq(ff);
+        }
         self.ff_con_prev.copy_from_slice(&self.sys.ff_con);
         self.book_energies(strain);
         self.bending_strain = max_strain;

@@ -23,6 +23,7 @@ mod newton;
 mod section;
 mod statics;
 mod system;
+mod damping;
 
 /// The constraint module's old path, kept while `src/vault` still imports `engine::constraint::rotated`:
 /// use [`engine::rotated`](rotated) and [`engine::Constraint`](Constraint) instead.
@@ -34,6 +35,7 @@ pub mod solid;
 
 pub use beam::{wrap_angle, BeamEval, CorotBeam};
 pub use constraint::{rotated, Constraint};
+pub use damping::{Dissipation, NodeFriction};
 pub use dynamics::{Checkpoint, Dynamics, Energies, GenAlpha, State, StepStats};
 pub use element::{Element, ElementEval};
 pub use error::SolverError;

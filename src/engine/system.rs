@@ -457,6 +457,22 @@ impl System {
         }
     }
 
+    /// Adds `weight ·` the n × n block `kk` (row-major, n the element's dof count) on the dofs of element `e`
+    /// (beams first, as assembled) to the matrix: the tangent of forces that are not the elements' own
+    /// (damping, see `damping.rs`).
+    pub(crate) fn add_element_block(&mut self, e: usize, kk: &[f64], weight: f64) {
+        let nd = self.el_dof_off[e + 1] - self.el_dof_off[e];
+        let vals = self.ldlt.values_mut();
+        let s = &self.el_slots[self.el_slot_off[e]..self.el_slot_off[e + 1]];
+        let mut k = 0;
+        for a in 0..nd {
+            for &v in &kk[a * nd + a..(a + 1) * nd] {
+                vals[s[k]] += weight * v;
+                k += 1;
+            }
+        }
+    }
+
     /// Adds the elements `els` (numbered from `*e` on) to the residual and, if `matrix`, to the matrix with
     /// weight `c_k`; accumulates energy, strain and max |f_int| into `info`.
     #[inline]

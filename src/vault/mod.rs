@@ -7,6 +7,7 @@
 //! - `sim`: the [`Vault`] — construction of the initial state and the stepping loop.
 //! - `rig`: the engine model (pole, pin, mass, connector) and where its parts sit.
 //! - `profile`: the pole as built — taper, stiffness bump, pre-bend, the flex test and the calibration of E.
+//! - `losses`: the losses the paper leaves out (pole damping, plant, box friction), off by default.
 //! - `presim`: the pre-simulation of section 2.4 and the cubic fit of the initial pole velocity.
 //! - `sensor`: the Eq. (3) readings φ, h_m,rel and the tracking filter of φ.
 //! - `control`: THE control law — phases, Eq. (4) f(φ) / f(h_m,rel), the switch and the release rule.
@@ -20,6 +21,7 @@ mod body;
 mod control;
 mod events;
 mod history;
+mod losses;
 mod outputs;
 mod params;
 mod presim;
@@ -40,6 +42,7 @@ pub use params::{
     FLEX_TEST_GRAVITY, FLEX_TEST_MASS, PARAMETERS,
 };
 pub use presim::PoleProfile;
+pub use losses::BOX_FRICTION_RATE;
 pub use profile::MAX_PRE_BEND;
 pub use reference::{Interpolation, Keyframe, ReferenceVault};
 pub use sensor::SENSOR_TIME_CONSTANT;

@@ -66,8 +66,14 @@ pub struct Outputs {
     pub e_pot: f64,
     /// Work done on the system by the connector (the vaulter's muscles) since the start.
     pub w_connector: f64,
-    /// (E_kin + E_strain + E_pot) − (initial) − W_connector.
+    /// (E_kin + E_strain + E_pot) − (initial) − W_connector + E_damping + E_friction.
     pub e_residual: f64,
+    /// Energy dissipated by the pole's material damping since the start.
+    pub e_damping: f64,
+    /// Energy dissipated by friction in the box since the start.
+    pub e_friction: f64,
+    /// Kinetic energy of the mass lost at the plant (taken before the initial energy of the balance).
+    pub e_plant_loss: f64,
     /// [`Phase`] as its number.
     pub phase: i32,
     /// Whether the pole was released.
@@ -194,6 +200,9 @@ impl Vault {
         o.e_pot = e.potential;
         o.w_connector = e.work_constraints;
         o.e_residual = e.residual();
+        o.e_damping = e.work_damping;
+        o.e_friction = e.work_friction;
+        o.e_plant_loss = self.params.plant_loss_energy();
         o.phase = ctl.phase as i32;
         o.released = ctl.phase == Phase::Flight;
         o.release_time = ctl.release_time;

@@ -448,8 +448,8 @@ macro_rules! for_each_parameter {
             vaulter_plant_loss: f64 = 0.0 => { vr: 33, name: "vaulter.plantLoss", unit: Some("1"), display: None,
                 range: $crate::vault::Range::new(0.0, 1.0, false, true),
                 description: "Fraction of the take-off kinetic energy of the mass lost at the plant" };
-            /// Friction moment in the box: the base rotation rate θ̇ is resisted by M_f tanh(θ̇ / 0.05 rad/s) (a
-            /// Coulomb moment, regularised). 0: frictionless pin (the paper).
+            /// Friction moment in the box: the rotation rate ω of the pole's end (its first element) is resisted
+            /// by M_f tanh(ω / 0.05 rad/s) (a Coulomb moment, regularised). 0: frictionless pin (the paper).
             box_friction_moment: f64 = 0.0 => { vr: 34, name: "box.frictionMoment", unit: Some("N.m"), display: None,
                 range: $crate::vault::Range::NON_NEGATIVE,
                 description: "Coulomb friction moment resisting the pole's rotation in the box (0 = frictionless)" };

@@ -155,10 +155,15 @@ impl Vault {
         params.validate()?;
         check_relative_position(rel0)?;
         check_time_resolution("t0", t0, params.solver_time_step)?;
-        let v0 = [
+        let mut v0 = [
             params.vaulter_takeoff_speed * params.vaulter_takeoff_angle.cos(),
             params.vaulter_takeoff_speed * params.vaulter_takeoff_angle.sin(),
         ];
+        if params.vaulter_plant_loss > 0.0 {
+            // The plant takes its fraction of the take-off kinetic energy before the pole takes the mass up.
+            let k = params.plant_velocity_factor();
+            v0 = v0.map(|c| c * k);
+        }
         let e = params.pole_modulus()?;
         let profile = match params.pole_initial_velocity {
             PoleVelocity::AtRest => None,
@@ -176,6 +181,11 @@ impl Vault {
         let ga = GenAlpha::new(params.solver_rho_inf);
         let mut dynamics = Dynamics::new(model, t0, q0, vel, ga, settings(&params))
             .map_err(solver_err("take-off", t0))?;
+        // The losses act from the first step on (implicitly: v_{n+1} in the step), not in the initial
+        // accelerations: the pre-simulated velocities carry local bending rates between the nodes, which the
+        // stiffness-proportional damping of the short elements' high modes (β ω ≫ 1) would turn into
+        // accelerations of 10⁵ rad/s² at the start.
+        dynamics.set_dissipation(super::losses::dissipation(&params, model));
         // The connector takes up the mass at take-off: project onto G v = 0 (an impulsive, plastic start; with
         // the pre-simulated profile the correction is small).
         let w = vec![0.0; model.n_lagrange()];

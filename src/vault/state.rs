@@ -18,12 +18,12 @@ use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
 
 /// THE version of the serialized layouts, of vault states and of FMU states (which embed a vault's body);
 /// bump it whenever either changes.
-pub(crate) const STATE_VERSION: u32 = 4;
+pub(crate) const STATE_VERSION: u32 = 5;
 
 /// Everything a vault state holds besides the parameters and the reference vault.
 struct Body {
     state: State,
-    energy: [f64; 6],
+    energy: [f64; 8],
     stats: [u64; 3],
     connector_rel: [f64; 2],
     connector_active: bool,
@@ -111,6 +111,8 @@ impl Body {
                 e.potential,
                 e.work_constraints,
                 e.initial,
+                e.work_damping,
+                e.work_friction,
             ],
             stats: [t.steps as u64, t.iterations as u64, t.cuts as u64],
             connector_rel,
@@ -135,7 +137,7 @@ impl Body {
                 acc: vec![0.0; nd],
                 lam: vec![0.0; nl],
             },
-            energy: [0.0; 6],
+            energy: [0.0; 8],
             stats: [0; 3],
             connector_rel: [0.0; 2],
             connector_active: true,
@@ -267,6 +269,8 @@ impl Vault {
             potential: e[3],
             work_constraints: e[4],
             initial: e[5],
+            work_damping: e[6],
+            work_friction: e[7],
         };
         let count = |v: u64| usize::try_from(v).map_err(|_| VaultError::State(format!("stats: {v} is too large")));
         let total = StepStats {
@@ -283,6 +287,8 @@ impl Vault {
             settings(&p),
         )
         .map_err(|e| VaultError::State(e.to_string()))?;
+        let mut dynamics = dynamics;
+        dynamics.set_dissipation(super::losses::dissipation(&p, &rig.model));
         let mut v = Self {
             params: p,
             reference,

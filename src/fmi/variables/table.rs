@@ -228,7 +228,7 @@ pub static VARIABLES: &[Variable] = &[
     out!(321, "energy.strain", Real, Continuous, "J", None, e_strain, "Strain energy stored in the pole"),
     out!(322, "energy.potential", Real, Continuous, "J", None, e_pot, "Potential energy of mass and pole in the gravity field"),
     out!(323, "energy.connectorWork", Real, Continuous, "J", None, w_connector, "Work done on the system by the connector (the vaulter's muscles) since the start"),
-    out!(324, "energy.residual", Real, Continuous, "J", None, e_residual, "Energy balance residual: (kinetic + strain + potential) - initial - connector work"),
+    out!(324, "energy.residual", Real, Continuous, "J", None, e_residual, "Energy balance residual: (kinetic + strain + potential) - initial - connector work + damping + friction"),
     out!(325, "vault.phase", Integer, phase, "Phase of the vault: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight"),
     out!(326, "vault.released", Boolean, released, "true once the vaulter has released the pole"),
     out!(327, "vault.releaseTime", Real, Discrete, "s", None, release_time, "Time of the pole release (-1 before it)"),
@@ -242,6 +242,9 @@ pub static VARIABLES: &[Variable] = &[
     out!(335, "vault.releaseY", Real, Discrete, "m", None, release_y, "Height of the mass at the release (0 before it)"),
     out!(336, "vault.releaseVx", Real, Discrete, "m/s", None, release_vx, "Horizontal velocity of the mass at the release (0 before it)"),
     out!(337, "vault.releaseVy", Real, Discrete, "m/s", None, release_vy, "Vertical velocity of the mass at the release (0 before it)"),
+    out!(338, "energy.damping", Real, Continuous, "J", None, e_damping, "Energy dissipated by the pole's material damping since the start (pole.lossFactor)"),
+    out!(339, "energy.friction", Real, Continuous, "J", None, e_friction, "Energy dissipated by friction in the box since the start (box.frictionMoment)"),
+    out!(340, "energy.plantLoss", Real, Continuous, "J", None, e_plant_loss, "Kinetic energy of the mass lost at the plant (vaulter.plantLoss), before the initial energy"),
     // ---- outputs: pole shape ----
     shape!(400, "x", shape_x, 0, "1"),
     shape!(400, "x", shape_x, 1, "2"),
