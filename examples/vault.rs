@@ -149,6 +149,18 @@ fn main() -> ExitCode {
             wall * 1e3,
             v.solver_stats()
         );
+        if o.e_damping != 0.0 || o.e_friction != 0.0 || o.e_plant_loss != 0.0 {
+            println!(
+                "losses: pole damping {:.1} J, box friction {:.1} J, plant {:.1} J; connector work {:.1} J",
+                o.e_damping, o.e_friction, o.e_plant_loss, o.w_connector
+            );
+        }
+        let p = v.params();
+        if p.pole_stiffness_from == polevault::vault::StiffnessFrom::FlexNumber {
+            if let Ok(e) = p.pole_modulus() {
+                println!("pole calibrated to flex {} cm: E = {:.6e} Pa", p.pole_flex_target, e);
+            }
+        }
     }
     ExitCode::SUCCESS
 }
