@@ -20,6 +20,9 @@
 
 use super::model::Model;
 
+/// A receiver of element blocks: (element index, row-major 6 × 6 block).
+pub type ElementBlock<'a> = dyn FnMut(usize, &[f64; 36]) + 'a;
+
 /// A Coulomb friction moment against the chord rotation of one beam element.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NodeFriction {
@@ -62,7 +65,7 @@ impl Dissipation {
         q: &[f64],
         v: &[f64],
         f: &mut [f64],
-        mut block: Option<&mut dyn FnMut(usize, &[f64; 36])>,
+        mut block: Option<&mut ElementBlock>,
     ) {
         if self.beta <= 0.0 {
             return;
