@@ -308,3 +308,32 @@ fn each_loss_lowers_h_max_and_the_balance_books_it() {
         }
     }
 }
+
+#[test]
+fn a_real_pole_with_losses_continues_bit_identically_from_its_serialized_state() {
+    let p = VaultParams {
+        pole_stiffness_from: StiffnessFrom::FlexNumber,
+        pole_flex_target: 16.0,
+        pole_radius_tip_ratio: 0.8,
+        pole_pre_bend: 0.08,
+        pole_loss_factor: 0.05,
+        vaulter_plant_loss: 0.03,
+        box_friction_moment: 20.0,
+        ..VaultParams::default()
+    };
+    let mut a = Vault::new(p, ReferenceVault::builtin()).unwrap();
+    for t in [0.2, 0.45] {
+        a.advance(t, &mut |_, _| {}).unwrap();
+        let mut buf = vec![];
+        a.serialize(&mut buf);
+        let mut b = Vault::deserialize(&buf, ReferenceVault::builtin()).unwrap();
+        assert_eq!(a.outputs(), b.outputs());
+        for k in 1..=25 {
+            let te = t + k as f64 * 0.004;
+            a.advance(te, &mut |_, _| {}).unwrap();
+            b.advance(te, &mut |_, _| {}).unwrap();
+            assert_eq!(a.outputs(), b.outputs(), "deserialized state diverged at {te}");
+        }
+        assert!(a.outputs().e_damping > 0.0 && a.outputs().e_friction > 0.0);
+    }
+}
