@@ -78,37 +78,58 @@ fn inputs_change_no_output_before_the_next_step() {
     }
 }
 
-/// Each calculated parameter changes when, and only when, a parameter it declares changes.
+/// Each calculated parameter changes only when a parameter it declares changes, and every declared parameter
+/// changes it at one of two probe points: the default pole, and a pole calibrated to a flex number, tapered,
+/// with a stiffer middle, pre-bent and tested on inset supports (where every structural dependency is live).
 #[test]
 fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
-    let base = VaultParams::default();
+    let mut live = VaultParams::default();
+    for (name, value) in [
+        ("pole.stiffnessFrom", "flexNumber"),
+        ("pole.flexTarget", "16"),
+        ("pole.radiusTipRatio", "0.9"),
+        ("pole.thicknessTipRatio", "0.9"),
+        ("pole.stiffnessBump", "0.2"),
+        ("pole.preBend", "0.05"),
+        ("flexTest.overhang", "0.1"),
+    ] {
+        live.set_by_name(name, value).unwrap();
+    }
+    live.validate().unwrap();
     for (name, deps) in CALCULATED_DEPENDENCIES {
         let v = by_name(name).unwrap();
         let Binding::Calculated(get) = v.binding else {
             panic!("{name} is not a calculated parameter")
         };
         let calc = |p: &VaultParams| get(&polevault::fmi::variables::Calculated::of(p).unwrap());
-        let c0 = calc(&base);
         for info in PARAMETERS {
             let Some(w) = by_name(info.name) else { continue };
             let Binding::Param { get: pget, set, .. } = w.binding else { continue };
-            let x0 = pget(&base);
-            let x1 = match info.kind {
-                ParamKind::Enumeration(..) => 3.0 - x0,
-                _ if info.name == "pole.nElements" => x0 + 4.0,
-                _ => x0 * 1.01,
-            };
-            let mut p = base.clone();
-            set(&mut p, x1).unwrap();
-            if p.validate().is_err() {
-                continue;
+            let mut changed_somewhere = false;
+            for base in [&VaultParams::default(), &live] {
+                let x0 = pget(base);
+                let x1 = match info.kind {
+                    ParamKind::Enumeration(..) => 3.0 - x0,
+                    _ if info.name == "pole.nElements" => x0 + 4.0,
+                    _ if x0 == 0.0 => 0.01,
+                    _ => x0 * 0.99,
+                };
+                let mut p = base.clone();
+                if set(&mut p, x1).is_err() || p.validate().is_err() {
+                    continue;
+                }
+                let changed = calc(&p) != calc(base);
+                assert!(
+                    !changed || deps.contains(&info.name),
+                    "{name} changes on {} ({x0} -> {x1}), which it does not declare",
+                    info.name
+                );
+                changed_somewhere |= changed;
             }
-            let changed = calc(&p) != c0;
             assert_eq!(
-                changed,
+                changed_somewhere,
                 deps.contains(&info.name),
-                "{name} {} on {} ({x0} -> {x1})",
-                if changed { "changes" } else { "does not change" },
+                "{name} declares {} but changes with it at neither probe point",
                 info.name
             );
         }

@@ -106,16 +106,38 @@ pub struct ModelStructure {
     pub initial_unknowns: Vec<(usize, Vec<usize>)>,
 }
 
-/// The parameters each calculated parameter is computed from (checked by perturbing every parameter in a
-/// test): EI = E·I(radius, thickness), the buckling load π²EI/L², and the flex test, simulated on a mesh of
-/// the pole (its element count from pole.nElements).
+/// The parameters the pole's stiffness is computed from, structurally (in some mode): the section along the
+/// pole (radius, wall and their taper, the stiffness bump), the modulus (pole.E, or the modulus calibrated to
+/// pole.flexTarget by the simulated flex test, which also depends on the mesh, ν, the pre-bend and the flex
+/// test's load and supports).
+const STIFFNESS_DEPENDENCIES: &[&str] = &[
+    "pole.length",
+    "pole.radius",
+    "pole.thickness",
+    "pole.poisson",
+    "pole.E",
+    "pole.nElements",
+    "pole.stiffnessFrom",
+    "pole.flexTarget",
+    "flexTest.mass",
+    "flexTest.overhang",
+    "pole.radiusTipRatio",
+    "pole.thicknessTipRatio",
+    "pole.stiffnessBump",
+    "pole.stiffnessBumpWidth",
+    "pole.stiffnessBumpCenter",
+    "pole.preBend",
+];
+
+/// The parameters each calculated parameter is computed from, structurally: a parameter that can change the
+/// value in some mode is listed (checked in `tests/coupling_structure.rs` by perturbing every parameter at two
+/// probe points, the default pole and a calibrated, tapered, pre-bent one). All four depend on the pole's
+/// stiffness (EI at mid-length, the flex test, the buckling load π²EI/L², the modulus used).
 pub const CALCULATED_DEPENDENCIES: &[(&str, &[&str])] = &[
-    ("pole.EI", &["pole.radius", "pole.thickness", "pole.E"]),
-    (
-        "pole.flexNumber",
-        &["pole.length", "pole.radius", "pole.thickness", "pole.poisson", "pole.E", "pole.nElements"],
-    ),
-    ("pole.bucklingLoad", &["pole.length", "pole.radius", "pole.thickness", "pole.E"]),
+    ("pole.EI", STIFFNESS_DEPENDENCIES),
+    ("pole.flexNumber", STIFFNESS_DEPENDENCIES),
+    ("pole.bucklingLoad", STIFFNESS_DEPENDENCIES),
+    ("pole.modulusUsed", STIFFNESS_DEPENDENCIES),
 ];
 
 /// The inputs the initial outputs depend on: in external mode the vault starts from the relative position on
