@@ -1,13 +1,21 @@
 //! Runs one vault through the Rust API and prints its headline results.
 //!
-//! `cargo run --release --example vault [-- [--json] [--trace DT] [--t-end T] [name=value ...]]`
+//! `cargo run --release --example vault [-- [--json] [--trace DT] [--t-end T] [--csv FILE] [--vtk DIR
+//! [--vtk-every DT]] [name=value ...]]`
+//!
+//! `--csv FILE` writes the mass's trajectory and velocity, the chord shortening and the energies every 10 ms.
+//! `--vtk DIR` (with `pole.model=continuum`) writes the deformed tube with its strain, stress and
+//! displacement fields as `DIR/pole_NNNN.vtu` every `--vtk-every` seconds (default 0.1) while the vaulter
+//! holds the pole, and the time series `DIR/pole.pvd` for ParaView.
 //!
 //! Every `name=value` sets a parameter by its FMI name, in its FMI unit (SI, angles in radians), enumeration
 //! items by name or value: `pole.E=36.52e9 pole.nElements=20 solver.timeStep=5e-4 control.interpolation=linear
 //! pole.initialVelocity=atRest vaulter.motionSource=external`. `--list` prints every parameter with its
 //! default. The vault advances in communication steps of 10 ms, like the FMU's default experiment.
 
+use polevault::engine::solid::{vtk::VtkSeries, SolidFields};
 use polevault::vault::{LogKind, ParamKind, ReferenceVault, Vault, VaultParams, PARAMETERS};
+use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -17,6 +25,9 @@ struct Args {
     json: bool,
     trace: Option<f64>,
     list: bool,
+    csv: Option<String>,
+    vtk: Option<String>,
+    vtk_every: f64,
 }
 
 fn number(flag: &str, v: Option<&String>) -> Result<f64, String> {
@@ -32,6 +43,9 @@ fn parse(args: &[String]) -> Result<Args, String> {
         json: false,
         trace: None,
         list: false,
+        csv: None,
+        vtk: None,
+        vtk_every: 0.1,
     };
     let mut it = args.iter();
     while let Some(arg) = it.next() {
@@ -40,6 +54,9 @@ fn parse(args: &[String]) -> Result<Args, String> {
             "--list" => a.list = true,
             "--trace" => a.trace = Some(number("--trace", it.next())?),
             "--t-end" => a.t_end = number("--t-end", it.next())?,
+            "--vtk-every" => a.vtk_every = number("--vtk-every", it.next())?,
+            "--csv" => a.csv = Some(it.next().ok_or("--csv needs a file")?.clone()),
+            "--vtk" => a.vtk = Some(it.next().ok_or("--vtk needs a directory")?.clone()),
             _ => {
                 let (k, v) = arg
                     .split_once('=')
@@ -84,6 +101,9 @@ fn main() -> ExitCode {
         json,
         trace,
         list: want_list,
+        csv,
+        vtk,
+        vtk_every,
     } = match parse(&args) {
         Ok(v) => v,
         Err(e) => {
@@ -108,9 +128,75 @@ fn main() -> ExitCode {
             println!("  {m}");
         }
     };
+    let mut csv = match csv.map(std::fs::File::create).transpose() {
+        Ok(f) => f.map(std::io::BufWriter::new),
+        Err(e) => {
+            eprintln!("vault: --csv: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let mut series = match vtk.map(|d| VtkSeries::new(d, "pole", true)).transpose() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("vault: --vtk: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let mut fields = v
+        .engine()
+        .0
+        .continuum_poles()
+        .first()
+        .map(|p| SolidFields::new(p.solid()));
+    if series.is_some() && fields.is_none() {
+        eprintln!("vault: --vtk needs pole.model=continuum");
+        return ExitCode::FAILURE;
+    }
+    let mut next_vtk = 0.0;
     let mut next_trace = 0.0;
     let mut k = 0;
-    while v.time() < t_end - 1e-9 && !v.finished() {
+    loop {
+        let o = v.outputs();
+        if let Some(f) = &mut csv {
+            if k == 0 {
+                let _ = writeln!(f, "time,mass_x,mass_y,mass_vx,mass_vy,tip_x,tip_y,chord_shortening,phase,e_strain,e_artificial,e_residual,max_axial_strain,max_axial_strain_position,max_von_mises");
+            }
+            let _ = writeln!(
+                f,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                o.time,
+                o.mass_x,
+                o.mass_y,
+                o.mass_vx,
+                o.mass_vy,
+                o.tip_x,
+                o.tip_y,
+                o.chord_shortening,
+                o.phase,
+                o.e_strain,
+                o.e_artificial,
+                o.e_residual,
+                o.max_axial_strain,
+                o.max_axial_strain_position,
+                o.max_von_mises
+            );
+        }
+        if let (Some(s), Some(fl)) = (&mut series, &mut fields) {
+            if !o.released && o.time >= next_vtk - 1e-9 {
+                next_vtk += vtk_every;
+                let (m, d) = v.engine();
+                let pole = &m.continuum_poles()[0];
+                let mut u = vec![0.0; pole.global_dofs().len()];
+                pole.gather(&d.state().q, &mut u);
+                if let Err(e) = s.write_step(o.time, pole.solid(), &u, fl) {
+                    eprintln!("vault: --vtk: {e}");
+                    return ExitCode::FAILURE;
+                }
+            }
+        }
+        if v.time() >= t_end - 1e-9 || v.finished() {
+            break;
+        }
         k += 1;
         if let Err(e) = v.advance((k as f64 * 0.01).min(t_end), &mut log) {
             eprintln!("vault: {e}");

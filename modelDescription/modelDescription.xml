@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{190dc122-99a1-8984-8fb7-1b5f59433599}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{44cbc75b-77e0-8ead-9cf8-dbf689bb0279}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PoleVault" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -58,6 +58,12 @@
       <Enumeration>
         <Item name="presimulated" value="1" description="Cubic velocity profile fitted to a pre-simulation with the pole density reduced by 1e-6"/>
         <Item name="atRest" value="2" description="Pole at rest; only the vaulter&apos;s mass has the take-off velocity"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="PoleModel" description="How the pole is discretised">
+      <Enumeration>
+        <Item name="beam" value="1" description="Corotational Euler-Bernoulli beam elements along the axis (pole.nElements)"/>
+        <Item name="continuum" value="2" description="3D Neo-Hookean hexahedral tube, one-point integration with hourglass control (pole.nCirc x pole.nWall x pole.nAxial)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="Interpolation" description="How the reference COM tables f(phi), f(h_m,rel) are interpolated between keyframes">
@@ -156,276 +162,316 @@
       <Enumeration declaredType="Interpolation" start="2"/>
     </ScalarVariable>
     <!-- index 21 -->
+    <ScalarVariable name="pole.model" valueReference="40" description="Discretisation of the pole: corotational beams or 3D Neo-Hookean solid elements" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="PoleModel" start="1"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="pole.nCirc" valueReference="41" description="Continuum pole: solid elements around the full circumference (even)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="8" max="256" start="24"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="pole.nWall" valueReference="42" description="Continuum pole: solid elements through the wall" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="16" start="1"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="pole.nAxial" valueReference="43" description="Continuum pole: solid elements along the axis" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="2" max="2000" start="60"/>
+    </ScalarVariable>
+    <!-- index 25 -->
     <ScalarVariable name="pole.EI" valueReference="100" description="Bending stiffness EI of the pole cross-section" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N.m2"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 26 -->
     <ScalarVariable name="pole.flexNumber" valueReference="101" description="Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="cm"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 27 -->
     <ScalarVariable name="pole.bucklingLoad" valueReference="102" description="Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 28 -->
     <ScalarVariable name="input.xRel" valueReference="200" description="Vaulter&apos;s mass position along the tip-frame axis x2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
       <Real unit="m" start="-1.04111127707066"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 29 -->
     <ScalarVariable name="input.yRel" valueReference="201" description="Vaulter&apos;s mass position along the tip-frame axis y2 (used when vaulter.motionSource = external)" causality="input" variability="continuous">
       <Real unit="m" start="0.30961981216240925"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 30 -->
     <ScalarVariable name="input.release" valueReference="202" description="true: the vaulter releases the pole at the start of the next step (used when vaulter.motionSource = external)" causality="input" variability="discrete">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 31 -->
     <ScalarVariable name="mass.x" valueReference="300" description="Horizontal position of the vaulter&apos;s mass (global frame, origin at the planting box)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 32 -->
     <ScalarVariable name="mass.y" valueReference="301" description="Height of the vaulter&apos;s mass above the ground" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 33 -->
     <ScalarVariable name="mass.vx" valueReference="302" description="Horizontal velocity of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 34 -->
     <ScalarVariable name="mass.vy" valueReference="303" description="Vertical velocity of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 35 -->
     <ScalarVariable name="mass.ax" valueReference="304" description="Horizontal acceleration of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 36 -->
     <ScalarVariable name="mass.ay" valueReference="305" description="Vertical acceleration of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 37 -->
     <ScalarVariable name="tip.x" valueReference="306" description="Horizontal position of the pole tip" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 38 -->
     <ScalarVariable name="tip.y" valueReference="307" description="Height of the pole tip" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 39 -->
     <ScalarVariable name="pole.chordAngle" valueReference="308" description="Chord angle phi of the pole above the horizontal (Eq. 3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 40 -->
     <ScalarVariable name="pole.chordLength" valueReference="309" description="Distance from the pole&apos;s box end to its tip" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 41 -->
     <ScalarVariable name="pole.chordShortening" valueReference="310" description="Relative chord shortening 1 - chord / L" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 42 -->
     <ScalarVariable name="vaulter.hRel" valueReference="311" description="Relative height h_m,rel = h_m / L of the vaulter&apos;s mass (Eq. 3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 43 -->
     <ScalarVariable name="vaulter.xRel" valueReference="312" description="Enforced position of the mass along the tip-frame axis x2" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 44 -->
     <ScalarVariable name="vaulter.yRel" valueReference="313" description="Enforced position of the mass along the tip-frame axis y2" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 45 -->
     <ScalarVariable name="connector.fx" valueReference="314" description="Horizontal force the connector exerts on the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 42 -->
+    <!-- index 46 -->
     <ScalarVariable name="connector.fy" valueReference="315" description="Vertical force the connector exerts on the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 43 -->
+    <!-- index 47 -->
     <ScalarVariable name="connector.moment" valueReference="316" description="Moment the connector exerts on the pole tip" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 44 -->
+    <!-- index 48 -->
     <ScalarVariable name="box.fx" valueReference="317" description="Horizontal reaction force of the planting box on the pole" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 45 -->
+    <!-- index 49 -->
     <ScalarVariable name="box.fy" valueReference="318" description="Vertical reaction force of the planting box on the pole" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 46 -->
+    <!-- index 50 -->
     <ScalarVariable name="energy.kineticMass" valueReference="319" description="Kinetic energy of the vaulter&apos;s mass" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 47 -->
+    <!-- index 51 -->
     <ScalarVariable name="energy.kineticPole" valueReference="320" description="Kinetic energy of the pole" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 48 -->
+    <!-- index 52 -->
     <ScalarVariable name="energy.strain" valueReference="321" description="Strain energy stored in the pole" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 53 -->
     <ScalarVariable name="energy.potential" valueReference="322" description="Potential energy of mass and pole in the gravity field" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 54 -->
     <ScalarVariable name="energy.connectorWork" valueReference="323" description="Work done on the system by the connector (the vaulter&apos;s muscles) since the start" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 55 -->
     <ScalarVariable name="energy.residual" valueReference="324" description="Energy balance residual: (kinetic + strain + potential) - initial - connector work" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 56 -->
     <ScalarVariable name="vault.phase" valueReference="325" description="Phase of the vault: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 57 -->
     <ScalarVariable name="vault.released" valueReference="326" description="true once the vaulter has released the pole" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 58 -->
     <ScalarVariable name="vault.releaseTime" valueReference="327" description="Time of the pole release (-1 before it)" causality="output" variability="discrete" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 59 -->
     <ScalarVariable name="vault.hMax" valueReference="328" description="Running maximum of the mass height since take-off" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 60 -->
     <ScalarVariable name="vault.xAtHMax" valueReference="329" description="Horizontal position of the mass where its running maximum height was reached" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 61 -->
     <ScalarVariable name="vault.valid" valueReference="330" description="Valid trial: the maximum height is reached 0 to 0.8 m behind the box" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 62 -->
     <ScalarVariable name="pole.maxChordShortening" valueReference="331" description="Largest relative chord shortening seen so far" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 63 -->
     <ScalarVariable name="pole.timeMaxChordShortening" valueReference="332" description="Time of the largest chord shortening" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 64 -->
     <ScalarVariable name="pole.maxBendingStrain" valueReference="333" description="Largest bending strain |kappa| R seen so far" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 65 -->
     <ScalarVariable name="vault.releaseX" valueReference="334" description="x-position of the mass at the release (0 before it)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 62 -->
+    <!-- index 66 -->
     <ScalarVariable name="vault.releaseY" valueReference="335" description="Height of the mass at the release (0 before it)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 63 -->
+    <!-- index 67 -->
     <ScalarVariable name="vault.releaseVx" valueReference="336" description="Horizontal velocity of the mass at the release (0 before it)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 64 -->
+    <!-- index 68 -->
     <ScalarVariable name="vault.releaseVy" valueReference="337" description="Vertical velocity of the mass at the release (0 before it)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 65 -->
-    <ScalarVariable name="pole.shape.x[1]" valueReference="400" description="Global x of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 66 -->
-    <ScalarVariable name="pole.shape.x[2]" valueReference="401" description="Global x of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 67 -->
-    <ScalarVariable name="pole.shape.x[3]" valueReference="402" description="Global x of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 68 -->
-    <ScalarVariable name="pole.shape.x[4]" valueReference="403" description="Global x of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="pole.shape.x[5]" valueReference="404" description="Global x of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="pole.maxAxialStrain" valueReference="350" description="Axial (fibre) strain of largest magnitude in the pole now, signed (continuum: logarithmic, outside 5 R of the ends; beam: |kappa| R)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="pole.shape.x[6]" valueReference="405" description="Global x of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.maxAxialStrainPosition" valueReference="351" description="Position of pole.maxAxialStrain along the pole from the base (beam: 0)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="pole.shape.x[7]" valueReference="406" description="Global x of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="pole.maxAxialStress" valueReference="352" description="Axial Cauchy stress of largest magnitude in the pole now, signed (beam: E times pole.maxAxialStrain)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="pole.shape.x[8]" valueReference="407" description="Global x of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.maxAxialStressPosition" valueReference="353" description="Position of pole.maxAxialStress along the pole from the base (beam: 0)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="pole.shape.x[9]" valueReference="408" description="Global x of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="pole.maxVonMises" valueReference="354" description="Largest von Mises stress in the pole wall now (beam: the uniaxial fibre stress)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="pole.shape.x[10]" valueReference="409" description="Global x of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.maxVonMisesPosition" valueReference="355" description="Position of pole.maxVonMises along the pole from the base (beam: 0)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="pole.shape.x[11]" valueReference="410" description="Global x of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="energy.artificial" valueReference="356" description="Artificial (hourglass) energy of the continuum pole, included in energy.strain (beam: 0)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="pole.shape.y[1]" valueReference="420" description="Global y of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[1]" valueReference="400" description="Global x of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="pole.shape.y[2]" valueReference="421" description="Global y of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[2]" valueReference="401" description="Global x of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="pole.shape.y[3]" valueReference="422" description="Global y of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[3]" valueReference="402" description="Global x of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="pole.shape.y[4]" valueReference="423" description="Global y of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[4]" valueReference="403" description="Global x of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="pole.shape.y[5]" valueReference="424" description="Global y of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[5]" valueReference="404" description="Global x of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="pole.shape.y[6]" valueReference="425" description="Global y of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[6]" valueReference="405" description="Global x of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="pole.shape.y[7]" valueReference="426" description="Global y of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[7]" valueReference="406" description="Global x of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="pole.shape.y[8]" valueReference="427" description="Global y of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[8]" valueReference="407" description="Global x of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="pole.shape.y[9]" valueReference="428" description="Global y of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[9]" valueReference="408" description="Global x of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="pole.shape.y[10]" valueReference="429" description="Global y of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="pole.shape.x[10]" valueReference="409" description="Global x of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 86 -->
+    <ScalarVariable name="pole.shape.x[11]" valueReference="410" description="Global x of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="pole.shape.y[1]" valueReference="420" description="Global y of pole station 1 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="pole.shape.y[2]" valueReference="421" description="Global y of pole station 2 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="pole.shape.y[3]" valueReference="422" description="Global y of pole station 3 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="pole.shape.y[4]" valueReference="423" description="Global y of pole station 4 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="pole.shape.y[5]" valueReference="424" description="Global y of pole station 5 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="pole.shape.y[6]" valueReference="425" description="Global y of pole station 6 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="pole.shape.y[7]" valueReference="426" description="Global y of pole station 7 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="pole.shape.y[8]" valueReference="427" description="Global y of pole station 8 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="pole.shape.y[9]" valueReference="428" description="Global y of pole station 9 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="pole.shape.y[10]" valueReference="429" description="Global y of pole station 10 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 97 -->
     <ScalarVariable name="pole.shape.y[11]" valueReference="430" description="Global y of pole station 11 of 11, equally spaced along the pole from the box (1) to the tip (11)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
@@ -482,15 +528,22 @@
       <Unknown index="84"/>
       <Unknown index="85"/>
       <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
       <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
@@ -547,6 +600,17 @@
       <Unknown index="84"/>
       <Unknown index="85"/>
       <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -34,8 +34,8 @@ pub use control::Phase;
 pub use outputs::{Outputs, N_SHAPE_STATIONS};
 pub(crate) use params::for_each_parameter;
 pub use params::{
-    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleVelocity, Range, VaultParams,
-    FLEX_TEST_GRAVITY, FLEX_TEST_MASS, PARAMETERS,
+    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel, PoleVelocity, Range,
+    VaultParams, FLEX_TEST_GRAVITY, FLEX_TEST_MASS, PARAMETERS,
 };
 pub use presim::PoleProfile;
 pub use reference::{Interpolation, Keyframe, ReferenceVault};

@@ -92,8 +92,24 @@ pub struct Outputs {
     pub max_chord_shortening: f64,
     /// Its time.
     pub time_max_chord_shortening: f64,
-    /// Largest bending strain |κ| R seen so far.
+    /// Largest bending strain |κ| R seen so far (continuum: the largest |axial strain| of the wall, the
+    /// fibre stretch λ − 1 of the elements' mean deformation gradient, ends included).
     pub max_bending_strain: f64,
+    /// Now: the axial (fibre) strain of largest magnitude in the wall, signed (continuum: logarithmic, at
+    /// the element corners, outside 5 R of the tied ends; beam: |κ| R of the most bent element).
+    pub max_axial_strain: f64,
+    /// Its position along the pole, reference arc length from the base (beam: 0, not located).
+    pub max_axial_strain_position: f64,
+    /// Now: the axial Cauchy stress of largest magnitude, signed (beam: E · [`max_axial_strain`](Self::max_axial_strain)).
+    pub max_axial_stress: f64,
+    /// Its position along the pole (beam: 0).
+    pub max_axial_stress_position: f64,
+    /// Now: the largest von Mises stress in the wall (beam: |E ε|, the uniaxial fibre stress).
+    pub max_von_mises: f64,
+    /// Its position along the pole (beam: 0).
+    pub max_von_mises_position: f64,
+    /// Artificial (hourglass) energy, part of [`e_strain`](Self::e_strain) (beam: 0).
+    pub e_artificial: f64,
     /// Global x of the shape stations from the box to the tip.
     pub shape_x: [f64; N_SHAPE_STATIONS],
     /// Global y of the shape stations.
@@ -148,7 +164,18 @@ impl Vault {
             m.max_short = short;
             m.t_max_short = st.t;
         }
-        m.max_strain = m.max_strain.max(self.dynamics.bending_strain);
+        let mut fx = crate::engine::solid::FieldExtremes::default();
+        if let Some(c) = &mut self.rig.continuum {
+            m.max_strain = m.max_strain.max(c.pole.max_axial_strain(&st.q).0.abs());
+            c.pole.gather(&st.q, &mut c.u);
+            // An inverted element cannot be in an accepted state (the engine cuts the step); zeros if so.
+            fx = c.fields.evaluate(c.pole.solid(), &c.u).unwrap_or_default();
+        } else {
+            m.max_strain = m.max_strain.max(self.dynamics.bending_strain);
+            fx.max_axial_strain = self.dynamics.bending_strain;
+            fx.max_axial_stress = self.params.pole_e * self.dynamics.bending_strain;
+            fx.max_von_mises = fx.max_axial_stress.abs();
+        }
         // Relative position in x2–y2: R(ψ)ᵀ (p_m − p_tip).
         let psi = self.rig.psi0 + st.q[d + 2];
         let (s, c) = psi.sin_cos();
@@ -204,6 +231,21 @@ impl Vault {
         o.max_chord_shortening = m.max_short;
         o.time_max_chord_shortening = m.t_max_short;
         o.max_bending_strain = m.max_strain;
+        o.max_axial_strain = fx.max_axial_strain;
+        o.max_axial_strain_position = fx.s_axial_strain;
+        o.max_axial_stress = fx.max_axial_stress;
+        o.max_axial_stress_position = fx.s_axial_stress;
+        o.max_von_mises = fx.max_von_mises;
+        o.max_von_mises_position = fx.s_von_mises;
+        o.e_artificial = self.dynamics.artificial_energy();
+        if let Some(c) = &self.rig.continuum {
+            let line = c.pole.centreline(&st.q, N_SHAPE_STATIONS);
+            for (k, p) in line.iter().enumerate() {
+                o.shape_x[k] = p[0];
+                o.shape_y[k] = p[1];
+            }
+            return;
+        }
         let n_el = self.rig.model.elements.len();
         for k in 0..N_SHAPE_STATIONS {
             let x = k as f64 / (N_SHAPE_STATIONS - 1) as f64 * n_el as f64;

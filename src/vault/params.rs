@@ -47,6 +47,16 @@ pub enum PoleVelocity {
     AtRest = 2,
 }
 
+/// How the pole is discretised (issue 12).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PoleModel {
+    /// Corotational Euler–Bernoulli beams along the axis (`pole.nElements`).
+    Beam = 1,
+    /// Neo-Hookean hexahedral tube (one-point + physical hourglass), half model about the vault plane, end
+    /// faces tied to the base / tip reference nodes (`pole.nCirc` × `pole.nWall` × `pole.nAxial`).
+    Continuum = 2,
+}
+
 /// What kind of value a parameter holds (its FMI type).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ParamKind {
@@ -276,6 +286,7 @@ fn not_an_item(kind: ParamKind, v: impl fmt::Display) -> String {
 
 enum_param!(MotionSource, "MotionSource", ["reference" => Reference, "external" => External]);
 enum_param!(PoleVelocity, "PoleVelocity", ["presimulated" => Presimulated, "atRest" => AtRest]);
+enum_param!(PoleModel, "PoleModel", ["beam" => Beam, "continuum" => Continuum]);
 enum_param!(Interpolation, "Interpolation", ["linear" => Linear, "monotoneCubic" => MonotoneCubic]);
 
 
@@ -375,6 +386,24 @@ macro_rules! for_each_parameter {
             control_interpolation: $crate::vault::Interpolation = $crate::vault::Interpolation::MonotoneCubic => { vr: 20,
                 name: "control.interpolation", unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" };
+            /// Discretisation of the pole (issue 12): `beam` (the default) or `continuum` (3D Neo-Hookean solid
+            /// tube). Pre-simulation, control, release, flight and every output work with both; the
+            /// pre-simulation always runs on the beam (the profile is a centreline velocity field).
+            pole_model: $crate::vault::PoleModel = $crate::vault::PoleModel::Beam => { vr: 40, name: "pole.model",
+                unit: None, display: None, range: $crate::vault::Range::ANY,
+                description: "Discretisation of the pole: corotational beams or 3D Neo-Hookean solid elements" };
+            /// Continuum pole: elements around the full circumference (the half model meshes half of them).
+            pole_n_circ: usize = 24 => { vr: 41, name: "pole.nCirc", unit: None, display: None,
+                range: $crate::vault::Range::closed(8.0, 256.0),
+                description: "Continuum pole: solid elements around the full circumference (even)" };
+            /// Continuum pole: elements through the wall.
+            pole_n_wall: usize = 1 => { vr: 42, name: "pole.nWall", unit: None, display: None,
+                range: $crate::vault::Range::closed(1.0, 16.0),
+                description: "Continuum pole: solid elements through the wall" };
+            /// Continuum pole: elements along the axis (graded 0.8 towards the tied ends).
+            pole_n_axial: usize = 60 => { vr: 43, name: "pole.nAxial", unit: None, display: None,
+                range: $crate::vault::Range::closed(2.0, 2000.0),
+                description: "Continuum pole: solid elements along the axis" };
         }
     };
 }
@@ -501,7 +530,47 @@ impl VaultParams {
                 ),
             });
         }
+        if self.pole_model == PoleModel::Continuum {
+            if self.pole_n_circ % 2 != 0 {
+                return Err(VaultError::InvalidParameter {
+                    name: "pole.nCirc",
+                    msg: format!(
+                        "the half model needs an even count, got {}",
+                        self.pole_n_circ
+                    ),
+                });
+            }
+            if self.pole_thickness >= self.pole_radius {
+                return Err(VaultError::InvalidParameter {
+                    name: "pole.thickness",
+                    msg: "the continuum pole needs a hollow section (wall < outer radius)".into(),
+                });
+            }
+        }
         Ok(())
+    }
+
+    /// The continuum pole's mesh (the engine's default grading and exact section, the mesh counts of
+    /// `pole.nCirc`, `pole.nWall`, `pole.nAxial`).
+    pub fn tube_mesh(&self) -> crate::engine::solid::TubeMeshParams {
+        crate::engine::solid::TubeMeshParams {
+            length: self.pole_length,
+            r_out: self.pole_radius,
+            wall: self.pole_thickness,
+            n_circ: self.pole_n_circ,
+            n_wall: self.pole_n_wall,
+            n_axial: self.pole_n_axial,
+            ..crate::engine::solid::TubeMeshParams::paper()
+        }
+    }
+
+    /// The continuum pole's material, density scaled by `density_factor`.
+    pub fn continuum_material(&self, density_factor: f64) -> crate::engine::ContinuumMaterial {
+        crate::engine::ContinuumMaterial {
+            e: self.pole_e,
+            nu: self.pole_poisson,
+            rho: self.pole_density * density_factor,
+        }
     }
 
     /// The parameter with public name `name`.
@@ -547,7 +616,21 @@ impl VaultParams {
     }
 
     /// Bending stiffness EI (N·m²), the paper's EI_eff.
+    /// With `pole.model = continuum`, the E·I of the meshed section (the polygonal ring with the tube's
+    /// exact area and second moment: equal to the beam's to rounding).
     pub fn bending_stiffness(&self) -> f64 {
+        if self.pole_model == PoleModel::Continuum {
+            let m = crate::engine::Model::continuum_pole(
+                0.0,
+                self.tube_mesh(),
+                self.continuum_material(1.0),
+                [0.0, 0.0],
+                0.0,
+            );
+            if let Ok((m, nodes)) = m {
+                return m.continuum_poles()[nodes.pole].ei();
+            }
+        }
         self.section().ei()
     }
 
@@ -558,9 +641,17 @@ impl VaultParams {
 
     /// The simulated flex test (section 2.2): the pole pin-supported at both ends (one end free to slide),
     /// 22.7 kg at mid-span, no self-weight; the nonlinear static mid-span deflection in cm is the flex number.
+    /// With `pole.model = continuum` the same test on the solid tube: base node pinned, tip node on a roller,
+    /// the load spread over the mid-span section ([`ContinuumPole::section_loads`]), the deflection that of
+    /// the mid-span section's centroid.
+    ///
+    /// [`ContinuumPole::section_loads`]: crate::engine::ContinuumPole::section_loads
     pub fn flex_number(&self) -> Result<f64, VaultError> {
         use crate::engine::{Constraint, Model, NewtonSettings, Statics};
         self.validate()?;
+        if self.pole_model == PoleModel::Continuum {
+            return self.flex_number_continuum();
+        }
         let n = 2 * self.pole_n_elements.div_ceil(2).max(10);
         let l = self.pole_length;
         let mut m = Model::new(0.0);
@@ -591,6 +682,45 @@ impl VaultParams {
                 .map_err(err)?;
         }
         Ok(-q[Model::node_dof(nodes[n / 2], 1)] * 100.0)
+    }
+
+    /// The flex test on the continuum pole (see [`flex_number`](Self::flex_number)).
+    fn flex_number_continuum(&self) -> Result<f64, VaultError> {
+        use crate::engine::{Constraint, Dof, Model, NewtonSettings, Statics};
+        let err = |e: crate::engine::SolverError| VaultError::Solver {
+            time: 0.0,
+            context: "flex test",
+            source: e,
+        };
+        let l = self.pole_length;
+        let (mut m, nodes) = Model::continuum_pole(
+            0.0,
+            self.tube_mesh(),
+            self.continuum_material(1.0),
+            [0.0, 0.0],
+            0.0,
+        )
+        .map_err(err)?;
+        m.pin(nodes.base);
+        m.add_constraint(Constraint::fix(m.dof_of(nodes.tip, Dof::Y), 0.0));
+        let pole = m.continuum_poles()[nodes.pole].clone();
+        let loads = pole.section_loads(0.5 * l, [0.0, -FLEX_TEST_MASS * FLEX_TEST_GRAVITY]);
+        m.loads.extend(loads);
+        let settings = NewtonSettings {
+            tol: 1e-10,
+            max_iter: 40,
+            max_cuts: 0,
+            length_scale: l,
+        };
+        let mut st = Statics::new(&m, settings).map_err(err)?;
+        let mut q = m.reference_q();
+        let mut lam = vec![0.0; m.n_lagrange()];
+        const STEPS: usize = 4;
+        for k in 1..=STEPS {
+            st.solve(&m, &mut q, &mut lam, k as f64 / STEPS as f64)
+                .map_err(err)?;
+        }
+        Ok(-pole.centreline(&q, 3)[1][1] * 100.0)
     }
 }
 
@@ -689,7 +819,7 @@ mod tests {
         let mut short = Reader::new(&w.0[..w.0.len() - 1]);
         assert!(VaultParams::read(&mut short)
             .unwrap_err()
-            .contains("control.interpolation"));
+            .contains(PARAMETERS.last().unwrap().name));
     }
 
     #[test]

@@ -56,7 +56,7 @@ pub(crate) fn presimulate(
         mut model,
         mass_dofs,
         ..
-    } = Rig::new(p, PRESIM_DENSITY_FACTOR, rel0);
+    } = Rig::beam(p, PRESIM_DENSITY_FACTOR, rel0);
     let err = |time: f64| {
         move |source| VaultError::Solver {
             time,
@@ -136,6 +136,18 @@ pub(crate) fn fit(l: f64, vel: &[[f64; 2]]) -> PoleProfile {
 /// Initial pole velocities from the profile at the nodes; nodal rotation rates from the tangent's rate
 /// (central differences of the velocity along the pole).
 pub(crate) fn apply_profile(model: &Model, p: &VaultParams, pr: &PoleProfile, vel: &mut [f64]) {
+    if let Some(pole) = model.continuum_poles().first() {
+        // The continuum pole: the same centreline field, each section rotating at θ̇ = t × dv/ds (the
+        // cubic's derivative by a central difference).
+        let (c, s) = (p.pole_initial_angle.cos(), p.pole_initial_angle.sin());
+        let ds = 1e-4 * p.pole_length;
+        pole.set_velocity(vel, |x| {
+            let (a, b) = (pr.velocity(x - ds), pr.velocity(x + ds));
+            let dv = [(b[0] - a[0]) / (2.0 * ds), (b[1] - a[1]) / (2.0 * ds)];
+            (pr.velocity(x), -c * dv[1] - s * dv[0])
+        });
+        return;
+    }
     let n = model.nodes.len();
     let ds = p.pole_length / (n - 1) as f64;
     let dof = Model::node_dof;

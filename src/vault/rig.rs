@@ -5,9 +5,21 @@
 //! The tip frame x2–y2 has x2 along the pole's tangent at the tip (base → tip) and rotates with the tip node:
 //! ψ = π − φ0 + θ_tip; [`Rig::psi0`] is its reference angle π − φ0.
 
-use super::VaultParams;
+use super::{PoleModel, VaultError, VaultParams};
 use crate::engine::constraint::rotated;
-use crate::engine::{Constraint, Model, NewtonSettings, TubeSection};
+use crate::engine::solid::SolidFields;
+use crate::engine::{Constraint, ContinuumPole, Model, NewtonSettings, TubeSection};
+use std::sync::Arc;
+
+/// The continuum pole of a rig (`pole.model = continuum`) and the scratch of its field outputs.
+#[derive(Clone, Debug)]
+pub(crate) struct ContinuumRig {
+    pub(crate) pole: Arc<ContinuumPole>,
+    /// Field evaluator (element axes once, per-element fields of the last evaluation).
+    pub(crate) fields: SolidFields,
+    /// The solid's local unknowns (gathered from q).
+    pub(crate) u: Vec<f64>,
+}
 
 /// The model of section 2 — pole, pin, mass and connector — and where its parts sit.
 #[derive(Clone, Debug)]
@@ -23,12 +35,65 @@ pub(crate) struct Rig {
     pub(crate) conn: usize,
     /// Reference angle of the tip frame x2 (base → tip).
     pub(crate) psi0: f64,
+    /// The continuum pole (None: the beam).
+    pub(crate) continuum: Option<ContinuumRig>,
 }
 
 impl Rig {
-    /// The pole straight at the initial chord angle, pinned at the base, the mass at `rel0` in x2–y2; the pole
-    /// density scaled by `density_factor` (1, or the pre-simulation's 1e-6).
-    pub(crate) fn new(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> Self {
+    /// The pole of `pole.model` straight at the initial chord angle, pinned at the base, the mass at `rel0` in
+    /// x2–y2; the pole density scaled by `density_factor`.
+    pub(crate) fn new(
+        p: &VaultParams,
+        density_factor: f64,
+        rel0: [f64; 2],
+    ) -> Result<Self, VaultError> {
+        match p.pole_model {
+            PoleModel::Beam => Ok(Self::beam(p, density_factor, rel0)),
+            PoleModel::Continuum => Self::continuum(p, density_factor, rel0),
+        }
+    }
+
+    /// The continuum pole: base reference node 0 pinned (free to rotate), the connector on the tip reference
+    /// node 1 exactly as on the beam's tip node (dofs 3..6, as a two-node beam's tip would have).
+    fn continuum(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> Result<Self, VaultError> {
+        let psi0 = std::f64::consts::PI - p.pole_initial_angle;
+        let (mut model, nodes) = Model::continuum_pole(
+            p.gravity,
+            p.tube_mesh(),
+            p.continuum_material(density_factor),
+            [0.0, 0.0],
+            psi0,
+        )
+        .map_err(|source| VaultError::Solver {
+            time: 0.0,
+            context: "continuum pole",
+            source,
+        })?;
+        let pins = model.pin(nodes.base);
+        let tp = [p.pole_length * psi0.cos(), p.pole_length * psi0.sin()];
+        let r = rotated(psi0, rel0);
+        let mass = model.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
+        let mass_dofs = [model.mass_dof(mass, 0), model.mass_dof(mass, 1)];
+        let conn = model.add_connector(nodes.tip, mass, psi0, rel0);
+        let pole = model.continuum_poles()[nodes.pole].clone();
+        let continuum = Some(ContinuumRig {
+            fields: SolidFields::new(pole.solid()),
+            u: vec![0.0; pole.global_dofs().len()],
+            pole,
+        });
+        Ok(Self {
+            model,
+            tip: nodes.tip,
+            mass_dofs,
+            pins,
+            conn,
+            psi0,
+            continuum,
+        })
+    }
+
+    /// The beam pole (always the pre-simulation's: its profile is a centreline velocity field).
+    pub(crate) fn beam(p: &VaultParams, density_factor: f64, rel0: [f64; 2]) -> Self {
         let sec = TubeSection {
             rho: p.pole_density * density_factor,
             ..p.section()
@@ -61,6 +126,7 @@ impl Rig {
             pins,
             conn,
             psi0,
+            continuum: None,
         }
     }
 
@@ -110,7 +176,7 @@ mod tests {
     fn mass_sits_at_the_relative_position_in_the_tip_frame() {
         let p = VaultParams::default();
         let rel0 = [-1.0, 0.3];
-        let rig = Rig::new(&p, 1.0, rel0);
+        let rig = Rig::new(&p, 1.0, rel0).unwrap();
         let n = p.pole_n_elements;
         assert_eq!(rig.tip, n);
         assert_eq!(rig.model.nodes.len(), n + 1);
@@ -127,7 +193,7 @@ mod tests {
 
     #[test]
     fn connector_target_and_state_round_trip() {
-        let mut rig = Rig::new(&VaultParams::default(), 1.0, [0.0, 0.0]);
+        let mut rig = Rig::new(&VaultParams::default(), 1.0, [0.0, 0.0]).unwrap();
         set_connector_target(&mut rig.model, rig.conn, [0.5, -0.25]);
         assert_eq!(rig.connector(), ([0.5, -0.25], true));
         rig.set_connector([0.1, 0.2], false);

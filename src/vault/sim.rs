@@ -163,7 +163,7 @@ impl Vault {
             PoleVelocity::AtRest => None,
             PoleVelocity::Presimulated => Some(presimulate(&params, rel0, v0)?),
         };
-        let rig = Rig::new(&params, 1.0, rel0);
+        let rig = Rig::new(&params, 1.0, rel0)?;
         let (model, mass_dofs) = (&rig.model, rig.mass_dofs);
         let q0 = model.reference_q();
         let mut vel = vec![0.0; model.n_dof()];

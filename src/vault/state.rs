@@ -18,7 +18,7 @@ use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
 
 /// THE version of the serialized layouts, of vault states and of FMU states (which embed a vault's body);
 /// bump it whenever either changes.
-pub(crate) const STATE_VERSION: u32 = 4;
+pub(crate) const STATE_VERSION: u32 = 5;
 
 /// Everything a vault state holds besides the parameters and the reference vault.
 struct Body {
@@ -254,9 +254,10 @@ impl Vault {
     ) -> Result<Self, VaultError> {
         p.validate()?;
         let state_err = VaultError::State;
-        let mut rig = Rig::new(&p, 1.0, reference.takeoff_com());
+        let mut rig = Rig::new(&p, 1.0, reference.takeoff_com())
+            .map_err(|e| VaultError::State(e.to_string()))?;
         let mut b = Body::sized(&rig);
-        body(r, &mut b, rig.model.nodes.len()).map_err(state_err)?;
+        body(r, &mut b, p.pole_n_elements + 1).map_err(state_err)?;
         b.validate(&p).map_err(state_err)?;
         rig.set_connector(b.connector_rel, b.connector_active);
         let e = b.energy;

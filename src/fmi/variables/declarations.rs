@@ -2,7 +2,7 @@
 //! categories (fmi2SetDebugLogging), the units (UnitDefinitions) and the enumeration types (TypeDefinitions),
 //! whose items are those of the Rust enums.
 
-use crate::vault::{Interpolation, MotionSource, PoleVelocity};
+use crate::vault::{Interpolation, MotionSource, PoleModel, PoleVelocity};
 
 /// The log categories the FMU declares and filters by (fmi2SetDebugLogging).
 pub const LOG_CATEGORIES: [(LogCategory, &str); 4] = [
@@ -157,6 +157,22 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
         ],
     ),
     (
+        "PoleModel",
+        "How the pole is discretised",
+        &[
+            (
+                "beam",
+                PoleModel::Beam as i32,
+                "Corotational Euler-Bernoulli beam elements along the axis (pole.nElements)",
+            ),
+            (
+                "continuum",
+                PoleModel::Continuum as i32,
+                "3D Neo-Hookean hexahedral tube, one-point integration with hourglass control (pole.nCirc x pole.nWall x pole.nAxial)",
+            ),
+        ],
+    ),
+    (
         "Interpolation",
         "How the reference COM tables f(phi), f(h_m,rel) are interpolated between keyframes",
         &[
@@ -201,6 +217,7 @@ mod tests {
             let kind = match *name {
                 "MotionSource" => MotionSource::KIND,
                 "PoleVelocity" => PoleVelocity::KIND,
+                "PoleModel" => PoleModel::KIND,
                 "Interpolation" => Interpolation::KIND,
                 _ => panic!("unknown enumeration {name}"),
             };

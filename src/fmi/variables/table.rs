@@ -241,6 +241,13 @@ pub static VARIABLES: &[Variable] = &[
     out!(335, "vault.releaseY", Real, Discrete, "m", None, release_y, "Height of the mass at the release (0 before it)"),
     out!(336, "vault.releaseVx", Real, Discrete, "m/s", None, release_vx, "Horizontal velocity of the mass at the release (0 before it)"),
     out!(337, "vault.releaseVy", Real, Discrete, "m/s", None, release_vy, "Vertical velocity of the mass at the release (0 before it)"),
+    out!(350, "pole.maxAxialStrain", Real, Continuous, "1", None, max_axial_strain, "Axial (fibre) strain of largest magnitude in the pole now, signed (continuum: logarithmic, outside 5 R of the ends; beam: |kappa| R)"),
+    out!(351, "pole.maxAxialStrainPosition", Real, Continuous, "m", None, max_axial_strain_position, "Position of pole.maxAxialStrain along the pole from the base (beam: 0)"),
+    out!(352, "pole.maxAxialStress", Real, Continuous, "Pa", None, max_axial_stress, "Axial Cauchy stress of largest magnitude in the pole now, signed (beam: E times pole.maxAxialStrain)"),
+    out!(353, "pole.maxAxialStressPosition", Real, Continuous, "m", None, max_axial_stress_position, "Position of pole.maxAxialStress along the pole from the base (beam: 0)"),
+    out!(354, "pole.maxVonMises", Real, Continuous, "Pa", None, max_von_mises, "Largest von Mises stress in the pole wall now (beam: the uniaxial fibre stress)"),
+    out!(355, "pole.maxVonMisesPosition", Real, Continuous, "m", None, max_von_mises_position, "Position of pole.maxVonMises along the pole from the base (beam: 0)"),
+    out!(356, "energy.artificial", Real, Continuous, "J", None, e_artificial, "Artificial (hourglass) energy of the continuum pole, included in energy.strain (beam: 0)"),
     // ---- outputs: pole shape ----
     shape!(400, "x", shape_x, 0, "1"),
     shape!(400, "x", shape_x, 1, "2"),
