@@ -13,3 +13,5 @@ echo "==> polevault-reference $FMU"
 polevault-reference "$FMU" --out results
 echo "==> polevault-fig8 $FMU"
 polevault-fig8 "$FMU" --out results
+echo "==> polevault-fig9 $FMU --vtk (beam vs continuum, VTK of the continuum vault)"
+polevault-fig9 "$FMU" --out results --vtk
