@@ -170,3 +170,25 @@ fn the_continuum_flex_number_and_ei_follow_the_chosen_model() {
     assert!((fc / fb - 1.0).abs() < 5e-3, "continuum flex number {fc} vs beam {fb}");
     assert!((ec / eb - 1.0).abs() < 1e-9, "EI {ec} vs {eb}");
 }
+
+#[test]
+fn a_continuum_vault_state_round_trips_and_continues_bit_identically() {
+    let p = VaultParams {
+        pole_model: PoleModel::Continuum,
+        ..VaultParams::default()
+    };
+    let mut a = Vault::new(p, ReferenceVault::builtin()).unwrap();
+    a.advance(0.03, &mut |_, _| {}).unwrap();
+    let mut bytes = Vec::new();
+    a.serialize(&mut bytes);
+    let mut b = Vault::deserialize(&bytes, ReferenceVault::builtin()).unwrap();
+    assert_eq!(a.outputs(), b.outputs());
+    a.advance(0.05, &mut |_, _| {}).unwrap();
+    b.advance(0.05, &mut |_, _| {}).unwrap();
+    assert_eq!(a.outputs(), b.outputs());
+    // The shape stations follow the tube's centreline: base at the box, last at the tip.
+    let o = a.outputs();
+    assert!(o.shape_x[0].abs() < 1e-3 && o.shape_y[0].abs() < 1e-3);
+    assert!((o.shape_x[10] - o.tip_x).abs() < 1e-3 && (o.shape_y[10] - o.tip_y).abs() < 1e-3);
+    assert!(o.e_artificial > 0.0 && o.e_artificial < o.e_strain);
+}
