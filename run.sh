@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: builds PoleVault.fmu, runs the reference vault through it with fmpy, and the stiffness study
 # (Fig. 8) on Dask, and Fig. 9 beam vs continuum (with VTK of the continuum vault in results/continuum/).
-# Results and figures go to results/ Needs Rust (cargo) and python3 (scripts/venv.sh makes
+# Results and figures go to results/. Needs Rust (cargo) and python3 (scripts/venv.sh makes
 # .venv with requirements.txt and the project's package python/, whose commands are polevault-*).
 set -euo pipefail
 cd "$(dirname "$0")"
