@@ -531,7 +531,7 @@ impl VaultParams {
             });
         }
         if self.pole_model == PoleModel::Continuum {
-            if self.pole_n_circ % 2 != 0 {
+            if !self.pole_n_circ.is_multiple_of(2) {
                 return Err(VaultError::InvalidParameter {
                     name: "pole.nCirc",
                     msg: format!(
