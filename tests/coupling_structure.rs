@@ -79,8 +79,9 @@ fn inputs_change_no_output_before_the_next_step() {
 }
 
 /// Each calculated parameter changes only when a parameter it declares changes, and every declared parameter
-/// changes it at one of two probe points: the default pole, and a pole calibrated to a flex number, tapered,
-/// with a stiffer middle, pre-bent and tested on inset supports (where every structural dependency is live).
+/// changes it at one of four probe points: the default (beam) pole; a beam pole calibrated to a flex number,
+/// tapered, with a stiffer middle, pre-bent and tested on inset supports; the continuum pole given by E and
+/// calibrated to a flex number — together they make every structural dependency live.
 #[test]
 fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
     let mut live = VaultParams::default();
@@ -96,40 +97,67 @@ fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
         live.set_by_name(name, value).unwrap();
     }
     live.validate().unwrap();
-    for (name, deps) in CALCULATED_DEPENDENCIES {
-        let v = by_name(name).unwrap();
-        let Binding::Calculated(get) = v.binding else {
-            panic!("{name} is not a calculated parameter")
-        };
-        let calc = |p: &VaultParams| get(&polevault::fmi::variables::Calculated::of(p).unwrap());
-        for info in PARAMETERS {
+    // Coarse continuum meshes keep the flex tests quick; the second is calibrated to a flex number.
+    let mut continuum = VaultParams::default();
+    for (name, value) in [("pole.model", "continuum"), ("pole.nCirc", "8"), ("pole.nAxial", "10")] {
+        continuum.set_by_name(name, value).unwrap();
+    }
+    continuum.validate().unwrap();
+    let mut continuum_flex = continuum.clone();
+    for (name, value) in [("pole.stiffnessFrom", "flexNumber"), ("pole.flexTarget", "16")] {
+        continuum_flex.set_by_name(name, value).unwrap();
+    }
+    let calculated: Vec<_> = CALCULATED_DEPENDENCIES
+        .iter()
+        .map(|(name, deps)| {
+            let Binding::Calculated(get) = by_name(name).unwrap().binding else {
+                panic!("{name} is not a calculated parameter")
+            };
+            (*name, *deps, get)
+        })
+        .collect();
+    let values = |p: &VaultParams| {
+        let c = polevault::fmi::variables::Calculated::of(p).unwrap();
+        calculated.iter().map(|(_, _, get)| get(&c)).collect::<Vec<f64>>()
+    };
+    let mut changed_somewhere = vec![vec![false; PARAMETERS.len()]; calculated.len()];
+    for base in [&VaultParams::default(), &live, &continuum, &continuum_flex] {
+        let c0 = values(base);
+        for (j, info) in PARAMETERS.iter().enumerate() {
             let Some(w) = by_name(info.name) else { continue };
             let Binding::Param { get: pget, set, .. } = w.binding else { continue };
-            let mut changed_somewhere = false;
-            for base in [&VaultParams::default(), &live] {
-                let x0 = pget(base);
-                let x1 = match info.kind {
-                    ParamKind::Enumeration(..) => 3.0 - x0,
-                    _ if info.name == "pole.nElements" => x0 + 4.0,
-                    _ if x0 == 0.0 => 0.01,
-                    _ => x0 * 0.99,
-                };
-                let mut p = base.clone();
-                if set(&mut p, x1).is_err() || p.validate().is_err() {
-                    continue;
-                }
-                let changed = calc(&p) != calc(base);
+            let x0 = pget(base);
+            let x1 = match info.kind {
+                ParamKind::Enumeration(..) => 3.0 - x0,
+                ParamKind::Integer => x0 + 2.0,
+                _ if x0 == 0.0 => 0.01,
+                _ => x0 * 0.99,
+            };
+            let mut p = base.clone();
+            if set(&mut p, x1).is_err() || p.validate().is_err() {
+                continue;
+            }
+            let c1 = values(&p);
+            for (k, (name, deps, _)) in calculated.iter().enumerate() {
+                let changed = c1[k] != c0[k];
                 assert!(
                     !changed || deps.contains(&info.name),
                     "{name} changes on {} ({x0} -> {x1}), which it does not declare",
                     info.name
                 );
-                changed_somewhere |= changed;
+                changed_somewhere[k][j] |= changed;
+            }
+        }
+    }
+    for (k, (name, deps, _)) in calculated.iter().enumerate() {
+        for (j, info) in PARAMETERS.iter().enumerate() {
+            if by_name(info.name).is_none() {
+                continue;
             }
             assert_eq!(
-                changed_somewhere,
+                changed_somewhere[k][j],
                 deps.contains(&info.name),
-                "{name} declares {} but changes with it at neither probe point",
+                "{name} declares {} but changes with it at no probe point",
                 info.name
             );
         }

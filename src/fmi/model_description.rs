@@ -108,9 +108,10 @@ pub struct ModelStructure {
 
 /// The parameters the pole's stiffness is computed from, structurally (in some mode): the section along the
 /// pole (radius, wall and their taper, the stiffness bump), the modulus (pole.E, or the modulus calibrated to
-/// pole.flexTarget by the simulated flex test, which also depends on the mesh, ν, the pre-bend and the flex
-/// test's load and supports).
-const STIFFNESS_DEPENDENCIES: &[&str] = &[
+/// pole.flexTarget by the simulated flex test, which depends on the mesh, ν, the pre-bend and the flex test's
+/// load and supports), and the discretisation (the continuum's ring has the tube's A and I only to rounding, and
+/// its flex test runs on its own mesh).
+const FLEX_DEPENDENCIES: &[&str] = &[
     "pole.length",
     "pole.radius",
     "pole.thickness",
@@ -127,6 +128,10 @@ const STIFFNESS_DEPENDENCIES: &[&str] = &[
     "pole.stiffnessBumpWidth",
     "pole.stiffnessBumpCenter",
     "pole.preBend",
+    "pole.model",
+    "pole.nCirc",
+    "pole.nWall",
+    "pole.nAxial",
 ];
 
 /// The parameters each calculated parameter is computed from, structurally: a parameter that can change the
@@ -134,10 +139,10 @@ const STIFFNESS_DEPENDENCIES: &[&str] = &[
 /// probe points, the default pole and a calibrated, tapered, pre-bent one). All four depend on the pole's
 /// stiffness (EI at mid-length, the flex test, the buckling load π²EI/L², the modulus used).
 pub const CALCULATED_DEPENDENCIES: &[(&str, &[&str])] = &[
-    ("pole.EI", STIFFNESS_DEPENDENCIES),
-    ("pole.flexNumber", STIFFNESS_DEPENDENCIES),
-    ("pole.bucklingLoad", STIFFNESS_DEPENDENCIES),
-    ("pole.modulusUsed", STIFFNESS_DEPENDENCIES),
+    ("pole.EI", FLEX_DEPENDENCIES),
+    ("pole.flexNumber", FLEX_DEPENDENCIES),
+    ("pole.bucklingLoad", FLEX_DEPENDENCIES),
+    ("pole.modulusUsed", FLEX_DEPENDENCIES),
 ];
 
 /// The inputs the initial outputs depend on: in external mode the vault starts from the relative position on

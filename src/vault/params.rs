@@ -56,6 +56,16 @@ pub enum StiffnessFrom {
     FlexNumber = 2,
 }
 
+/// How the pole is discretised (issue 12).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PoleModel {
+    /// Corotational Euler–Bernoulli beams along the axis (`pole.nElements`).
+    Beam = 1,
+    /// Neo-Hookean hexahedral tube (one-point + physical hourglass), half model about the vault plane, end
+    /// faces tied to the base / tip reference nodes (`pole.nCirc` × `pole.nWall` × `pole.nAxial`).
+    Continuum = 2,
+}
+
 /// What kind of value a parameter holds (its FMI type).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ParamKind {
@@ -285,6 +295,7 @@ fn not_an_item(kind: ParamKind, v: impl fmt::Display) -> String {
 
 enum_param!(MotionSource, "MotionSource", ["reference" => Reference, "external" => External]);
 enum_param!(PoleVelocity, "PoleVelocity", ["presimulated" => Presimulated, "atRest" => AtRest]);
+enum_param!(PoleModel, "PoleModel", ["beam" => Beam, "continuum" => Continuum]);
 enum_param!(Interpolation, "Interpolation", ["linear" => Linear, "monotoneCubic" => MonotoneCubic]);
 enum_param!(StiffnessFrom, "StiffnessFrom", ["youngsModulus" => YoungsModulus, "flexNumber" => FlexNumber]);
 
@@ -453,6 +464,24 @@ macro_rules! for_each_parameter {
             box_friction_moment: f64 = 0.0 => { vr: 34, name: "box.frictionMoment", unit: Some("N.m"), display: None,
                 range: $crate::vault::Range::NON_NEGATIVE,
                 description: "Coulomb friction moment resisting the pole's rotation in the box (0 = frictionless)" };
+            /// Discretisation of the pole (issue 12): `beam` (the default) or `continuum` (3D Neo-Hookean solid
+            /// tube). Pre-simulation, control, release, flight and every output work with both; the
+            /// pre-simulation always runs on the beam (the profile is a centreline velocity field).
+            pole_model: $crate::vault::PoleModel = $crate::vault::PoleModel::Beam => { vr: 40, name: "pole.model",
+                unit: None, display: None, range: $crate::vault::Range::ANY,
+                description: "Discretisation of the pole: corotational beams or 3D Neo-Hookean solid elements" };
+            /// Continuum pole: elements around the full circumference (the half model meshes half of them).
+            pole_n_circ: usize = 24 => { vr: 41, name: "pole.nCirc", unit: None, display: None,
+                range: $crate::vault::Range::closed(8.0, 256.0),
+                description: "Continuum pole: solid elements around the full circumference (even)" };
+            /// Continuum pole: elements through the wall.
+            pole_n_wall: usize = 1 => { vr: 42, name: "pole.nWall", unit: None, display: None,
+                range: $crate::vault::Range::closed(1.0, 16.0),
+                description: "Continuum pole: solid elements through the wall" };
+            /// Continuum pole: elements along the axis (graded 0.8 towards the tied ends).
+            pole_n_axial: usize = 60 => { vr: 43, name: "pole.nAxial", unit: None, display: None,
+                range: $crate::vault::Range::closed(2.0, 2000.0),
+                description: "Continuum pole: solid elements along the axis" };
         }
     };
 }
@@ -609,7 +638,65 @@ impl VaultParams {
                 ),
             });
         }
+        if self.pole_model == PoleModel::Continuum {
+            if !self.pole_n_circ.is_multiple_of(2) {
+                return Err(VaultError::InvalidParameter {
+                    name: "pole.nCirc",
+                    msg: format!(
+                        "the half model needs an even count, got {}",
+                        self.pole_n_circ
+                    ),
+                });
+            }
+            if self.pole_thickness >= self.pole_radius {
+                return Err(VaultError::InvalidParameter {
+                    name: "pole.thickness",
+                    msg: "the continuum pole needs a hollow section (wall < outer radius)".into(),
+                });
+            }
+            for (name, neutral) in [
+                ("pole.radiusTipRatio", self.pole_radius_tip_ratio == 1.0),
+                ("pole.thicknessTipRatio", self.pole_thickness_tip_ratio == 1.0),
+                ("pole.stiffnessBump", self.pole_stiffness_bump == 0.0),
+                ("pole.preBend", self.pole_pre_bend == 0.0),
+                ("pole.lossFactor", self.pole_loss_factor == 0.0),
+                ("box.frictionMoment", self.box_friction_moment == 0.0),
+                ("flexTest.overhang", self.flex_test_overhang == 0.0),
+            ] {
+                if !neutral {
+                    return Err(VaultError::InvalidParameter {
+                        name,
+                        msg: "the continuum pole is a uniform straight tube without damping or box friction \
+                              (profiles and losses are built for pole.model = beam only)"
+                            .into(),
+                    });
+                }
+            }
+        }
         Ok(())
+    }
+
+    /// The continuum pole's mesh (the engine's default grading and exact section, the mesh counts of
+    /// `pole.nCirc`, `pole.nWall`, `pole.nAxial`).
+    pub fn tube_mesh(&self) -> crate::engine::solid::TubeMeshParams {
+        crate::engine::solid::TubeMeshParams {
+            length: self.pole_length,
+            r_out: self.pole_radius,
+            wall: self.pole_thickness,
+            n_circ: self.pole_n_circ,
+            n_wall: self.pole_n_wall,
+            n_axial: self.pole_n_axial,
+            ..crate::engine::solid::TubeMeshParams::paper()
+        }
+    }
+
+    /// The continuum pole's material, density scaled by `density_factor`.
+    pub fn continuum_material(&self, density_factor: f64) -> crate::engine::ContinuumMaterial {
+        crate::engine::ContinuumMaterial {
+            e: self.pole_e,
+            nu: self.pole_poisson,
+            rho: self.pole_density * density_factor,
+        }
     }
 
     /// The parameter with public name `name`.
@@ -642,14 +729,63 @@ pub const FLEX_TEST_MASS: f64 = 22.7;
 /// The gravity the flex test mass is weighed with.
 pub const FLEX_TEST_GRAVITY: f64 = 9.81;
 
+impl VaultParams {
+    /// The flex test on the continuum pole with modulus `e` (see [`flex_number`](Self::flex_number)): base node
+    /// pinned, tip node on a roller, the load spread over the mid-span section
+    /// ([`ContinuumPole::section_loads`](crate::engine::ContinuumPole::section_loads)), the deflection that of
+    /// the mid-span section's centroid.
+    pub(crate) fn flex_number_continuum(&self, e: f64) -> Result<f64, VaultError> {
+        use crate::engine::{Constraint, Dof, Model, NewtonSettings, Statics};
+        let err = |e: crate::engine::SolverError| VaultError::Solver {
+            time: 0.0,
+            context: "flex test",
+            source: e,
+        };
+        let l = self.pole_length;
+        let (mut m, nodes) = Model::continuum_pole(
+            0.0,
+            self.tube_mesh(),
+            crate::engine::ContinuumMaterial {
+                e,
+                ..self.continuum_material(1.0)
+            },
+            [0.0, 0.0],
+            0.0,
+        )
+        .map_err(err)?;
+        m.pin(nodes.base);
+        m.add_constraint(Constraint::fix(m.dof_of(nodes.tip, Dof::Y), 0.0));
+        let pole = m.continuum_poles()[nodes.pole].clone();
+        let loads = pole.section_loads(0.5 * l, [0.0, -self.flex_test_mass * FLEX_TEST_GRAVITY]);
+        m.loads.extend(loads);
+        let settings = NewtonSettings {
+            tol: 1e-10,
+            max_iter: 40,
+            max_cuts: 0,
+            length_scale: l,
+        };
+        let mut st = Statics::new(&m, settings).map_err(err)?;
+        let mut q = m.reference_q();
+        let mut lam = vec![0.0; m.n_lagrange()];
+        const STEPS: usize = 4;
+        for k in 1..=STEPS {
+            st.solve(&m, &mut q, &mut lam, k as f64 / STEPS as f64)
+                .map_err(err)?;
+        }
+        Ok(-pole.centreline(&q, 3)[1][1] * 100.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     /// A value of every parameter that differs from its default and is valid.
+    /// `pole.model` stays `beam`: the continuum refuses the profiles and losses that this changes (it is
+    /// covered by [`continuum_changed`]).
     pub(crate) fn all_changed() -> VaultParams {
         let mut p = VaultParams::default();
-        for info in PARAMETERS {
+        for info in PARAMETERS.iter().filter(|i| i.name != "pole.model") {
             let d = (info.get)(&p);
             let v = match info.kind {
                 ParamKind::Real => {
@@ -664,6 +800,15 @@ mod tests {
                 }
             };
             (info.set)(&mut p, v).unwrap();
+        }
+        p
+    }
+
+    /// The continuum pole with its mesh parameters changed (profiles and losses neutral, as it requires).
+    pub(crate) fn continuum_changed() -> VaultParams {
+        let mut p = VaultParams::default();
+        for (name, value) in [("pole.model", "continuum"), ("pole.nCirc", "26"), ("pole.nWall", "2"), ("pole.nAxial", "40")] {
+            p.set_by_name(name, value).unwrap();
         }
         p
     }
@@ -719,25 +864,29 @@ mod tests {
 
     #[test]
     fn every_field_round_trips_through_the_serialised_form() {
-        let p = all_changed();
+        let (p, c) = (all_changed(), continuum_changed());
         for info in PARAMETERS {
-            assert_ne!(
-                (info.get)(&p).to_bits(),
-                (info.get)(&VaultParams::default()).to_bits(),
-                "{}",
+            let d = (info.get)(&VaultParams::default()).to_bits();
+            assert!(
+                (info.get)(&p).to_bits() != d || (info.get)(&c).to_bits() != d,
+                "{} is not changed by either set",
                 info.name
             );
         }
-        p.validate().unwrap();
+        for q in [&p, &c] {
+            q.validate().unwrap();
+            let mut w = Writer::default();
+            q.write(&mut w);
+            let mut r = Reader::new(&w.0);
+            assert_eq!(&VaultParams::read(&mut r).unwrap(), q);
+            r.finish("parameters").unwrap();
+        }
         let mut w = Writer::default();
         p.write(&mut w);
-        let mut r = Reader::new(&w.0);
-        assert_eq!(VaultParams::read(&mut r).unwrap(), p);
-        r.finish("parameters").unwrap();
         let mut short = Reader::new(&w.0[..w.0.len() - 1]);
         assert!(VaultParams::read(&mut short)
             .unwrap_err()
-            .contains("box.frictionMoment"));
+            .contains(PARAMETERS.last().unwrap().name));
     }
 
     #[test]

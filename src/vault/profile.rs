@@ -89,8 +89,22 @@ impl VaultParams {
 
     /// Bending stiffness at mid-length of the pole as built (calibrated modulus, profile), N·m²: the FMU's
     /// `pole.EI`. For the uniform pole given by E it is [`bending_stiffness`](Self::bending_stiffness).
+    /// With `pole.model = continuum`, the E·I of the meshed section (the polygonal ring with the tube's exact
+    /// area and second moment: equal to the beam's to rounding).
     pub fn bending_stiffness_used(&self) -> Result<f64, VaultError> {
-        Ok(self.section_at(self.pole_modulus()?, 0.5).ei())
+        let e = self.pole_modulus()?;
+        if self.pole_model == super::PoleModel::Continuum {
+            let (m, nodes) = crate::engine::Model::continuum_pole(
+                0.0,
+                self.tube_mesh(),
+                crate::engine::ContinuumMaterial { e, ..self.continuum_material(1.0) },
+                [0.0, 0.0],
+                0.0,
+            )
+            .map_err(|source| VaultError::Solver { time: 0.0, context: "continuum pole", source })?;
+            return Ok(m.continuum_poles()[nodes.pole].ei());
+        }
+        Ok(self.section_at(e, 0.5).ei())
     }
 
     /// Euler buckling load of the pinned–pinned pole π² EI/L² (N) with the mid-length EI of
@@ -114,7 +128,12 @@ impl VaultParams {
     }
 
     /// The flex number (cm) of this pole's profile with base modulus `e`.
+    /// With `pole.model = continuum` the same test on the solid tube
+    /// ([`flex_number_continuum`](Self::flex_number_continuum)).
     pub fn flex_number_for(&self, e: f64) -> Result<f64, VaultError> {
+        if self.pole_model == super::PoleModel::Continuum {
+            return self.flex_number_continuum(e);
+        }
         let l = self.pole_length;
         let n = 2 * self.pole_n_elements.div_ceil(2).max(10);
         let f_o = self.flex_test_overhang / l;
