@@ -78,37 +78,86 @@ fn inputs_change_no_output_before_the_next_step() {
     }
 }
 
-/// Each calculated parameter changes when, and only when, a parameter it declares changes.
+/// Each calculated parameter changes only when a parameter it declares changes, and every declared parameter
+/// changes it at one of four probe points: the default (beam) pole; a beam pole calibrated to a flex number,
+/// tapered, with a stiffer middle, pre-bent and tested on inset supports; the continuum pole given by E and
+/// calibrated to a flex number — together they make every structural dependency live.
 #[test]
 fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
-    let base = VaultParams::default();
-    for (name, deps) in CALCULATED_DEPENDENCIES {
-        let v = by_name(name).unwrap();
-        let Binding::Calculated(get) = v.binding else {
-            panic!("{name} is not a calculated parameter")
-        };
-        let calc = |p: &VaultParams| get(&polevault::fmi::variables::Calculated::of(p).unwrap());
-        let c0 = calc(&base);
-        for info in PARAMETERS {
+    let mut live = VaultParams::default();
+    for (name, value) in [
+        ("pole.stiffnessFrom", "flexNumber"),
+        ("pole.flexTarget", "16"),
+        ("pole.radiusTipRatio", "0.9"),
+        ("pole.thicknessTipRatio", "0.9"),
+        ("pole.stiffnessBump", "0.2"),
+        ("pole.preBend", "0.05"),
+        ("flexTest.overhang", "0.1"),
+    ] {
+        live.set_by_name(name, value).unwrap();
+    }
+    live.validate().unwrap();
+    // Coarse continuum meshes keep the flex tests quick; the second is calibrated to a flex number.
+    let mut continuum = VaultParams::default();
+    for (name, value) in [("pole.model", "continuum"), ("pole.nCirc", "8"), ("pole.nAxial", "10")] {
+        continuum.set_by_name(name, value).unwrap();
+    }
+    continuum.validate().unwrap();
+    let mut continuum_flex = continuum.clone();
+    for (name, value) in [("pole.stiffnessFrom", "flexNumber"), ("pole.flexTarget", "16")] {
+        continuum_flex.set_by_name(name, value).unwrap();
+    }
+    let calculated: Vec<_> = CALCULATED_DEPENDENCIES
+        .iter()
+        .map(|(name, deps)| {
+            let Binding::Calculated(get) = by_name(name).unwrap().binding else {
+                panic!("{name} is not a calculated parameter")
+            };
+            (*name, *deps, get)
+        })
+        .collect();
+    let values = |p: &VaultParams| {
+        let c = polevault::fmi::variables::Calculated::of(p).unwrap();
+        calculated.iter().map(|(_, _, get)| get(&c)).collect::<Vec<f64>>()
+    };
+    let mut changed_somewhere = vec![vec![false; PARAMETERS.len()]; calculated.len()];
+    for base in [&VaultParams::default(), &live, &continuum, &continuum_flex] {
+        let c0 = values(base);
+        for (j, info) in PARAMETERS.iter().enumerate() {
             let Some(w) = by_name(info.name) else { continue };
             let Binding::Param { get: pget, set, .. } = w.binding else { continue };
-            let x0 = pget(&base);
+            let x0 = pget(base);
             let x1 = match info.kind {
                 ParamKind::Enumeration(..) => 3.0 - x0,
-                _ if info.name == "pole.nElements" => x0 + 4.0,
-                _ => x0 * 1.01,
+                ParamKind::Integer => x0 + 2.0,
+                _ if x0 == 0.0 => 0.01,
+                _ => x0 * 0.99,
             };
             let mut p = base.clone();
-            set(&mut p, x1).unwrap();
-            if p.validate().is_err() {
+            if set(&mut p, x1).is_err() || p.validate().is_err() {
                 continue;
             }
-            let changed = calc(&p) != c0;
+            let c1 = values(&p);
+            for (k, (name, deps, _)) in calculated.iter().enumerate() {
+                let changed = c1[k] != c0[k];
+                assert!(
+                    !changed || deps.contains(&info.name),
+                    "{name} changes on {} ({x0} -> {x1}), which it does not declare",
+                    info.name
+                );
+                changed_somewhere[k][j] |= changed;
+            }
+        }
+    }
+    for (k, (name, deps, _)) in calculated.iter().enumerate() {
+        for (j, info) in PARAMETERS.iter().enumerate() {
+            if by_name(info.name).is_none() {
+                continue;
+            }
             assert_eq!(
-                changed,
+                changed_somewhere[k][j],
                 deps.contains(&info.name),
-                "{name} {} on {} ({x0} -> {x1})",
-                if changed { "changes" } else { "does not change" },
+                "{name} declares {} but changes with it at no probe point",
                 info.name
             );
         }

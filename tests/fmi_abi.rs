@@ -1461,7 +1461,9 @@ fn every_parameter_survives_a_serialized_state() {
     let f = Fmu::new();
     let defaults = VaultParams::default();
     let mut wanted = Vec::new();
-    for info in PARAMETERS {
+    // pole.model stays beam: the continuum refuses the changed profiles and losses (its own round trip is in
+    // tests/continuum_vault.rs).
+    for info in PARAMETERS.iter().filter(|i| i.name != "pole.model") {
         let d = (info.get)(&defaults);
         let st = match info.kind {
             ParamKind::Real => {
@@ -1485,6 +1487,7 @@ fn every_parameter_survives_a_serialized_state() {
     let read = |g: &Fmu| -> Vec<f64> {
         PARAMETERS
             .iter()
+            .filter(|i| i.name != "pole.model")
             .map(|info| match info.kind {
                 ParamKind::Real => g.get_reals(&[info.vr])[0],
                 _ => {
@@ -1515,7 +1518,7 @@ fn every_parameter_survives_a_serialized_state() {
         // SAFETY: live component, a state of this instance.
         assert_eq!(unsafe { fmi2SetFMUstate(g.c, h) }, Status::Ok);
         let after = read(&g);
-        for ((info, a), b) in PARAMETERS.iter().zip(&before).zip(&after) {
+        for ((info, a), b) in PARAMETERS.iter().filter(|i| i.name != "pole.model").zip(&before).zip(&after) {
             assert_eq!(a.to_bits(), b.to_bits(), "{} after a restore (initialized: {initialized})", info.name);
         }
         assert_eq!(g.serialize(h), bytes, "the restored state serializes to the same bytes");

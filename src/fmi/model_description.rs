@@ -106,16 +106,43 @@ pub struct ModelStructure {
     pub initial_unknowns: Vec<(usize, Vec<usize>)>,
 }
 
-/// The parameters each calculated parameter is computed from (checked by perturbing every parameter in a
-/// test): EI = E·I(radius, thickness), the buckling load π²EI/L², and the flex test, simulated on a mesh of
-/// the pole (its element count from pole.nElements).
+/// The parameters the pole's stiffness is computed from, structurally (in some mode): the section along the
+/// pole (radius, wall and their taper, the stiffness bump), the modulus (pole.E, or the modulus calibrated to
+/// pole.flexTarget by the simulated flex test, which depends on the mesh, ν, the pre-bend and the flex test's
+/// load and supports), and the discretisation (the continuum's ring has the tube's A and I only to rounding, and
+/// its flex test runs on its own mesh).
+const FLEX_DEPENDENCIES: &[&str] = &[
+    "pole.length",
+    "pole.radius",
+    "pole.thickness",
+    "pole.poisson",
+    "pole.E",
+    "pole.nElements",
+    "pole.stiffnessFrom",
+    "pole.flexTarget",
+    "flexTest.mass",
+    "flexTest.overhang",
+    "pole.radiusTipRatio",
+    "pole.thicknessTipRatio",
+    "pole.stiffnessBump",
+    "pole.stiffnessBumpWidth",
+    "pole.stiffnessBumpCenter",
+    "pole.preBend",
+    "pole.model",
+    "pole.nCirc",
+    "pole.nWall",
+    "pole.nAxial",
+];
+
+/// The parameters each calculated parameter is computed from, structurally: a parameter that can change the
+/// value in some mode is listed (checked in `tests/coupling_structure.rs` by perturbing every parameter at two
+/// probe points, the default pole and a calibrated, tapered, pre-bent one). All four depend on the pole's
+/// stiffness (EI at mid-length, the flex test, the buckling load π²EI/L², the modulus used).
 pub const CALCULATED_DEPENDENCIES: &[(&str, &[&str])] = &[
-    ("pole.EI", &["pole.radius", "pole.thickness", "pole.E"]),
-    (
-        "pole.flexNumber",
-        &["pole.length", "pole.radius", "pole.thickness", "pole.poisson", "pole.E", "pole.nElements"],
-    ),
-    ("pole.bucklingLoad", &["pole.length", "pole.radius", "pole.thickness", "pole.E"]),
+    ("pole.EI", FLEX_DEPENDENCIES),
+    ("pole.flexNumber", FLEX_DEPENDENCIES),
+    ("pole.bucklingLoad", FLEX_DEPENDENCIES),
+    ("pole.modulusUsed", FLEX_DEPENDENCIES),
 ];
 
 /// The inputs the initial outputs depend on: in external mode the vault starts from the relative position on
@@ -239,6 +266,12 @@ const fn uuid_text(h: u128) -> [u8; 38] {
         nibble += 1;
     }
     out
+}
+
+/// The GUID text of a model description (FNV-1a 128 without the `guid` value, as a version-8 UUID), at compile
+/// time: what [`GUID`] is of PoleVault's committed description, for other models' (Vaulter.fmu's) descriptions.
+pub const fn guid_of_text(text: &[u8]) -> [u8; 38] {
+    uuid_text(fnv1a128_without_guid(text))
 }
 
 /// The GUID of a description text (as [`GUID`] is of the committed one).

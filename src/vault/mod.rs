@@ -6,6 +6,8 @@
 //! - `body`, `reference`: the 6-segment vaulter of Table 1 and the reference vault (keyframe tables).
 //! - `sim`: the [`Vault`] — construction of the initial state and the stepping loop.
 //! - `rig`: the engine model (pole, pin, mass, connector) and where its parts sit.
+//! - `profile`: the pole as built — taper, stiffness bump, pre-bend, the flex test and the calibration of E.
+//! - `losses`: the losses the paper leaves out (pole damping, plant, box friction), off by default.
 //! - `presim`: the pre-simulation of section 2.4 and the cubic fit of the initial pole velocity.
 //! - `sensor`: the Eq. (3) readings φ, h_m,rel and the tracking filter of φ.
 //! - `control`: THE control law — phases, Eq. (4) f(φ) / f(h_m,rel), the switch and the release rule.
@@ -19,9 +21,11 @@ mod body;
 mod control;
 mod events;
 mod history;
+mod losses;
 mod outputs;
 mod params;
 mod presim;
+mod profile;
 mod reference;
 mod rig;
 mod sensor;
@@ -30,14 +34,16 @@ mod sim;
 mod state;
 
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};
-pub use control::Phase;
+pub use control::{Events, Phase, Readings, Technique};
 pub use outputs::{Outputs, N_SHAPE_STATIONS};
 pub(crate) use params::for_each_parameter;
 pub use params::{
-    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleVelocity, Range, VaultParams,
-    FLEX_TEST_GRAVITY, FLEX_TEST_MASS, PARAMETERS,
+    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel, PoleVelocity, Range,
+    StiffnessFrom, VaultParams, FLEX_TEST_GRAVITY, FLEX_TEST_MASS, PARAMETERS,
 };
 pub use presim::PoleProfile;
+pub use losses::BOX_FRICTION_RATE;
+pub use profile::MAX_PRE_BEND;
 pub use reference::{Interpolation, Keyframe, ReferenceVault};
 pub use sensor::SENSOR_TIME_CONSTANT;
 pub(crate) use sim::check_time_resolution;

@@ -2,7 +2,7 @@
 //! categories (fmi2SetDebugLogging), the units (UnitDefinitions) and the enumeration types (TypeDefinitions),
 //! whose items are those of the Rust enums.
 
-use crate::vault::{Interpolation, MotionSource, PoleVelocity};
+use crate::vault::{Interpolation, MotionSource, PoleModel, PoleVelocity, StiffnessFrom};
 
 /// The log categories the FMU declares and filters by (fmi2SetDebugLogging).
 pub const LOG_CATEGORIES: [(LogCategory, &str); 4] = [
@@ -111,6 +111,7 @@ pub const UNITS: &[UnitDef] = &[
         ..unit("Pa", 1, -1, -2)
     },
     unit("J", 1, 2, -2),
+    unit("Hz", 0, 0, -1),
     UnitDef {
         rad: 1,
         display: &[("deg", 57.29577951308232)],
@@ -157,6 +158,22 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
         ],
     ),
     (
+        "PoleModel",
+        "How the pole is discretised",
+        &[
+            (
+                "beam",
+                PoleModel::Beam as i32,
+                "Corotational Euler-Bernoulli beam elements along the axis (pole.nElements)",
+            ),
+            (
+                "continuum",
+                PoleModel::Continuum as i32,
+                "3D Neo-Hookean hexahedral tube, one-point integration with hourglass control (pole.nCirc x pole.nWall x pole.nAxial)",
+            ),
+        ],
+    ),
+    (
         "Interpolation",
         "How the reference COM tables f(phi), f(h_m,rel) are interpolated between keyframes",
         &[
@@ -169,6 +186,22 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
                 "monotoneCubic",
                 Interpolation::MonotoneCubic as i32,
                 "C1 monotone cubic (Fritsch-Carlson) through the same keyframes",
+            ),
+        ],
+    ),
+    (
+        "StiffnessFrom",
+        "Where the pole stiffness comes from",
+        &[
+            (
+                "youngsModulus",
+                StiffnessFrom::YoungsModulus as i32,
+                "pole.E as given (the paper)",
+            ),
+            (
+                "flexNumber",
+                StiffnessFrom::FlexNumber as i32,
+                "pole.E calibrated so that the simulated flex test gives pole.flexTarget",
             ),
         ],
     ),
@@ -201,7 +234,9 @@ mod tests {
             let kind = match *name {
                 "MotionSource" => MotionSource::KIND,
                 "PoleVelocity" => PoleVelocity::KIND,
+                "PoleModel" => PoleModel::KIND,
                 "Interpolation" => Interpolation::KIND,
+                "StiffnessFrom" => StiffnessFrom::KIND,
                 _ => panic!("unknown enumeration {name}"),
             };
             let ParamKind::Enumeration(rust_name, rust_items) = kind else {

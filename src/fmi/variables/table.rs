@@ -156,9 +156,10 @@ pub static VARIABLES: &[Variable] = &[
         },
     }, )*
     // ---- calculated parameters ----
-    calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole cross-section"),
-    calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (222.7 N at mid-span, pinned ends)"),
-    calculated!(102, "pole.bucklingLoad", buckling_load, "N", "Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole"),
+    calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole at mid-length (modulus used, profile)"),
+    calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (flexTest.mass at mid-span, pinned supports flexTest.overhang from the ends)"),
+    calculated!(102, "pole.bucklingLoad", buckling_load, "N", "Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole (mid-length EI)"),
+    calculated!(103, "pole.modulusUsed", modulus_used, "Pa", "Base Young's modulus the pole is built with: pole.E, or calibrated so that the flex number is pole.flexTarget"),
     // ---- inputs ----
     Variable {
         name: "input.xRel",
@@ -227,7 +228,7 @@ pub static VARIABLES: &[Variable] = &[
     out!(321, "energy.strain", Real, Continuous, "J", None, e_strain, "Strain energy stored in the pole"),
     out!(322, "energy.potential", Real, Continuous, "J", None, e_pot, "Potential energy of mass and pole in the gravity field"),
     out!(323, "energy.connectorWork", Real, Continuous, "J", None, w_connector, "Work done on the system by the connector (the vaulter's muscles) since the start"),
-    out!(324, "energy.residual", Real, Continuous, "J", None, e_residual, "Energy balance residual: (kinetic + strain + potential) - initial - connector work"),
+    out!(324, "energy.residual", Real, Continuous, "J", None, e_residual, "Energy balance residual: (kinetic + strain + potential) - initial - connector work + damping + friction"),
     out!(325, "vault.phase", Integer, phase, "Phase of the vault: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight"),
     out!(326, "vault.released", Boolean, released, "true once the vaulter has released the pole"),
     out!(327, "vault.releaseTime", Real, Discrete, "s", None, release_time, "Time of the pole release (-1 before it)"),
@@ -241,6 +242,16 @@ pub static VARIABLES: &[Variable] = &[
     out!(335, "vault.releaseY", Real, Discrete, "m", None, release_y, "Height of the mass at the release (0 before it)"),
     out!(336, "vault.releaseVx", Real, Discrete, "m/s", None, release_vx, "Horizontal velocity of the mass at the release (0 before it)"),
     out!(337, "vault.releaseVy", Real, Discrete, "m/s", None, release_vy, "Vertical velocity of the mass at the release (0 before it)"),
+    out!(338, "energy.damping", Real, Continuous, "J", None, e_damping, "Energy dissipated by the pole's material damping since the start (pole.lossFactor)"),
+    out!(339, "energy.friction", Real, Continuous, "J", None, e_friction, "Energy dissipated by friction in the box since the start (box.frictionMoment)"),
+    out!(340, "energy.plantLoss", Real, Continuous, "J", None, e_plant_loss, "Kinetic energy of the mass lost at the plant (vaulter.plantLoss), before the initial energy"),
+    out!(350, "pole.maxAxialStrain", Real, Continuous, "1", None, max_axial_strain, "Axial (fibre) strain of largest magnitude in the pole now, signed (continuum: logarithmic, outside 5 R of the ends; beam: |kappa| R)"),
+    out!(351, "pole.maxAxialStrainPosition", Real, Continuous, "m", None, max_axial_strain_position, "Position of pole.maxAxialStrain along the pole from the base (beam: 0)"),
+    out!(352, "pole.maxAxialStress", Real, Continuous, "Pa", None, max_axial_stress, "Axial Cauchy stress of largest magnitude in the pole now, signed (beam: E times pole.maxAxialStrain)"),
+    out!(353, "pole.maxAxialStressPosition", Real, Continuous, "m", None, max_axial_stress_position, "Position of pole.maxAxialStress along the pole from the base (beam: 0)"),
+    out!(354, "pole.maxVonMises", Real, Continuous, "Pa", None, max_von_mises, "Largest von Mises stress in the pole wall now (beam: the uniaxial fibre stress)"),
+    out!(355, "pole.maxVonMisesPosition", Real, Continuous, "m", None, max_von_mises_position, "Position of pole.maxVonMises along the pole from the base (beam: 0)"),
+    out!(356, "energy.artificial", Real, Continuous, "J", None, e_artificial, "Artificial (hourglass) energy of the continuum pole, included in energy.strain (beam: 0)"),
     // ---- outputs: pole shape ----
     shape!(400, "x", shape_x, 0, "1"),
     shape!(400, "x", shape_x, 1, "2"),
