@@ -90,7 +90,6 @@ impl Fmu {
 struct Signal {
     dt: f64,
     x: Vec<[f64; 2]>,
-    t_release: f64,
 }
 
 impl Signal {
@@ -108,8 +107,7 @@ impl Signal {
             assert_eq!(f.step(k as f64 * dt, dt), Status::Ok);
             k += 1;
         }
-        let t_release = f.reals(&["vault.releaseTime"])[0];
-        Signal { dt, x, t_release }
+        Signal { dt, x }
     }
     fn at(&self, t: f64) -> [f64; 2] {
         let s = (t / self.dt).clamp(0.0, (self.x.len() - 1) as f64);

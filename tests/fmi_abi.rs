@@ -715,7 +715,7 @@ fn illegal_call_sequences() {
         (
             "fmi2GetStatus",
             vec![StepComplete, StepFailed, Terminated],
-            |f| unsafe { fmi2GetStatus(f.c, 0, &mut Status::Ok) },
+            |f| unsafe { fmi2GetStatus(f.c, 0, &mut { Status::Ok }) },
         ),
         (
             "fmi2GetIntegerStatus",

@@ -203,15 +203,15 @@ pub struct Dynamics {
     settings: NewtonSettings,
     sys: System,
     /// The current state (read it with [`state`](Self::state)).
-    pub state: State,
+    pub(crate) state: State,
     /// The energy record (read it with [`energies`](Self::energies)).
-    pub energy: Energies,
+    pub(crate) energy: Energies,
     /// Largest bending strain in the current configuration.
-    pub bending_strain: f64,
+    pub(crate) bending_strain: f64,
     /// The artificial (hourglass) part of `energy.strain` in the current configuration (continuum pole).
     artificial: f64,
     /// Statistics of the whole run.
-    pub total: StepStats,
+    pub(crate) total: StepStats,
     /// Constraint forces Gᵀλ at the current state (for the trapezoidal work of the next step).
     ff_con_prev: Vec<f64>,
     /// The state at the start of the step being solved (the recursion's t_n).

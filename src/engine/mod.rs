@@ -32,10 +32,7 @@ mod supernodal;
 mod system;
 mod damping;
 
-/// The constraint module's old path, kept while `src/vault` still imports `engine::constraint::rotated`:
-/// use [`engine::rotated`](rotated) and [`engine::Constraint`](Constraint) instead.
-#[doc(hidden)]
-pub mod constraint;
+mod constraint;
 /// The continuum pole's parts (3D Neo-Hookean hexahedra, tube mesher, end ties, its own supernodal solver and
 /// statics), `engine::solid::Item`; in a [`Model`] it is a [`ContinuumPole`] (continuum.rs).
 pub mod solid;

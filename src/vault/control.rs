@@ -165,7 +165,7 @@ impl Vault {
             self.control.phase = Phase::Flight;
             self.control.release_time = t;
             self.dynamics.release(&mut self.rig.model, self.rig.conn);
-            let st = &self.dynamics.state;
+            let st = self.dynamics.state();
             let [mx, my] = self.rig.mass_dofs;
             self.control.release_state = [st.q[mx], st.q[my], st.v[mx], st.v[my]];
             log(
@@ -178,7 +178,7 @@ impl Vault {
         }
         if self.control.phase == Phase::Flight
             && !self.control.apex_logged
-            && self.dynamics.state.v[self.rig.mass_dofs[1]] < 0.0
+            && self.dynamics.state().v[self.rig.mass_dofs[1]] < 0.0
         {
             self.control.apex_logged = true;
             log(

@@ -4,8 +4,8 @@
 
 use super::control::{Control, Phase};
 use super::Vault;
-use crate::engine::constraint::rotated;
-use crate::engine::Model;
+use crate::engine::rotated;
+use crate::engine::Dof;
 
 /// Number of stations along the pole at which its shape is reported.
 pub const N_SHAPE_STATIONS: usize = 11;
@@ -153,10 +153,10 @@ pub(crate) fn valid_trial(x: f64) -> bool {
 impl Vault {
     /// Updates the running metrics and recomputes the outputs from the engine's state.
     pub(crate) fn update_outputs(&mut self) {
-        let st = &self.dynamics.state;
+        let st = self.dynamics.state();
         let l = self.params.pole_length;
-        let d = Model::node_dof(self.rig.tip, 0);
-        let (tx, ty) = (st.q[d], st.q[d + 1]);
+        let model = &self.rig.model;
+        let (tx, ty) = (st.q[model.dof_of(self.rig.tip, Dof::X)], st.q[model.dof_of(self.rig.tip, Dof::Y)]);
         let [mx, my] = [st.q[self.rig.mass_dofs[0]], st.q[self.rig.mass_dofs[1]]];
         let chord = tx.hypot(ty);
         let (phi, _) = super::sensor::pole_angle(tx, ty, 0.0, 0.0);
@@ -177,13 +177,13 @@ impl Vault {
             // An inverted element cannot be in an accepted state (the engine cuts the step); zeros if so.
             fx = c.fields.evaluate(c.pole.solid(), &c.u).unwrap_or_default();
         } else {
-            m.max_strain = m.max_strain.max(self.dynamics.bending_strain);
-            fx.max_axial_strain = self.dynamics.bending_strain;
-            fx.max_axial_stress = self.params.pole_e * self.dynamics.bending_strain;
+            m.max_strain = m.max_strain.max(self.dynamics.bending_strain());
+            fx.max_axial_strain = self.dynamics.bending_strain();
+            fx.max_axial_stress = self.params.pole_e * self.dynamics.bending_strain();
             fx.max_von_mises = fx.max_axial_stress.abs();
         }
         // Relative position in x2–y2: R(ψ)ᵀ (p_m − p_tip).
-        let psi = self.rig.psi0 + st.q[d + 2];
+        let psi = self.rig.psi0 + st.q[model.dof_of(self.rig.tip, Dof::Theta)];
         let (s, c) = psi.sin_cos();
         let (dx, dy) = (mx - tx, my - ty);
         let lam_c = self
@@ -197,7 +197,7 @@ impl Vault {
             self.dynamics
                 .constraint_multipliers(&self.rig.model, self.rig.pins[1])[0],
         ];
-        let e = &self.dynamics.energy;
+        let e = self.dynamics.energies();
         let ctl: &Control = &self.control;
         let o = &mut self.out;
         o.time = st.t;
@@ -260,9 +260,10 @@ impl Vault {
             let x = k as f64 / (N_SHAPE_STATIONS - 1) as f64 * n_el as f64;
             let i = (x.floor() as usize).min(n_el - 1);
             let f = x - i as f64;
-            let (a, b) = (Model::node_dof(i, 0), Model::node_dof(i + 1, 0));
+            let (a, b) = (model.dof_of(i, Dof::X), model.dof_of(i + 1, Dof::X));
+            let (ay, by) = (model.dof_of(i, Dof::Y), model.dof_of(i + 1, Dof::Y));
             o.shape_x[k] = (1.0 - f) * st.q[a] + f * st.q[b];
-            o.shape_y[k] = (1.0 - f) * st.q[a + 1] + f * st.q[b + 1];
+            o.shape_y[k] = (1.0 - f) * st.q[ay] + f * st.q[by];
         }
     }
 }

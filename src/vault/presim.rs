@@ -9,7 +9,7 @@
 
 use super::rig::{settings, Rig};
 use super::{VaultError, VaultParams};
-use crate::engine::{Dynamics, GenAlpha, Model};
+use crate::engine::{Dof, Dynamics, GenAlpha, Model};
 
 /// Pole density factor of the pre-simulation.
 const PRESIM_DENSITY_FACTOR: f64 = 1e-6;
@@ -80,10 +80,8 @@ pub(crate) fn presimulate(
             .map_err(err(t))?;
     }
     let n = model.nodes.len();
-    let vel_of = |i: usize| {
-        let k = Model::node_dof(i, 0);
-        [d.state.v[k], d.state.v[k + 1]]
-    };
+    let v = &d.state().v;
+    let vel_of = |i: usize| [v[model.dof_of(i, Dof::X)], v[model.dof_of(i, Dof::Y)]];
     Ok(fit(p.pole_length, &(0..n).map(vel_of).collect::<Vec<_>>()))
 }
 
@@ -151,7 +149,7 @@ pub(crate) fn apply_profile(model: &Model, p: &VaultParams, pr: &PoleProfile, ve
     }
     let n = model.nodes.len();
     let ds = p.pole_length / (n - 1) as f64;
-    let dof = Model::node_dof;
+    let dof = |i: usize, k: usize| model.dof_of(i, [Dof::X, Dof::Y, Dof::Theta][k]);
     for i in 0..n {
         let [vx, vy] = pr.velocity(i as f64 * ds);
         vel[dof(i, 0)] = vx;

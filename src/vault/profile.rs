@@ -26,7 +26,7 @@
 //! (ln E, ln f) from E = pole.E converges in a few flex tests, to 1e-10 relative (1e-9 cm).
 
 use super::{StiffnessFrom, VaultError, VaultParams, FLEX_TEST_GRAVITY};
-use crate::engine::{Constraint, CorotBeam, Model, NewtonSettings, NodeKind, Statics, TubeSection};
+use crate::engine::{Constraint, CorotBeam, Dof, Model, NewtonSettings, NodeKind, Statics, TubeSection};
 use std::f64::consts::PI;
 
 /// Largest pre-bend sag as a fraction of the length.
@@ -161,9 +161,9 @@ impl VaultParams {
         let nodes = add_pole(&mut m, self, e, 1.0, &st, &pts);
         let (left, right, mid) = (nodes[n_o], nodes[n_o + n], nodes[n_o + n / 2]);
         m.pin(left);
-        m.add_constraint(Constraint::fix(Model::node_dof(right, 1), pts[n_o + n][1]));
+        m.add_constraint(Constraint::fix(m.dof_of(right, Dof::Y), pts[n_o + n][1]));
         m.loads.push((
-            Model::node_dof(mid, 1),
+            m.dof_of(mid, Dof::Y),
             -self.flex_test_mass * FLEX_TEST_GRAVITY,
         ));
         let settings = NewtonSettings {
@@ -184,7 +184,7 @@ impl VaultParams {
             sol.solve(&m, &mut q, &mut lam, k as f64 / FLEX_LOAD_STEPS as f64)
                 .map_err(err)?;
         }
-        Ok(-(q[Model::node_dof(mid, 1)] - pts[n_o + n / 2][1]) * 100.0)
+        Ok(-(q[m.dof_of(mid, Dof::Y)] - pts[n_o + n / 2][1]) * 100.0)
     }
 
     /// The base modulus whose flex test gives `pole.flexTarget` (module header).

@@ -7,9 +7,9 @@
 
 use super::profile::{add_pole, centre_line, stations};
 use super::{PoleModel, VaultError, VaultParams};
-use crate::engine::constraint::rotated;
+use crate::engine::rotated;
 use crate::engine::solid::SolidFields;
-use crate::engine::{Constraint, ContinuumMaterial, ContinuumPole, Model, NewtonSettings};
+use crate::engine::{ContinuumMaterial, ContinuumPole, Model, NewtonSettings};
 use std::sync::Arc;
 
 /// The continuum pole of a rig (`pole.model = continuum`) and the scratch of its field outputs.
@@ -84,7 +84,7 @@ impl Rig {
         let tp = [p.pole_length * psi0.cos(), p.pole_length * psi0.sin()];
         let r = rotated(psi0, rel0);
         let mass = model.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
-        let mass_dofs = [model.mass_dof(mass, 0), model.mass_dof(mass, 1)];
+        let mass_dofs = model.mass_dofs(mass);
         let conn = model.add_connector(nodes.tip, mass, psi0, rel0);
         let pole = model.continuum_poles()[nodes.pole].clone();
         let continuum = Some(ContinuumRig {
@@ -126,13 +126,8 @@ impl Rig {
         let r = rotated(psi0, rel0);
         let tp = model.nodes[tip];
         let mass = model.add_mass(p.vaulter_mass, [tp[0] + r[0], tp[1] + r[1]]);
-        let mass_dofs = [model.mass_dof(mass, 0), model.mass_dof(mass, 1)];
-        let node_dofs = [
-            Model::node_dof(tip, 0),
-            Model::node_dof(tip, 1),
-            Model::node_dof(tip, 2),
-        ];
-        let conn = model.add_constraint(Constraint::connector(node_dofs, mass_dofs, psi0, rel0));
+        let mass_dofs = model.mass_dofs(mass);
+        let conn = model.add_connector(tip, mass, psi0, rel0);
         Self {
             model,
             tip,
@@ -146,30 +141,22 @@ impl Rig {
 
     /// The connector's target in x2–y2 and whether it still holds.
     pub(crate) fn connector(&self) -> ([f64; 2], bool) {
-        match self.model.constraints[self.conn] {
-            Constraint::Connector { rel, active, .. } => (rel, active),
-            _ => unreachable!("constraint {} is the connector", self.conn),
-        }
+        let c = &self.model.constraints[self.conn];
+        let rel = c.connector_target().expect("the rig's connector constraint");
+        (rel, c.is_active())
     }
 
     /// Restores the connector's target and whether it holds (from a serialized state).
     pub(crate) fn set_connector(&mut self, rel: [f64; 2], active: bool) {
-        if let Constraint::Connector {
-            rel: r, active: a, ..
-        } = &mut self.model.constraints[self.conn]
-        {
-            *r = rel;
-            *a = active;
-        }
+        self.model.set_connector_target(self.conn, rel);
+        self.model.constraints[self.conn].set_active(active);
     }
 }
 
 /// Sets the target of connector `conn` of `model` (inside the engine's prescribe callback, where only the model
 /// is at hand).
 pub(crate) fn set_connector_target(model: &mut Model, conn: usize, rel: [f64; 2]) {
-    if let Constraint::Connector { rel: r, .. } = &mut model.constraints[conn] {
-        *r = rel;
-    }
+    model.set_connector_target(conn, rel);
 }
 
 /// The Newton settings of the vault's dynamic solver.

@@ -20,7 +20,7 @@ use super::rig::{set_connector_target, settings, Rig};
 use super::sensor::{pole_angle, Sensor, TrackingFilter};
 use super::serial::Fields;
 use super::{MotionSource, Outputs, PoleVelocity, ReferenceVault, VaultError, VaultParams};
-use crate::engine::{Dynamics, Energies, GenAlpha, Model, SolverError, State, StepStats};
+use crate::engine::{Dof, Dynamics, Energies, GenAlpha, Model, SolverError, State, StepStats};
 
 /// Largest relative position (m) an external driver may ask of the connector: the chain of Table 1 is 2.53 m
 /// long.
@@ -377,8 +377,8 @@ impl Vault {
         dynamics
             .project_velocities(model, &w)
             .map_err(solver_err("take-off", t0))?;
-        let y0 = dynamics.state.q[mass_dofs[1]];
-        let x0 = dynamics.state.q[mass_dofs[0]];
+        let y0 = dynamics.state().q[mass_dofs[1]];
+        let x0 = dynamics.state().q[mass_dofs[0]];
         let mut v = Self {
             params,
             reference,
@@ -417,17 +417,17 @@ impl Vault {
 
     /// The vault's time.
     pub fn time(&self) -> f64 {
-        self.dynamics.state.t
+        self.dynamics.state().t
     }
 
     /// The engine's state (positions, velocities, multipliers).
     pub fn state(&self) -> &State {
-        &self.dynamics.state
+        self.dynamics.state()
     }
 
     /// The engine's energy record.
     pub fn energies(&self) -> &Energies {
-        &self.dynamics.energy
+        self.dynamics.energies()
     }
 
     /// The engine behind the vault (model and dynamic solver), for diagnostics and benchmarks.
@@ -437,7 +437,7 @@ impl Vault {
 
     /// Solver counters of the whole run.
     pub fn solver_stats(&self) -> StepStats {
-        self.dynamics.total
+        self.dynamics.stats()
     }
 
     /// The outputs at the current time.
@@ -582,10 +582,10 @@ impl Vault {
             self.metrics,
             self.out.clone(),
         );
-        let a = self.dynamics.total;
+        let a = self.dynamics.stats();
         match self.advance_inner(t_end, log) {
             Ok(()) => {
-                let b = self.dynamics.total;
+                let b = self.dynamics.stats();
                 log(
                     LogKind::Solver,
                     &format!(
@@ -699,10 +699,11 @@ impl Vault {
     /// The connector's raw sensor readings (Eq. 3): φ from the tip position, h_m,rel from the mass height, and
     /// their rates from the velocities.
     pub(crate) fn raw_sensor(&self) -> Sensor {
-        let st = &self.dynamics.state;
+        let st = self.dynamics.state();
         let l = self.params.pole_length;
-        let d = Model::node_dof(self.rig.tip, 0);
-        let (phi, dphi) = pole_angle(st.q[d], st.q[d + 1], st.v[d], st.v[d + 1]);
+        let m = &self.rig.model;
+        let (dx, dy) = (m.dof_of(self.rig.tip, Dof::X), m.dof_of(self.rig.tip, Dof::Y));
+        let (phi, dphi) = pole_angle(st.q[dx], st.q[dy], st.v[dx], st.v[dy]);
         Sensor {
             phi,
             dphi,

@@ -95,11 +95,11 @@ fn body(f: &mut impl Fields, b: &mut Body, n_nodes: usize) -> Result<(), String>
 
 impl Body {
     fn of(v: &Vault) -> Self {
-        let e = &v.dynamics.energy;
-        let t = v.dynamics.total;
+        let e = v.dynamics.energies();
+        let t = v.dynamics.stats();
         let (connector_rel, connector_active) = v.rig.connector();
         Self {
-            state: v.dynamics.state.clone(),
+            state: v.dynamics.state().clone(),
             energy: [
                 e.kinetic_beams,
                 e.kinetic_masses,

@@ -33,7 +33,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use polevault::fmi::cosim::{CoSimModel, Description, ModelVariable, Slave, StepError};
-use polevault::fmi::variables::{Causality, UnitDef, VarType, Variability, ENUMERATIONS};
+use polevault::fmi::variables::{Causality, UnitDef, VarType, Variability, INTERPOLATION_ENUMERATION};
 use polevault::vault::{
     com, segment_endpoints, Interpolation, Phase, Posture, Readings, ReferenceVault, Technique, VaultParams,
 };
@@ -254,7 +254,7 @@ static DESCRIPTION: Description = Description {
     version: env!("CARGO_PKG_VERSION"),
     generation_tool: concat!("vaulter ", env!("CARGO_PKG_VERSION"), " (Rust; generated from vaulter/src/lib.rs)"),
     units: &VAULTER_UNITS,
-    enumerations: &[ENUMERATIONS[2]],
+    enumerations: &[INTERPOLATION_ENUMERATION],
     log_categories: &[("logEvents", "Technique events: phase switch, release.")],
     default_experiment: [0.0, 2.5, 0.001],
 };
@@ -768,7 +768,7 @@ mod tests {
         for w in VARIABLES.windows(2) {
             assert!(w[0].vr < w[1].vr, "{}", w[1].name);
         }
-        assert_eq!(ENUMERATIONS[2].0, "Interpolation");
+        assert_eq!(INTERPOLATION_ENUMERATION.0, "Interpolation");
         // Parameters named as PoleVault.fmu names them, with the same defaults.
         for name in ["control.switchAngle", "control.releaseHeight", "control.interpolation"] {
             let ours = VARIABLES.iter().find(|v| v.name == name).unwrap();

@@ -124,6 +124,24 @@ pub const UNITS: &[UnitDef] = &[
 pub type EnumItem = (&'static str, i32, &'static str);
 
 /// The Enumeration types of TypeDefinitions; the values are those of the Rust enums.
+/// The Interpolation enumeration (how the reference tables are interpolated), also declared by Vaulter.fmu.
+pub const INTERPOLATION_ENUMERATION: (&str, &str, &[EnumItem]) = (
+    "Interpolation",
+    "How the reference COM tables f(phi), f(h_m,rel) are interpolated between keyframes",
+    &[
+        (
+            "linear",
+            Interpolation::Linear as i32,
+            "Straight lines between keyframes, as in the paper (the relative velocity jumps at keyframes)",
+        ),
+        (
+            "monotoneCubic",
+            Interpolation::MonotoneCubic as i32,
+            "C1 monotone cubic (Fritsch-Carlson) through the same keyframes",
+        ),
+    ],
+);
+
 pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
     (
         "MotionSource",
@@ -173,22 +191,7 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
             ),
         ],
     ),
-    (
-        "Interpolation",
-        "How the reference COM tables f(phi), f(h_m,rel) are interpolated between keyframes",
-        &[
-            (
-                "linear",
-                Interpolation::Linear as i32,
-                "Straight lines between keyframes, as in the paper (the relative velocity jumps at keyframes)",
-            ),
-            (
-                "monotoneCubic",
-                Interpolation::MonotoneCubic as i32,
-                "C1 monotone cubic (Fritsch-Carlson) through the same keyframes",
-            ),
-        ],
-    ),
+    INTERPOLATION_ENUMERATION,
     (
         "StiffnessFrom",
         "Where the pole stiffness comes from",

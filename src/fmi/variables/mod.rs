@@ -15,7 +15,9 @@ mod declarations;
 mod io;
 mod table;
 
-pub use declarations::{EnumItem, LogCategory, UnitDef, ENUMERATIONS, LOG_CATEGORIES, UNITS};
+pub use declarations::{
+    EnumItem, LogCategory, UnitDef, ENUMERATIONS, INTERPOLATION_ENUMERATION, LOG_CATEGORIES, UNITS,
+};
 pub use io::{Calculated, InputSlot, Inputs};
 pub use table::VARIABLES;
 
