@@ -81,10 +81,34 @@ pub(crate) trait NewtonProblem {
     fn correct(&mut self) -> Result<f64, SolverError>;
 }
 
+/// The convergence test the driver applies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Convergence {
+    /// The engine's test of the module docs (statics and dynamics of a [`Model`](super::Model)).
+    Scaled,
+    /// The stand-alone continuum's test (`solid::SolidStatics`): `r_max / f_ref < tol` at any iterate (the
+    /// problem reports Euclidean norms), or, from the second correction on, an increment below `increment`
+    /// (where the residual stalls at round-off).
+    Relative {
+        /// The increment tolerance |Δu|∞ (m).
+        increment: f64,
+    },
+}
+
 /// Runs Newton on `p` until convergence; returns the number of corrections. `time` labels the errors.
 pub(crate) fn solve(
     p: &mut impl NewtonProblem,
     s: &NewtonSettings,
+    time: f64,
+) -> Result<usize, SolverError> {
+    solve_with(p, s, Convergence::Scaled, time)
+}
+
+/// [`solve`] with the convergence test `rule`.
+pub(crate) fn solve_with(
+    p: &mut impl NewtonProblem,
+    s: &NewtonSettings,
+    rule: Convergence,
     time: f64,
 ) -> Result<usize, SolverError> {
     let (tol, l) = (s.tol, s.length_scale);
@@ -104,11 +128,18 @@ pub(crate) fn solve(
         // the linear solve, not a correction: the iterate is converged (issue 10: 25 iterations at a scaled
         // residual of 2.2e-11 with increments of 5e-7 were rejected).
         let stalled = it >= 3 && residual <= STALLED_RESIDUAL * tol && increment >= 0.5 * previous;
-        if it > 0
-            && (increment <= tol * l || stalled)
-            && residual <= tol.max(floor)
-            && r.g_max <= tol * l
-        {
+        let converged = match rule {
+            Convergence::Scaled => {
+                it > 0
+                    && (increment <= tol * l || stalled)
+                    && residual <= tol.max(floor)
+                    && r.g_max <= tol * l
+            }
+            Convergence::Relative { increment: du_tol } => {
+                residual < tol || (it >= 2 && increment < du_tol)
+            }
+        };
+        if converged {
             return Ok(it);
         }
         if it == s.max_iter {
@@ -140,8 +171,13 @@ mod tests {
     }
 
     impl NewtonProblem for Scripted {
-        fn residual(&mut self) -> Result<Residual, crate::engine::ElementError> {
-            Ok(Residual { r_max: self.residual * 1e3, f_ref: 1e3, g_max: 0.0, k_ref: 1.0 })
+        fn residual(&mut self) -> Result<Residual, crate::engine::error::ElementError> {
+            Ok(Residual {
+                r_max: self.residual * 1e3,
+                f_ref: 1e3,
+                g_max: 0.0,
+                k_ref: 1.0,
+            })
         }
         fn correct(&mut self) -> Result<f64, SolverError> {
             self.k += 1;
@@ -150,8 +186,19 @@ mod tests {
     }
 
     fn run(residual: f64, increments: &[f64]) -> Result<usize, SolverError> {
-        let s = NewtonSettings { length_scale: 4.2, ..NewtonSettings::default() };
-        solve(&mut Scripted { residual, increments: increments.to_vec(), k: 0 }, &s, 0.0)
+        let s = NewtonSettings {
+            length_scale: 4.2,
+            ..NewtonSettings::default()
+        };
+        solve(
+            &mut Scripted {
+                residual,
+                increments: increments.to_vec(),
+                k: 0,
+            },
+            &s,
+            0.0,
+        )
     }
 
     #[test]
@@ -161,6 +208,9 @@ mod tests {
         // Falling increments are followed to the tolerance as before.
         assert_eq!(run(2.2e-11, &[1e-3, 1e-5, 1e-7, 1e-9]).unwrap(), 4);
         // A residual only just below the tolerance does not excuse large increments.
-        assert!(matches!(run(5e-9, &[5.0e-7]), Err(SolverError::NotConverged { .. })));
+        assert!(matches!(
+            run(5e-9, &[5.0e-7]),
+            Err(SolverError::NotConverged { .. })
+        ));
     }
 }
