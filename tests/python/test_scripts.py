@@ -181,12 +181,12 @@ def test_fig8_trend_h_max_rises_with_stiffness_and_a_too_stiff_pole_fails(fig8):
 
 
 def test_a_discarded_case_is_a_failed_case(fmu_path):
-    """A case whose step the FMU discards (fmpy then stops early without raising) is reported as failed, with the
-    FMU's message, and the sweep goes on."""
+    """A case whose step the FMU discards (fmpy's simulate_fmu then raises: the FMU does not declare itself
+    terminated) is reported as failed, with the FMU's message, and the sweep goes on."""
     v0 = "vaulter.takeoffSpeed"
     rows = sweep.run_sweep(fmu_path, [{v0: 20.0}, {v0: 8.0}], executor="serial", progress=False).rows
     assert [r["status"] for r in rows] == ["failed", "ok"], rows
-    assert "stopped at t =" in rows[0]["message"] and "Newton did not converge" in rows[0]["message"], rows[0]
+    assert "[DISCARD]" in rows[0]["message"] and "Newton did not converge" in rows[0]["message"], rows[0]
 
 
 def test_resume_reruns_a_row_cut_short(fmu_path, tmp_path):
