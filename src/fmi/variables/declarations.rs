@@ -123,7 +123,6 @@ pub const UNITS: &[UnitDef] = &[
 /// An item of an Enumeration type: name, value, description.
 pub type EnumItem = (&'static str, i32, &'static str);
 
-/// The Enumeration types of TypeDefinitions; the values are those of the Rust enums.
 /// The Interpolation enumeration (how the reference tables are interpolated), also declared by Vaulter.fmu.
 pub const INTERPOLATION_ENUMERATION: (&str, &str, &[EnumItem]) = (
     "Interpolation",
@@ -142,6 +141,7 @@ pub const INTERPOLATION_ENUMERATION: (&str, &str, &[EnumItem]) = (
     ],
 );
 
+/// The Enumeration types of TypeDefinitions; the values are those of the Rust enums.
 pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
     (
         "MotionSource",
