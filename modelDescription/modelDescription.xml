@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{84e7bbfa-90af-8b8f-b5b9-f1efe46e7312}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{53a9cd39-f21f-8d02-887c-3704ba4b1cab}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PoleVault" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -236,7 +236,7 @@
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="pole.nWall" valueReference="42" description="Continuum pole: solid elements through the wall" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="16" start="1"/>
+      <Integer min="1" max="16" start="2"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="pole.nAxial" valueReference="43" description="Continuum pole: solid elements along the axis" causality="parameter" variability="fixed" initial="exact">

@@ -1,23 +1,22 @@
-//! The paper's reference vault with the continuum pole (`pole.model = continuum`, default mesh 24 × 1 × 60,
+//! The paper's reference vault with the continuum pole (`pole.model = continuum`, default mesh 24 × 2 × 60,
 //! half model) through the Rust API, against the beam (issue 12 items 4–6).
 //!
 //! Measured (this machine, h = 1 ms, ρ∞ = 0.8):
 //!
-//! | | beam (40 B21) | continuum (24 × 1 × 60) |
+//! | | beam (40 B21) | continuum (24 × 2 × 60) |
 //! |---|---|---|
-//! | h_max | 7.6584 m | 7.6249 m (−3.4 cm) |
-//! | x at h_max | −0.350 m | −0.290 m |
-//! | release | 0.7132 s | 0.7167 s |
-//! | max chord shortening | 0.240 at 0.463 s | 0.243 at 0.464 s |
-//! | max \|energy residual\| / take-off energy | 0.11 % | 0.12 % |
+//! | h_max | 7.6584 m | 7.6278 m (−3.1 cm) |
+//! | x at h_max | −0.350 m | −0.295 m |
+//! | release | 0.7132 s | 0.7164 s |
+//! | max chord shortening | 0.240 | 0.242 |
+//! | max \|energy residual\| / take-off energy | 0.105 % | 0.111 % |
 //!
-//! **Hourglass energy.** At one element through the wall the artificial (hourglass) energy is 1.2–1.7 % of
-//! the physical strain energy while the pole is strongly bent (pinned below: under 2 %), not under the 1 %
-//! that ABAQUS users check: the wall's own bending in ovalisation of the section (Brazier) is a strain
-//! gradient through the single element layer, which the one-point element carries only by its hourglass
-//! stiffness — physical energy booked as artificial (see `solid_dynamics_vault.rs`: two elements through the
-//! wall bring it to 0.8–0.97 % at 2.6× the cost). It is reported next to the strain energy
-//! (`energy.artificial`) and not hidden.
+//! **Hourglass energy.** With the default two elements through the wall the artificial (hourglass) energy is
+//! 0.88 % of the physical strain energy at the peak bend (0.94 % at most), under the 1 % that ABAQUS users
+//! check (pinned below). With one element (`pole.nWall = 1`) it is 1.2–1.7 %: the wall's own bending in the
+//! ovalisation of the section (Brazier) is a strain gradient through the single element layer, which the
+//! one-point element carries only by its hourglass stiffness. It is reported next to the strain energy
+//! (`energy.artificial`).
 //!
 //! `cargo test --release --test continuum_vault -- --nocapture` (≈ 25–60 s wall, two runs of the beam too).
 
@@ -133,15 +132,15 @@ fn the_continuum_reference_vault_against_the_beam() {
     // Hourglass energy: pinned as measured (1.2–1.7 %, one element through the wall; see the module doc).
     assert!(beam.hourglass_max == 0.0);
     assert!(
-        (0.008..0.02).contains(&cont.hourglass_at_peak) && cont.hourglass_max < 0.02,
+        (0.005..0.01).contains(&cont.hourglass_at_peak) && cont.hourglass_max < 0.01,
         "hourglass share {} at the peak, max {}",
         cont.hourglass_at_peak,
         cont.hourglass_max
     );
-    // h_max within 5 cm of the beam's (measured −3.4 cm), the release within 10 ms, the shortening within 1 %.
+    // h_max within 5 cm of the beam's (measured −3.1 cm), the release within 10 ms, the shortening within 1 %.
     let dh = cont.h_max - beam.h_max;
     assert!(dh.abs() < 0.05, "continuum h_max {} vs beam {}", cont.h_max, beam.h_max);
-    assert!(dh < 0.0 && dh > -0.045, "pinned: the continuum vaults 3.4 cm lower, got {dh}");
+    assert!(dh < 0.0 && dh > -0.045, "pinned: the continuum vaults 3.1 cm lower, got {dh}");
     assert!((cont.release - beam.release).abs() < 0.01);
     assert!((cont.max_short - beam.max_short).abs() < 0.01);
     // The wall's fields: the largest axial strain is compressive-or-tensile bending of the order of the

@@ -474,8 +474,11 @@ macro_rules! for_each_parameter {
             pole_n_circ: usize = 24 => { vr: 41, name: "pole.nCirc", unit: None, display: None,
                 range: $crate::vault::Range::closed(8.0, 256.0),
                 description: "Continuum pole: solid elements around the full circumference (even)" };
-            /// Continuum pole: elements through the wall.
-            pole_n_wall: usize = 1 => { vr: 42, name: "pole.nWall", unit: None, display: None,
+            /// Continuum pole: elements through the wall. 2 by default: with one, the ovalising wall's bending
+            /// through its thickness is carried by the one-point element's hourglass stiffness (1.6 % of the
+            /// strain energy at the peak bend of the reference vault); with two it is 0.88 % (max 0.94 %), under
+            /// the 1 % that ABAQUS users check, at 2.6× the cost per iteration.
+            pole_n_wall: usize = 2 => { vr: 42, name: "pole.nWall", unit: None, display: None,
                 range: $crate::vault::Range::closed(1.0, 16.0),
                 description: "Continuum pole: solid elements through the wall" };
             /// Continuum pole: elements along the axis (graded 0.8 towards the tied ends).
