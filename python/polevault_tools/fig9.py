@@ -1,5 +1,5 @@
 """Fig. 9 of Drücker et al. (2018), beam vs continuum: the reference vault through PoleVault.fmu with
-pole.model = beam and pole.model = continuum (3D Neo-Hookean solid tube, 24 x 1 x 60), v_x and v_y of the
+pole.model = beam and pole.model = continuum (3D Neo-Hookean solid tube, 24 x 2 x 60), v_x and v_y of the
 mass over time for both in one figure, and the headline of both.
 
 Writes to results/ (or --out):
@@ -9,6 +9,8 @@ Writes to results/ (or --out):
   continuum/        with --vtk: pole_NNNN.vtu + pole.pvd of the continuum vault every --vtk-every seconds
                     (deformed tube, strain, stress, displacement; for ParaView), written by the Rust example
                     `cargo run --release --example vault -- pole.model=continuum --vtk DIR`
+  fig9_fields.png   with --vtk: the wall unrolled (s along the pole × angle around it) at the maximum bend,
+                    axial strain and von Mises stress of every element
 
 Usage: polevault-fig9 target/fmu/PoleVault.fmu [--out results] [--vtk] [--vtk-every 0.1]
 """
@@ -90,6 +92,54 @@ def plot(runs: dict, path: str) -> None:
     plt.close(fig)
 
 
+def read_vtu(path: str) -> dict:
+    """The arrays of one ASCII .vtu of the continuum pole (as written by the engine's vtk.rs): Points, the point
+    array displacement, connectivity and offsets, and every cell array, as numpy arrays."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(path).getroot()
+    arrays = {}
+    for da in root.iter("DataArray"):
+        n = int(da.get("NumberOfComponents", "1"))
+        v = np.array(da.text.split(), dtype=float)
+        arrays[da.get("Name")] = v.reshape(-1, n) if n > 1 else v
+    return arrays
+
+
+def draw_fields(vtu: str, path: str) -> None:
+    """The wall of the continuum pole unrolled at one instant: axial (fibre) strain and von Mises stress of every
+    element over its reference position — arc length s from the base, and the angle around the section
+    (reference coordinates = deformed points minus displacement; the tube's axis is the mesh's x axis)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    a = read_vtu(vtu)
+    ref = a["Points"] - a["displacement"]
+    conn = a["connectivity"].astype(int).reshape(-1, 8)
+    centre = ref[conn].mean(axis=1)
+    angle = np.degrees(np.arctan2(centre[:, 2], centre[:, 1]))
+    t = float(np.ravel(a["TimeValue"])[0])
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    for ax, (name, scale, label, cmap) in zip(axes, [
+        ("axial_strain", 100.0, "axial (fibre) strain, %", "coolwarm"),
+        ("von_mises", 1e-6, "von Mises stress, MPa", "viridis"),
+    ]):
+        v = a[name] * scale
+        lim = np.abs(v).max()
+        sc = ax.scatter(a["s"], angle, c=v, s=6, marker="s", cmap=cmap,
+                        vmin=-lim if cmap == "coolwarm" else 0.0, vmax=lim)
+        fig.colorbar(sc, ax=ax, label=label)
+        ax.set_ylabel("angle around the section (°)")
+        ax.set_yticks([-180, -90, 0, 90, 180])
+    axes[1].set_xlabel("arc length from the base s (m)")
+    axes[0].set_title(f"continuum pole at t = {t:.2f} s, wall unrolled (0° and ±180°: in the vault plane)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def write_vtk(out: str, every: float) -> int:
     cmd = ["cargo", "run", "--release", "--example", "vault", "--", "pole.model=continuum",
            "--vtk", os.path.join(out, "continuum"), "--vtk-every", repr(every)]
@@ -125,8 +175,17 @@ def main(argv=None) -> int:
         w.writerows(rows)
     plot(runs, os.path.join(a.out, "fig9_models.png"))
     print(f"wrote {a.out}/fig9_models.png, fig9_models.csv")
-    if a.vtk and write_vtk(a.out, a.vtk_every) != 0:
-        return 1
+    if a.vtk:
+        if write_vtk(a.out, a.vtk_every) != 0:
+            return 1
+        files = sorted(f for f in os.listdir(os.path.join(a.out, "continuum")) if f.endswith(".vtu"))
+        # the instant nearest the maximum bend of the continuum vault (its largest chord shortening)
+        r = runs["continuum"]
+        t_bend = float(r.result["time"][int(np.argmax(r.result["pole.chordShortening"]))])
+        times = [float(read_vtu(os.path.join(a.out, "continuum", f))["TimeValue"].ravel()[0]) for f in files]
+        best = files[int(np.argmin([abs(t - t_bend) for t in times]))]
+        draw_fields(os.path.join(a.out, "continuum", best), os.path.join(a.out, "fig9_fields.png"))
+        print(f"wrote {a.out}/fig9_fields.png (fields at the maximum bend, from continuum/{best})")
     return 0
 
 
