@@ -244,7 +244,10 @@ fn main() -> ExitCode {
         let p = v.params();
         if p.pole_stiffness_from == polevault::vault::StiffnessFrom::FlexNumber {
             if let Ok(e) = p.pole_modulus() {
-                println!("pole calibrated to flex {} cm: E = {:.6e} Pa", p.pole_flex_target, e);
+                println!(
+                    "pole calibrated to flex {} cm: E = {:.6e} Pa",
+                    p.pole_flex_target, e
+                );
             }
         }
     }

@@ -52,7 +52,8 @@ fn run(model: PoleModel) -> Outcome {
     let e0 = o.e_kin_mass + o.e_kin_pole;
     let mut rows = Vec::new();
     let mut k = 0;
-    let (mut balance, mut axial, mut stress, mut von_mises) = (0.0f64, (0.0f64, 0.0), 0.0f64, 0.0f64);
+    let (mut balance, mut axial, mut stress, mut von_mises) =
+        (0.0f64, (0.0f64, 0.0), 0.0f64, 0.0f64);
     while !v.finished() && v.time() < 2.5 {
         k += 1;
         v.advance(k as f64 * 0.01, &mut |_, _| {}).unwrap();
@@ -139,8 +140,16 @@ fn the_continuum_reference_vault_against_the_beam() {
     );
     // h_max within 5 cm of the beam's (measured −3.1 cm), the release within 10 ms, the shortening within 1 %.
     let dh = cont.h_max - beam.h_max;
-    assert!(dh.abs() < 0.05, "continuum h_max {} vs beam {}", cont.h_max, beam.h_max);
-    assert!(dh < 0.0 && dh > -0.045, "pinned: the continuum vaults 3.1 cm lower, got {dh}");
+    assert!(
+        dh.abs() < 0.05,
+        "continuum h_max {} vs beam {}",
+        cont.h_max,
+        beam.h_max
+    );
+    assert!(
+        dh < 0.0 && dh > -0.045,
+        "pinned: the continuum vaults 3.1 cm lower, got {dh}"
+    );
     assert!((cont.release - beam.release).abs() < 0.01);
     assert!((cont.max_short - beam.max_short).abs() < 0.01);
     // The wall's fields: the largest axial strain is compressive-or-tensile bending of the order of the
@@ -166,7 +175,10 @@ fn the_continuum_flex_number_and_ei_follow_the_chosen_model() {
     let (eb, ec) = (beam.bending_stiffness(), cont.bending_stiffness());
     println!("flex number: beam {fb:.4} cm, continuum {fc:.4} cm; EI beam {eb:.2}, continuum {ec:.2} N m2");
     assert!((fb - 15.02).abs() < 0.01, "beam flex number {fb}");
-    assert!((fc / fb - 1.0).abs() < 5e-3, "continuum flex number {fc} vs beam {fb}");
+    assert!(
+        (fc / fb - 1.0).abs() < 5e-3,
+        "continuum flex number {fc} vs beam {fb}"
+    );
     assert!((ec / eb - 1.0).abs() < 1e-9, "EI {ec} vs {eb}");
 }
 

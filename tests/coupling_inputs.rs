@@ -12,7 +12,9 @@ impl Logger for Rec {
 }
 
 fn vr(name: &str) -> u32 {
-    by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
+    by_name(name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr
 }
 
 struct Fmu {
@@ -33,7 +35,10 @@ impl Fmu {
         )
         .unwrap();
         if external {
-            assert_eq!(i.set_integer(Ok(&[vr("vaulter.motionSource")]), Ok(&[2])), Status::Ok);
+            assert_eq!(
+                i.set_integer(Ok(&[vr("vaulter.motionSource")]), Ok(&[2])),
+                Status::Ok
+            );
         }
         for (n, x) in params {
             assert_eq!(i.set_real(Ok(&[vr(n)]), Ok(&[*x])), Status::Ok);
@@ -41,13 +46,22 @@ impl Fmu {
         assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
         assert_eq!(i.enter_initialization_mode(), Status::Ok);
         if let Some(r) = rel0 {
-            assert_eq!(i.set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&r)), Status::Ok);
+            assert_eq!(
+                i.set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&r)),
+                Status::Ok
+            );
         }
         assert_eq!(i.exit_initialization_mode(), Status::Ok);
         Fmu { i, rec }
     }
     fn last(&self) -> String {
-        self.rec.0.lock().unwrap().last().cloned().unwrap_or_default()
+        self.rec
+            .0
+            .lock()
+            .unwrap()
+            .last()
+            .cloned()
+            .unwrap_or_default()
     }
     fn reals(&mut self, names: &[&str]) -> Vec<f64> {
         let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
@@ -57,11 +71,18 @@ impl Fmu {
     }
     fn released(&mut self) -> bool {
         let mut b = [0];
-        assert_eq!(self.i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b)), Status::Ok);
+        assert_eq!(
+            self.i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b)),
+            Status::Ok
+        );
         b[0] != 0
     }
     fn set_pos(&mut self, u: [f64; 2]) {
-        assert_eq!(self.i.set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&u)), Status::Ok);
+        assert_eq!(
+            self.i
+                .set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&u)),
+            Status::Ok
+        );
     }
     fn set_der(&mut self, du: [f64; 2]) {
         assert_eq!(
@@ -74,7 +95,10 @@ impl Fmu {
         );
     }
     fn release(&mut self) {
-        assert_eq!(self.i.set_boolean(Ok(&[vr("input.release")]), Ok(&[1])), Status::Ok);
+        assert_eq!(
+            self.i.set_boolean(Ok(&[vr("input.release")]), Ok(&[1])),
+            Status::Ok
+        );
     }
     fn step(&mut self, t: f64, h: f64) -> Status {
         self.i.do_step(t, h, false)
@@ -128,7 +152,13 @@ fn replay(sig: &Signal, h: f64, derivatives: bool, t_rel: f64) -> (f64, f64, usi
     replay_with(sig, h, derivatives, t_rel, &[])
 }
 
-fn replay_with(sig: &Signal, h: f64, derivatives: bool, t_rel: f64, params: &[(&str, f64)]) -> (f64, f64, usize) {
+fn replay_with(
+    sig: &Signal,
+    h: f64,
+    derivatives: bool,
+    t_rel: f64,
+    params: &[(&str, f64)],
+) -> (f64, f64, usize) {
     let mut f = Fmu::new(true, params, Some(sig.at(0.0)));
     let n = (2.0 / h).round() as usize;
     let mut discards = 0;
@@ -174,11 +204,21 @@ fn a_replayed_smooth_driver_gives_the_same_vault_at_every_communication_step() {
         let (h1, _, _) = replay(&sig, 1e-3, derivatives, 0.69);
         // Below solver.timeStep (1 ms) the solver stays on its grid: the same vault.
         let (h05, _, _) = replay(&sig, 0.5e-3, derivatives, 0.69);
-        assert!((h05 - h1).abs() < 0.001, "derivatives {derivatives}: 0.5 ms {h05} vs 1 ms {h1}");
-        for (h, tol) in [(2e-3, 0.005), (5e-3, 0.01), (10e-3, if derivatives { 0.025 } else { 0.04 })] {
+        assert!(
+            (h05 - h1).abs() < 0.001,
+            "derivatives {derivatives}: 0.5 ms {h05} vs 1 ms {h1}"
+        );
+        for (h, tol) in [
+            (2e-3, 0.005),
+            (5e-3, 0.01),
+            (10e-3, if derivatives { 0.025 } else { 0.04 }),
+        ] {
             let (hh, _, d) = replay(&sig, h, derivatives, 0.69);
             assert_eq!(d, 0);
-            assert!((hh - h1).abs() < tol, "derivatives {derivatives}, {h} s: h_max {hh} vs {h1} at 1 ms");
+            assert!(
+                (hh - h1).abs() < tol,
+                "derivatives {derivatives}, {h} s: h_max {hh} vs {h1} at 1 ms"
+            );
         }
     }
     // Below the solver time step the integration is finer, and with it 0.5 and 1 ms agree.
@@ -221,11 +261,17 @@ fn a_step_redone_in_smaller_steps_with_the_same_inputs_succeeds() {
             }
             let split = f.reals(&["vaulter.xRel", "vaulter.yRel", "mass.x", "mass.y"]);
             for k in 0..2 {
-                assert!((split[k] - whole[k]).abs() < 1e-12, "{n}: {split:?} vs {whole:?}");
+                assert!(
+                    (split[k] - whole[k]).abs() < 1e-12,
+                    "{n}: {split:?} vs {whole:?}"
+                );
             }
             // The mechanics only differ by the finer integration.
             for k in 2..4 {
-                assert!((split[k] - whole[k]).abs() < 1e-4, "{n}: {split:?} vs {whole:?}");
+                assert!(
+                    (split[k] - whole[k]).abs() < 1e-4,
+                    "{n}: {split:?} vs {whole:?}"
+                );
             }
         }
         // Values only (no derivative): the first sub-step extrapolates, the next hold; it succeeds.
@@ -236,7 +282,12 @@ fn a_step_redone_in_smaller_steps_with_the_same_inputs_succeeds() {
         let sg = g.save();
         for j in 0..n {
             g.set_pos(u);
-            assert_eq!(g.step(t + j as f64 * 0.01 / n as f64, 0.01 / n as f64), Status::Ok, "{}", g.last());
+            assert_eq!(
+                g.step(t + j as f64 * 0.01 / n as f64, 0.01 / n as f64),
+                Status::Ok,
+                "{}",
+                g.last()
+            );
         }
         restore(&mut g, sg);
     }
@@ -252,14 +303,20 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
     let s = f.save();
     let terminated = |f: &mut Fmu| {
         let mut b = 1;
-        assert_eq!(f.i.get_boolean_status(polevault::fmi::TERMINATED, Ok(&mut b)), Status::Ok);
+        assert_eq!(
+            f.i.get_boolean_status(polevault::fmi::TERMINATED, Ok(&mut b)),
+            Status::Ok
+        );
         b != 0
     };
     // Too fast a line.
     f.set_der([25.0, 0.0]);
     assert_eq!(f.step(0.01, 0.01), Status::Discard);
     let m = f.last();
-    assert!(m.contains("faster than 20 m/s") && m.contains("lower the input derivatives"), "{m}");
+    assert!(
+        m.contains("faster than 20 m/s") && m.contains("lower the input derivatives"),
+        "{m}"
+    );
     assert!(!terminated(&mut f));
     restore(&mut f, s);
     // A line at 14 m/s is followed: from rest the transition overshoots to at most 14·4/3 = 18.7 m/s.
@@ -270,7 +327,11 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
     f.set_pos([u0[0] + 0.5, u0[1]]);
     assert_eq!(f.step(0.01, 0.01), Status::Discard);
     let m = f.last();
-    assert!(m.contains("50.00 m/s") && m.contains("the change of the position inputs per communication step"), "{m}");
+    assert!(
+        m.contains("50.00 m/s")
+            && m.contains("the change of the position inputs per communication step"),
+        "{m}"
+    );
     assert!(!terminated(&mut f));
     // With derivatives: the transition onto the new line would be too fast; the message says where to set it.
     restore(&mut f, s);
@@ -278,7 +339,10 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
     f.set_der([0.0, 0.0]);
     assert_eq!(f.step(0.01, 0.01), Status::Discard);
     let m = f.last();
-    assert!(m.contains("where the previous input line ends") && m.contains("0.5000 m"), "{m}");
+    assert!(
+        m.contains("where the previous input line ends") && m.contains("0.5000 m"),
+        "{m}"
+    );
     // The same jump, smaller steps: the enforced motion is the same, so is the refusal.
     restore(&mut f, s);
     f.set_pos([u0[0] + 0.5, u0[1]]);
@@ -296,7 +360,11 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
         t += 0.01;
     };
     assert_eq!(st, Status::Discard);
-    assert!(f.last().contains("from the hands") && f.last().contains("within 3 m"), "{}", f.last());
+    assert!(
+        f.last().contains("from the hands") && f.last().contains("within 3 m"),
+        "{}",
+        f.last()
+    );
     assert!(t < 0.25, "{t}");
 }
 
@@ -309,8 +377,15 @@ fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
         f.set_pos(u);
         f.set_der([0.3, -0.2]);
     };
-    let names: Vec<&str> = polevault::fmi::variables::real_outputs().map(|(v, _)| v.name).collect();
-    let bits = |f: &mut Fmu| f.reals(&names).iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let names: Vec<&str> = polevault::fmi::variables::real_outputs()
+        .map(|(v, _)| v.name)
+        .collect();
+    let bits = |f: &mut Fmu| {
+        f.reals(&names)
+            .iter()
+            .map(|x| x.to_bits())
+            .collect::<Vec<_>>()
+    };
     // 0.3 + 0.7 ms pairs vs 1 ms steps, to 0.2 s: on the grid points they agree.
     let mut a = Fmu::new(true, &[], Some([-1.041, 0.310]));
     let mut b = Fmu::new(true, &[], Some([-1.041, 0.310]));
@@ -322,7 +397,10 @@ fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
         assert_eq!(b.step(t, 0.3e-3), Status::Ok, "{}", b.last());
         assert_eq!(b.step(t + 0.3e-3, 0.7e-3), Status::Ok, "{}", b.last());
     }
-    let (ya, yb) = (a.reals(&["mass.x", "mass.y", "vault.hMax"]), b.reals(&["mass.x", "mass.y", "vault.hMax"]));
+    let (ya, yb) = (
+        a.reals(&["mass.x", "mass.y", "vault.hMax"]),
+        b.reals(&["mass.x", "mass.y", "vault.hMax"]),
+    );
     for k in 0..3 {
         assert!((ya[k] - yb[k]).abs() < 1e-9, "{ya:?} vs {yb:?}");
     }
@@ -336,7 +414,12 @@ fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
     assert_eq!(b.i.serialize_fmu_state(s, Ok(&mut buf)), Status::Ok);
     let mut c = Fmu::new(true, &[], Some([-1.041, 0.310]));
     let mut sc: StateHandle = std::ptr::null_mut();
-    assert_eq!(c.i.deserialize_fmu_state(Ok(&buf), Ok(&mut sc)), Status::Ok, "{}", c.last());
+    assert_eq!(
+        c.i.deserialize_fmu_state(Ok(&buf), Ok(&mut sc)),
+        Status::Ok,
+        "{}",
+        c.last()
+    );
     restore(&mut c, sc);
     assert_eq!(bits(&mut c), bits(&mut b));
     for f in [&mut b, &mut c] {
@@ -354,7 +437,9 @@ fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
 /// out of reach gets the vault of one that holds still, bit for bit.
 #[test]
 fn after_the_release_the_position_inputs_are_ignored() {
-    let names: Vec<&str> = polevault::fmi::variables::real_outputs().map(|(v, _)| v.name).collect();
+    let names: Vec<&str> = polevault::fmi::variables::real_outputs()
+        .map(|(v, _)| v.name)
+        .collect();
     let run = |wild: bool| {
         let mut f = Fmu::new(true, &[], None);
         for k in 0..10 {
@@ -370,7 +455,10 @@ fn after_the_release_the_position_inputs_are_ignored() {
             }
             assert_eq!(f.step(k as f64 * 0.01, 0.01), Status::Ok, "{}", f.last());
         }
-        f.reals(&names).iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        f.reals(&names)
+            .iter()
+            .map(|x| x.to_bits())
+            .collect::<Vec<_>>()
     };
     assert_eq!(run(true), run(false));
 }
@@ -387,33 +475,54 @@ fn every_real_output_has_a_first_derivative() {
     for external in [false, true] {
         let mut f = Fmu::new(external, &[], None);
         let mut d0 = vec![0.0; vrs.len()];
-        assert_eq!(f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d0)), Status::Ok, "{}", f.last());
+        assert_eq!(
+            f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d0)),
+            Status::Ok,
+            "{}",
+            f.last()
+        );
         let y0 = f.reals(&names);
         assert_eq!(f.step(0.0, 0.001), Status::Ok);
         let y1 = f.reals(&names);
         let mut d1 = vec![0.0; vrs.len()];
-        assert_eq!(f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d1)), Status::Ok);
+        assert_eq!(
+            f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d1)),
+            Status::Ok
+        );
         for (k, (v, _)) in real_outputs().enumerate() {
             let fd = (y1[k] - y0[k]) / 0.001;
             match v.name {
                 "mass.x" | "mass.y" | "mass.vx" | "mass.vy" => {}
-                _ if v.variability != Variability::Continuous => assert_eq!((d0[k], d1[k]), (0.0, 0.0)),
+                _ if v.variability != Variability::Continuous => {
+                    assert_eq!((d0[k], d1[k]), (0.0, 0.0))
+                }
                 _ => {
                     // Backward difference after the step; before it the forward difference over the same step.
                     assert_eq!(d1[k], fd, "{}", v.name);
-                    assert!((d0[k] - fd).abs() <= 1e-9 * (1.0 + fd.abs()), "{}: {} vs {fd}", v.name, d0[k]);
+                    assert!(
+                        (d0[k] - fd).abs() <= 1e-9 * (1.0 + fd.abs()),
+                        "{}: {} vs {fd}",
+                        v.name,
+                        d0[k]
+                    );
                 }
             }
         }
         let mut d = [0.0];
-        assert_eq!(f.i.get_real_output_derivatives(Ok(&[vr("mass.x")]), Ok(&[1]), Ok(&mut d)), Status::Ok);
+        assert_eq!(
+            f.i.get_real_output_derivatives(Ok(&[vr("mass.x")]), Ok(&[1]), Ok(&mut d)),
+            Status::Ok
+        );
         assert_eq!(d[0], f.reals(&["mass.vx"])[0]);
         // A restored state gives the same derivatives.
         let s = f.save();
         assert_eq!(f.step(0.001, 0.001), Status::Ok);
         restore(&mut f, s);
         let mut d2 = vec![0.0; vrs.len()];
-        assert_eq!(f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d2)), Status::Ok);
+        assert_eq!(
+            f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d2)),
+            Status::Ok
+        );
         assert_eq!(d1, d2);
     }
 }

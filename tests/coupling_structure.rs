@@ -16,7 +16,15 @@ fn vr(name: &str) -> u32 {
 }
 
 fn instance() -> Instance {
-    Instance::instantiate(Some("s"), CO_SIMULATION, Some(GUID), None, false, Some(Box::new(Quiet))).unwrap()
+    Instance::instantiate(
+        Some("s"),
+        CO_SIMULATION,
+        Some(GUID),
+        None,
+        false,
+        Some(Box::new(Quiet)),
+    )
+    .unwrap()
 }
 
 fn real_outputs() -> Vec<u32> {
@@ -36,11 +44,17 @@ fn read(i: &mut Instance, vrs: &[u32]) -> Vec<u64> {
 #[test]
 fn every_output_declares_no_direct_dependency() {
     let s = model_structure();
-    let n_out = VARIABLES.iter().filter(|v| v.causality == Causality::Output).count();
+    let n_out = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .count();
     assert_eq!(s.outputs.len(), n_out);
     assert!(s.outputs.iter().all(|(_, d)| d.is_empty()));
     let xml = polevault::fmi::model_description_xml();
-    assert_eq!(xml.matches("<Unknown index=").count(), s.outputs.len() + s.initial_unknowns.len());
+    assert_eq!(
+        xml.matches("<Unknown index=").count(),
+        s.outputs.len() + s.initial_unknowns.len()
+    );
     assert_eq!(xml.matches("dependencies=\"\"").count(), n_out);
 }
 
@@ -50,7 +64,10 @@ fn inputs_change_no_output_before_the_next_step() {
     for external in [true, false] {
         let mut i = instance();
         if external {
-            assert_eq!(i.set_integer(Ok(&[vr("vaulter.motionSource")]), Ok(&[2])), Status::Ok);
+            assert_eq!(
+                i.set_integer(Ok(&[vr("vaulter.motionSource")]), Ok(&[2])),
+                Status::Ok
+            );
         }
         assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
         assert_eq!(i.enter_initialization_mode(), Status::Ok);
@@ -61,16 +78,32 @@ fn inputs_change_no_output_before_the_next_step() {
         let outs = real_outputs();
         let before = read(&mut i, &outs);
         let mut b = [0];
-        assert_eq!(i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b)), Status::Ok);
-        assert_eq!(i.set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&[-0.5, 0.1])), Status::Ok);
         assert_eq!(
-            i.set_real_input_derivatives(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&[1, 1]), Ok(&[3.0, -2.0])),
+            i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b)),
             Status::Ok
         );
-        assert_eq!(i.set_boolean(Ok(&[vr("input.release")]), Ok(&[1])), Status::Ok);
+        assert_eq!(
+            i.set_real(Ok(&[vr("input.xRel"), vr("input.yRel")]), Ok(&[-0.5, 0.1])),
+            Status::Ok
+        );
+        assert_eq!(
+            i.set_real_input_derivatives(
+                Ok(&[vr("input.xRel"), vr("input.yRel")]),
+                Ok(&[1, 1]),
+                Ok(&[3.0, -2.0])
+            ),
+            Status::Ok
+        );
+        assert_eq!(
+            i.set_boolean(Ok(&[vr("input.release")]), Ok(&[1])),
+            Status::Ok
+        );
         assert_eq!(read(&mut i, &outs), before, "external {external}");
         let mut b2 = [0];
-        assert_eq!(i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b2)), Status::Ok);
+        assert_eq!(
+            i.get_boolean(Ok(&[vr("vault.released")]), Ok(&mut b2)),
+            Status::Ok
+        );
         assert_eq!(b, b2);
         // …and they act through the step.
         assert_eq!(i.do_step(0.05, 0.01, false), Status::Ok);
@@ -99,12 +132,19 @@ fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
     live.validate().unwrap();
     // Coarse continuum meshes keep the flex tests quick; the second is calibrated to a flex number.
     let mut continuum = VaultParams::default();
-    for (name, value) in [("pole.model", "continuum"), ("pole.nCirc", "8"), ("pole.nAxial", "10")] {
+    for (name, value) in [
+        ("pole.model", "continuum"),
+        ("pole.nCirc", "8"),
+        ("pole.nAxial", "10"),
+    ] {
         continuum.set_by_name(name, value).unwrap();
     }
     continuum.validate().unwrap();
     let mut continuum_flex = continuum.clone();
-    for (name, value) in [("pole.stiffnessFrom", "flexNumber"), ("pole.flexTarget", "16")] {
+    for (name, value) in [
+        ("pole.stiffnessFrom", "flexNumber"),
+        ("pole.flexTarget", "16"),
+    ] {
         continuum_flex.set_by_name(name, value).unwrap();
     }
     let calculated: Vec<_> = CALCULATED_DEPENDENCIES
@@ -118,14 +158,21 @@ fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
         .collect();
     let values = |p: &VaultParams| {
         let c = polevault::fmi::variables::Calculated::of(p).unwrap();
-        calculated.iter().map(|(_, _, get)| get(&c)).collect::<Vec<f64>>()
+        calculated
+            .iter()
+            .map(|(_, _, get)| get(&c))
+            .collect::<Vec<f64>>()
     };
     let mut changed_somewhere = vec![vec![false; PARAMETERS.len()]; calculated.len()];
     for base in [&VaultParams::default(), &live, &continuum, &continuum_flex] {
         let c0 = values(base);
         for (j, info) in PARAMETERS.iter().enumerate() {
-            let Some(w) = by_name(info.name) else { continue };
-            let Binding::Param { get: pget, set, .. } = w.binding else { continue };
+            let Some(w) = by_name(info.name) else {
+                continue;
+            };
+            let Binding::Param { get: pget, set, .. } = w.binding else {
+                continue;
+            };
             let x0 = pget(base);
             let x1 = match info.kind {
                 ParamKind::Enumeration(..) => 3.0 - x0,

@@ -1518,10 +1518,24 @@ fn every_parameter_survives_a_serialized_state() {
         // SAFETY: live component, a state of this instance.
         assert_eq!(unsafe { fmi2SetFMUstate(g.c, h) }, Status::Ok);
         let after = read(&g);
-        for ((info, a), b) in PARAMETERS.iter().filter(|i| i.name != "pole.model").zip(&before).zip(&after) {
-            assert_eq!(a.to_bits(), b.to_bits(), "{} after a restore (initialized: {initialized})", info.name);
+        for ((info, a), b) in PARAMETERS
+            .iter()
+            .filter(|i| i.name != "pole.model")
+            .zip(&before)
+            .zip(&after)
+        {
+            assert_eq!(
+                a.to_bits(),
+                b.to_bits(),
+                "{} after a restore (initialized: {initialized})",
+                info.name
+            );
         }
-        assert_eq!(g.serialize(h), bytes, "the restored state serializes to the same bytes");
+        assert_eq!(
+            g.serialize(h),
+            bytes,
+            "the restored state serializes to the same bytes"
+        );
     }
 }
 
@@ -1551,9 +1565,14 @@ fn start_times_the_clock_cannot_step_are_refused() {
         });
         assert_eq!(setup, Status::Error, "startTime {t0:e}");
         assert_eq!(step, Status::Error, "startTime {t0:e}");
-        let first = &msgs.iter().find(|m| m.status == Status::Error).unwrap().text;
+        let first = &msgs
+            .iter()
+            .find(|m| m.status == Status::Error)
+            .unwrap()
+            .text;
         assert!(
-            first.starts_with("fmi2SetupExperiment: startTime = ") && first.contains("solver.timeStep"),
+            first.starts_with("fmi2SetupExperiment: startTime = ")
+                && first.contains("solver.timeStep"),
             "{first}"
         );
     }
@@ -1575,7 +1594,11 @@ fn a_time_step_the_clock_cannot_resolve_is_refused() {
     assert_eq!(setup, Status::Ok);
     assert_eq!(exit, Status::Error);
     assert_eq!(step, Status::Error);
-    let first = &msgs.iter().find(|m| m.status == Status::Error).unwrap().text;
+    let first = &msgs
+        .iter()
+        .find(|m| m.status == Status::Error)
+        .unwrap()
+        .text;
     assert!(
         first.starts_with("fmi2ExitInitializationMode: parameter solver.timeStep (vr 17)"),
         "{first}"
@@ -1588,7 +1611,11 @@ fn a_time_step_the_clock_cannot_resolve_is_refused() {
     assert_eq!(f.set_real(vr("solver.timeStep"), 1e-6), Status::Ok);
     assert_eq!(f.enter(), Status::Ok);
     assert_eq!(f.exit(), Status::Error);
-    assert!(f.last().contains("startTime = 1e6 s refused"), "{}", f.last());
+    assert!(
+        f.last().contains("startTime = 1e6 s refused"),
+        "{}",
+        f.last()
+    );
 }
 
 /// A serialized state whose solver time step is 1e-20 or 1e300 (checksum fixed) is refused by

@@ -25,12 +25,25 @@ fn tapered() -> VaultParams {
 
 #[test]
 fn calibration_round_trip_e_to_flex_to_e() {
-    for base in [VaultParams::default(), tapered(), VaultParams { flex_test_overhang: 0.3, ..tapered() }] {
+    for base in [
+        VaultParams::default(),
+        tapered(),
+        VaultParams {
+            flex_test_overhang: 0.3,
+            ..tapered()
+        },
+    ] {
         for e in [30e9, 37.5e9, 45e9] {
-            let p = VaultParams { pole_e: e, ..base.clone() };
+            let p = VaultParams {
+                pole_e: e,
+                ..base.clone()
+            };
             let f = p.flex_number().unwrap();
             // Start the search from another modulus: pole.E is only the first guess in this mode.
-            let q = VaultParams { pole_e: 20e9, ..by_flex(&p, f) };
+            let q = VaultParams {
+                pole_e: 20e9,
+                ..by_flex(&p, f)
+            };
             let e_back = q.pole_modulus().unwrap();
             let f_back = q.flex_number().unwrap();
             println!("E {e:.4e} → flex {f:.6} cm → E {e_back:.10e} (flex {f_back:.9} cm)");
@@ -45,13 +58,26 @@ fn flex_test_span_and_load_are_parameters() {
     let p = VaultParams::default();
     let f = p.flex_number().unwrap();
     // Half the load: nearly half the deflection (the test is nonlinear, a little less than linear).
-    let half = VaultParams { flex_test_mass: 0.5 * p.flex_test_mass, ..p.clone() }.flex_number().unwrap();
+    let half = VaultParams {
+        flex_test_mass: 0.5 * p.flex_test_mass,
+        ..p.clone()
+    }
+    .flex_number()
+    .unwrap();
     assert!((half / f - 0.5).abs() < 2e-3, "{half} vs {f}");
     // A span shortened by 2 × 0.3 m: the deflection ∝ span³ (linear theory, ±0.5 %).
     let o = 0.3;
-    let short = VaultParams { flex_test_overhang: o, ..p.clone() }.flex_number().unwrap();
+    let short = VaultParams {
+        flex_test_overhang: o,
+        ..p.clone()
+    }
+    .flex_number()
+    .unwrap();
     let ratio = ((p.pole_length - 2.0 * o) / p.pole_length).powi(3);
-    assert!((short / f / ratio - 1.0).abs() < 5e-3, "{short} vs {f} × {ratio}");
+    assert!(
+        (short / f / ratio - 1.0).abs() < 5e-3,
+        "{short} vs {f} × {ratio}"
+    );
 }
 
 /// Mid-span deflection (cm) of the flex test of `p` with modulus `e` from the beam equation: w'' = −M/EI(x)
@@ -64,7 +90,11 @@ fn beam_equation_flex(p: &VaultParams, e: f64) -> f64 {
     let h = l / n as f64;
     let sec = |x: f64| -> TubeSection { p.section_at(e, x / l) };
     let curv = |x: f64| {
-        let m = if x <= 0.5 * l { 0.5 * load * x } else { 0.5 * load * (l - x) };
+        let m = if x <= 0.5 * l {
+            0.5 * load * x
+        } else {
+            0.5 * load * (l - x)
+        };
         m / sec(x).ei()
     };
     let (mut theta, mut w, mut w_mid) = (0.0, 0.0, 0.0);
@@ -89,30 +119,57 @@ fn beam_equation_flex(p: &VaultParams, e: f64) -> f64 {
 
 #[test]
 fn a_tapered_pole_s_flex_number_against_the_beam_equation() {
-    for p in [VaultParams::default(), tapered(), VaultParams { pole_stiffness_bump_center: 0.3, ..tapered() }] {
+    for p in [
+        VaultParams::default(),
+        tapered(),
+        VaultParams {
+            pole_stiffness_bump_center: 0.3,
+            ..tapered()
+        },
+    ] {
         let e = p.pole_e;
         // The simulated test is nonlinear; at a tenth of the load it is linear to 1e-4 (found: 5e-5 to 1.0e-4).
-        let light = VaultParams { flex_test_mass: 2.27, pole_n_elements: 200, ..p.clone() };
+        let light = VaultParams {
+            flex_test_mass: 2.27,
+            pole_n_elements: 200,
+            ..p.clone()
+        };
         let fe = light.flex_number().unwrap();
         let be = beam_equation_flex(&light, e);
-        println!("flex at 2.27 kg: FE {fe:.6} cm, beam equation {be:.6} cm ({:+.2e})", fe / be - 1.0);
-        assert!((fe / be - 1.0).abs() < 3e-4, "FE {fe} vs beam equation {be}");
+        println!(
+            "flex at 2.27 kg: FE {fe:.6} cm, beam equation {be:.6} cm ({:+.2e})",
+            fe / be - 1.0
+        );
+        assert!(
+            (fe / be - 1.0).abs() < 3e-4,
+            "FE {fe} vs beam equation {be}"
+        );
         // The flex number itself (22.7 kg, the default 40 elements): the large deflection stiffens the test,
         // 0.5–1.0 % below the linear value (found: −0.53 %, −0.90 %, −1.01 %).
         let fe = p.flex_number().unwrap();
         let be = beam_equation_flex(&p, e);
-        println!("flex number: FE {fe:.4} cm, beam equation {be:.4} cm ({:+.2e})", fe / be - 1.0);
+        println!(
+            "flex number: FE {fe:.4} cm, beam equation {be:.4} cm ({:+.2e})",
+            fe / be - 1.0
+        );
         assert!(fe < be && fe / be > 0.985, "FE {fe} vs beam equation {be}");
     }
     // The taper and the bump matter: the tapered pole is softer than the uniform one by more than 10 %.
-    let (u, t) = (VaultParams::default().flex_number().unwrap(), tapered().flex_number().unwrap());
+    let (u, t) = (
+        VaultParams::default().flex_number().unwrap(),
+        tapered().flex_number().unwrap(),
+    );
     assert!(t > 1.1 * u, "{t} vs {u}");
 }
 
 #[test]
 fn a_pre_bent_pole_is_unloaded_in_its_initial_shape_with_the_sag_as_set() {
     let sag = 0.12;
-    let p = VaultParams { pole_pre_bend: sag, pole_initial_velocity: polevault::vault::PoleVelocity::AtRest, ..VaultParams::default() };
+    let p = VaultParams {
+        pole_pre_bend: sag,
+        pole_initial_velocity: polevault::vault::PoleVelocity::AtRest,
+        ..VaultParams::default()
+    };
     let v = Vault::new(p.clone(), ReferenceVault::builtin()).unwrap();
     let (model, _) = v.engine();
     let n = p.pole_n_elements;
@@ -122,16 +179,27 @@ fn a_pre_bent_pole_is_unloaded_in_its_initial_shape_with_the_sag_as_set() {
     // The chord at the initial angle, the centre line still L long.
     let phi = (tip[1] - base[1]).atan2(base[0] - tip[0]);
     assert!((phi - p.pole_initial_angle).abs() < 1e-12, "{phi}");
-    let arc: f64 = nodes.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
+    let arc: f64 = nodes
+        .windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .sum();
     assert!((arc - p.pole_length).abs() < 1e-9, "{arc}");
     // Distances from the chord: the half sine, its peak at mid-chord equal to the sag.
     let d = [(tip[0] - base[0]) / chord, (tip[1] - base[1]) / chord];
     let off = |x: [f64; 2]| d[0] * (x[1] - base[1]) - d[1] * (x[0] - base[0]);
-    assert!((off(nodes[n / 2]).abs() - sag).abs() < 1e-12, "{}", off(nodes[n / 2]));
+    assert!(
+        (off(nodes[n / 2]).abs() - sag).abs() < 1e-12,
+        "{}",
+        off(nodes[n / 2])
+    );
     for (i, x) in nodes.iter().enumerate() {
         let along = d[0] * (x[0] - base[0]) + d[1] * (x[1] - base[1]);
         let expect = sag * (std::f64::consts::PI * along / chord).sin();
-        assert!((off(*x).abs() - expect).abs() < 1e-9, "node {i}: {} vs {expect}", off(*x));
+        assert!(
+            (off(*x).abs() - expect).abs() < 1e-9,
+            "node {i}: {} vs {expect}",
+            off(*x)
+        );
     }
     // No internal force in the initial configuration: every element at its reference, force and energy zero.
     let q = model.reference_q();
@@ -158,8 +226,15 @@ fn a_pre_bent_pole_is_unloaded_in_its_initial_shape_with_the_sag_as_set() {
             s.advance(k as f64 * 0.01, &mut |_, _| {}).unwrap();
             let o = s.outputs();
             if o.chord_shortening > best.0 {
-                let (b, t, m) = ([o.shape_x[0], o.shape_y[0]], [o.tip_x, o.tip_y], [o.shape_x[5], o.shape_y[5]]);
-                best = (o.chord_shortening, (t[0] - b[0]) * (m[1] - b[1]) - (t[1] - b[1]) * (m[0] - b[0]));
+                let (b, t, m) = (
+                    [o.shape_x[0], o.shape_y[0]],
+                    [o.tip_x, o.tip_y],
+                    [o.shape_x[5], o.shape_y[5]],
+                );
+                best = (
+                    o.chord_shortening,
+                    (t[0] - b[0]) * (m[1] - b[1]) - (t[1] - b[1]) * (m[0] - b[0]),
+                );
             }
         }
         best.1.signum()
@@ -169,9 +244,15 @@ fn a_pre_bent_pole_is_unloaded_in_its_initial_shape_with_the_sag_as_set() {
 
 #[test]
 fn a_pole_given_by_its_flex_number_vaults_as_the_same_pole_given_by_e() {
-    let p = VaultParams { pole_e: 40e9, ..VaultParams::default() };
+    let p = VaultParams {
+        pole_e: 40e9,
+        ..VaultParams::default()
+    };
     let f = p.flex_number().unwrap();
-    let q = VaultParams { pole_e: 30e9, ..by_flex(&p, f) };
+    let q = VaultParams {
+        pole_e: 30e9,
+        ..by_flex(&p, f)
+    };
     let run = |p: VaultParams| {
         let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
         v.advance(2.5, &mut |_, _| {}).unwrap();
@@ -183,13 +264,23 @@ fn a_pole_given_by_its_flex_number_vaults_as_the_same_pole_given_by_e() {
 
 #[test]
 fn a_pre_bent_tapered_pole_vaults_and_closes_its_energy_balance() {
-    let p = VaultParams { pole_pre_bend: 0.1, ..tapered() };
+    let p = VaultParams {
+        pole_pre_bend: 0.1,
+        ..tapered()
+    };
     let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
     v.advance(2.5, &mut |_, _| {}).unwrap();
     let o = v.outputs();
-    println!("pre-bent tapered pole: h_max {:.3} m at x {:.3} m, residual {:.2} J", o.h_max, o.x_at_h_max, o.e_residual);
+    println!(
+        "pre-bent tapered pole: h_max {:.3} m at x {:.3} m, residual {:.2} J",
+        o.h_max, o.x_at_h_max, o.e_residual
+    );
     assert!(o.released && o.h_max > 3.0, "{o:?}");
-    assert!(o.e_residual.abs() < 0.005 * 0.5 * 80.0 * 64.0, "{}", o.e_residual);
+    assert!(
+        o.e_residual.abs() < 0.005 * 0.5 * 80.0 * 64.0,
+        "{}",
+        o.e_residual
+    );
 }
 
 // ---- losses (issue 13 item 3) ----
@@ -217,9 +308,23 @@ fn pinned_free_tip(p: &VaultParams, beta: f64, t_end: f64, h: f64) -> Vec<f64> {
         v[3 * i + 1] = scale * phi(x[0]);
         v[3 * i + 2] = scale * dphi(x[0]);
     }
-    let settings = NewtonSettings { tol: 1e-9, max_iter: 25, max_cuts: 0, length_scale: l };
+    let settings = NewtonSettings {
+        tol: 1e-9,
+        max_iter: 25,
+        max_cuts: 0,
+        length_scale: l,
+    };
     let d = Dissipation::new(&m, beta, None);
-    let mut dy = Dynamics::with_dissipation(&m, 0.0, m.reference_q(), v, GenAlpha::new(1.0), settings, Some(d)).unwrap();
+    let mut dy = Dynamics::with_dissipation(
+        &m,
+        0.0,
+        m.reference_q(),
+        v,
+        GenAlpha::new(1.0),
+        settings,
+        Some(d),
+    )
+    .unwrap();
     let steps = (t_end / h).round() as usize;
     let mut y = Vec::with_capacity(steps);
     for _ in 0..steps {
@@ -233,7 +338,9 @@ fn pinned_free_tip(p: &VaultParams, beta: f64, t_end: f64, h: f64) -> Vec<f64> {
 
 /// Indices of the positive local maxima of `y`.
 fn peaks(y: &[f64]) -> Vec<usize> {
-    (1..y.len() - 1).filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1] && y[i] > 0.0).collect()
+    (1..y.len() - 1)
+        .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1] && y[i] > 0.0)
+        .collect()
 }
 
 #[test]
@@ -249,7 +356,11 @@ fn damping_decays_a_free_vibration_at_the_set_loss_factor() {
     let a = (y0[pk[0]], y0[pk[pk.len() - 1]]);
     assert!((a.1 / a.0 - 1.0).abs() < 0.01, "{a:?}");
     for eta in [0.02, 0.05, 0.1] {
-        let q = VaultParams { pole_loss_factor: eta, pole_loss_frequency: f1, ..p.clone() };
+        let q = VaultParams {
+            pole_loss_factor: eta,
+            pole_loss_frequency: f1,
+            ..p.clone()
+        };
         let y = pinned_free_tip(&q, q.damping_beta(), 0.6, h);
         let pk = peaks(&y);
         let cycles = (pk.len() - 1) as f64;
@@ -257,7 +368,10 @@ fn damping_decays_a_free_vibration_at_the_set_loss_factor() {
         let zeta = delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt();
         let eta_measured = 2.0 * zeta;
         println!("f1 = {f1:.3} Hz, η set {eta}, measured {eta_measured:.5} over {cycles} cycles");
-        assert!((eta_measured / eta - 1.0).abs() < 0.05, "η set {eta}, measured {eta_measured}");
+        assert!(
+            (eta_measured / eta - 1.0).abs() < 0.05,
+            "η set {eta}, measured {eta_measured}"
+        );
     }
 }
 
@@ -273,7 +387,10 @@ fn vault(p: VaultParams) -> polevault::vault::Outputs {
         worst = worst.max(v.outputs().e_residual.abs());
     }
     let o = v.outputs().clone();
-    assert!(worst < 0.005 * TAKEOFF_KE, "energy balance open by {worst} J");
+    assert!(
+        worst < 0.005 * TAKEOFF_KE,
+        "energy balance open by {worst} J"
+    );
     o
 }
 
@@ -281,14 +398,38 @@ fn vault(p: VaultParams) -> polevault::vault::Outputs {
 fn each_loss_lowers_h_max_and_the_balance_books_it() {
     // A pole of the paper's sweep that clears validly (35 GPa; the Table 2 pole is a failed trial whose
     // h_max is reached in front of the box, where less energy can even mean a higher apex).
-    let pole = VaultParams { pole_e: 35e9, ..VaultParams::default() };
+    let pole = VaultParams {
+        pole_e: 35e9,
+        ..VaultParams::default()
+    };
     let base = vault(pole.clone());
     assert!(base.valid);
-    assert_eq!((base.e_damping, base.e_friction, base.e_plant_loss), (0.0, 0.0, 0.0));
+    assert_eq!(
+        (base.e_damping, base.e_friction, base.e_plant_loss),
+        (0.0, 0.0, 0.0)
+    );
     let cases: [(&str, VaultParams); 3] = [
-        ("damping", VaultParams { pole_loss_factor: 0.1, ..pole.clone() }),
-        ("plant", VaultParams { vaulter_plant_loss: 0.05, ..pole.clone() }),
-        ("friction", VaultParams { box_friction_moment: 60.0, ..pole.clone() }),
+        (
+            "damping",
+            VaultParams {
+                pole_loss_factor: 0.1,
+                ..pole.clone()
+            },
+        ),
+        (
+            "plant",
+            VaultParams {
+                vaulter_plant_loss: 0.05,
+                ..pole.clone()
+            },
+        ),
+        (
+            "friction",
+            VaultParams {
+                box_friction_moment: 60.0,
+                ..pole.clone()
+            },
+        ),
     ];
     for (name, p) in cases {
         let o = vault(p.clone());
@@ -301,7 +442,12 @@ fn each_loss_lowers_h_max_and_the_balance_books_it() {
             "{name}: h_max {:.4} m (paper's {:.4} m), booked {booked:.1} J, residual {:.2} J, connector {:.0} J",
             o.h_max, base.h_max, o.e_residual, o.w_connector
         );
-        assert!(o.h_max < base.h_max - 0.005, "{name}: {} vs {}", o.h_max, base.h_max);
+        assert!(
+            o.h_max < base.h_max - 0.005,
+            "{name}: {} vs {}",
+            o.h_max,
+            base.h_max
+        );
         assert!(booked > 1.0, "{name}: {booked}");
         if name == "plant" {
             assert!((booked - 0.05 * TAKEOFF_KE).abs() < 1e-9);
@@ -332,7 +478,11 @@ fn a_real_pole_with_losses_continues_bit_identically_from_its_serialized_state()
             let te = t + k as f64 * 0.004;
             a.advance(te, &mut |_, _| {}).unwrap();
             b.advance(te, &mut |_, _| {}).unwrap();
-            assert_eq!(a.outputs(), b.outputs(), "deserialized state diverged at {te}");
+            assert_eq!(
+                a.outputs(),
+                b.outputs(),
+                "deserialized state diverged at {te}"
+            );
         }
         assert!(a.outputs().e_damping > 0.0 && a.outputs().e_friction > 0.0);
     }

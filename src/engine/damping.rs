@@ -76,7 +76,8 @@ impl Dissipation {
             let ve = dofs.map(|i| v[i]);
             let b = b_matrix(&qe);
             let [_, k11, k12] = el.local_stiffness();
-            let dd: [f64; 3] = std::array::from_fn(|r| (0..6).map(|c| b[r][c] * ve[c]).sum::<f64>());
+            let dd: [f64; 3] =
+                std::array::from_fn(|r| (0..6).map(|c| b[r][c] * ve[c]).sum::<f64>());
             let fl = [
                 0.0,
                 self.beta * (k11 * dd[1] + k12 * dd[2]),
@@ -127,7 +128,10 @@ impl Dissipation {
 
 /// Global dofs (x1, y1, θ1, x2, y2, θ2) of a beam between `nodes`.
 fn el_dofs(model: &Model, nodes: [usize; 2]) -> [usize; 6] {
-    let (a, b) = (model.node_dofs(nodes[0]).start, model.node_dofs(nodes[1]).start);
+    let (a, b) = (
+        model.node_dofs(nodes[0]).start,
+        model.node_dofs(nodes[1]).start,
+    );
     [a, a + 1, a + 2, b, b + 1, b + 2]
 }
 

@@ -20,11 +20,11 @@
 //! work done by the constraint forces −Gᵀλ along the path (trapezoidal in q), so that
 //! `E_kin + E_strain + E_pot − E_0 − W_constraints` measures the integrator's energy error.
 
+use super::damping::Dissipation;
 use super::error::{ElementError, SolverError};
 use super::model::Model;
 use super::newton::{self, NewtonProblem, NewtonSettings, Residual};
 use super::system::{Coefficients, Parts, System};
-use super::damping::Dissipation;
 use super::Constraint;
 
 /// The end of an `advance` is reached when the time is within this fraction of the step of it (round-off of
@@ -122,7 +122,9 @@ impl Energies {
     }
     /// Balance residual: mechanical − initial − constraint work (zero for an exact integrator).
     pub fn residual(&self) -> f64 {
-        self.mechanical() - self.initial - self.work_constraints + self.work_damping + self.work_friction
+        self.mechanical() - self.initial - self.work_constraints
+            + self.work_damping
+            + self.work_friction
     }
 }
 
@@ -483,7 +485,11 @@ impl Dynamics {
             rhs: vec![0.0; n],
             mv: vec![0.0; sys.n_dof],
             dissipation: None,
-            diss_buf: [vec![0.0; sys.n_dof], vec![0.0; sys.n_dof], vec![0.0; sys.n_dof]],
+            diss_buf: [
+                vec![0.0; sys.n_dof],
+                vec![0.0; sys.n_dof],
+                vec![0.0; sys.n_dof],
+            ],
             sys,
             prev: state.clone(),
             state,
@@ -514,7 +520,15 @@ impl Dynamics {
         settings: NewtonSettings,
         d: Option<Dissipation>,
     ) -> Result<Self, SolverError> {
-        Self::new_with(model, t0, q0, v0, ga, settings, d.filter(Dissipation::is_active))
+        Self::new_with(
+            model,
+            t0,
+            q0,
+            v0,
+            ga,
+            settings,
+            d.filter(Dissipation::is_active),
+        )
     }
 
     /// The dissipative forces, if any.
@@ -711,7 +725,11 @@ impl Dynamics {
             ff.iter_mut().for_each(|x| *x = 0.0);
             d.damping(model, &state.q, &state.v, fd, None);
             d.friction_force(model, &s0.q, &s0.v, ff);
-            let dq = |f: &[f64]| (0..sys.n_dof).map(|i| f[i] * (state.q[i] - s0.q[i])).sum::<f64>();
+            let dq = |f: &[f64]| {
+                (0..sys.n_dof)
+                    .map(|i| f[i] * (state.q[i] - s0.q[i]))
+                    .sum::<f64>()
+            };
             self.energy.work_damping += dq(fd);
             self.energy.work_friction += dq(ff);
         }

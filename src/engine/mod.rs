@@ -19,6 +19,7 @@
 
 mod beam;
 mod continuum;
+mod damping;
 mod dynamics;
 mod element;
 mod error;
@@ -30,7 +31,6 @@ mod section;
 mod statics;
 mod supernodal;
 mod system;
-mod damping;
 
 mod constraint;
 /// The continuum pole's parts (3D Neo-Hookean hexahedra, tube mesher, end ties, its own supernodal solver and

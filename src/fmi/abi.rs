@@ -35,8 +35,14 @@ pub trait Fmi2Instance: Send + Sized + 'static {
     /// fmi2SetDebugLogging (`None` entries are NULL category pointers).
     fn set_debug_logging(&mut self, on: bool, categories: Arg<&[Option<String>]>) -> Status;
     /// fmi2SetupExperiment.
-    fn setup_experiment(&mut self, tol_defined: bool, tol: f64, start: f64, stop_defined: bool, stop: f64)
-        -> Status;
+    fn setup_experiment(
+        &mut self,
+        tol_defined: bool,
+        tol: f64,
+        start: f64,
+        stop_defined: bool,
+        stop: f64,
+    ) -> Status;
     /// fmi2EnterInitializationMode.
     fn enter_initialization_mode(&mut self) -> Status;
     /// fmi2ExitInitializationMode.
@@ -79,8 +85,12 @@ pub trait Fmi2Instance: Send + Sized + 'static {
     fn get_directional_derivative(&mut self) -> Status;
 
     /// fmi2SetRealInputDerivatives.
-    fn set_real_input_derivatives(&mut self, vr: Arg<&[u32]>, order: Arg<&[i32]>, values: Arg<&[f64]>)
-        -> Status;
+    fn set_real_input_derivatives(
+        &mut self,
+        vr: Arg<&[u32]>,
+        order: Arg<&[i32]>,
+        values: Arg<&[f64]>,
+    ) -> Status;
     /// fmi2GetRealOutputDerivatives.
     fn get_real_output_derivatives(
         &mut self,
@@ -187,10 +197,20 @@ impl Fmi2Instance for Instance {
     fn get_directional_derivative(&mut self) -> Status {
         Instance::get_directional_derivative(self)
     }
-    fn set_real_input_derivatives(&mut self, vr: Arg<&[u32]>, o: Arg<&[i32]>, v: Arg<&[f64]>) -> Status {
+    fn set_real_input_derivatives(
+        &mut self,
+        vr: Arg<&[u32]>,
+        o: Arg<&[i32]>,
+        v: Arg<&[f64]>,
+    ) -> Status {
         Instance::set_real_input_derivatives(self, vr, o, v)
     }
-    fn get_real_output_derivatives(&mut self, vr: Arg<&[u32]>, o: Arg<&[i32]>, v: Arg<&mut [f64]>) -> Status {
+    fn get_real_output_derivatives(
+        &mut self,
+        vr: Arg<&[u32]>,
+        o: Arg<&[i32]>,
+        v: Arg<&mut [f64]>,
+    ) -> Status {
         Instance::get_real_output_derivatives(self, vr, o, v)
     }
     fn do_step(&mut self, current: f64, step: f64, no_prior: bool) -> Status {

@@ -196,7 +196,12 @@ impl<M: CoSimModel> Slave<M> {
     }
 
     /// The state machine: runs `f` if `func` is allowed now; logs a failure and moves to `error` for errors.
-    fn call(&mut self, func: &'static str, allowed: u32, f: impl FnOnce(&mut Self) -> Res) -> Status {
+    fn call(
+        &mut self,
+        func: &'static str,
+        allowed: u32,
+        f: impl FnOnce(&mut Self) -> Res,
+    ) -> Status {
         let st = self.s.machine;
         if st == MachineState::Fatal {
             self.log_status(
@@ -260,7 +265,11 @@ impl<M: CoSimModel> Slave<M> {
 
     fn check_len<T, U>(a: &[T], b: &[U]) -> Result<(), Fail> {
         if a.len() != b.len() {
-            return Err(error(format!("{} value references but {} values", a.len(), b.len())));
+            return Err(error(format!(
+                "{} value references but {} values",
+                a.len(),
+                b.len()
+            )));
         }
         Ok(())
     }
@@ -311,13 +320,11 @@ impl<M: CoSimModel> Slave<M> {
                             s.s.machine,
                             MachineState::Instantiated | MachineState::InitializationMode
                         ) => {}
-                    Causality::Parameter => {
-                        return Err(error(format!(
-                            "{} is a fixed parameter; it cannot be set after initialization (state {})",
-                            Self::label(v),
-                            s.s.machine.name()
-                        )))
-                    }
+                    Causality::Parameter => return Err(error(format!(
+                        "{} is a fixed parameter; it cannot be set after initialization (state {})",
+                        Self::label(v),
+                        s.s.machine.name()
+                    ))),
                     c => {
                         return Err(error(format!(
                             "{} is a{} {} and cannot be set",
@@ -330,12 +337,18 @@ impl<M: CoSimModel> Slave<M> {
                 let x = convert(*x).map_err(|m| error(format!("{}: {m}", Self::label(v))))?;
                 if let (Some(lo), true) = (v.min, v.ty != VarType::Boolean) {
                     if x < lo {
-                        return Err(error(format!("{}: {x} is below the minimum {lo}", Self::label(v))));
+                        return Err(error(format!(
+                            "{}: {x} is below the minimum {lo}",
+                            Self::label(v)
+                        )));
                     }
                 }
                 if let Some(hi) = v.max {
                     if x > hi {
-                        return Err(error(format!("{}: {x} is above the maximum {hi}", Self::label(v))));
+                        return Err(error(format!(
+                            "{}: {x} is above the maximum {hi}",
+                            Self::label(v)
+                        )));
                     }
                 }
                 model
@@ -394,7 +407,10 @@ impl<M: CoSimModel> Slave<M> {
     fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
         let mut r = Reader::new(bytes);
         if r.take(8, "magic")? != M::STATE_MAGIC {
-            return Err(format!("not a {} FMU state (wrong magic)", M::description().model_name));
+            return Err(format!(
+                "not a {} FMU state (wrong magic)",
+                M::description().model_name
+            ));
         }
         let version = r.u32("format version")?;
         if version != M::STATE_VERSION {
@@ -416,7 +432,10 @@ impl<M: CoSimModel> Slave<M> {
         let checksum = r.u64("checksum")?;
         let payload = r.take(plen, "payload")?;
         if r.pos() != bytes.len() {
-            return Err(format!("{} bytes after the end of the state", bytes.len() - r.pos()));
+            return Err(format!(
+                "{} bytes after the end of the state",
+                bytes.len() - r.pos()
+            ));
         }
         if fnv1a64(payload) != checksum {
             return Err("checksum mismatch: the state is corrupted".into());
@@ -438,7 +457,12 @@ impl<M: CoSimModel> Slave<M> {
         let stop = r.f64("stop time")?;
         let time = r.f64("time")?;
         let last = r.f64("last successful time")?;
-        for (name, v) in [("start time", start_time), ("stop time", stop), ("time", time), ("last successful time", last)] {
+        for (name, v) in [
+            ("start time", start_time),
+            ("stop time", stop),
+            ("time", time),
+            ("last successful time", last),
+        ] {
             if !v.is_finite() {
                 return Err(format!("{name}: {v} is not finite"));
             }
@@ -511,7 +535,11 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
         enabled[WARN] = true;
         let fail = |msg: String| {
             if let Some(l) = &logger {
-                l.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {msg}"));
+                l.log(
+                    Status::Error,
+                    "logStatusError",
+                    &format!("fmi2Instantiate: {msg}"),
+                );
             }
         };
         if name.is_none_or(str::is_empty) {
@@ -521,11 +549,16 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
         match fmu_type {
             CO_SIMULATION => {}
             MODEL_EXCHANGE => {
-                fail("fmuType fmi2ModelExchange is not supported: this FMU is Co-Simulation only".into());
+                fail(
+                    "fmuType fmi2ModelExchange is not supported: this FMU is Co-Simulation only"
+                        .into(),
+                );
                 return None;
             }
             t => {
-                fail(format!("fmuType {t} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+                fail(format!(
+                    "fmuType {t} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ));
                 return None;
             }
         }
@@ -638,22 +671,30 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
     }
 
     fn enter_initialization_mode(&mut self) -> Status {
-        self.call("fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, |s| {
-            s.s.machine = MachineState::InitializationMode;
-            Ok(Status::Ok)
-        })
+        self.call(
+            "fmi2EnterInitializationMode",
+            masks::ENTER_INITIALIZATION_MODE,
+            |s| {
+                s.s.machine = MachineState::InitializationMode;
+                Ok(Status::Ok)
+            },
+        )
     }
 
     fn exit_initialization_mode(&mut self) -> Status {
-        self.call("fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, |s| {
-            let mut model = s.s.model.clone();
-            model.initialize(s.s.start_time).map_err(error)?;
-            s.s.model = model;
-            s.s.time = s.s.start_time;
-            s.s.last_successful_time = s.s.start_time;
-            s.s.machine = MachineState::StepComplete;
-            Ok(Status::Ok)
-        })
+        self.call(
+            "fmi2ExitInitializationMode",
+            masks::EXIT_INITIALIZATION_MODE,
+            |s| {
+                let mut model = s.s.model.clone();
+                model.initialize(s.s.start_time).map_err(error)?;
+                s.s.model = model;
+                s.s.time = s.s.start_time;
+                s.s.last_successful_time = s.s.start_time;
+                s.s.machine = MachineState::StepComplete;
+                Ok(Status::Ok)
+            },
+        )
     }
 
     fn terminate(&mut self) -> Status {
@@ -684,7 +725,9 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
         self.get("fmi2GetInteger", "Integer", vr, values, |x| x as i32)
     }
     fn get_boolean(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [i32]>) -> Status {
-        self.get("fmi2GetBoolean", "Boolean", vr, values, |x| i32::from(x != 0.0))
+        self.get("fmi2GetBoolean", "Boolean", vr, values, |x| {
+            i32::from(x != 0.0)
+        })
     }
     fn get_string<T>(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [T]>) -> Status {
         self.call("fmi2GetString", masks::GET_VALUES, |_| {
@@ -700,10 +743,14 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
         self.set("fmi2SetReal", "Real", vr, values, real_value)
     }
     fn set_integer(&mut self, vr: Arg<&[u32]>, values: Arg<&[i32]>) -> Status {
-        self.set("fmi2SetInteger", "Integer", vr, values, |x| Ok(f64::from(x)))
+        self.set("fmi2SetInteger", "Integer", vr, values, |x| {
+            Ok(f64::from(x))
+        })
     }
     fn set_boolean(&mut self, vr: Arg<&[u32]>, values: Arg<&[i32]>) -> Status {
-        self.set("fmi2SetBoolean", "Boolean", vr, values, |x| Ok(f64::from(u8::from(x != 0))))
+        self.set("fmi2SetBoolean", "Boolean", vr, values, |x| {
+            Ok(f64::from(u8::from(x != 0)))
+        })
     }
     fn set_string<T>(&mut self, vr: Arg<&[u32]>, values: Arg<&[T]>) -> Status {
         self.call("fmi2SetString", masks::SET_VALUES, |_| {
@@ -783,66 +830,93 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
         })
     }
     fn get_directional_derivative(&mut self) -> Status {
-        self.call("fmi2GetDirectionalDerivative", masks::GET_DIRECTIONAL_DERIVATIVE, |_| {
-            Err(error(
+        self.call(
+            "fmi2GetDirectionalDerivative",
+            masks::GET_DIRECTIONAL_DERIVATIVE,
+            |_| {
+                Err(error(
                 "directional derivatives are not provided (providesDirectionalDerivative = false)",
             ))
-        })
+            },
+        )
     }
 
-    fn set_real_input_derivatives(&mut self, vr: Arg<&[u32]>, order: Arg<&[i32]>, values: Arg<&[f64]>) -> Status {
-        self.call("fmi2SetRealInputDerivatives", masks::SET_REAL_INPUT_DERIVATIVES, |s| {
-            let (vr, order, values) = (vr?, order?, values?);
-            Self::check_len(vr, order)?;
-            Self::check_len(vr, values)?;
-            let mut model = s.s.model.clone();
-            for ((r, o), x) in vr.iter().zip(order).zip(values) {
-                let v = Self::lookup(*r)?;
-                if !(v.causality == Causality::Input && v.ty == VarType::Real) {
-                    return Err(error(format!("{} is not a Real input", Self::label(v))));
+    fn set_real_input_derivatives(
+        &mut self,
+        vr: Arg<&[u32]>,
+        order: Arg<&[i32]>,
+        values: Arg<&[f64]>,
+    ) -> Status {
+        self.call(
+            "fmi2SetRealInputDerivatives",
+            masks::SET_REAL_INPUT_DERIVATIVES,
+            |s| {
+                let (vr, order, values) = (vr?, order?, values?);
+                Self::check_len(vr, order)?;
+                Self::check_len(vr, values)?;
+                let mut model = s.s.model.clone();
+                for ((r, o), x) in vr.iter().zip(order).zip(values) {
+                    let v = Self::lookup(*r)?;
+                    if !(v.causality == Causality::Input && v.ty == VarType::Real) {
+                        return Err(error(format!("{} is not a Real input", Self::label(v))));
+                    }
+                    if *o != 1 {
+                        return Err(error(format!(
+                            "{}: derivative order {o} is not supported (only order 1)",
+                            Self::label(v)
+                        )));
+                    }
+                    if !x.is_finite() {
+                        return Err(error(format!(
+                            "{}: derivative {x} is not finite",
+                            Self::label(v)
+                        )));
+                    }
+                    model
+                        .set_input_derivative(v, *x)
+                        .map_err(|m| error(format!("{}: {m}", Self::label(v))))?;
                 }
-                if *o != 1 {
-                    return Err(error(format!(
-                        "{}: derivative order {o} is not supported (only order 1)",
-                        Self::label(v)
-                    )));
-                }
-                if !x.is_finite() {
-                    return Err(error(format!("{}: derivative {x} is not finite", Self::label(v))));
-                }
-                model
-                    .set_input_derivative(v, *x)
-                    .map_err(|m| error(format!("{}: {m}", Self::label(v))))?;
-            }
-            s.s.model = model;
-            Ok(Status::Ok)
-        })
+                s.s.model = model;
+                Ok(Status::Ok)
+            },
+        )
     }
 
-    fn get_real_output_derivatives(&mut self, vr: Arg<&[u32]>, order: Arg<&[i32]>, values: Arg<&mut [f64]>) -> Status {
-        self.call("fmi2GetRealOutputDerivatives", masks::GET_REAL_OUTPUT_DERIVATIVES, |s| {
-            let (vr, order, values) = (vr?, order?, values?);
-            Self::check_len(vr, order)?;
-            Self::check_len(vr, values)?;
-            for ((r, o), x) in vr.iter().zip(order).zip(values.iter_mut()) {
-                let v = Self::lookup(*r)?;
-                if !v.has_derivative {
-                    return Err(error(format!("{} has no output derivative", Self::label(v))));
-                }
-                if *o != 1 {
-                    return Err(error(format!(
+    fn get_real_output_derivatives(
+        &mut self,
+        vr: Arg<&[u32]>,
+        order: Arg<&[i32]>,
+        values: Arg<&mut [f64]>,
+    ) -> Status {
+        self.call(
+            "fmi2GetRealOutputDerivatives",
+            masks::GET_REAL_OUTPUT_DERIVATIVES,
+            |s| {
+                let (vr, order, values) = (vr?, order?, values?);
+                Self::check_len(vr, order)?;
+                Self::check_len(vr, values)?;
+                for ((r, o), x) in vr.iter().zip(order).zip(values.iter_mut()) {
+                    let v = Self::lookup(*r)?;
+                    if !v.has_derivative {
+                        return Err(error(format!(
+                            "{} has no output derivative",
+                            Self::label(v)
+                        )));
+                    }
+                    if *o != 1 {
+                        return Err(error(format!(
                         "{}: derivative order {o} is not supported (maxOutputDerivativeOrder = 1)",
                         Self::label(v)
                     )));
+                    }
+                    *x =
+                        s.s.model
+                            .output_derivative(v)
+                            .map_err(|m| error(format!("{}: {m}", Self::label(v))))?;
                 }
-                *x = s
-                    .s
-                    .model
-                    .output_derivative(v)
-                    .map_err(|m| error(format!("{}: {m}", Self::label(v))))?;
-            }
-            Ok(Status::Ok)
-        })
+                Ok(Status::Ok)
+            },
+        )
     }
 
     fn do_step(&mut self, current: f64, step: f64, _no_prior: bool) -> Status {
@@ -897,7 +971,9 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
 
     fn cancel_step(&mut self) -> Status {
         self.call("fmi2CancelStep", masks::CANCEL_STEP, |_| {
-            Err(error("no asynchronous step (canRunAsynchronuously = false)"))
+            Err(error(
+                "no asynchronous step (canRunAsynchronuously = false)",
+            ))
         })
     }
 
@@ -907,7 +983,8 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
             Self::status_kind("fmi2GetStatus", kind, DO_STEP_STATUS)?;
             Err(Fail(
                 Status::Discard,
-                "fmi2DoStepStatus: no asynchronous step (fmi2DoStep never returns fmi2Pending)".into(),
+                "fmi2DoStepStatus: no asynchronous step (fmi2DoStep never returns fmi2Pending)"
+                    .into(),
             ))
         })
     }
@@ -940,7 +1017,8 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
             Self::status_kind("fmi2GetStringStatus", kind, PENDING_STATUS)?;
             Err(Fail(
                 Status::Discard,
-                "fmi2PendingStatus: no asynchronous step (fmi2DoStep never returns fmi2Pending)".into(),
+                "fmi2PendingStatus: no asynchronous step (fmi2DoStep never returns fmi2Pending)"
+                    .into(),
             ))
         })
     }
@@ -960,11 +1038,17 @@ impl Xml {
         for (k, v) in attrs {
             e.push_attribute((*k, v.as_str()));
         }
-        let ev = if empty { Event::Empty(e) } else { Event::Start(e) };
+        let ev = if empty {
+            Event::Empty(e)
+        } else {
+            Event::Start(e)
+        };
         self.0.write_event(ev).expect("write to Vec");
     }
     fn close(&mut self, name: &str) {
-        self.0.write_event(Event::End(BytesEnd::new(name))).expect("write to Vec");
+        self.0
+            .write_event(Event::End(BytesEnd::new(name)))
+            .expect("write to Vec");
     }
 }
 
@@ -1002,7 +1086,10 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
             a("needsExecutionTool", "false"),
             a("canHandleVariableCommunicationStepSize", "true"),
             a("canInterpolateInputs", "true"),
-            a("maxOutputDerivativeOrder", if any_derivative { "1" } else { "0" }),
+            a(
+                "maxOutputDerivativeOrder",
+                if any_derivative { "1" } else { "0" },
+            ),
             a("canRunAsynchronuously", "false"),
             a("canBeInstantiatedOnlyOncePerProcess", "false"),
             a("canNotUseMemoryManagementFunctions", "true"),
@@ -1028,7 +1115,11 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
             x.el("BaseUnit", &base, true);
         }
         for (name, factor) in u.display {
-            x.el("DisplayUnit", &[a("name", *name), a("factor", real(*factor))], true);
+            x.el(
+                "DisplayUnit",
+                &[a("name", *name), a("factor", real(*factor))],
+                true,
+            );
         }
         x.close("Unit");
     }
@@ -1036,12 +1127,20 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
     if !d.enumerations.is_empty() {
         x.el("TypeDefinitions", &[], false);
         for (name, description, items) in d.enumerations {
-            x.el("SimpleType", &[a("name", *name), a("description", *description)], false);
+            x.el(
+                "SimpleType",
+                &[a("name", *name), a("description", *description)],
+                false,
+            );
             x.el("Enumeration", &[], false);
             for (item, value, desc) in *items {
                 x.el(
                     "Item",
-                    &[a("name", *item), a("value", value.to_string()), a("description", *desc)],
+                    &[
+                        a("name", *item),
+                        a("value", value.to_string()),
+                        a("description", *desc),
+                    ],
                     true,
                 );
             }
@@ -1052,8 +1151,14 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
     }
     x.el("LogCategories", &[], false);
     let mut cats = vec![
-        ("logStatusError", "Errors: illegal call sequences, invalid arguments (status fmi2Error / fmi2Fatal)."),
-        ("logStatusWarning", "Warnings and discarded steps (status fmi2Warning / fmi2Discard)."),
+        (
+            "logStatusError",
+            "Errors: illegal call sequences, invalid arguments (status fmi2Error / fmi2Fatal).",
+        ),
+        (
+            "logStatusWarning",
+            "Warnings and discarded steps (status fmi2Warning / fmi2Discard).",
+        ),
     ];
     cats.extend(d.log_categories.iter().copied());
     for (n, desc) in cats {
@@ -1063,13 +1168,20 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
     let [t0, t1, h] = d.default_experiment;
     x.el(
         "DefaultExperiment",
-        &[a("startTime", real(t0)), a("stopTime", real(t1)), a("stepSize", real(h))],
+        &[
+            a("startTime", real(t0)),
+            a("stopTime", real(t1)),
+            a("stepSize", real(h)),
+        ],
         true,
     );
     x.el("ModelVariables", &[], false);
     for (i, v) in vars.iter().enumerate() {
-        x.0.write_event(Event::Comment(BytesText::new(&format!(" index {} ", i + 1))))
-            .expect("write to Vec");
+        x.0.write_event(Event::Comment(BytesText::new(&format!(
+            " index {} ",
+            i + 1
+        ))))
+        .expect("write to Vec");
         let mut attrs = vec![
             a("name", v.name),
             a("valueReference", v.vr.to_string()),
@@ -1079,7 +1191,9 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
         ];
         match v.causality {
             Causality::Parameter => attrs.push(a("initial", Initial::Exact.name())),
-            Causality::Output | Causality::CalculatedParameter => attrs.push(a("initial", Initial::Calculated.name())),
+            Causality::Output | Causality::CalculatedParameter => {
+                attrs.push(a("initial", Initial::Calculated.name()))
+            }
             Causality::Input => {}
         }
         x.el("ScalarVariable", &attrs, false);
@@ -1093,7 +1207,13 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
             }
             VarType::Boolean => "Boolean",
         };
-        let fmt = |b: f64| if v.ty == VarType::Real { real(b) } else { (b as i64).to_string() };
+        let fmt = |b: f64| {
+            if v.ty == VarType::Real {
+                real(b)
+            } else {
+                (b as i64).to_string()
+            }
+        };
         if let Some(u) = v.unit {
             t.push(a("unit", u));
         }
@@ -1120,9 +1240,18 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
         x.close("ScalarVariable");
     }
     x.close("ModelVariables");
-    let index_of = |vr: u32| vars.iter().position(|w| w.vr == vr).expect("dependency in the table") + 1;
+    let index_of = |vr: u32| {
+        vars.iter()
+            .position(|w| w.vr == vr)
+            .expect("dependency in the table")
+            + 1
+    };
     let deps = |v: &ModelVariable| -> Vec<(&'static str, String)> {
-        let list: Vec<String> = v.depends_on.iter().map(|r| index_of(*r).to_string()).collect();
+        let list: Vec<String> = v
+            .depends_on
+            .iter()
+            .map(|r| index_of(*r).to_string())
+            .collect();
         vec![a("dependencies", list.join(" "))]
     };
     x.el("ModelStructure", &[], false);
@@ -1148,7 +1277,10 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
             let list: Vec<String> = list.iter().map(|k| k.to_string()).collect();
             x.el(
                 "Unknown",
-                &[a("index", (i + 1).to_string()), a("dependencies", list.join(" "))],
+                &[
+                    a("index", (i + 1).to_string()),
+                    a("dependencies", list.join(" ")),
+                ],
                 true,
             );
         }

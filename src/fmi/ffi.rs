@@ -54,9 +54,9 @@ use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use super::abi::Fmi2Instance;
-use super::instance::{Arg, Logger, NullArg, StateHandle, Status};
 #[cfg(feature = "fmi2-exports")]
 use super::instance::Instance;
+use super::instance::{Arg, Logger, NullArg, StateHandle, Status};
 
 pub type fmi2Component = *mut c_void;
 pub type fmi2ComponentEnvironment = *mut c_void;
@@ -403,7 +403,6 @@ struct Inner<I> {
     states: StateTable,
 }
 
-
 static NEXT_THREAD: AtomicU64 = AtomicU64::new(1);
 thread_local! {
     static THREAD: u64 = NEXT_THREAD.fetch_add(1, Ordering::Relaxed);
@@ -446,7 +445,10 @@ enum Refused {
 /// # Safety
 /// `c` is NULL, or points to readable memory of at least `size_of::<u64>()` bytes (what fmi2Instantiate
 /// returned and did not free, by the contract; anything else is read only for its first 8 bytes).
-unsafe fn enter<'a, I: Fmi2Instance>(c: fmi2Component, func: &str) -> Result<Locked<'a, I>, Refused> {
+unsafe fn enter<'a, I: Fmi2Instance>(
+    c: fmi2Component,
+    func: &str,
+) -> Result<Locked<'a, I>, Refused> {
     let p = c as *const Component<I>;
     if p.is_null() || !p.is_aligned() {
         return Err(Refused::NotAComponent);
@@ -628,7 +630,12 @@ fn fits<T>(n: usize) -> bool {
 /// # Safety
 /// A non-NULL `p` points to `n` initialised values that stay valid and unaliased by writes for `'a`; `T` is a
 /// plain number or pointer type (every initialised bit pattern valid).
-unsafe fn slice<'a, T, I>(call: &Call<I>, p: *const T, n: usize, name: &'static str) -> Arg<&'a [T]> {
+unsafe fn slice<'a, T, I>(
+    call: &Call<I>,
+    p: *const T,
+    n: usize,
+    name: &'static str,
+) -> Arg<&'a [T]> {
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
@@ -800,722 +807,724 @@ fn try_cstring(s: &CStr) -> Option<CString> {
 
 /// The generic FMI 2.0 functions: [`fmi2_exports!`](crate::fmi2_exports) forwards to these.
 pub mod imp {
-#![allow(clippy::missing_safety_doc)]
-use super::*;
+    #![allow(clippy::missing_safety_doc)]
+    use super::*;
 
-// ================================================================= functions without an instance
+    // ================================================================= functions without an instance
 
-pub fn fmi2GetTypesPlatform() -> *const c_char {
-    c"default".as_ptr()
-}
+    pub fn fmi2GetTypesPlatform() -> *const c_char {
+        c"default".as_ptr()
+    }
 
-pub fn fmi2GetVersion() -> *const c_char {
-    c"2.0".as_ptr()
-}
+    pub fn fmi2GetVersion() -> *const c_char {
+        c"2.0".as_ptr()
+    }
 
-pub unsafe fn fmi2Instantiate<I: Fmi2Instance>(
-    instanceName: fmi2String,
-    fmuType: fmi2Type,
-    fmuGUID: fmi2String,
-    fmuResourceLocation: fmi2String,
-    functions: *const fmi2CallbackFunctions,
-    _visible: fmi2Boolean,
-    loggingOn: fmi2Boolean,
-) -> fmi2Component {
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `functions` is NULL or points to the importer's callback struct (standard contract).
-        let functions = unsafe { functions.as_ref() }?;
-        // SAFETY: the strings are NULL or NUL-terminated (standard contract).
-        let (name, guid, resources) = unsafe {
-            (
-                c_str(instanceName),
-                c_str(fmuGUID),
-                c_str(fmuResourceLocation),
-            )
-        };
-        // Before there is an instance, errors of this layer go straight to the callback.
-        let early_error = |msg: &str| {
-            if let Some(logger) = functions.logger {
-                let msg = c_string(&format!("fmi2Instantiate: {msg}").replace('%', "%%"));
-                let empty = c"";
-                // SAFETY: the importer's callback with valid NUL-terminated strings; no variadic arguments.
-                unsafe {
-                    logger(
-                        functions.componentEnvironment,
-                        if instanceName.is_null() {
-                            empty.as_ptr()
-                        } else {
-                            instanceName
-                        },
-                        fmi2Error,
-                        c"logStatusError".as_ptr(),
-                        msg.as_ptr(),
-                    )
+    pub unsafe fn fmi2Instantiate<I: Fmi2Instance>(
+        instanceName: fmi2String,
+        fmuType: fmi2Type,
+        fmuGUID: fmi2String,
+        fmuResourceLocation: fmi2String,
+        functions: *const fmi2CallbackFunctions,
+        _visible: fmi2Boolean,
+        loggingOn: fmi2Boolean,
+    ) -> fmi2Component {
+        let result = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: `functions` is NULL or points to the importer's callback struct (standard contract).
+            let functions = unsafe { functions.as_ref() }?;
+            // SAFETY: the strings are NULL or NUL-terminated (standard contract).
+            let (name, guid, resources) = unsafe {
+                (
+                    c_str(instanceName),
+                    c_str(fmuGUID),
+                    c_str(fmuResourceLocation),
+                )
+            };
+            // Before there is an instance, errors of this layer go straight to the callback.
+            let early_error = |msg: &str| {
+                if let Some(logger) = functions.logger {
+                    let msg = c_string(&format!("fmi2Instantiate: {msg}").replace('%', "%%"));
+                    let empty = c"";
+                    // SAFETY: the importer's callback with valid NUL-terminated strings; no variadic arguments.
+                    unsafe {
+                        logger(
+                            functions.componentEnvironment,
+                            if instanceName.is_null() {
+                                empty.as_ptr()
+                            } else {
+                                instanceName
+                            },
+                            fmi2Error,
+                            c"logStatusError".as_ptr(),
+                            msg.as_ptr(),
+                        )
+                    }
                 }
-            }
-        };
-        let name_bytes = name.map(CStr::to_bytes);
-        let Some(name_copy) = try_cstring(name.unwrap_or(c"")) else {
-            early_error(&format!(
-                "out of memory: cannot copy the instance name ({} bytes)",
-                name_bytes.map_or(0, <[u8]>::len)
-            ));
-            return None;
-        };
-        let name_text = match name_bytes.map(lossy).transpose() {
-            Ok(t) => t,
-            Err(_) => {
-                early_error("out of memory: cannot read the instance name");
+            };
+            let name_bytes = name.map(CStr::to_bytes);
+            let Some(name_copy) = try_cstring(name.unwrap_or(c"")) else {
+                early_error(&format!(
+                    "out of memory: cannot copy the instance name ({} bytes)",
+                    name_bytes.map_or(0, <[u8]>::len)
+                ));
                 return None;
-            }
-        };
-        let guid = guid.map(|g| echoed(g.to_bytes(), MAX_ECHOED_STRING));
-        let resources = match resources.map(|r| r.to_bytes()) {
-            Some(r) if r.len() > MAX_RESOURCE_LOCATION => {
-                Some(Cow::Owned(echoed(r, MAX_ECHOED_STRING)))
-            }
-            Some(r) => match lossy(r) {
-                Ok(t) => Some(t),
+            };
+            let name_text = match name_bytes.map(lossy).transpose() {
+                Ok(t) => t,
                 Err(_) => {
-                    early_error("out of memory: cannot read fmuResourceLocation");
+                    early_error("out of memory: cannot read the instance name");
                     return None;
                 }
-            },
-            None => None,
+            };
+            let guid = guid.map(|g| echoed(g.to_bytes(), MAX_ECHOED_STRING));
+            let resources = match resources.map(|r| r.to_bytes()) {
+                Some(r) if r.len() > MAX_RESOURCE_LOCATION => {
+                    Some(Cow::Owned(echoed(r, MAX_ECHOED_STRING)))
+                }
+                Some(r) => match lossy(r) {
+                    Ok(t) => Some(t),
+                    Err(_) => {
+                        early_error("out of memory: cannot read fmuResourceLocation");
+                        return None;
+                    }
+                },
+                None => None,
+            };
+            let log = functions.logger.map(|logger| {
+                Arc::new(CLogger {
+                    logger,
+                    environment: functions.componentEnvironment,
+                    instance_name: name_copy,
+                    redirect: Mutex::new(None),
+                })
+            });
+            let instance = I::instantiate(
+                name_text.as_deref(),
+                fmuType,
+                guid.as_deref(),
+                resources.as_deref(),
+                loggingOn != fmi2False,
+                log.clone()
+                    .map(|l| Box::new(SharedLogger(l)) as Box<dyn Logger>),
+            )?;
+            let comp = Box::new(Component {
+                magic: I::MAGIC,
+                owner: AtomicU64::new(0),
+                log,
+                inner: UnsafeCell::new(Inner {
+                    instance,
+                    states: StateTable::new(),
+                }),
+            });
+            Some(Box::into_raw(comp) as fmi2Component)
+        }));
+        result.ok().flatten().unwrap_or(ptr::null_mut())
+    }
+
+    pub unsafe fn fmi2FreeInstance<I: Fmi2Instance>(c: fmi2Component) {
+        // SAFETY: `c` is NULL or a live component (standard contract); after this call it is dangling and the
+        // importer must not use it.
+        let Ok(locked) = (unsafe { enter::<I>(c, "fmi2FreeInstance") }) else {
+            // Not a component, or in a call on another thread: then it is not freed (the refusal is logged).
+            return;
         };
-        let log = functions.logger.map(|logger| {
-            Arc::new(CLogger {
-                logger,
-                environment: functions.componentEnvironment,
-                instance_name: name_copy,
-                redirect: Mutex::new(None),
+        // The lock is never released: the memory goes away. The shared reference is not used after this.
+        std::mem::forget(locked);
+        let p = c as *mut Component<I>;
+        // SAFETY: `p` is the pointer `Box::into_raw` returned in fmi2Instantiate, we hold the lock and no
+        // reference into the component is alive; zeroing the magic makes a later use of the dangling pointer more
+        // likely to be refused (it is still the caller's error).
+        unsafe { ptr::write(ptr::addr_of_mut!((*p).magic), 0) };
+        // SAFETY: created by `Box::into_raw` in fmi2Instantiate and freed only here.
+        let boxed = unsafe { Box::from_raw(p) };
+        let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
+    }
+
+    // ================================================================= common functions
+
+    pub unsafe fn fmi2SetDebugLogging<I: Fmi2Instance>(
+        c: fmi2Component,
+        loggingOn: fmi2Boolean,
+        nCategories: usize,
+        categories: *const fmi2String,
+    ) -> fmi2Status {
+        // SAFETY: standard contract for `c`, and `categories` has `nCategories` NUL-terminated strings.
+        unsafe {
+            guard_call::<I>(c, "fmi2SetDebugLogging", |call| {
+                let on = loggingOn != fmi2False;
+                if nCategories == 0 {
+                    return call.i.set_debug_logging(on, Ok(&[]));
+                }
+                if categories.is_null() {
+                    return call.i.set_debug_logging(on, Err(NullArg("categories[]")));
+                }
+                if !categories.is_aligned() {
+                    let why = call.refuse_arg("argument categories[] is misaligned".into());
+                    return call.i.set_debug_logging(on, why);
+                }
+                let mut cats: Vec<Option<String>> = Vec::new();
+                if cats.try_reserve_exact(nCategories).is_err() {
+                    let why = call.refuse_arg(format!(
+                        "out of memory: cannot copy {nCategories} log categories"
+                    ));
+                    return call.i.set_debug_logging(on, why);
+                }
+                for k in 0..nCategories {
+                    // SAFETY: `categories` has `nCategories` initialised pointers by the contract.
+                    let p = ptr::read(categories.add(k));
+                    // SAFETY: NULL or NUL-terminated by the contract.
+                    cats.push(c_str(p).map(|s| echoed(s.to_bytes(), MAX_ECHOED_STRING)));
+                }
+                call.i.set_debug_logging(on, Ok(&cats))
             })
-        });
-        let instance = I::instantiate(
-            name_text.as_deref(),
-            fmuType,
-            guid.as_deref(),
-            resources.as_deref(),
-            loggingOn != fmi2False,
-            log.clone()
-                .map(|l| Box::new(SharedLogger(l)) as Box<dyn Logger>),
-        )?;
-        let comp = Box::new(Component {
-            magic: I::MAGIC,
-            owner: AtomicU64::new(0),
-            log,
-            inner: UnsafeCell::new(Inner {
-                instance,
-                states: StateTable::new(),
-            }),
-        });
-        Some(Box::into_raw(comp) as fmi2Component)
-    }));
-    result.ok().flatten().unwrap_or(ptr::null_mut())
-}
-
-pub unsafe fn fmi2FreeInstance<I: Fmi2Instance>(c: fmi2Component) {
-    // SAFETY: `c` is NULL or a live component (standard contract); after this call it is dangling and the
-    // importer must not use it.
-    let Ok(locked) = (unsafe { enter::<I>(c, "fmi2FreeInstance") }) else {
-        // Not a component, or in a call on another thread: then it is not freed (the refusal is logged).
-        return;
-    };
-    // The lock is never released: the memory goes away. The shared reference is not used after this.
-    std::mem::forget(locked);
-    let p = c as *mut Component<I>;
-    // SAFETY: `p` is the pointer `Box::into_raw` returned in fmi2Instantiate, we hold the lock and no
-    // reference into the component is alive; zeroing the magic makes a later use of the dangling pointer more
-    // likely to be refused (it is still the caller's error).
-    unsafe { ptr::write(ptr::addr_of_mut!((*p).magic), 0) };
-    // SAFETY: created by `Box::into_raw` in fmi2Instantiate and freed only here.
-    let boxed = unsafe { Box::from_raw(p) };
-    let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
-}
-
-// ================================================================= common functions
-
-pub unsafe fn fmi2SetDebugLogging<I: Fmi2Instance>(
-    c: fmi2Component,
-    loggingOn: fmi2Boolean,
-    nCategories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: standard contract for `c`, and `categories` has `nCategories` NUL-terminated strings.
-    unsafe {
-        guard_call::<I>(c, "fmi2SetDebugLogging", |call| {
-            let on = loggingOn != fmi2False;
-            if nCategories == 0 {
-                return call.i.set_debug_logging(on, Ok(&[]));
-            }
-            if categories.is_null() {
-                return call.i.set_debug_logging(on, Err(NullArg("categories[]")));
-            }
-            if !categories.is_aligned() {
-                let why = call.refuse_arg("argument categories[] is misaligned".into());
-                return call.i.set_debug_logging(on, why);
-            }
-            let mut cats: Vec<Option<String>> = Vec::new();
-            if cats.try_reserve_exact(nCategories).is_err() {
-                let why = call.refuse_arg(format!(
-                    "out of memory: cannot copy {nCategories} log categories"
-                ));
-                return call.i.set_debug_logging(on, why);
-            }
-            for k in 0..nCategories {
-                // SAFETY: `categories` has `nCategories` initialised pointers by the contract.
-                let p = ptr::read(categories.add(k));
-                // SAFETY: NULL or NUL-terminated by the contract.
-                cats.push(c_str(p).map(|s| echoed(s.to_bytes(), MAX_ECHOED_STRING)));
-            }
-            call.i.set_debug_logging(on, Ok(&cats))
-        })
+        }
     }
-}
 
-pub unsafe fn fmi2SetupExperiment<I: Fmi2Instance>(
-    c: fmi2Component,
-    toleranceDefined: fmi2Boolean,
-    tolerance: fmi2Real,
-    startTime: fmi2Real,
-    stopTimeDefined: fmi2Boolean,
-    stopTime: fmi2Real,
-) -> fmi2Status {
-    // SAFETY: standard contract for `c`.
-    unsafe {
-        guard_call::<I>(c, "fmi2SetupExperiment", |call| {
-            call.i.setup_experiment(
-                toleranceDefined != fmi2False,
-                tolerance,
-                startTime,
-                stopTimeDefined != fmi2False,
-                stopTime,
-            )
-        })
-    }
-}
-
-pub unsafe fn fmi2EnterInitializationMode<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: standard contract for `c`.
-    unsafe {
-        guard_call::<I>(c, "fmi2EnterInitializationMode", |call| {
-            call.i.enter_initialization_mode()
-        })
-    }
-}
-
-pub unsafe fn fmi2ExitInitializationMode<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: standard contract for `c`.
-    unsafe {
-        guard_call::<I>(c, "fmi2ExitInitializationMode", |call| {
-            call.i.exit_initialization_mode()
-        })
-    }
-}
-
-pub unsafe fn fmi2Terminate<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: standard contract for `c`.
-    unsafe { guard_call::<I>(c, "fmi2Terminate", |call| call.i.terminate()) }
-}
-
-pub unsafe fn fmi2Reset<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: standard contract for `c`.
-    unsafe { guard_call::<I>(c, "fmi2Reset", |call| call.i.reset()) }
-}
-
-pub unsafe fn fmi2GetReal<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetReal", |call| {
-            get_chunked::<f64, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
-                i.get_real(v, o)
+    pub unsafe fn fmi2SetupExperiment<I: Fmi2Instance>(
+        c: fmi2Component,
+        toleranceDefined: fmi2Boolean,
+        tolerance: fmi2Real,
+        startTime: fmi2Real,
+        stopTimeDefined: fmi2Boolean,
+        stopTime: fmi2Real,
+    ) -> fmi2Status {
+        // SAFETY: standard contract for `c`.
+        unsafe {
+            guard_call::<I>(c, "fmi2SetupExperiment", |call| {
+                call.i.setup_experiment(
+                    toleranceDefined != fmi2False,
+                    tolerance,
+                    startTime,
+                    stopTimeDefined != fmi2False,
+                    stopTime,
+                )
             })
-        })
+        }
     }
-}
 
-pub unsafe fn fmi2GetInteger<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetInteger", |call| {
-            get_chunked::<i32, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
-                i.get_integer(v, o)
+    pub unsafe fn fmi2EnterInitializationMode<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
+        // SAFETY: standard contract for `c`.
+        unsafe {
+            guard_call::<I>(c, "fmi2EnterInitializationMode", |call| {
+                call.i.enter_initialization_mode()
             })
-        })
+        }
     }
-}
 
-pub unsafe fn fmi2GetBoolean<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetBoolean", |call| {
-            get_chunked::<i32, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
-                i.get_boolean(v, o)
+    pub unsafe fn fmi2ExitInitializationMode<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
+        // SAFETY: standard contract for `c`.
+        unsafe {
+            guard_call::<I>(c, "fmi2ExitInitializationMode", |call| {
+                call.i.exit_initialization_mode()
             })
-        })
+        }
     }
-}
 
-pub unsafe fn fmi2GetString<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements. The FMU has no String
-    // variables: nothing is ever written to `value` (a zero-sized buffer stands for it).
-    unsafe {
-        guard_call::<I>(c, "fmi2GetString", |call| {
-            get_chunked::<(), (), I>(
-                call,
-                vr,
-                None,
-                nvr,
-                value.cast::<()>(),
-                false,
-                |i, v, _, o| i.get_string(v, o),
-            )
-        })
+    pub unsafe fn fmi2Terminate<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
+        // SAFETY: standard contract for `c`.
+        unsafe { guard_call::<I>(c, "fmi2Terminate", |call| call.i.terminate()) }
     }
-}
 
-/// An [`Instance`] set function.
-type SetFn<I, T> = fn(&mut I, Arg<&[u32]>, Arg<&[T]>) -> Status;
-
-/// The set functions: the whole arrays as slices (a set is validated as a whole and commits all or nothing).
-///
-/// # Safety
-/// Non-NULL arrays have `nvr` initialised elements.
-unsafe fn set_values<T: Copy, I: Fmi2Instance>(
-    c: fmi2Component,
-    func: &'static str,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    f: SetFn<I, T>,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe {
-        guard_call::<I>(c, func, |call| {
-            let v = slice(call, vr, nvr, "vr[]");
-            let x = slice(call, value, nvr, "value[]");
-            f(call.i, v, x)
-        })
+    pub unsafe fn fmi2Reset<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
+        // SAFETY: standard contract for `c`.
+        unsafe { guard_call::<I>(c, "fmi2Reset", |call| call.i.reset()) }
     }
-}
 
-pub unsafe fn fmi2SetReal<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe { set_values(c, "fmi2SetReal", vr, nvr, value, I::set_real) }
-}
-
-pub unsafe fn fmi2SetInteger<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe { set_values(c, "fmi2SetInteger", vr, nvr, value, I::set_integer) }
-}
-
-pub unsafe fn fmi2SetBoolean<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
-    unsafe { set_values(c, "fmi2SetBoolean", vr, nvr, value, I::set_boolean) }
-}
-
-pub unsafe fn fmi2SetString<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements (the strings are not read:
-    // the FMU has no String variables).
-    unsafe {
-        set_values(c, "fmi2SetString", vr, nvr, value, |i: &mut I, v, x| {
-            i.set_string(v, x)
-        })
+    pub unsafe fn fmi2GetReal<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *mut fmi2Real,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetReal", |call| {
+                get_chunked::<f64, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
+                    i.get_real(v, o)
+                })
+            })
+        }
     }
-}
 
-// ================================================================= FMU states
+    pub unsafe fn fmi2GetInteger<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *mut fmi2Integer,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetInteger", |call| {
+                get_chunked::<i32, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
+                    i.get_integer(v, o)
+                })
+            })
+        }
+    }
 
-/// Reads the host's `*FMUstate`.
-///
-/// # Safety
-/// `p` is non-NULL, aligned and points to an initialised handle (NULL or one this FMU returned), as the
-/// standard requires of fmi2GetFMUstate and fmi2FreeFMUstate.
-unsafe fn read_handle(p: *mut fmi2FMUstate) -> fmi2FMUstate {
-    // SAFETY: by the contract. A pointer value is only compared and decoded, never dereferenced.
-    unsafe { ptr::read(p) }
-}
+    pub unsafe fn fmi2GetBoolean<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *mut fmi2Boolean,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetBoolean", |call| {
+                get_chunked::<i32, (), I>(call, vr, None, nvr, value, true, |i, v, _, o| {
+                    i.get_boolean(v, o)
+                })
+            })
+        }
+    }
 
-pub unsafe fn fmi2GetFMUstate<I: Fmi2Instance>(
-    c: fmi2Component,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `FMUstate` is NULL or points to a writable, initialised handle.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetFMUstate", |call| {
-            if FMUstate.is_null() {
-                return call.i.get_fmu_state(Err(NullArg("FMUstate")));
-            }
-            if !FMUstate.is_aligned() {
-                let why = call.refuse_arg("argument FMUstate is misaligned".into());
-                return call.i.get_fmu_state(why);
-            }
-            let h = read_handle(FMUstate);
-            if !h.is_null() {
-                // Overwrite an existing state (or refuse a handle that is none).
-                let (mut inner, _) = call.state(h);
-                return call.i.get_fmu_state(Ok(&mut inner));
-            }
-            let slot = match call.states.reserve() {
-                Ok(s) => s,
-                Err(why) => {
-                    let why = call.refuse_arg(why);
+    pub unsafe fn fmi2GetString<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *mut fmi2String,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements. The FMU has no String
+        // variables: nothing is ever written to `value` (a zero-sized buffer stands for it).
+        unsafe {
+            guard_call::<I>(c, "fmi2GetString", |call| {
+                get_chunked::<(), (), I>(
+                    call,
+                    vr,
+                    None,
+                    nvr,
+                    value.cast::<()>(),
+                    false,
+                    |i, v, _, o| i.get_string(v, o),
+                )
+            })
+        }
+    }
+
+    /// An [`Instance`] set function.
+    type SetFn<I, T> = fn(&mut I, Arg<&[u32]>, Arg<&[T]>) -> Status;
+
+    /// The set functions: the whole arrays as slices (a set is validated as a whole and commits all or nothing).
+    ///
+    /// # Safety
+    /// Non-NULL arrays have `nvr` initialised elements.
+    unsafe fn set_values<T: Copy, I: Fmi2Instance>(
+        c: fmi2Component,
+        func: &'static str,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const T,
+        f: SetFn<I, T>,
+    ) -> fmi2Status {
+        // SAFETY: forwarded contract.
+        unsafe {
+            guard_call::<I>(c, func, |call| {
+                let v = slice(call, vr, nvr, "vr[]");
+                let x = slice(call, value, nvr, "value[]");
+                f(call.i, v, x)
+            })
+        }
+    }
+
+    pub unsafe fn fmi2SetReal<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2Real,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
+        unsafe { set_values(c, "fmi2SetReal", vr, nvr, value, I::set_real) }
+    }
+
+    pub unsafe fn fmi2SetInteger<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2Integer,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
+        unsafe { set_values(c, "fmi2SetInteger", vr, nvr, value, I::set_integer) }
+    }
+
+    pub unsafe fn fmi2SetBoolean<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2Boolean,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements.
+        unsafe { set_values(c, "fmi2SetBoolean", vr, nvr, value, I::set_boolean) }
+    }
+
+    pub unsafe fn fmi2SetString<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2String,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr` and `value` have `nvr` elements (the strings are not read:
+        // the FMU has no String variables).
+        unsafe {
+            set_values(c, "fmi2SetString", vr, nvr, value, |i: &mut I, v, x| {
+                i.set_string(v, x)
+            })
+        }
+    }
+
+    // ================================================================= FMU states
+
+    /// Reads the host's `*FMUstate`.
+    ///
+    /// # Safety
+    /// `p` is non-NULL, aligned and points to an initialised handle (NULL or one this FMU returned), as the
+    /// standard requires of fmi2GetFMUstate and fmi2FreeFMUstate.
+    unsafe fn read_handle(p: *mut fmi2FMUstate) -> fmi2FMUstate {
+        // SAFETY: by the contract. A pointer value is only compared and decoded, never dereferenced.
+        unsafe { ptr::read(p) }
+    }
+
+    pub unsafe fn fmi2GetFMUstate<I: Fmi2Instance>(
+        c: fmi2Component,
+        FMUstate: *mut fmi2FMUstate,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `FMUstate` is NULL or points to a writable, initialised handle.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetFMUstate", |call| {
+                if FMUstate.is_null() {
+                    return call.i.get_fmu_state(Err(NullArg("FMUstate")));
+                }
+                if !FMUstate.is_aligned() {
+                    let why = call.refuse_arg("argument FMUstate is misaligned".into());
                     return call.i.get_fmu_state(why);
                 }
-            };
-            let mut inner: StateHandle = ptr::null_mut();
-            let st = call.i.get_fmu_state(Ok(&mut inner));
-            if st <= Status::Warning && !inner.is_null() {
-                let handle = call.states.fill(slot, inner);
-                put(FMUstate, handle);
-            }
-            st
-        })
-    }
-}
-
-pub unsafe fn fmi2SetFMUstate<I: Fmi2Instance>(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: standard contract for `c`; the handle is only looked up, never dereferenced.
-    unsafe {
-        guard_call::<I>(c, "fmi2SetFMUstate", |call| {
-            let (inner, _) = call.state(FMUstate);
-            call.i.set_fmu_state(inner)
-        })
-    }
-}
-
-pub unsafe fn fmi2FreeFMUstate<I: Fmi2Instance>(
-    c: fmi2Component,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `FMUstate` is NULL or points to a writable, initialised handle.
-    unsafe {
-        guard_call::<I>(c, "fmi2FreeFMUstate", |call| {
-            if FMUstate.is_null() {
-                return call.i.free_fmu_state(Err(NullArg("FMUstate")));
-            }
-            if !FMUstate.is_aligned() {
-                let why = call.refuse_arg("argument FMUstate is misaligned".into());
-                return call.i.free_fmu_state(why);
-            }
-            let h = read_handle(FMUstate);
-            let (mut inner, slot) = call.state(h);
-            let st = call.i.free_fmu_state(Ok(&mut inner));
-            if st <= Status::Warning {
-                if let Some(slot) = slot {
-                    call.states.release(slot);
-                }
+                let h = read_handle(FMUstate);
                 if !h.is_null() {
-                    put(FMUstate, ptr::null_mut());
+                    // Overwrite an existing state (or refuse a handle that is none).
+                    let (mut inner, _) = call.state(h);
+                    return call.i.get_fmu_state(Ok(&mut inner));
                 }
-            }
-            st
-        })
-    }
-}
-
-pub unsafe fn fmi2SerializedFMUstateSize<I: Fmi2Instance>(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `size` is NULL or writable; the handle is only looked up.
-    unsafe {
-        guard_call::<I>(c, "fmi2SerializedFMUstateSize", |call| {
-            let (inner, _) = call.state(FMUstate);
-            with_out(call, size, "size", 0usize, |i, s| {
-                i.serialized_fmu_state_size(inner, s)
+                let slot = match call.states.reserve() {
+                    Ok(s) => s,
+                    Err(why) => {
+                        let why = call.refuse_arg(why);
+                        return call.i.get_fmu_state(why);
+                    }
+                };
+                let mut inner: StateHandle = ptr::null_mut();
+                let st = call.i.get_fmu_state(Ok(&mut inner));
+                if st <= Status::Warning && !inner.is_null() {
+                    let handle = call.states.fill(slot, inner);
+                    put(FMUstate, handle);
+                }
+                st
             })
-        })
+        }
     }
-}
 
-pub unsafe fn fmi2SerializeFMUstate<I: Fmi2Instance>(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    serializedState: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `serializedState` has `size` writable bytes (maybe
-    // uninitialised: they are only written, with `copy_nonoverlapping`, never read or borrowed).
-    unsafe {
-        guard_call::<I>(c, "fmi2SerializeFMUstate", |call| {
-            let (inner, _) = call.state(FMUstate);
-            if size == 0 {
-                return call.i.serialize_fmu_state(inner, Ok(&mut []));
-            }
-            if serializedState.is_null() {
-                return call
-                    .i
-                    .serialize_fmu_state(inner, Err(NullArg("serializedState[]")));
-            }
-            if size > MAX_SERIALIZED_STATE {
-                // Certainly the wrong size: the instance reports it for an empty buffer, rewritten to say `size`.
-                // (Only for a live handle: otherwise the instance reports the handle first.)
-                if let (Some(l), Lookup::Live(_)) = (call.log, call.states.lookup(FMUstate)) {
-                    l.set_redirect("size 0 is not".into(), format!("size {size} is not"));
+    pub unsafe fn fmi2SetFMUstate<I: Fmi2Instance>(
+        c: fmi2Component,
+        FMUstate: fmi2FMUstate,
+    ) -> fmi2Status {
+        // SAFETY: standard contract for `c`; the handle is only looked up, never dereferenced.
+        unsafe {
+            guard_call::<I>(c, "fmi2SetFMUstate", |call| {
+                let (inner, _) = call.state(FMUstate);
+                call.i.set_fmu_state(inner)
+            })
+        }
+    }
+
+    pub unsafe fn fmi2FreeFMUstate<I: Fmi2Instance>(
+        c: fmi2Component,
+        FMUstate: *mut fmi2FMUstate,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `FMUstate` is NULL or points to a writable, initialised handle.
+        unsafe {
+            guard_call::<I>(c, "fmi2FreeFMUstate", |call| {
+                if FMUstate.is_null() {
+                    return call.i.free_fmu_state(Err(NullArg("FMUstate")));
                 }
-                return call.i.serialize_fmu_state(inner, Ok(&mut []));
-            }
-            let mut buffer: Vec<u8> = Vec::new();
-            if buffer.try_reserve_exact(size).is_err() {
-                let why = call.refuse_arg(format!(
+                if !FMUstate.is_aligned() {
+                    let why = call.refuse_arg("argument FMUstate is misaligned".into());
+                    return call.i.free_fmu_state(why);
+                }
+                let h = read_handle(FMUstate);
+                let (mut inner, slot) = call.state(h);
+                let st = call.i.free_fmu_state(Ok(&mut inner));
+                if st <= Status::Warning {
+                    if let Some(slot) = slot {
+                        call.states.release(slot);
+                    }
+                    if !h.is_null() {
+                        put(FMUstate, ptr::null_mut());
+                    }
+                }
+                st
+            })
+        }
+    }
+
+    pub unsafe fn fmi2SerializedFMUstateSize<I: Fmi2Instance>(
+        c: fmi2Component,
+        FMUstate: fmi2FMUstate,
+        size: *mut usize,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `size` is NULL or writable; the handle is only looked up.
+        unsafe {
+            guard_call::<I>(c, "fmi2SerializedFMUstateSize", |call| {
+                let (inner, _) = call.state(FMUstate);
+                with_out(call, size, "size", 0usize, |i, s| {
+                    i.serialized_fmu_state_size(inner, s)
+                })
+            })
+        }
+    }
+
+    pub unsafe fn fmi2SerializeFMUstate<I: Fmi2Instance>(
+        c: fmi2Component,
+        FMUstate: fmi2FMUstate,
+        serializedState: *mut fmi2Byte,
+        size: usize,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `serializedState` has `size` writable bytes (maybe
+        // uninitialised: they are only written, with `copy_nonoverlapping`, never read or borrowed).
+        unsafe {
+            guard_call::<I>(c, "fmi2SerializeFMUstate", |call| {
+                let (inner, _) = call.state(FMUstate);
+                if size == 0 {
+                    return call.i.serialize_fmu_state(inner, Ok(&mut []));
+                }
+                if serializedState.is_null() {
+                    return call
+                        .i
+                        .serialize_fmu_state(inner, Err(NullArg("serializedState[]")));
+                }
+                if size > MAX_SERIALIZED_STATE {
+                    // Certainly the wrong size: the instance reports it for an empty buffer, rewritten to say `size`.
+                    // (Only for a live handle: otherwise the instance reports the handle first.)
+                    if let (Some(l), Lookup::Live(_)) = (call.log, call.states.lookup(FMUstate)) {
+                        l.set_redirect("size 0 is not".into(), format!("size {size} is not"));
+                    }
+                    return call.i.serialize_fmu_state(inner, Ok(&mut []));
+                }
+                let mut buffer: Vec<u8> = Vec::new();
+                if buffer.try_reserve_exact(size).is_err() {
+                    let why = call.refuse_arg(format!(
                     "out of memory: cannot allocate a copy of the {size}-byte serializedState[]"
                 ));
-                return call.i.serialize_fmu_state(inner, why);
-            }
-            buffer.resize(size, 0);
-            let st = call.i.serialize_fmu_state(inner, Ok(&mut buffer));
-            if st <= Status::Warning {
-                // SAFETY: the host's buffer has `size` writable bytes by the contract; ours has `size` bytes;
-                // they cannot overlap (ours is a fresh allocation).
-                ptr::copy_nonoverlapping(buffer.as_ptr(), serializedState.cast::<u8>(), size);
-            }
-            st
-        })
+                    return call.i.serialize_fmu_state(inner, why);
+                }
+                buffer.resize(size, 0);
+                let st = call.i.serialize_fmu_state(inner, Ok(&mut buffer));
+                if st <= Status::Warning {
+                    // SAFETY: the host's buffer has `size` writable bytes by the contract; ours has `size` bytes;
+                    // they cannot overlap (ours is a fresh allocation).
+                    ptr::copy_nonoverlapping(buffer.as_ptr(), serializedState.cast::<u8>(), size);
+                }
+                st
+            })
+        }
     }
-}
 
-pub unsafe fn fmi2DeSerializeFMUstate<I: Fmi2Instance>(
-    c: fmi2Component,
-    serializedState: *const fmi2Byte,
-    size: usize,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `serializedState` has `size` initialised bytes, `FMUstate` is
-    // NULL or writable (it is only written).
-    unsafe {
-        guard_call::<I>(c, "fmi2DeSerializeFMUstate", |call| {
-            let bytes = slice(
-                call,
-                serializedState.cast::<u8>(),
-                size,
-                "serializedState[]",
-            );
-            if FMUstate.is_null() {
-                return call
-                    .i
-                    .deserialize_fmu_state(bytes, Err(NullArg("FMUstate")));
-            }
-            if !FMUstate.is_aligned() {
-                let why = call.refuse_arg("argument FMUstate is misaligned".into());
-                return call.i.deserialize_fmu_state(bytes, why);
-            }
-            let slot = match call.states.reserve() {
-                Ok(s) => s,
-                Err(why) => {
-                    let why = call.refuse_arg(why);
+    pub unsafe fn fmi2DeSerializeFMUstate<I: Fmi2Instance>(
+        c: fmi2Component,
+        serializedState: *const fmi2Byte,
+        size: usize,
+        FMUstate: *mut fmi2FMUstate,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `serializedState` has `size` initialised bytes, `FMUstate` is
+        // NULL or writable (it is only written).
+        unsafe {
+            guard_call::<I>(c, "fmi2DeSerializeFMUstate", |call| {
+                let bytes = slice(
+                    call,
+                    serializedState.cast::<u8>(),
+                    size,
+                    "serializedState[]",
+                );
+                if FMUstate.is_null() {
+                    return call
+                        .i
+                        .deserialize_fmu_state(bytes, Err(NullArg("FMUstate")));
+                }
+                if !FMUstate.is_aligned() {
+                    let why = call.refuse_arg("argument FMUstate is misaligned".into());
                     return call.i.deserialize_fmu_state(bytes, why);
                 }
-            };
-            let mut inner: StateHandle = ptr::null_mut();
-            let st = call.i.deserialize_fmu_state(bytes, Ok(&mut inner));
-            if st <= Status::Warning && !inner.is_null() {
-                let handle = call.states.fill(slot, inner);
-                put(FMUstate, handle);
-            }
-            st
-        })
+                let slot = match call.states.reserve() {
+                    Ok(s) => s,
+                    Err(why) => {
+                        let why = call.refuse_arg(why);
+                        return call.i.deserialize_fmu_state(bytes, why);
+                    }
+                };
+                let mut inner: StateHandle = ptr::null_mut();
+                let st = call.i.deserialize_fmu_state(bytes, Ok(&mut inner));
+                if st <= Status::Warning && !inner.is_null() {
+                    let handle = call.states.fill(slot, inner);
+                    put(FMUstate, handle);
+                }
+                st
+            })
+        }
     }
-}
 
-pub unsafe fn fmi2GetDirectionalDerivative<I: Fmi2Instance>(
-    c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: standard contract for `c`; the arrays are not read.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetDirectionalDerivative", |call| {
-            call.i.get_directional_derivative()
-        })
+    pub unsafe fn fmi2GetDirectionalDerivative<I: Fmi2Instance>(
+        c: fmi2Component,
+        _vUnknown_ref: *const fmi2ValueReference,
+        _nUnknown: usize,
+        _vKnown_ref: *const fmi2ValueReference,
+        _nKnown: usize,
+        _dvKnown: *const fmi2Real,
+        _dvUnknown: *mut fmi2Real,
+    ) -> fmi2Status {
+        // SAFETY: standard contract for `c`; the arrays are not read.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetDirectionalDerivative", |call| {
+                call.i.get_directional_derivative()
+            })
+        }
     }
-}
 
-// ================================================================= Co-Simulation functions
+    // ================================================================= Co-Simulation functions
 
-pub unsafe fn fmi2SetRealInputDerivatives<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr`, `order` and `value` have `nvr` elements.
-    unsafe {
-        guard_call::<I>(c, "fmi2SetRealInputDerivatives", |call| {
-            let v = slice(call, vr, nvr, "vr[]");
-            let o = slice(call, order, nvr, "order[]");
-            let x = slice(call, value, nvr, "value[]");
-            call.i.set_real_input_derivatives(v, o, x)
-        })
+    pub unsafe fn fmi2SetRealInputDerivatives<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        order: *const fmi2Integer,
+        value: *const fmi2Real,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr`, `order` and `value` have `nvr` elements.
+        unsafe {
+            guard_call::<I>(c, "fmi2SetRealInputDerivatives", |call| {
+                let v = slice(call, vr, nvr, "vr[]");
+                let o = slice(call, order, nvr, "order[]");
+                let x = slice(call, value, nvr, "value[]");
+                call.i.set_real_input_derivatives(v, o, x)
+            })
+        }
     }
-}
 
-pub unsafe fn fmi2GetRealOutputDerivatives<I: Fmi2Instance>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `vr`, `order` and `value` have `nvr` elements.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetRealOutputDerivatives", |call| {
-            get_chunked::<f64, c_int, I>(
-                call,
-                vr,
-                Some((order, "order[]")),
-                nvr,
-                value,
-                true,
-                |i, v, o, x| i.get_real_output_derivatives(v, o.expect("order given"), x),
-            )
-        })
+    pub unsafe fn fmi2GetRealOutputDerivatives<I: Fmi2Instance>(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        order: *const fmi2Integer,
+        value: *mut fmi2Real,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `vr`, `order` and `value` have `nvr` elements.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetRealOutputDerivatives", |call| {
+                get_chunked::<f64, c_int, I>(
+                    call,
+                    vr,
+                    Some((order, "order[]")),
+                    nvr,
+                    value,
+                    true,
+                    |i, v, o, x| i.get_real_output_derivatives(v, o.expect("order given"), x),
+                )
+            })
+        }
     }
-}
 
-pub unsafe fn fmi2DoStep<I: Fmi2Instance>(
-    c: fmi2Component,
-    currentCommunicationPoint: fmi2Real,
-    communicationStepSize: fmi2Real,
-    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: standard contract for `c`.
-    unsafe {
-        guard_call::<I>(c, "fmi2DoStep", |call| {
-            call.i.do_step(
-                currentCommunicationPoint,
-                communicationStepSize,
-                noSetFMUStatePriorToCurrentPoint != fmi2False,
-            )
-        })
+    pub unsafe fn fmi2DoStep<I: Fmi2Instance>(
+        c: fmi2Component,
+        currentCommunicationPoint: fmi2Real,
+        communicationStepSize: fmi2Real,
+        noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    ) -> fmi2Status {
+        // SAFETY: standard contract for `c`.
+        unsafe {
+            guard_call::<I>(c, "fmi2DoStep", |call| {
+                call.i.do_step(
+                    currentCommunicationPoint,
+                    communicationStepSize,
+                    noSetFMUStatePriorToCurrentPoint != fmi2False,
+                )
+            })
+        }
     }
-}
 
-pub unsafe fn fmi2CancelStep<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: standard contract for `c`.
-    unsafe { guard_call::<I>(c, "fmi2CancelStep", |call| call.i.cancel_step()) }
-}
-
-pub unsafe fn fmi2GetStatus<I: Fmi2Instance>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Status,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `value` is NULL or writable (an int: no validity invariant).
-    unsafe {
-        guard_call::<I>(c, "fmi2GetStatus", |call| {
-            let mut local = Status::Ok;
-            let arg = out_ptr(value, "value").map(|_| &mut local);
-            let st = call.i.get_status(s, arg);
-            if st <= Status::Warning && !value.is_null() {
-                put(value, local.into());
-            }
-            st
-        })
+    pub unsafe fn fmi2CancelStep<I: Fmi2Instance>(c: fmi2Component) -> fmi2Status {
+        // SAFETY: standard contract for `c`.
+        unsafe { guard_call::<I>(c, "fmi2CancelStep", |call| call.i.cancel_step()) }
     }
-}
 
-pub unsafe fn fmi2GetRealStatus<I: Fmi2Instance>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetRealStatus", |call| {
-            with_out(call, value, "value", 0.0, |i, v| i.get_real_status(s, v))
-        })
+    pub unsafe fn fmi2GetStatus<I: Fmi2Instance>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2Status,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `value` is NULL or writable (an int: no validity invariant).
+        unsafe {
+            guard_call::<I>(c, "fmi2GetStatus", |call| {
+                let mut local = Status::Ok;
+                let arg = out_ptr(value, "value").map(|_| &mut local);
+                let st = call.i.get_status(s, arg);
+                if st <= Status::Warning && !value.is_null() {
+                    put(value, local.into());
+                }
+                st
+            })
+        }
     }
-}
 
-pub unsafe fn fmi2GetIntegerStatus<I: Fmi2Instance>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetIntegerStatus", |call| {
-            with_out(call, value, "value", 0, |i, v| i.get_integer_status(s, v))
-        })
+    pub unsafe fn fmi2GetRealStatus<I: Fmi2Instance>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2Real,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetRealStatus", |call| {
+                with_out(call, value, "value", 0.0, |i, v| i.get_real_status(s, v))
+            })
+        }
     }
-}
 
-pub unsafe fn fmi2GetBooleanStatus<I: Fmi2Instance>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetBooleanStatus", |call| {
-            with_out(call, value, "value", 0, |i, v| i.get_boolean_status(s, v))
-        })
+    pub unsafe fn fmi2GetIntegerStatus<I: Fmi2Instance>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2Integer,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetIntegerStatus", |call| {
+                with_out(call, value, "value", 0, |i, v| i.get_integer_status(s, v))
+            })
+        }
     }
-}
 
-pub unsafe fn fmi2GetStringStatus<I: Fmi2Instance>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: standard contract: `c` is live, `value` is NULL or writable. Nothing is ever written to it (no
-    // string status exists): a zero-sized local stands for it.
-    unsafe {
-        guard_call::<I>(c, "fmi2GetStringStatus", |call| {
-            let mut local = ();
-            let arg = out_ptr(value, "value").map(|_| &mut local);
-            call.i.get_string_status(s, arg)
-        })
+    pub unsafe fn fmi2GetBooleanStatus<I: Fmi2Instance>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2Boolean,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `value` is NULL or writable.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetBooleanStatus", |call| {
+                with_out(call, value, "value", 0, |i, v| i.get_boolean_status(s, v))
+            })
+        }
     }
-}
 
+    pub unsafe fn fmi2GetStringStatus<I: Fmi2Instance>(
+        c: fmi2Component,
+        s: fmi2StatusKind,
+        value: *mut fmi2String,
+    ) -> fmi2Status {
+        // SAFETY: standard contract: `c` is live, `value` is NULL or writable. Nothing is ever written to it (no
+        // string status exists): a zero-sized local stands for it.
+        unsafe {
+            guard_call::<I>(c, "fmi2GetStringStatus", |call| {
+                let mut local = ();
+                let arg = out_ptr(value, "value").map(|_| &mut local);
+                call.i.get_string_status(s, arg)
+            })
+        }
+    }
 }
 
 /// Live FMU states of the instance behind `c` as the handle table counts them (for tests), `None` for a
@@ -1556,9 +1565,27 @@ macro_rules! fmi2_exports {
             $crate::fmi::ffi::imp::fmi2GetVersion()
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2Instantiate(instanceName: $crate::fmi::ffi::fmi2String, fmuType: $crate::fmi::ffi::fmi2Type, fmuGUID: $crate::fmi::ffi::fmi2String, fmuResourceLocation: $crate::fmi::ffi::fmi2String, functions: *const $crate::fmi::ffi::fmi2CallbackFunctions, _visible: $crate::fmi::ffi::fmi2Boolean, loggingOn: $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Component {
+        pub unsafe extern "C" fn fmi2Instantiate(
+            instanceName: $crate::fmi::ffi::fmi2String,
+            fmuType: $crate::fmi::ffi::fmi2Type,
+            fmuGUID: $crate::fmi::ffi::fmi2String,
+            fmuResourceLocation: $crate::fmi::ffi::fmi2String,
+            functions: *const $crate::fmi::ffi::fmi2CallbackFunctions,
+            _visible: $crate::fmi::ffi::fmi2Boolean,
+            loggingOn: $crate::fmi::ffi::fmi2Boolean,
+        ) -> $crate::fmi::ffi::fmi2Component {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2Instantiate::<$instance>(instanceName, fmuType, fmuGUID, fmuResourceLocation, functions, _visible, loggingOn) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2Instantiate::<$instance>(
+                    instanceName,
+                    fmuType,
+                    fmuGUID,
+                    fmuResourceLocation,
+                    functions,
+                    _visible,
+                    loggingOn,
+                )
+            }
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi2FreeInstance(c: $crate::fmi::ffi::fmi2Component) {
@@ -1566,152 +1593,339 @@ macro_rules! fmi2_exports {
             unsafe { $crate::fmi::ffi::imp::fmi2FreeInstance::<$instance>(c) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SetDebugLogging(c: $crate::fmi::ffi::fmi2Component, loggingOn: $crate::fmi::ffi::fmi2Boolean, nCategories: usize, categories: *const $crate::fmi::ffi::fmi2String) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetDebugLogging(
+            c: $crate::fmi::ffi::fmi2Component,
+            loggingOn: $crate::fmi::ffi::fmi2Boolean,
+            nCategories: usize,
+            categories: *const $crate::fmi::ffi::fmi2String,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2SetDebugLogging::<$instance>(c, loggingOn, nCategories, categories) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2SetDebugLogging::<$instance>(
+                    c,
+                    loggingOn,
+                    nCategories,
+                    categories,
+                )
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SetupExperiment(c: $crate::fmi::ffi::fmi2Component, toleranceDefined: $crate::fmi::ffi::fmi2Boolean, tolerance: $crate::fmi::ffi::fmi2Real, startTime: $crate::fmi::ffi::fmi2Real, stopTimeDefined: $crate::fmi::ffi::fmi2Boolean, stopTime: $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetupExperiment(
+            c: $crate::fmi::ffi::fmi2Component,
+            toleranceDefined: $crate::fmi::ffi::fmi2Boolean,
+            tolerance: $crate::fmi::ffi::fmi2Real,
+            startTime: $crate::fmi::ffi::fmi2Real,
+            stopTimeDefined: $crate::fmi::ffi::fmi2Boolean,
+            stopTime: $crate::fmi::ffi::fmi2Real,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2SetupExperiment::<$instance>(c, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2SetupExperiment::<$instance>(
+                    c,
+                    toleranceDefined,
+                    tolerance,
+                    startTime,
+                    stopTimeDefined,
+                    stopTime,
+                )
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2EnterInitializationMode(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2EnterInitializationMode(
+            c: $crate::fmi::ffi::fmi2Component,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2EnterInitializationMode::<$instance>(c) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2ExitInitializationMode(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2ExitInitializationMode(
+            c: $crate::fmi::ffi::fmi2Component,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2ExitInitializationMode::<$instance>(c) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2Terminate(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2Terminate(
+            c: $crate::fmi::ffi::fmi2Component,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2Terminate::<$instance>(c) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2Reset(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2Reset(
+            c: $crate::fmi::ffi::fmi2Component,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2Reset::<$instance>(c) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetReal(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetReal(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $crate::fmi::ffi::fmi2Real,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetReal::<$instance>(c, vr, nvr, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetInteger(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::fmi::ffi::fmi2Integer) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetInteger(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $crate::fmi::ffi::fmi2Integer,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetInteger::<$instance>(c, vr, nvr, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetBoolean(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetBoolean(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $crate::fmi::ffi::fmi2Boolean,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetBoolean::<$instance>(c, vr, nvr, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetString(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *mut $crate::fmi::ffi::fmi2String) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetString(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $crate::fmi::ffi::fmi2String,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetString::<$instance>(c, vr, nvr, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SetReal(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetReal(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *const $crate::fmi::ffi::fmi2Real,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2SetReal::<$instance>(c, vr, nvr, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SetInteger(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::fmi::ffi::fmi2Integer) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetInteger(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *const $crate::fmi::ffi::fmi2Integer,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2SetInteger::<$instance>(c, vr, nvr, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SetBoolean(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetBoolean(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *const $crate::fmi::ffi::fmi2Boolean,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2SetBoolean::<$instance>(c, vr, nvr, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SetString(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, value: *const $crate::fmi::ffi::fmi2String) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetString(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            value: *const $crate::fmi::ffi::fmi2String,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2SetString::<$instance>(c, vr, nvr, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetFMUstate(c: $crate::fmi::ffi::fmi2Component, FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetFMUstate(
+            c: $crate::fmi::ffi::fmi2Component,
+            FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetFMUstate::<$instance>(c, FMUstate) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SetFMUstate(c: $crate::fmi::ffi::fmi2Component, FMUstate: $crate::fmi::ffi::fmi2FMUstate) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetFMUstate(
+            c: $crate::fmi::ffi::fmi2Component,
+            FMUstate: $crate::fmi::ffi::fmi2FMUstate,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2SetFMUstate::<$instance>(c, FMUstate) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2FreeFMUstate(c: $crate::fmi::ffi::fmi2Component, FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2FreeFMUstate(
+            c: $crate::fmi::ffi::fmi2Component,
+            FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2FreeFMUstate::<$instance>(c, FMUstate) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: $crate::fmi::ffi::fmi2Component, FMUstate: $crate::fmi::ffi::fmi2FMUstate, size: *mut usize) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+            c: $crate::fmi::ffi::fmi2Component,
+            FMUstate: $crate::fmi::ffi::fmi2FMUstate,
+            size: *mut usize,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2SerializedFMUstateSize::<$instance>(c, FMUstate, size) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2SerializedFMUstateSize::<$instance>(c, FMUstate, size)
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SerializeFMUstate(c: $crate::fmi::ffi::fmi2Component, FMUstate: $crate::fmi::ffi::fmi2FMUstate, serializedState: *mut $crate::fmi::ffi::fmi2Byte, size: usize) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SerializeFMUstate(
+            c: $crate::fmi::ffi::fmi2Component,
+            FMUstate: $crate::fmi::ffi::fmi2FMUstate,
+            serializedState: *mut $crate::fmi::ffi::fmi2Byte,
+            size: usize,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2SerializeFMUstate::<$instance>(c, FMUstate, serializedState, size) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2SerializeFMUstate::<$instance>(
+                    c,
+                    FMUstate,
+                    serializedState,
+                    size,
+                )
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: $crate::fmi::ffi::fmi2Component, serializedState: *const $crate::fmi::ffi::fmi2Byte, size: usize, FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+            c: $crate::fmi::ffi::fmi2Component,
+            serializedState: *const $crate::fmi::ffi::fmi2Byte,
+            size: usize,
+            FMUstate: *mut $crate::fmi::ffi::fmi2FMUstate,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2DeSerializeFMUstate::<$instance>(c, serializedState, size, FMUstate) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2DeSerializeFMUstate::<$instance>(
+                    c,
+                    serializedState,
+                    size,
+                    FMUstate,
+                )
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: $crate::fmi::ffi::fmi2Component, _vUnknown_ref: *const $crate::fmi::ffi::fmi2ValueReference, _nUnknown: usize, _vKnown_ref: *const $crate::fmi::ffi::fmi2ValueReference, _nKnown: usize, _dvKnown: *const $crate::fmi::ffi::fmi2Real, _dvUnknown: *mut $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+            c: $crate::fmi::ffi::fmi2Component,
+            _vUnknown_ref: *const $crate::fmi::ffi::fmi2ValueReference,
+            _nUnknown: usize,
+            _vKnown_ref: *const $crate::fmi::ffi::fmi2ValueReference,
+            _nKnown: usize,
+            _dvKnown: *const $crate::fmi::ffi::fmi2Real,
+            _dvUnknown: *mut $crate::fmi::ffi::fmi2Real,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2GetDirectionalDerivative::<$instance>(c, _vUnknown_ref, _nUnknown, _vKnown_ref, _nKnown, _dvKnown, _dvUnknown) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2GetDirectionalDerivative::<$instance>(
+                    c,
+                    _vUnknown_ref,
+                    _nUnknown,
+                    _vKnown_ref,
+                    _nKnown,
+                    _dvKnown,
+                    _dvUnknown,
+                )
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, order: *const $crate::fmi::ffi::fmi2Integer, value: *const $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            order: *const $crate::fmi::ffi::fmi2Integer,
+            value: *const $crate::fmi::ffi::fmi2Real,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2SetRealInputDerivatives::<$instance>(c, vr, nvr, order, value) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2SetRealInputDerivatives::<$instance>(
+                    c, vr, nvr, order, value,
+                )
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: $crate::fmi::ffi::fmi2Component, vr: *const $crate::fmi::ffi::fmi2ValueReference, nvr: usize, order: *const $crate::fmi::ffi::fmi2Integer, value: *mut $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+            c: $crate::fmi::ffi::fmi2Component,
+            vr: *const $crate::fmi::ffi::fmi2ValueReference,
+            nvr: usize,
+            order: *const $crate::fmi::ffi::fmi2Integer,
+            value: *mut $crate::fmi::ffi::fmi2Real,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2GetRealOutputDerivatives::<$instance>(c, vr, nvr, order, value) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2GetRealOutputDerivatives::<$instance>(
+                    c, vr, nvr, order, value,
+                )
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2DoStep(c: $crate::fmi::ffi::fmi2Component, currentCommunicationPoint: $crate::fmi::ffi::fmi2Real, communicationStepSize: $crate::fmi::ffi::fmi2Real, noSetFMUStatePriorToCurrentPoint: $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2DoStep(
+            c: $crate::fmi::ffi::fmi2Component,
+            currentCommunicationPoint: $crate::fmi::ffi::fmi2Real,
+            communicationStepSize: $crate::fmi::ffi::fmi2Real,
+            noSetFMUStatePriorToCurrentPoint: $crate::fmi::ffi::fmi2Boolean,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
-            unsafe { $crate::fmi::ffi::imp::fmi2DoStep::<$instance>(c, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint) }
+            unsafe {
+                $crate::fmi::ffi::imp::fmi2DoStep::<$instance>(
+                    c,
+                    currentCommunicationPoint,
+                    communicationStepSize,
+                    noSetFMUStatePriorToCurrentPoint,
+                )
+            }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2CancelStep(c: $crate::fmi::ffi::fmi2Component) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2CancelStep(
+            c: $crate::fmi::ffi::fmi2Component,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2CancelStep::<$instance>(c) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2Status) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetStatus(
+            c: $crate::fmi::ffi::fmi2Component,
+            s: $crate::fmi::ffi::fmi2StatusKind,
+            value: *mut $crate::fmi::ffi::fmi2Status,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetStatus::<$instance>(c, s, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetRealStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2Real) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetRealStatus(
+            c: $crate::fmi::ffi::fmi2Component,
+            s: $crate::fmi::ffi::fmi2StatusKind,
+            value: *mut $crate::fmi::ffi::fmi2Real,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetRealStatus::<$instance>(c, s, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetIntegerStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2Integer) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetIntegerStatus(
+            c: $crate::fmi::ffi::fmi2Component,
+            s: $crate::fmi::ffi::fmi2StatusKind,
+            value: *mut $crate::fmi::ffi::fmi2Integer,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetIntegerStatus::<$instance>(c, s, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetBooleanStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2Boolean) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetBooleanStatus(
+            c: $crate::fmi::ffi::fmi2Component,
+            s: $crate::fmi::ffi::fmi2StatusKind,
+            value: *mut $crate::fmi::ffi::fmi2Boolean,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetBooleanStatus::<$instance>(c, s, value) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi2GetStringStatus(c: $crate::fmi::ffi::fmi2Component, s: $crate::fmi::ffi::fmi2StatusKind, value: *mut $crate::fmi::ffi::fmi2String) -> $crate::fmi::ffi::fmi2Status {
+        pub unsafe extern "C" fn fmi2GetStringStatus(
+            c: $crate::fmi::ffi::fmi2Component,
+            s: $crate::fmi::ffi::fmi2StatusKind,
+            value: *mut $crate::fmi::ffi::fmi2String,
+        ) -> $crate::fmi::ffi::fmi2Status {
             // SAFETY: the caller's contract is the one of the generic function (FMI 2.0, section 2.1).
             unsafe { $crate::fmi::ffi::imp::fmi2GetStringStatus::<$instance>(c, s, value) }
         }

@@ -16,12 +16,12 @@
 #![warn(missing_docs)]
 
 // The C boundary documents each function by its FMI 2.0 name; its owner tracks missing_docs there.
-#[allow(missing_docs)]
-pub mod ffi;
 #[forbid(unsafe_code)]
 pub mod abi;
 #[forbid(unsafe_code)]
 pub mod cosim;
+#[allow(missing_docs)]
+pub mod ffi;
 #[forbid(unsafe_code)]
 mod instance;
 #[forbid(unsafe_code)]
@@ -34,7 +34,8 @@ pub mod variables;
 pub use abi::Fmi2Instance;
 pub use instance::{
     file_uri_to_path, masks, Arg, Instance, Logger, NullArg, StateHandle, Status, CO_SIMULATION,
-    DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE, PENDING_STATUS, REFERENCE_FILE, TERMINATED,
+    DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE, PENDING_STATUS, REFERENCE_FILE,
+    TERMINATED,
 };
 pub use model_description::{
     guid, model_description_xml, DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, GUID,

@@ -6,8 +6,8 @@ use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
 use super::variables::{
-    Causality, Initial, Start, VarType, Variable, ENUMERATIONS, LOG_CATEGORIES,
-    MODEL_IDENTIFIER, MODEL_NAME, UNITS, VARIABLES,
+    Causality, Initial, Start, VarType, Variable, ENUMERATIONS, LOG_CATEGORIES, MODEL_IDENTIFIER,
+    MODEL_NAME, UNITS, VARIABLES,
 };
 
 /// DefaultExperiment: start, stop (covers the flight to h_max) and output step.
@@ -150,7 +150,10 @@ pub const CALCULATED_DEPENDENCIES: &[(&str, &[&str])] = &[
 pub const INITIAL_INPUTS: &[&str] = &["input.xRel", "input.yRel"];
 
 fn deps_text(deps: &[usize]) -> String {
-    deps.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(" ")
+    deps.iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The model structure of the variable table. The initial outputs come from the vault built by
@@ -412,12 +415,24 @@ fn xml_with_guid(guid: &str) -> String {
     x.open("ModelStructure", &[]);
     x.open("Outputs", &[]);
     for (i, deps) in model_structure().outputs {
-        x.empty("Unknown", &[a("index", i.to_string()), a("dependencies", deps_text(&deps))]);
+        x.empty(
+            "Unknown",
+            &[
+                a("index", i.to_string()),
+                a("dependencies", deps_text(&deps)),
+            ],
+        );
     }
     x.close("Outputs");
     x.open("InitialUnknowns", &[]);
     for (i, deps) in model_structure().initial_unknowns {
-        x.empty("Unknown", &[a("index", i.to_string()), a("dependencies", deps_text(&deps))]);
+        x.empty(
+            "Unknown",
+            &[
+                a("index", i.to_string()),
+                a("dependencies", deps_text(&deps)),
+            ],
+        );
     }
     x.close("InitialUnknowns");
     x.close("ModelStructure");
@@ -458,11 +473,18 @@ mod tests {
     fn the_guid_is_the_hash_of_the_description() {
         let g = GUID;
         assert_eq!(g.len(), 38);
-        assert!(g.starts_with('{') && g.ends_with('}') && g.as_bytes()[15] == b'8', "{g}");
+        assert!(
+            g.starts_with('{') && g.ends_with('}') && g.as_bytes()[15] == b'8',
+            "{g}"
+        );
         // The compiled-in GUID is the hash of the generated text without its GUID: the table and the GUID
         // cannot disagree (a changed table fails this and the byte-for-byte check until regenerated).
         assert_eq!(guid_of(&xml_with_guid("")), g);
-        assert_eq!(guid_of(&model_description_xml()), g, "the GUID's own value is left out");
+        assert_eq!(
+            guid_of(&model_description_xml()),
+            g,
+            "the GUID's own value is left out"
+        );
         let changed = xml_with_guid("").replace("pole.length", "pole.lengths");
         assert_ne!(guid_of(&changed), g);
         assert_ne!(guid_of("a"), guid_of("b"));

@@ -180,7 +180,9 @@ fn fields(f: &mut impl Fields, s: &mut ModelState) -> Result<(), String> {
     let mut has_start = !s.step_start.1.is_empty();
     f.bool("step start present", &mut has_start)?;
     if has_start {
-        s.step_start.1.resize(super::variables::real_outputs().count(), 0.0);
+        s.step_start
+            .1
+            .resize(super::variables::real_outputs().count(), 0.0);
         f.f64("step start time", &mut s.step_start.0)?;
         f.f64s("step start outputs", &mut s.step_start.1)?;
     } else {
@@ -273,7 +275,10 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
     for info in PARAMETERS {
         let v = (info.get)(&st.params);
         if info.kind == ParamKind::Real && !v.is_finite() {
-            return Err(format!("parameter {} (vr {}): {v} is not finite", info.name, info.vr));
+            return Err(format!(
+                "parameter {} (vr {}): {v} is not finite",
+                info.name, info.vr
+            ));
         }
     }
     if has_vault {
@@ -289,7 +294,11 @@ pub fn deserialize(bytes: &[u8], reference: &ReferenceVault) -> Result<ModelStat
             .map_err(|e| super::instance::describe(&e))?;
         // The vault runs on the experiment's clock (to within the end of its last internal step).
         if (v.time() - st.time).abs() > st.params.solver_time_step || v.time().is_nan() {
-            return Err(format!("vault time {} s is not the FMU time {} s", v.time(), st.time));
+            return Err(format!(
+                "vault time {} s is not the FMU time {} s",
+                v.time(),
+                st.time
+            ));
         }
         st.vault = Some(v);
     }

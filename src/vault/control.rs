@@ -239,7 +239,12 @@ impl Technique {
     pub fn sense(&mut self, t: f64, phi: f64, hrel: f64, dhrel: f64) -> Readings {
         self.filter.update(t, phi);
         let (phi, dphi) = self.filter.read();
-        Readings { phi, dphi, hrel, dhrel }
+        Readings {
+            phi,
+            dphi,
+            hrel,
+            dhrel,
+        }
     }
 
     /// The phase.
@@ -248,7 +253,13 @@ impl Technique {
     }
 
     /// Switch and release at the start of a step of size `h` (as the vault's `control_events`).
-    pub fn events(&mut self, p: &VaultParams, reference: &ReferenceVault, r: &Readings, h: f64) -> Events {
+    pub fn events(
+        &mut self,
+        p: &VaultParams,
+        reference: &ReferenceVault,
+        r: &Readings,
+        h: f64,
+    ) -> Events {
         let p = &Self::reference_params(p);
         let s = Self::sensor(r);
         let mut e = Events::default();
@@ -266,11 +277,22 @@ impl Technique {
 
     /// The step to take from a nominal step `h`: shortened to end at the coming switch or release.
     pub fn event_step(&self, p: &VaultParams, r: &Readings, h: f64) -> f64 {
-        super::events::event_step(self.control.phase, &Self::reference_params(p), &Self::sensor(r), h)
+        super::events::event_step(
+            self.control.phase,
+            &Self::reference_params(p),
+            &Self::sensor(r),
+            h,
+        )
     }
 
     /// Eq. (4): the prescribed COM position in x2–y2 a time `dt` after the readings `r`; `None` in flight.
-    pub fn target(&self, p: &VaultParams, reference: &ReferenceVault, r: &Readings, dt: f64) -> Option<[f64; 2]> {
+    pub fn target(
+        &self,
+        p: &VaultParams,
+        reference: &ReferenceVault,
+        r: &Readings,
+        dt: f64,
+    ) -> Option<[f64; 2]> {
         let no_driver = External::at_rest([0.0; 2], 0.0);
         self.control.target(
             MotionSource::Reference,
@@ -288,9 +310,10 @@ impl Technique {
     pub fn table_key(&self, r: &Readings, dt: f64) -> Option<(Phase, f64)> {
         match self.control.phase {
             Phase::PoleAngle => Some((Phase::PoleAngle, r.phi + r.dphi * dt)),
-            Phase::RelativeHeight => {
-                Some((Phase::RelativeHeight, self.control.table_hrel(r.hrel + r.dhrel * dt)))
-            }
+            Phase::RelativeHeight => Some((
+                Phase::RelativeHeight,
+                self.control.table_hrel(r.hrel + r.dhrel * dt),
+            )),
             Phase::Flight => None,
         }
     }
@@ -299,7 +322,16 @@ impl Technique {
     pub fn to_array(&self) -> [f64; 8] {
         let m = self.control.hrel_map;
         let f = self.filter;
-        [self.control.phase as i32 as f64, m[0], m[1], m[2], f.estimate[0], f.estimate[1], f.last[0], f.last[1]]
+        [
+            self.control.phase as i32 as f64,
+            m[0],
+            m[1],
+            m[2],
+            f.estimate[0],
+            f.estimate[1],
+            f.last[0],
+            f.last[1],
+        ]
     }
 
     /// Inverse of [`to_array`](Self::to_array); refuses a phase that is none and numbers that are not finite.
@@ -315,16 +347,27 @@ impl Technique {
         control.hrel_map = [a[1], a[2], a[3]];
         Ok(Self {
             control,
-            filter: super::sensor::TrackingFilter { estimate: [a[4], a[5]], last: [a[6], a[7]] },
+            filter: super::sensor::TrackingFilter {
+                estimate: [a[4], a[5]],
+                last: [a[6], a[7]],
+            },
         })
     }
 
     fn reference_params(p: &VaultParams) -> VaultParams {
-        VaultParams { vaulter_motion_source: MotionSource::Reference, ..p.clone() }
+        VaultParams {
+            vaulter_motion_source: MotionSource::Reference,
+            ..p.clone()
+        }
     }
 
     fn sensor(r: &Readings) -> Sensor {
-        Sensor { phi: r.phi, dphi: r.dphi, hrel: r.hrel, dhrel: r.dhrel }
+        Sensor {
+            phi: r.phi,
+            dphi: r.dphi,
+            hrel: r.hrel,
+            dhrel: r.dhrel,
+        }
     }
 }
 
@@ -357,12 +400,28 @@ mod tests {
         let mut c = Control::start();
         let s = sensor(40.0, 0.5);
         let by_angle = c
-            .target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &s, 0.0, 0.0)
+            .target(
+                p.vaulter_motion_source,
+                p.control_interpolation,
+                &r,
+                &ext(false),
+                &s,
+                0.0,
+                0.0,
+            )
             .unwrap();
         assert_eq!(by_angle, r.com_by_angle(s.phi));
         // The reading is extrapolated over the step.
         let later = c
-            .target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &s, 0.0, 0.01)
+            .target(
+                p.vaulter_motion_source,
+                p.control_interpolation,
+                &r,
+                &ext(false),
+                &s,
+                0.0,
+                0.01,
+            )
             .unwrap();
         assert_eq!(later, r.com_by_angle(s.phi + 0.01));
         assert!(!c.switch_due(&p, &sensor(50.0, 0.5), 1e-3));
@@ -375,9 +434,20 @@ mod tests {
         assert!((c.table_hrel(p.control_release_height) - table[table.len() - 1].0).abs() < 1e-12);
         let s = sensor(70.0, 0.5);
         let by_hrel = c
-            .target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &s, 0.0, 0.0)
+            .target(
+                p.vaulter_motion_source,
+                p.control_interpolation,
+                &r,
+                &ext(false),
+                &s,
+                0.0,
+                0.0,
+            )
             .unwrap();
-        assert_eq!(by_hrel, r.com_by_hrel_with(table[0].0, p.control_interpolation));
+        assert_eq!(
+            by_hrel,
+            r.com_by_hrel_with(table[0].0, p.control_interpolation)
+        );
         assert!(!c.switch_due(&p, &s, 1e-3), "the switch is one way");
     }
 
@@ -395,7 +465,15 @@ mod tests {
         assert!(c.release_due(&p, &ext(false), &sensor(80.0, 1.1 - 0.05e-3), 1e-3));
         c.phase = Phase::Flight;
         assert_eq!(
-            c.target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &sensor(80.0, 1.2), 0.0, 0.1),
+            c.target(
+                p.vaulter_motion_source,
+                p.control_interpolation,
+                &r,
+                &ext(false),
+                &sensor(80.0, 1.2),
+                0.0,
+                0.1
+            ),
             None
         );
     }
@@ -409,11 +487,22 @@ mod tests {
         let r = ReferenceVault::builtin();
         let c = Control::start();
         let s = sensor(80.0, 2.0);
-        assert!(!c.switch_due(&p, &s, 1e-3), "no switch with an external driver");
+        assert!(
+            !c.switch_due(&p, &s, 1e-3),
+            "no switch with an external driver"
+        );
         assert!(!c.release_due(&p, &ext(false), &s, 1e-3));
         assert!(c.release_due(&p, &ext(true), &s, 1e-3));
         let at = c
-            .target(p.vaulter_motion_source, p.control_interpolation, &r, &ext(false), &s, 0.0, 0.5)
+            .target(
+                p.vaulter_motion_source,
+                p.control_interpolation,
+                &r,
+                &ext(false),
+                &s,
+                0.0,
+                0.5,
+            )
             .unwrap();
         assert_eq!(at, [0.1 + 0.5, 0.2 - 0.5]);
     }

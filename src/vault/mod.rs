@@ -35,6 +35,7 @@ mod state;
 
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};
 pub use control::{Events, Phase, Readings, Technique};
+pub use losses::BOX_FRICTION_RATE;
 pub use outputs::{Outputs, N_SHAPE_STATIONS};
 pub(crate) use params::for_each_parameter;
 pub use params::{
@@ -42,7 +43,6 @@ pub use params::{
     StiffnessFrom, VaultParams, FLEX_TEST_GRAVITY, FLEX_TEST_MASS, PARAMETERS,
 };
 pub use presim::PoleProfile;
-pub use losses::BOX_FRICTION_RATE;
 pub use profile::MAX_PRE_BEND;
 pub use reference::{Interpolation, Keyframe, ReferenceVault};
 pub use sensor::SENSOR_TIME_CONSTANT;

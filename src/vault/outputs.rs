@@ -156,7 +156,10 @@ impl Vault {
         let st = self.dynamics.state();
         let l = self.params.pole_length;
         let model = &self.rig.model;
-        let (tx, ty) = (st.q[model.dof_of(self.rig.tip, Dof::X)], st.q[model.dof_of(self.rig.tip, Dof::Y)]);
+        let (tx, ty) = (
+            st.q[model.dof_of(self.rig.tip, Dof::X)],
+            st.q[model.dof_of(self.rig.tip, Dof::Y)],
+        );
         let [mx, my] = [st.q[self.rig.mass_dofs[0]], st.q[self.rig.mass_dofs[1]]];
         let chord = tx.hypot(ty);
         let (phi, _) = super::sensor::pole_angle(tx, ty, 0.0, 0.0);

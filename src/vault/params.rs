@@ -134,8 +134,16 @@ impl Range {
     /// Whether `v` lies in the range.
     pub fn contains(&self, v: f64) -> bool {
         v.is_finite()
-            && if self.min_open { v > self.min } else { v >= self.min }
-            && if self.max_open { v < self.max } else { v <= self.max }
+            && if self.min_open {
+                v > self.min
+            } else {
+                v >= self.min
+            }
+            && if self.max_open {
+                v < self.max
+            } else {
+                v <= self.max
+            }
     }
     /// Ok, or "must be finite and > 0, got -1" / "must lie in [0, 1], got 1.5".
     pub fn check(&self, v: f64) -> Result<(), String> {
@@ -298,7 +306,6 @@ enum_param!(PoleVelocity, "PoleVelocity", ["presimulated" => Presimulated, "atRe
 enum_param!(PoleModel, "PoleModel", ["beam" => Beam, "continuum" => Continuum]);
 enum_param!(Interpolation, "Interpolation", ["linear" => Linear, "monotoneCubic" => MonotoneCubic]);
 enum_param!(StiffnessFrom, "StiffnessFrom", ["youngsModulus" => YoungsModulus, "flexNumber" => FlexNumber]);
-
 
 /// THE list of parameters. Calls `$callback! { entries }` with one entry per parameter:
 ///
@@ -659,7 +666,10 @@ impl VaultParams {
             }
             for (name, neutral) in [
                 ("pole.radiusTipRatio", self.pole_radius_tip_ratio == 1.0),
-                ("pole.thicknessTipRatio", self.pole_thickness_tip_ratio == 1.0),
+                (
+                    "pole.thicknessTipRatio",
+                    self.pole_thickness_tip_ratio == 1.0,
+                ),
                 ("pole.stiffnessBump", self.pole_stiffness_bump == 0.0),
                 ("pole.preBend", self.pole_pre_bend == 0.0),
                 ("pole.lossFactor", self.pole_loss_factor == 0.0),
@@ -810,7 +820,12 @@ mod tests {
     /// The continuum pole with its mesh parameters changed (profiles and losses neutral, as it requires).
     pub(crate) fn continuum_changed() -> VaultParams {
         let mut p = VaultParams::default();
-        for (name, value) in [("pole.model", "continuum"), ("pole.nCirc", "26"), ("pole.nWall", "2"), ("pole.nAxial", "40")] {
+        for (name, value) in [
+            ("pole.model", "continuum"),
+            ("pole.nCirc", "26"),
+            ("pole.nWall", "2"),
+            ("pole.nAxial", "40"),
+        ] {
             p.set_by_name(name, value).unwrap();
         }
         p
@@ -862,7 +877,11 @@ mod tests {
             pole_thickness: 0.03,
             ..VaultParams::default()
         };
-        assert!(p.validate().unwrap_err().to_string().contains("pole.thickness"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("pole.thickness"));
     }
 
     #[test]
@@ -905,7 +924,10 @@ mod tests {
         assert_eq!(p.vaulter_motion_source, MotionSource::External);
         let e = p.set_by_name("control.interpolation", "cubic").unwrap_err();
         assert!(e.to_string().contains("control.interpolation"), "{e}");
-        assert!(e.to_string().contains("1 = linear, 2 = monotoneCubic"), "{e}");
+        assert!(
+            e.to_string().contains("1 = linear, 2 = monotoneCubic"),
+            "{e}"
+        );
         assert!(p.set_by_name("E", "1").is_err());
     }
 

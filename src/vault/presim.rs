@@ -69,8 +69,8 @@ pub(crate) fn presimulate(
     vel[mass_dofs[0]] = v0[0];
     vel[mass_dofs[1]] = v0[1];
     let ga = GenAlpha::new(p.solver_rho_inf);
-    let mut d = Dynamics::new(&model, 0.0, model.reference_q(), vel, ga, settings(p))
-        .map_err(err(0.0))?;
+    let mut d =
+        Dynamics::new(&model, 0.0, model.reference_q(), vel, ga, settings(p)).map_err(err(0.0))?;
     d.project_velocities(&model, &vec![0.0; model.n_lagrange()])
         .map_err(err(0.0))?;
     let steps = (PRESIM_DURATION / PRESIM_STEP).round() as usize;
@@ -224,7 +224,8 @@ mod tests {
         let pr = fit(l, &vel);
         assert_eq!((pr.s_max, pr.v_max), (1.0, 1.0f64.hypot(0.8)));
         assert_eq!(pr.velocity(0.0), [0.0, 0.0]);
-        let close = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12;
+        let close =
+            |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12;
         assert!(close(pr.velocity(l), vel[4]));
         assert!(close(pr.velocity(1.0), vel[2]));
         let h = 1e-6;
@@ -237,10 +238,17 @@ mod tests {
     fn the_paper_s_pre_simulation_gives_a_forward_profile() {
         let p = VaultParams::default();
         let rel0 = crate::vault::ReferenceVault::builtin().takeoff_com();
-        let v0 = [8.0 * 18f64.to_radians().cos(), 8.0 * 18f64.to_radians().sin()];
+        let v0 = [
+            8.0 * 18f64.to_radians().cos(),
+            8.0 * 18f64.to_radians().sin(),
+        ];
         let pr = presimulate(&p, p.pole_e, rel0, v0).unwrap();
         assert_eq!(pr.presim_speed.len(), p.pole_n_elements + 1);
         assert!(pr.presim_speed[0].abs() < 1e-9, "the base is pinned");
-        assert!(pr.v_tip > 1.0 && pr.v_max > 0.0 && pr.v_tip.is_finite(), "{}", pr.v_tip);
+        assert!(
+            pr.v_tip > 1.0 && pr.v_max > 0.0 && pr.v_tip.is_finite(),
+            "{}",
+            pr.v_tip
+        );
     }
 }

@@ -26,7 +26,9 @@
 //! (ln E, ln f) from E = pole.E converges in a few flex tests, to 1e-10 relative (1e-9 cm).
 
 use super::{StiffnessFrom, VaultError, VaultParams, FLEX_TEST_GRAVITY};
-use crate::engine::{Constraint, CorotBeam, Dof, Model, NewtonSettings, NodeKind, Statics, TubeSection};
+use crate::engine::{
+    Constraint, CorotBeam, Dof, Model, NewtonSettings, NodeKind, Statics, TubeSection,
+};
 use std::f64::consts::PI;
 
 /// Largest pre-bend sag as a fraction of the length.
@@ -97,11 +99,18 @@ impl VaultParams {
             let (m, nodes) = crate::engine::Model::continuum_pole(
                 0.0,
                 self.tube_mesh(),
-                crate::engine::ContinuumMaterial { e, ..self.continuum_material(1.0) },
+                crate::engine::ContinuumMaterial {
+                    e,
+                    ..self.continuum_material(1.0)
+                },
                 [0.0, 0.0],
                 0.0,
             )
-            .map_err(|source| VaultError::Solver { time: 0.0, context: "continuum pole", source })?;
+            .map_err(|source| VaultError::Solver {
+                time: 0.0,
+                context: "continuum pole",
+                source,
+            })?;
             return Ok(m.continuum_poles()[nodes.pole].ei());
         }
         Ok(self.section_at(e, 0.5).ei())
@@ -314,7 +323,14 @@ mod tests {
         m1.add_beam(a, b, 7, &p.section());
         let mut m2 = Model::new(0.0);
         let st = stations(7);
-        add_pole(&mut m2, &p, p.pole_e, 1.0, &st, &centre_line(&p, &st, a, b, [0.0, 1.0]));
+        add_pole(
+            &mut m2,
+            &p,
+            p.pole_e,
+            1.0,
+            &st,
+            &centre_line(&p, &st, a, b, [0.0, 1.0]),
+        );
         assert_eq!(m1.nodes, m2.nodes);
         assert_eq!(m1.elements, m2.elements);
         assert_eq!(m1.reference_q(), m2.reference_q());

@@ -100,7 +100,6 @@ pub enum Interpolation {
     MonotoneCubic = 2,
 }
 
-
 fn interpolate(table: &[(f64, [f64; 2])], key: f64, mode: Interpolation) -> [f64; 2] {
     let (first, last) = (table[0], table[table.len() - 1]);
     if key.is_nan() || key <= first.0 {

@@ -142,7 +142,9 @@ impl Rig {
     /// The connector's target in x2–y2 and whether it still holds.
     pub(crate) fn connector(&self) -> ([f64; 2], bool) {
         let c = &self.model.constraints[self.conn];
-        let rel = c.connector_target().expect("the rig's connector constraint");
+        let rel = c
+            .connector_target()
+            .expect("the rig's connector constraint");
         (rel, c.is_active())
     }
 
@@ -183,7 +185,10 @@ mod tests {
         assert_eq!(rig.model.nodes.len(), n + 1);
         let tip = rig.model.nodes[rig.tip];
         let (c, s) = (p.pole_initial_angle.cos(), p.pole_initial_angle.sin());
-        assert!((tip[0] + p.pole_length * c).abs() < 1e-12 && (tip[1] - p.pole_length * s).abs() < 1e-12);
+        assert!(
+            (tip[0] + p.pole_length * c).abs() < 1e-12
+                && (tip[1] - p.pole_length * s).abs() < 1e-12
+        );
         // x2 points from the base to the tip: the mass 1 m behind the hands along the pole lies towards the base.
         let q = rig.model.reference_q();
         let m = [q[rig.mass_dofs[0]], q[rig.mass_dofs[1]]];

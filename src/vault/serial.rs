@@ -2,8 +2,6 @@
 //! length (a malformed buffer is an error naming what was being read, never a panic), and [`Fields`]: one
 //! field list that writes and reads a layout.
 
-
-
 /// Appends values to a byte buffer.
 #[derive(Debug, Default)]
 pub struct Writer(pub Vec<u8>);
@@ -179,7 +177,13 @@ impl Fields for Reader<'_> {
 mod tests {
     use super::*;
 
-    fn layout(f: &mut impl Fields, a: &mut f64, n: &mut u64, b: &mut bool, v: &mut Vec<f64>) -> Result<(), String> {
+    fn layout(
+        f: &mut impl Fields,
+        a: &mut f64,
+        n: &mut u64,
+        b: &mut bool,
+        v: &mut Vec<f64>,
+    ) -> Result<(), String> {
         f.f64("a", a)?;
         f.u64("n", n)?;
         f.bool("b", b)?;
@@ -201,6 +205,8 @@ mod tests {
         let e = layout(&mut r, &mut a2, &mut n2, &mut b2, &mut wrong).unwrap_err();
         assert!(e.contains("v: expected 3 values, found 2"), "{e}");
         let mut r = Reader::new(&w.0[..8]);
-        assert!(layout(&mut r, &mut a2, &mut n2, &mut b2, &mut v2).unwrap_err().contains("n"));
+        assert!(layout(&mut r, &mut a2, &mut n2, &mut b2, &mut v2)
+            .unwrap_err()
+            .contains("n"));
     }
 }

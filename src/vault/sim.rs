@@ -512,7 +512,9 @@ impl Vault {
         t_end: f64,
         log: &mut dyn FnMut(LogKind, &str),
     ) -> Result<(), VaultError> {
-        if self.params.vaulter_motion_source != MotionSource::External || self.control.phase == Phase::Flight {
+        if self.params.vaulter_motion_source != MotionSource::External
+            || self.control.phase == Phase::Flight
+        {
             return self.advance_direct(t_end, log);
         }
         let t0 = self.time();
@@ -599,13 +601,7 @@ impl Vault {
             }
             Err(e) => {
                 self.dynamics.restore_checkpoint(&mut self.rig.model);
-                (
-                    self.ext,
-                    self.control,
-                    self.filter,
-                    self.metrics,
-                    self.out,
-                ) = saved;
+                (self.ext, self.control, self.filter, self.metrics, self.out) = saved;
                 Err(e)
             }
         }
@@ -647,7 +643,11 @@ impl Vault {
                 // and the pole is left where it was released. Up to the apex the steps sample the running
                 // maximum height; past it nothing is left to sample (the mass only falls, the pole is frozen),
                 // so the rest of the call is one closed-form step and a long call is cheap.
-                let h = if self.control.apex_logged { t_end - t } else { h };
+                let h = if self.control.apex_logged {
+                    t_end - t
+                } else {
+                    h
+                };
                 self.dynamics.advance_free_masses(&self.rig.model, h);
                 self.update_outputs();
                 continue;
@@ -702,7 +702,10 @@ impl Vault {
         let st = self.dynamics.state();
         let l = self.params.pole_length;
         let m = &self.rig.model;
-        let (dx, dy) = (m.dof_of(self.rig.tip, Dof::X), m.dof_of(self.rig.tip, Dof::Y));
+        let (dx, dy) = (
+            m.dof_of(self.rig.tip, Dof::X),
+            m.dof_of(self.rig.tip, Dof::Y),
+        );
         let (phi, dphi) = pole_angle(st.q[dx], st.q[dy], st.v[dx], st.v[dy]);
         Sensor {
             phi,
@@ -771,7 +774,11 @@ mod tests {
         assert_eq!(v.outputs().h_max, h_max);
         assert!((v.time() - 10_000.0).abs() < 1e-9);
         // Exact ballistics: the energy balance still closes.
-        assert!(v.outputs().e_residual.abs() < 50.0, "{}", v.outputs().e_residual);
+        assert!(
+            v.outputs().e_residual.abs() < 50.0,
+            "{}",
+            v.outputs().e_residual
+        );
     }
 
     #[test]
@@ -787,15 +794,27 @@ mod tests {
         // Continuing the line at a later point changes nothing.
         let before = e;
         e.set(3.0, [1.5, 1.0], [Some(0.5), Some(-1.0)], false);
-        assert_eq!((e.t0, e.rel, e.offset), (before.t0, before.rel, before.offset));
+        assert_eq!(
+            (e.t0, e.rel, e.offset),
+            (before.t0, before.rel, before.offset)
+        );
         // A new line is joined continuously, position and rate, and exactly after the transition time.
         e.set(3.0, [1.6, 1.0], [Some(0.0), Some(-1.0)], false);
         let (p, v) = e.enforced(3.0);
-        assert!((p[0] - 1.5).abs() < 1e-15 && (v[0] - 0.5).abs() < 1e-15, "{p:?} {v:?}");
+        assert!(
+            (p[0] - 1.5).abs() < 1e-15 && (v[0] - 0.5).abs() < 1e-15,
+            "{p:?} {v:?}"
+        );
         let t1 = 3.0 + INPUT_TRANSITION_TIME;
         let (p1, v1) = e.enforced(t1);
-        assert!((p1[0] - 1.6).abs() < 1e-15 && v1[0].abs() < 1e-11 && v1[1] == -1.0, "{p1:?} {v1:?}");
-        assert!((p1[1] - (1.0 - INPUT_TRANSITION_TIME)).abs() < 1e-15, "{p1:?}");
+        assert!(
+            (p1[0] - 1.6).abs() < 1e-15 && v1[0].abs() < 1e-11 && v1[1] == -1.0,
+            "{p1:?} {v1:?}"
+        );
+        assert!(
+            (p1[1] - (1.0 - INPUT_TRANSITION_TIME)).abs() < 1e-15,
+            "{p1:?}"
+        );
         let (pm, _) = e.enforced(t1 - 1e-9);
         assert!((pm[0] - 1.6).abs() < 1e-12, "{pm:?}");
     }
@@ -806,10 +825,18 @@ mod tests {
         e.set(0.0, [0.0, 0.0], [None, None], false);
         assert_eq!(e.rate, [0.0, 0.0]);
         e.set(0.01, [0.01, -0.02], [None, Some(3.0)], false);
-        assert!((e.rate[0] - 1.0).abs() < 1e-12 && e.rate[1] == 3.0, "{:?}", e.rate);
+        assert!(
+            (e.rate[0] - 1.0).abs() < 1e-12 && e.rate[1] == 3.0,
+            "{:?}",
+            e.rate
+        );
         // A second value at the same time replaces the first sample.
         e.set(0.01, [0.02, -0.02], [None, None], false);
-        assert!((e.rate[0] - 2.0).abs() < 1e-12 && (e.rate[1] + 2.0).abs() < 1e-12, "{:?}", e.rate);
+        assert!(
+            (e.rate[0] - 2.0).abs() < 1e-12 && (e.rate[1] + 2.0).abs() < 1e-12,
+            "{:?}",
+            e.rate
+        );
         // A held value stops the extrapolation.
         e.set(0.02, [0.02, -0.02], [None, None], false);
         assert_eq!(e.rate, [0.0, 0.0]);

@@ -10,8 +10,8 @@ use super::control::{Control, Phase};
 use super::outputs::{Metrics, Outputs};
 use super::presim::PoleProfile;
 use super::rig::{settings, Rig};
-use super::serial::{Fields, Reader, Writer};
 use super::sensor::TrackingFilter;
+use super::serial::{Fields, Reader, Writer};
 use super::sim::{check_time_resolution, External};
 use super::{ReferenceVault, Vault, VaultError, VaultParams};
 use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
@@ -163,10 +163,7 @@ impl Body {
         finite("acc", st.acc.iter())?;
         finite("lambda", st.lam.iter())?;
         finite("energy", self.energy.iter())?;
-        finite(
-            "external input",
-            self.ext.reals(),
-        )?;
+        finite("external input", self.ext.reals())?;
         finite(
             "control and metrics",
             [c.release_time]
@@ -176,7 +173,13 @@ impl Body {
                 .chain(&self.filter.estimate)
                 .chain(&self.filter.last)
                 .chain(&self.connector_rel)
-                .chain([&m.h_max, &m.x_at_h_max, &m.max_short, &m.t_max_short, &m.max_strain]),
+                .chain([
+                    &m.h_max,
+                    &m.x_at_h_max,
+                    &m.max_short,
+                    &m.t_max_short,
+                    &m.max_strain,
+                ]),
         )?;
         if let Some(pr) = &self.profile {
             finite(
@@ -191,7 +194,11 @@ impl Body {
         if self.connector_active != (c.phase != Phase::Flight) {
             return Err(format!(
                 "connector {} in phase {:?}",
-                if self.connector_active { "holding" } else { "released" },
+                if self.connector_active {
+                    "holding"
+                } else {
+                    "released"
+                },
                 c.phase
             ));
         }
@@ -201,8 +208,11 @@ impl Body {
                 c.release_time, c.phase
             ));
         }
-        if self.profile.is_some() != (p.pole_initial_velocity == super::PoleVelocity::Presimulated) {
-            return Err("pre-simulated profile present / absent against pole.initialVelocity".into());
+        if self.profile.is_some() != (p.pole_initial_velocity == super::PoleVelocity::Presimulated)
+        {
+            return Err(
+                "pre-simulated profile present / absent against pole.initialVelocity".into(),
+            );
         }
         Ok(())
     }
@@ -272,7 +282,9 @@ impl Vault {
             work_damping: e[6],
             work_friction: e[7],
         };
-        let count = |v: u64| usize::try_from(v).map_err(|_| VaultError::State(format!("stats: {v} is too large")));
+        let count = |v: u64| {
+            usize::try_from(v).map_err(|_| VaultError::State(format!("stats: {v} is too large")))
+        };
         let total = StepStats {
             steps: count(b.stats[0])?,
             iterations: count(b.stats[1])?,
@@ -305,12 +317,17 @@ impl Vault {
         };
         v.grid_origin = r.f64("grid origin").map_err(state_err)?;
         if !v.grid_origin.is_finite() {
-            return Err(VaultError::State(format!("grid origin: {} is not finite", v.grid_origin)));
+            return Err(VaultError::State(format!(
+                "grid origin: {} is not finite",
+                v.grid_origin
+            )));
         }
         if r.bool("grid vault present").map_err(state_err)? {
             let g = Self::read_body(r, v.params.clone(), v.reference.clone())?;
             if g.grid.is_some() || g.time() > v.time() {
-                return Err(VaultError::State("grid vault: nested, or after the vault's time".into()));
+                return Err(VaultError::State(
+                    "grid vault: nested, or after the vault's time".into(),
+                ));
             }
             v.grid = Some(Box::new(g));
         }
@@ -356,8 +373,8 @@ mod tests {
                 solver_time_step: dt,
                 ..VaultParams::default()
             };
-            let e = Vault::read_body(&mut Reader::new(&w.0), p, ReferenceVault::builtin())
-                .unwrap_err();
+            let e =
+                Vault::read_body(&mut Reader::new(&w.0), p, ReferenceVault::builtin()).unwrap_err();
             assert!(e.to_string().contains(name), "{e}");
         }
     }
@@ -368,10 +385,14 @@ mod tests {
         let mut w = Writer::default();
         v.write_body(&mut w);
         let read = |bytes: &[u8]| {
-            Vault::read_body(&mut Reader::new(bytes), VaultParams::default(), ReferenceVault::builtin())
-                .map(|_| ())
-                .unwrap_err()
-                .to_string()
+            Vault::read_body(
+                &mut Reader::new(bytes),
+                VaultParams::default(),
+                ReferenceVault::builtin(),
+            )
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
         };
         // The time first: NaN, then a time the clock cannot step.
         let mut b = w.0.clone();

@@ -8,7 +8,8 @@ use std::sync::Mutex;
 
 use polevault::engine::Model;
 use polevault::fmi::ffi::{
-    fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status, fmi2String,
+    fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status,
+    fmi2String,
 };
 use polevault::vault::{ReferenceVault, Vault, VaultParams};
 use vaulter_fmu::vr;
@@ -25,11 +26,23 @@ unsafe extern "C" fn record(
     message: fmi2String,
 ) {
     // SAFETY: env is the &Sink passed at instantiation; message is a C string.
-    let (sink, m) = unsafe { (&*(env as *const Sink), CStr::from_ptr(message).to_string_lossy().into_owned()) };
+    let (sink, m) = unsafe {
+        (
+            &*(env as *const Sink),
+            CStr::from_ptr(message).to_string_lossy().into_owned(),
+        )
+    };
     sink.0.lock().unwrap().push((status.0, m));
 }
 
-type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+type Variadic = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
 
 struct Fmu {
     c: fmi2Component,
@@ -44,7 +57,8 @@ impl Fmu {
         let sink = Box::<Sink>::default();
         // SAFETY: calling a function with the five fixed parameters as the variadic logger is what the FMU
         // does (no variadic arguments), see tests/fmi_abi.rs.
-        let logger: Variadic = unsafe { std::mem::transmute(record as unsafe extern "C" fn(_, _, _, _, _)) };
+        let logger: Variadic =
+            unsafe { std::mem::transmute(record as unsafe extern "C" fn(_, _, _, _, _)) };
         let cb = Box::new(fmi2CallbackFunctions {
             logger: Some(logger),
             allocateMemory: None,
@@ -66,7 +80,12 @@ impl Fmu {
     fn real(&self, r: u32) -> f64 {
         let mut x = f64::NAN;
         // SAFETY: one value.
-        assert_eq!(unsafe { fmi2GetReal(self.c, &r, 1, &mut x) }, OK, "{:?}", self.log());
+        assert_eq!(
+            unsafe { fmi2GetReal(self.c, &r, 1, &mut x) },
+            OK,
+            "{:?}",
+            self.log()
+        );
         x
     }
     fn boolean(&self, r: u32) -> bool {
@@ -157,7 +176,12 @@ fn start(f: &Fmu, p0: &Point, dphi0: f64) {
     assert_eq!(f.der(vr::PHI, dphi0), OK);
     assert_eq!(f.der(vr::HREL, p0.dhrel), OK);
     // SAFETY: live instance.
-    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, OK, "{:?}", f.log());
+    assert_eq!(
+        unsafe { fmi2ExitInitializationMode(f.c) },
+        OK,
+        "{:?}",
+        f.log()
+    );
 }
 
 #[test]
@@ -204,7 +228,10 @@ fn follows_the_builtin_vault_from_its_recorded_phi_and_hrel() {
     assert!(n2 > 200 && worst2 < 2e-3, "{worst2:e}");
     let r = first_release.expect("Vaulter releases");
     // At the communication point nearest the built-in release.
-    assert!((r - release_time).abs() <= 0.5 * h + 1e-9, "{r} vs {release_time}");
+    assert!(
+        (r - release_time).abs() <= 0.5 * h + 1e-9,
+        "{r} vs {release_time}"
+    );
 }
 
 #[test]
@@ -231,13 +258,20 @@ fn fmu_states_restore_and_serialize() {
     let first = run(100, 300);
     // SAFETY: a live state.
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, OK);
-    assert_eq!(run(100, 300), first, "restored: the same outputs bit for bit");
+    assert_eq!(
+        run(100, 300),
+        first,
+        "restored: the same outputs bit for bit"
+    );
     let mut size = 0usize;
     // SAFETY: live state; buffers of the sizes passed.
     let bytes = unsafe {
         assert_eq!(fmi2SerializedFMUstateSize(f.c, s, &mut size), OK);
         let mut b = vec![0u8; size];
-        assert_eq!(fmi2SerializeFMUstate(f.c, s, b.as_mut_ptr().cast(), size), OK);
+        assert_eq!(
+            fmi2SerializeFMUstate(f.c, s, b.as_mut_ptr().cast(), size),
+            OK
+        );
         b
     };
     // Into another instance.
@@ -245,7 +279,12 @@ fn fmu_states_restore_and_serialize() {
     let mut s2: fmi2FMUstate = null_mut();
     // SAFETY: buffer of `size` bytes.
     unsafe {
-        assert_eq!(fmi2DeSerializeFMUstate(g.c, bytes.as_ptr().cast(), size, &mut s2), OK, "{:?}", g.log());
+        assert_eq!(
+            fmi2DeSerializeFMUstate(g.c, bytes.as_ptr().cast(), size, &mut s2),
+            OK,
+            "{:?}",
+            g.log()
+        );
         assert_eq!(fmi2SetFMUstate(g.c, s2), OK);
     }
     let again: Vec<f64> = (100..300)
@@ -256,7 +295,10 @@ fn fmu_states_restore_and_serialize() {
             [g.real(vr::X_REL), g.real(vr::Y_REL)]
         })
         .collect();
-    assert_eq!(again, first, "deserialized in another instance: the same outputs");
+    assert_eq!(
+        again, first,
+        "deserialized in another instance: the same outputs"
+    );
     // A damaged state is refused with a message; the handle of another instance is refused.
     let mut bad = bytes.clone();
     let last = bad.len() - 1;
@@ -264,11 +306,23 @@ fn fmu_states_restore_and_serialize() {
     let mut s3: fmi2FMUstate = null_mut();
     // SAFETY: buffers of the sizes passed; handles only looked up.
     unsafe {
-        assert_eq!(fmi2DeSerializeFMUstate(g.c, bad.as_ptr().cast(), bad.len(), &mut s3), fmi2Status(3));
-        assert!(g.log().last().unwrap().1.contains("checksum"), "{:?}", g.log());
+        assert_eq!(
+            fmi2DeSerializeFMUstate(g.c, bad.as_ptr().cast(), bad.len(), &mut s3),
+            fmi2Status(3)
+        );
+        assert!(
+            g.log().last().unwrap().1.contains("checksum"),
+            "{:?}",
+            g.log()
+        );
         assert_eq!(fmi2Reset(g.c), OK);
         assert_eq!(fmi2SetFMUstate(g.c, s), fmi2Status(3));
-        assert!(g.log().last().unwrap().1.contains("not an FMU state of this instance"));
+        assert!(g
+            .log()
+            .last()
+            .unwrap()
+            .1
+            .contains("not an FMU state of this instance"));
         assert_eq!(fmi2FreeFMUstate(f.c, &mut s), OK);
         assert!(s.is_null());
         assert_eq!(fmi2FreeFMUstate(g.c, &mut s2), OK);
@@ -288,13 +342,24 @@ fn joint_angle_inputs_override_the_technique() {
     }
     // The straight hang: COM 1.0909 m from the hands along -x2 (body.rs).
     let th: Vec<u32> = (0..6).map(|k| vr::THETA1 + k).collect();
-    assert_eq!(f.set_real(&th, &[std::f64::consts::PI, 0.0, 0.0, 0.0, 0.0, 0.0]), OK);
+    assert_eq!(
+        f.set_real(&th, &[std::f64::consts::PI, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        OK
+    );
     // SAFETY: live instance.
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, OK);
-    assert!((f.real(vr::X_REL) + 1.09091).abs() < 1e-5, "{}", f.real(vr::X_REL));
+    assert!(
+        (f.real(vr::X_REL) + 1.09091).abs() < 1e-5,
+        "{}",
+        f.real(vr::X_REL)
+    );
     assert!(f.real(vr::Y_REL).abs() < 1e-12);
     // The ankle, the last point: 2.53 m of chain minus the head lying back (0.363 + 0.343 + 0.526 + 0.447 + 0.521).
-    assert!((f.real(vr::BODY_X1 + 6) + 2.2).abs() < 1e-12, "{}", f.real(vr::BODY_X1 + 6));
+    assert!(
+        (f.real(vr::BODY_X1 + 6) + 2.2).abs() < 1e-12,
+        "{}",
+        f.real(vr::BODY_X1 + 6)
+    );
     // A hip flexion rate: the COM moves, and its derivative is the output derivative.
     assert_eq!(f.der(vr::THETA1 + 4, 1.0), OK);
     assert_eq!(f.step(0.0, 0.01), OK);
@@ -302,19 +367,36 @@ fn joint_angle_inputs_override_the_technique() {
     let mut d = 0.0;
     let r = vr::X_REL;
     // SAFETY: one value.
-    assert_eq!(unsafe { fmi2GetRealOutputDerivatives(f.c, &r, 1, &1, &mut d) }, OK);
+    assert_eq!(
+        unsafe { fmi2GetRealOutputDerivatives(f.c, &r, 1, &1, &mut d) },
+        OK
+    );
     assert_eq!(d, vx);
     assert!(x > -1.09091 && vx > 0.0, "{x} {vx}");
     // Every continuous Real output has its first derivative: the ankle's against the next step's motion.
     let outs: Vec<u32> = VARIABLES
         .iter()
-        .filter(|v| v.causality == polevault::fmi::variables::Causality::Output && v.ty == polevault::fmi::variables::VarType::Real)
+        .filter(|v| {
+            v.causality == polevault::fmi::variables::Causality::Output
+                && v.ty == polevault::fmi::variables::VarType::Real
+        })
         .map(|v| v.vr)
         .collect();
     let mut ders = vec![f64::NAN; outs.len()];
     let ones = vec![1; outs.len()];
     // SAFETY: arrays of the length passed.
-    assert_eq!(unsafe { fmi2GetRealOutputDerivatives(f.c, outs.as_ptr(), outs.len(), ones.as_ptr(), ders.as_mut_ptr()) }, OK);
+    assert_eq!(
+        unsafe {
+            fmi2GetRealOutputDerivatives(
+                f.c,
+                outs.as_ptr(),
+                outs.len(),
+                ones.as_ptr(),
+                ders.as_mut_ptr(),
+            )
+        },
+        OK
+    );
     let k = outs.iter().position(|r| *r == vr::BODY_X1 + 6).unwrap();
     let x0 = f.real(vr::BODY_X1 + 6);
     // The master moves the input on: θ5 = 0.01 rad at t = 0.01 s, still at 1 rad/s.
@@ -322,7 +404,11 @@ fn joint_angle_inputs_override_the_technique() {
     assert_eq!(f.der(vr::THETA1 + 4, 1.0), OK);
     assert_eq!(f.step(0.01, 1e-4), OK);
     let fd = (f.real(vr::BODY_X1 + 6) - x0) / 1e-4;
-    assert!((fd - ders[k]).abs() < 1e-3 * ders[k].abs().max(1.0), "{fd} vs {}", ders[k]);
+    assert!(
+        (fd - ders[k]).abs() < 1e-3 * ders[k].abs().max(1.0),
+        "{fd} vs {}",
+        ders[k]
+    );
 }
 
 #[test]
@@ -330,10 +416,19 @@ fn protocol_errors_are_refused_and_named() {
     let f = Fmu::new();
     // An output cannot be set; an unknown vr is named; a step before initialization is an illegal call.
     assert_eq!(f.set_real(&[vr::X_REL], &[0.0]), fmi2Status(3));
-    assert!(f.log().last().unwrap().1.contains("vaulter.xRel (vr 300)"), "{:?}", f.log());
+    assert!(
+        f.log().last().unwrap().1.contains("vaulter.xRel (vr 300)"),
+        "{:?}",
+        f.log()
+    );
     let g = Fmu::new();
     assert_eq!(g.set_real(&[999], &[0.0]), fmi2Status(3));
-    assert!(g.log().last().unwrap().1.contains("unknown value reference 999"));
+    assert!(g
+        .log()
+        .last()
+        .unwrap()
+        .1
+        .contains("unknown value reference 999"));
     let h = Fmu::new();
     assert_eq!(h.step(0.0, 0.1), fmi2Status(3));
     assert!(h.log().last().unwrap().1.contains("Illegal call sequence"));
@@ -341,15 +436,23 @@ fn protocol_errors_are_refused_and_named() {
     let name = CString::new("x").unwrap();
     let pv = CString::new(polevault::fmi::GUID).unwrap();
     // SAFETY: valid strings; NULL callbacks.
-    assert!(unsafe { fmi2Instantiate(name.as_ptr(), 1, pv.as_ptr(), null(), null(), 0, 0) }.is_null());
+    assert!(
+        unsafe { fmi2Instantiate(name.as_ptr(), 1, pv.as_ptr(), null(), null(), 0, 0) }.is_null()
+    );
     // A component that is none: refused without touching it.
     let mut junk = [0u64; 8];
     // SAFETY: readable memory without the magic.
-    assert_eq!(unsafe { fmi2Terminate(junk.as_mut_ptr().cast()) }, fmi2Status(3));
+    assert_eq!(
+        unsafe { fmi2Terminate(junk.as_mut_ptr().cast()) },
+        fmi2Status(3)
+    );
     // SAFETY: the version strings are static.
     unsafe {
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
-        assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(), "default");
+        assert_eq!(
+            CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(),
+            "default"
+        );
     }
 }
 
@@ -364,8 +467,22 @@ fn fuzzed_calls_return_statuses() {
         seed ^= seed << 17;
         seed
     };
-    let vrs: Vec<u32> = VARIABLES.iter().map(|v| v.vr).chain([0, 5, 999, u32::MAX]).collect();
-    let values = [0.0, 1.0, -1.0, 0.5, 1e300, f64::NAN, f64::INFINITY, 2.0, 3.0];
+    let vrs: Vec<u32> = VARIABLES
+        .iter()
+        .map(|v| v.vr)
+        .chain([0, 5, 999, u32::MAX])
+        .collect();
+    let values = [
+        0.0,
+        1.0,
+        -1.0,
+        0.5,
+        1e300,
+        f64::NAN,
+        f64::INFINITY,
+        2.0,
+        3.0,
+    ];
     for _ in 0..20 {
         let f = Fmu::new();
         let mut t = 0.0;
@@ -440,10 +557,21 @@ fn outputs_do_not_depend_directly_on_inputs() {
         .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
         .map(|v| v.vr)
         .collect();
-    let read = || outs.iter().map(|r| f.real(*r).to_bits()).collect::<Vec<_>>();
+    let read = || {
+        outs.iter()
+            .map(|r| f.real(*r).to_bits())
+            .collect::<Vec<_>>()
+    };
     let before = (read(), f.boolean(vr::RELEASE), f.integer(vr::PHASE));
-    let inputs: Vec<u32> = VARIABLES.iter().filter(|v| v.causality == Causality::Input).map(|v| v.vr).collect();
+    let inputs: Vec<u32> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .map(|v| v.vr)
+        .collect();
     assert_eq!(f.set_real(&inputs, &vec![1.3; inputs.len()]), OK);
     assert_eq!(f.der(vr::HREL, 5.0), OK);
-    assert_eq!((read(), f.boolean(vr::RELEASE), f.integer(vr::PHASE)), before);
+    assert_eq!(
+        (read(), f.boolean(vr::RELEASE), f.integer(vr::PHASE)),
+        before
+    );
 }

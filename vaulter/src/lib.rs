@@ -33,9 +33,12 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use polevault::fmi::cosim::{CoSimModel, Description, ModelVariable, Slave, StepError};
-use polevault::fmi::variables::{Causality, UnitDef, VarType, Variability, INTERPOLATION_ENUMERATION};
+use polevault::fmi::variables::{
+    Causality, UnitDef, VarType, Variability, INTERPOLATION_ENUMERATION,
+};
 use polevault::vault::{
-    com, segment_endpoints, Interpolation, Phase, Posture, Readings, ReferenceVault, Technique, VaultParams,
+    com, segment_endpoints, Interpolation, Phase, Posture, Readings, ReferenceVault, Technique,
+    VaultParams,
 };
 
 /// The model identifier (shared library Vaulter.so).
@@ -90,9 +93,17 @@ pub mod vr {
 }
 
 /// The drawn points, in order: the segment end points of the chain.
-pub const POINTS: [&str; 7] = ["hands", "elbow", "shoulder", "crown", "hip", "knee", "ankle"];
+pub const POINTS: [&str; 7] = [
+    "hands", "elbow", "shoulder", "crown", "hip", "knee", "ankle",
+];
 
-const fn base(name: &'static str, vr: u32, ty: VarType, causality: Causality, variability: Variability) -> ModelVariable {
+const fn base(
+    name: &'static str,
+    vr: u32,
+    ty: VarType,
+    causality: Causality,
+    variability: Variability,
+) -> ModelVariable {
     ModelVariable {
         name,
         vr,
@@ -110,7 +121,14 @@ const fn base(name: &'static str, vr: u32, ty: VarType, causality: Causality, va
     }
 }
 
-const fn param(name: &'static str, vr: u32, ty: VarType, unit: Option<&'static str>, start: f64, description: &'static str) -> ModelVariable {
+const fn param(
+    name: &'static str,
+    vr: u32,
+    ty: VarType,
+    unit: Option<&'static str>,
+    start: f64,
+    description: &'static str,
+) -> ModelVariable {
     ModelVariable {
         unit,
         start: Some(start),
@@ -119,22 +137,45 @@ const fn param(name: &'static str, vr: u32, ty: VarType, unit: Option<&'static s
     }
 }
 
-const fn input(name: &'static str, vr: u32, unit: &'static str, start: f64, description: &'static str) -> ModelVariable {
+const fn input(
+    name: &'static str,
+    vr: u32,
+    unit: &'static str,
+    start: f64,
+    description: &'static str,
+) -> ModelVariable {
     ModelVariable {
         unit: Some(unit),
         start: Some(start),
         description,
-        ..base(name, vr, VarType::Real, Causality::Input, Variability::Continuous)
+        ..base(
+            name,
+            vr,
+            VarType::Real,
+            Causality::Input,
+            Variability::Continuous,
+        )
     }
 }
 
-const fn output(name: &'static str, vr: u32, unit: &'static str, description: &'static str) -> ModelVariable {
+const fn output(
+    name: &'static str,
+    vr: u32,
+    unit: &'static str,
+    description: &'static str,
+) -> ModelVariable {
     ModelVariable {
         unit: Some(unit),
         description,
         // Every continuous Real output has its first derivative (fmi2GetRealOutputDerivatives).
         has_derivative: true,
-        ..base(name, vr, VarType::Real, Causality::Output, Variability::Continuous)
+        ..base(
+            name,
+            vr,
+            VarType::Real,
+            Causality::Output,
+            Variability::Continuous,
+        )
     }
 }
 
@@ -152,7 +193,13 @@ macro_rules! theta {
                 vr::THETA1 + $i,
                 "rad",
                 TAKEOFF_DEG[$i] * RAD,
-                concat!("Joint angle theta", $k, " (rad; the column theta", $k, "_deg of reference_vault.csv); used when vaulter.useJointAngles = true"),
+                concat!(
+                    "Joint angle theta",
+                    $k,
+                    " (rad; the column theta",
+                    $k,
+                    "_deg of reference_vault.csv); used when vaulter.useJointAngles = true"
+                ),
             )
         }
     };
@@ -164,7 +211,12 @@ macro_rules! point {
             concat!("body.", $axis, "[", $n, "]"),
             $first + $i,
             "m",
-            concat!($axis, " in the tip frame x2-y2 of body point ", $n, " of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)"),
+            concat!(
+                $axis,
+                " in the tip frame x2-y2 of body point ",
+                $n,
+                " of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)"
+            ),
         )
     };
 }
@@ -232,8 +284,22 @@ pub static VARIABLES: &[ModelVariable] = &[
     point!("y", vr::BODY_Y1, 6, "7"),
 ];
 
-const fn unit(name: &'static str, m: i32, s: i32, rad: i32, display: &'static [(&'static str, f64)]) -> UnitDef {
-    UnitDef { name, kg: 0, m, s, rad, factor: 1.0, display }
+const fn unit(
+    name: &'static str,
+    m: i32,
+    s: i32,
+    rad: i32,
+    display: &'static [(&'static str, f64)],
+) -> UnitDef {
+    UnitDef {
+        name,
+        kg: 0,
+        m,
+        s,
+        rad,
+        factor: 1.0,
+        display,
+    }
 }
 
 /// The units (as PoleVault.fmu declares them).
@@ -310,11 +376,13 @@ fn posture_at(reference: &ReferenceVault, phase: Phase, key: f64) -> Posture {
     let frames: Vec<(f64, Posture)> = reference
         .keyframes()
         .iter()
-        .filter_map(|k| match phase {
-            Phase::PoleAngle => k.phi,
-            _ => k.hrel,
-        }
-        .map(|x| (x, k.posture)))
+        .filter_map(|k| {
+            match phase {
+                Phase::PoleAngle => k.phi,
+                _ => k.hrel,
+            }
+            .map(|x| (x, k.posture))
+        })
         .collect();
     let (first, last) = (frames[0], frames[frames.len() - 1]);
     if key.is_nan() || key <= first.0 {
@@ -336,7 +404,9 @@ fn posture_at(reference: &ReferenceVault, phase: Phase, key: f64) -> Posture {
 fn points_of(p: &Posture) -> [[f64; 2]; 7] {
     let e = segment_endpoints(p);
     // hands, elbow, shoulder, crown, hip, knee, ankle
-    [e[0][0], e[0][1], e[1][1], e[2][0], e[3][1], e[4][1], e[5][1]]
+    [
+        e[0][0], e[0][1], e[1][1], e[2][0], e[3][1], e[4][1], e[5][1],
+    ]
 }
 
 impl Vaulter {
@@ -353,8 +423,12 @@ impl Vaulter {
             technique: None,
             out: Out::default(),
         };
-        for var in VARIABLES.iter().filter(|w| w.causality != Causality::Output) {
-            v.set(var, var.start.expect("start")).expect("start values are valid");
+        for var in VARIABLES
+            .iter()
+            .filter(|w| w.causality != Causality::Output)
+        {
+            v.set(var, var.start.expect("start"))
+                .expect("start values are valid");
         }
         v
     }
@@ -379,7 +453,12 @@ impl Vaulter {
         };
         if t.phase() == Phase::Flight {
             // After the release the vaulter is no longer on the pole: the last prescription holds.
-            return Out { vrel: [0.0; 2], arel: [0.0; 2], dpoints: [[0.0; 2]; 7], ..self.out_flight() };
+            return Out {
+                vrel: [0.0; 2],
+                arel: [0.0; 2],
+                dpoints: [[0.0; 2]; 7],
+                ..self.out_flight()
+            };
         }
         // The Real outputs a time s after the readings: the COM and the body points.
         let shape = |s: f64| -> ([f64; 2], [[f64; 2]; 7]) {
@@ -470,7 +549,10 @@ impl CoSimModel for Vaulter {
 
     fn instantiate(resources: Option<PathBuf>) -> Result<(Self, Option<String>), String> {
         let Some(dir) = resources else {
-            return Ok((Self::builtin(), Some("no resource directory; using the built-in reference vault".into())));
+            return Ok((
+                Self::builtin(),
+                Some("no resource directory; using the built-in reference vault".into()),
+            ));
         };
         let path = dir.join(REFERENCE_FILE);
         match std::fs::read_to_string(&path) {
@@ -479,7 +561,10 @@ impl CoSimModel for Vaulter {
                 .map_err(|e| format!("{}: {e}", path.display())),
             Err(e) => Ok((
                 Self::builtin(),
-                Some(format!("cannot read {}: {e}; using the built-in reference vault", path.display())),
+                Some(format!(
+                    "cannot read {}: {e}; using the built-in reference vault",
+                    path.display()
+                )),
             )),
         }
     }
@@ -508,8 +593,12 @@ impl CoSimModel for Vaulter {
             vr::VY_REL => o.vrel[1],
             vr::RELEASE => f64::from(u8::from(o.release)),
             vr::PHASE => f64::from(o.phase),
-            r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => o.points[(r - vr::BODY_X1) as usize][0],
-            r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => o.points[(r - vr::BODY_Y1) as usize][1],
+            r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => {
+                o.points[(r - vr::BODY_X1) as usize][0]
+            }
+            r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => {
+                o.points[(r - vr::BODY_Y1) as usize][1]
+            }
             r => return Err(format!("no value for vr {r}")),
         })
     }
@@ -529,16 +618,21 @@ impl CoSimModel for Vaulter {
                 self.params.control_release_height = x;
             }
             vr::INTERPOLATION => {
-                self.params.control_interpolation = match x as i32 {
-                    1 if x == 1.0 => Interpolation::Linear,
-                    2 if x == 2.0 => Interpolation::MonotoneCubic,
-                    _ => return Err(format!("{x} is not an item of Interpolation (1 = linear, 2 = monotoneCubic)")),
-                }
+                self.params.control_interpolation =
+                    match x as i32 {
+                        1 if x == 1.0 => Interpolation::Linear,
+                        2 if x == 2.0 => Interpolation::MonotoneCubic,
+                        _ => return Err(format!(
+                            "{x} is not an item of Interpolation (1 = linear, 2 = monotoneCubic)"
+                        )),
+                    }
             }
             vr::USE_JOINT_ANGLES => self.use_joint_angles = x != 0.0,
             vr::PHI => self.phi = finite(v.name, x)?,
             vr::HREL => self.hrel = finite(v.name, x)?,
-            r if (vr::THETA1..vr::THETA1 + 6).contains(&r) => self.theta[(r - vr::THETA1) as usize] = finite(v.name, x)?,
+            r if (vr::THETA1..vr::THETA1 + 6).contains(&r) => {
+                self.theta[(r - vr::THETA1) as usize] = finite(v.name, x)?
+            }
             r => return Err(format!("vr {r} cannot be set")),
         }
         Ok(())
@@ -570,15 +664,24 @@ impl CoSimModel for Vaulter {
             vr::Y_REL => Ok(o.vrel[1]),
             vr::VX_REL => Ok(o.arel[0]),
             vr::VY_REL => Ok(o.arel[1]),
-            r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => Ok(o.dpoints[(r - vr::BODY_X1) as usize][0]),
-            r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => Ok(o.dpoints[(r - vr::BODY_Y1) as usize][1]),
+            r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => {
+                Ok(o.dpoints[(r - vr::BODY_X1) as usize][0])
+            }
+            r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => {
+                Ok(o.dpoints[(r - vr::BODY_Y1) as usize][1])
+            }
             r => Err(format!("vr {r} has no derivative")),
         }
     }
 
     fn initialize(&mut self, start_time: f64) -> Result<(), String> {
         let mut t = self.start_technique(start_time);
-        let r = t.sense(start_time, self.phi, self.hrel, self.der.map_or(0.0, |d| d[1]));
+        let r = t.sense(
+            start_time,
+            self.phi,
+            self.hrel,
+            self.der.map_or(0.0, |d| d[1]),
+        );
         self.out = self.compute(&t, &r, 0.0, [0.0; 6]);
         self.technique = Some(t);
         self.prev = Some((start_time, self.hrel, self.theta));
@@ -602,13 +705,20 @@ impl CoSimModel for Vaulter {
                 log(&format!("t = {tt:.4} s: pole angle {:.2} deg passes the switch angle, control by h_m,rel = {:.4}", r.phi.to_degrees(), r.hrel));
             }
             if e.released {
-                log(&format!("t = {tt:.4} s: release at h_m,rel = {:.4}", r.hrel));
+                log(&format!(
+                    "t = {tt:.4} s: release at h_m,rel = {:.4}",
+                    r.hrel
+                ));
             }
             let hs = tech.event_step(&p, &r, rem);
             if tech.phase() == Phase::Flight || hs >= rem {
                 break;
             }
-            r = Readings { phi: r.phi + r.dphi * hs, hrel: r.hrel + r.dhrel * hs, ..r };
+            r = Readings {
+                phi: r.phi + r.dphi * hs,
+                hrel: r.hrel + r.dhrel * hs,
+                ..r
+            };
             tt += hs;
             rem -= hs;
         }
@@ -618,7 +728,11 @@ impl CoSimModel for Vaulter {
         // at the one nearest the release the built-in vault locates inside its step.
         if tech.phase() == Phase::RelativeHeight {
             let mut probe = tech;
-            let ahead = Readings { phi: r.phi + r.dphi * rem, hrel: r.hrel + r.dhrel * rem, ..r };
+            let ahead = Readings {
+                phi: r.phi + r.dphi * rem,
+                hrel: r.hrel + r.dhrel * rem,
+                ..r
+            };
             if probe.events(&p, &self.reference, &ahead, 5.0 * h).released {
                 out.release = true;
             }
@@ -648,9 +762,20 @@ impl CoSimModel for Vaulter {
         v.push(ph);
         v.extend_from_slice(&pth);
         v.push(f64::from(u8::from(self.technique.is_some())));
-        v.extend_from_slice(&self.technique.map_or([1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0], |t| t.to_array()));
+        v.extend_from_slice(
+            &self
+                .technique
+                .map_or([1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0], |t| t.to_array()),
+        );
         let o = &self.out;
-        v.extend_from_slice(&[o.rel[0], o.rel[1], o.vrel[0], o.vrel[1], f64::from(u8::from(o.release)), f64::from(o.phase)]);
+        v.extend_from_slice(&[
+            o.rel[0],
+            o.rel[1],
+            o.vrel[0],
+            o.vrel[1],
+            f64::from(u8::from(o.release)),
+            f64::from(o.phase),
+        ]);
         for p in &o.points {
             v.extend_from_slice(p);
         }
@@ -676,7 +801,10 @@ impl CoSimModel for Vaulter {
         };
         let mut m = fresh.clone();
         // Parameters and inputs as fmi2Set* would accept them.
-        for (k, r) in [vr::SWITCH_ANGLE, vr::RELEASE_HEIGHT, vr::INTERPOLATION].iter().enumerate() {
+        for (k, r) in [vr::SWITCH_ANGLE, vr::RELEASE_HEIGHT, vr::INTERPOLATION]
+            .iter()
+            .enumerate()
+        {
             let var = VARIABLES.iter().find(|w| w.vr == *r).expect("in the table");
             m.set(var, d[k]).map_err(|e| format!("{}: {e}", var.name))?;
         }
@@ -692,7 +820,11 @@ impl CoSimModel for Vaulter {
         m.prev = flag(d[21], "previous point")?.then_some((d[22], d[23], pth));
         let mut ta = [0.0; 8];
         ta.copy_from_slice(&d[31..39]);
-        m.technique = if flag(d[30], "started")? { Some(Technique::from_array(&ta)?) } else { None };
+        m.technique = if flag(d[30], "started")? {
+            Some(Technique::from_array(&ta)?)
+        } else {
+            None
+        };
         let o = &d[39..];
         let phase = o[5];
         let valid = [1.0, 2.0, 3.0].contains(&phase) || (phase == 0.0 && m.technique.is_none());
@@ -723,7 +855,6 @@ impl CoSimModel for Vaulter {
 /// can be linked by tools such as fmu-pack.
 pub type Instance = Slave<Vaulter>;
 
-
 /// Vaulter.fmu's modelDescription.xml, generated from [`VARIABLES`], with [`GUID`].
 pub fn model_description_xml() -> String {
     polevault::fmi::cosim::model_description_xml::<Vaulter>(GUID)
@@ -739,7 +870,8 @@ mod tests {
     use super::*;
 
     fn guid_of(text: &str) -> String {
-        String::from_utf8(polevault::fmi::model_description::guid_of_text(text.as_bytes()).to_vec()).unwrap()
+        String::from_utf8(polevault::fmi::model_description::guid_of_text(text.as_bytes()).to_vec())
+            .unwrap()
     }
 
     /// The committed file is the generated one. Regenerate it with
@@ -747,7 +879,10 @@ mod tests {
     /// is compiled in from the file).
     #[test]
     fn committed_model_description_is_generated() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml");
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/modelDescription/modelDescription.xml"
+        );
         if std::env::var_os("VAULTER_WRITE_MODEL_DESCRIPTION").is_some() {
             let fresh = model_description_xml_with_guid("");
             std::fs::write(path, model_description_xml_with_guid(&guid_of(&fresh))).unwrap();
@@ -770,21 +905,39 @@ mod tests {
         }
         assert_eq!(INTERPOLATION_ENUMERATION.0, "Interpolation");
         // Parameters named as PoleVault.fmu names them, with the same defaults.
-        for name in ["control.switchAngle", "control.releaseHeight", "control.interpolation"] {
+        for name in [
+            "control.switchAngle",
+            "control.releaseHeight",
+            "control.interpolation",
+        ] {
             let ours = VARIABLES.iter().find(|v| v.name == name).unwrap();
             let theirs = polevault::fmi::by_name(name).unwrap();
             assert_eq!(ours.ty, theirs.ty, "{name}");
             let info = polevault::vault::VaultParams::info(name).unwrap();
-            assert_eq!(ours.start, Some((info.get)(&VaultParams::default())), "{name}");
+            assert_eq!(
+                ours.start,
+                Some((info.get)(&VaultParams::default())),
+                "{name}"
+            );
         }
         // The coupling: PoleVault outputs -> Vaulter inputs, Vaulter outputs -> PoleVault inputs.
         use polevault::fmi::variables::Causality as C;
         for name in ["pole.chordAngle", "vaulter.hRel"] {
             assert_eq!(polevault::fmi::by_name(name).unwrap().causality, C::Output);
-            assert_eq!(VARIABLES.iter().find(|v| v.name == name).unwrap().causality, C::Input);
+            assert_eq!(
+                VARIABLES.iter().find(|v| v.name == name).unwrap().causality,
+                C::Input
+            );
         }
-        for (ours, theirs) in [("vaulter.xRel", "input.xRel"), ("vaulter.yRel", "input.yRel"), ("vaulter.release", "input.release")] {
-            let (o, t) = (VARIABLES.iter().find(|v| v.name == ours).unwrap(), polevault::fmi::by_name(theirs).unwrap());
+        for (ours, theirs) in [
+            ("vaulter.xRel", "input.xRel"),
+            ("vaulter.yRel", "input.yRel"),
+            ("vaulter.release", "input.release"),
+        ] {
+            let (o, t) = (
+                VARIABLES.iter().find(|v| v.name == ours).unwrap(),
+                polevault::fmi::by_name(theirs).unwrap(),
+            );
             assert_eq!((o.causality, t.causality), (C::Output, C::Input));
             assert_eq!((o.ty, o.unit), (t.ty, t.unit), "{ours} -> {theirs}");
         }

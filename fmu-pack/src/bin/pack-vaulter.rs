@@ -23,16 +23,29 @@ fn library(root: &Path) -> Result<PathBuf, Error> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     eprintln!("pack-vaulter: cargo build --release --lib -p vaulter-fmu");
     let out = Command::new(&cargo)
-        .args(["build", "--release", "--lib", "-p", "vaulter-fmu", "--message-format=json-render-diagnostics"])
+        .args([
+            "build",
+            "--release",
+            "--lib",
+            "-p",
+            "vaulter-fmu",
+            "--message-format=json-render-diagnostics",
+        ])
         .current_dir(root)
         .stderr(Stdio::inherit())
         .output()
         .map_err(|e| Error::new(format!("cannot run {cargo}: {e}")))?;
     if !out.status.success() {
-        return Err(Error::new(format!("cargo build --release --lib -p vaulter-fmu failed ({})", out.status)));
+        return Err(Error::new(format!(
+            "cargo build --release --lib -p vaulter-fmu failed ({})",
+            out.status
+        )));
     }
     let wanted = "libvaulter_fmu.so\"";
-    for line in String::from_utf8_lossy(&out.stdout).lines().filter(|l| l.contains("compiler-artifact")) {
+    for line in String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter(|l| l.contains("compiler-artifact"))
+    {
         if let Some(end) = line.find(wanted) {
             if let Some(start) = line[..end].rfind('"') {
                 let p = PathBuf::from(&line[start + 1..end + wanted.len() - 1]);
@@ -43,17 +56,24 @@ fn library(root: &Path) -> Result<PathBuf, Error> {
         }
     }
     let fallback = build::target_dir(root).join("release/libvaulter_fmu.so");
-    fallback
-        .is_file()
-        .then_some(fallback)
-        .ok_or_else(|| Error::new("cargo built vaulter-fmu but reported no libvaulter_fmu.so".into()))
+    fallback.is_file().then_some(fallback).ok_or_else(|| {
+        Error::new("cargo built vaulter-fmu but reported no libvaulter_fmu.so".into())
+    })
 }
 
 fn run() -> Result<(), Error> {
     let root = root();
     let lib = match std::env::args().nth(1).as_deref() {
-        Some("--lib") => PathBuf::from(std::env::args().nth(2).ok_or_else(|| Error::new("--lib needs a path".into()))?),
-        Some(other) => return Err(Error::new(format!("unknown argument {other:?} (only --lib PATH)"))),
+        Some("--lib") => PathBuf::from(
+            std::env::args()
+                .nth(2)
+                .ok_or_else(|| Error::new("--lib needs a path".into()))?,
+        ),
+        Some(other) => {
+            return Err(Error::new(format!(
+                "unknown argument {other:?} (only --lib PATH)"
+            )))
+        }
         None => library(&root)?,
     };
     let md_path = root.join("vaulter/modelDescription/modelDescription.xml");
@@ -72,11 +92,16 @@ fn run() -> Result<(), Error> {
         .map_err(|e| Error::new(format!("cannot read {}: {e}", reference.display())))?;
     let entries: Vec<pack::Entry> = vec![
         ("modelDescription.xml".into(), committed.into_bytes(), 0o644),
-        (Platform::Linux64.entry(vaulter::MODEL_IDENTIFIER), bytes, 0o755),
+        (
+            Platform::Linux64.entry(vaulter::MODEL_IDENTIFIER),
+            bytes,
+            0o755,
+        ),
         (format!("resources/{}", vaulter::REFERENCE_FILE), csv, 0o644),
     ];
     let dir = build::target_dir(&root).join("fmu");
-    std::fs::create_dir_all(&dir).map_err(|e| Error::new(format!("cannot create {}: {e}", dir.display())))?;
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| Error::new(format!("cannot create {}: {e}", dir.display())))?;
     let out = dir.join(format!("{}.fmu", vaulter::MODEL_IDENTIFIER));
     let size = pack::write_zip(&out, &entries)?;
     pack::verify_zip(&out, &entries)?;

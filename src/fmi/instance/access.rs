@@ -412,13 +412,20 @@ impl Instance {
     /// forward over one solver step before the first.
     fn output_rates(&mut self) -> Result<Vec<f64>, String> {
         let Some(vault) = self.model.vault.as_ref() else {
-            return Err("no vault (output derivatives are available after fmi2ExitInitializationMode)".into());
+            return Err(
+                "no vault (output derivatives are available after fmi2ExitInitializationMode)"
+                    .into(),
+            );
         };
         let now = variables::real_output_values(vault.outputs());
         let (t0, then) = &self.model.step_start;
         let t = self.model.time;
         if !then.is_empty() && t > *t0 {
-            return Ok(now.iter().zip(then).map(|(a, b)| (a - b) / (t - t0)).collect());
+            return Ok(now
+                .iter()
+                .zip(then)
+                .map(|(a, b)| (a - b) / (t - t0))
+                .collect());
         }
         let mut ahead = vault.clone();
         let dt = self.model.params.solver_time_step;
@@ -427,7 +434,12 @@ impl Instance {
             let [x, y] = i.at(t);
             ahead
                 .set_external(x, y, i.rates(), i.release)
-                .map_err(|e| format!("the inputs do not allow a step to estimate the rates: {}", describe(&e)))?;
+                .map_err(|e| {
+                    format!(
+                        "the inputs do not allow a step to estimate the rates: {}",
+                        describe(&e)
+                    )
+                })?;
         }
         ahead
             .advance(ahead.time() + dt, &mut |_, _| {})

@@ -145,6 +145,9 @@ mod tests {
         assert_eq!(i.free_fmu_state(Ok(&mut h2)), Status::Ok);
         assert_eq!(i.set_fmu_state(stale), Status::Error);
         let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
-        assert!(msg.contains("is not an FMU state of this instance"), "{msg}");
+        assert!(
+            msg.contains("is not an FMU state of this instance"),
+            "{msg}"
+        );
     }
 }

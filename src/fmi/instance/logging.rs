@@ -110,7 +110,10 @@ mod tests {
         let bad = [Some("logEverything".to_string())];
         assert_eq!(i.set_debug_logging(true, Ok(&bad)), Status::Error);
         let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
-        assert!(msg.contains("unknown log category \"logEverything\""), "{msg}");
+        assert!(
+            msg.contains("unknown log category \"logEverything\""),
+            "{msg}"
+        );
         assert!(msg.contains("logStatusError"), "{msg}");
         assert_eq!(kind_category(LogKind::Events), LogCategory::Events);
     }

@@ -182,7 +182,6 @@ impl Instance {
         );
     }
 
-
     /// fmi2SetupExperiment.
     pub fn setup_experiment(
         &mut self,
@@ -244,7 +243,8 @@ impl Instance {
                     .params
                     .validate()
                     .map_err(|e| Fail::error(describe(&e)))?;
-                check_clock("startTime", s.model.start_time, &s.model.params).map_err(Fail::error)?;
+                check_clock("startTime", s.model.start_time, &s.model.params)
+                    .map_err(Fail::error)?;
                 let vault = match s.preview.take() {
                     Some(v) => v,
                     None => s
@@ -293,7 +293,10 @@ mod tests {
         assert_eq!(i.exit_initialization_mode(), Status::Error);
         assert_eq!(i.machine_state(), MachineState::Error);
         let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
-        assert!(msg.contains("not allowed in state instantiated (allowed in: initializationMode)"), "{msg}");
+        assert!(
+            msg.contains("not allowed in state instantiated (allowed in: initializationMode)"),
+            "{msg}"
+        );
         assert_eq!(i.reset(), Status::Ok);
         assert_eq!(i.machine_state(), MachineState::Instantiated);
     }
@@ -302,9 +305,15 @@ mod tests {
     fn a_start_time_the_clock_cannot_step_is_refused() {
         let rec = Recorder::default();
         let mut i = new(&rec);
-        assert_eq!(i.setup_experiment(false, 0.0, 1e13, false, 0.0), Status::Error);
+        assert_eq!(
+            i.setup_experiment(false, 0.0, 1e13, false, 0.0),
+            Status::Error
+        );
         let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
-        assert!(msg.starts_with("fmi2SetupExperiment: startTime = 1e13 s refused"), "{msg}");
+        assert!(
+            msg.starts_with("fmi2SetupExperiment: startTime = 1e13 s refused"),
+            "{msg}"
+        );
         assert_eq!(i.reset(), Status::Ok);
         assert_eq!(i.setup_experiment(false, 0.0, 1e3, false, 0.0), Status::Ok);
     }

@@ -5,7 +5,9 @@
 use super::access::{check_clock, describe};
 use super::logging::kind_category;
 use super::state_machine::{masks, Fail, Res};
-use super::{Arg, Instance, Status, DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, PENDING_STATUS, TERMINATED};
+use super::{
+    Arg, Instance, Status, DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, PENDING_STATUS, TERMINATED,
+};
 use crate::fmi::state::MachineState;
 use crate::vault::{MotionSource, VaultError};
 

@@ -210,7 +210,6 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
     ),
 ];
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

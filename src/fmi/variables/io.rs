@@ -24,7 +24,8 @@ impl Calculated {
         Ok(Self {
             bending_stiffness: p.section_at(e, 0.5).ei(),
             flex_number: p.flex_number_for(e)?,
-            buckling_load: std::f64::consts::PI.powi(2) * p.section_at(e, 0.5).ei() / p.pole_length.powi(2),
+            buckling_load: std::f64::consts::PI.powi(2) * p.section_at(e, 0.5).ei()
+                / p.pole_length.powi(2),
             modulus_used: e,
         })
     }
@@ -104,7 +105,6 @@ impl Inputs {
         self.t_set = t;
     }
 }
-
 
 #[cfg(test)]
 mod tests {

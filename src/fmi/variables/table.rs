@@ -120,7 +120,6 @@ macro_rules! shape {
 
 const DEG: Option<&str> = Some("deg");
 
-
 /// Generates [`VARIABLES`]: the parameters from the one list of [`crate::vault::VaultParams`] (called back by
 /// `for_each_parameter!`), then the calculated parameters, inputs and outputs.
 macro_rules! variable_table {
@@ -281,7 +280,6 @@ pub static VARIABLES: &[Variable] = &[
 
 crate::vault::for_each_parameter!(variable_table);
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -298,9 +296,17 @@ mod tests {
             assert_eq!(v.vr, info.vr, "{}", info.name);
             assert_eq!(v.param_field(), Some(info.field));
             assert_eq!(info.field, field_name_of(v.name));
-            assert_eq!((v.unit, v.display_unit, v.description), (info.unit, info.display_unit, info.description));
+            assert_eq!(
+                (v.unit, v.display_unit, v.description),
+                (info.unit, info.display_unit, info.description)
+            );
             if !matches!(info.kind, ParamKind::Enumeration(..)) {
-                assert_eq!((v.min, v.max), (info.range.lower(), info.range.upper()), "{}", info.name);
+                assert_eq!(
+                    (v.min, v.max),
+                    (info.range.lower(), info.range.upper()),
+                    "{}",
+                    info.name
+                );
             }
         }
         // A setter writes exactly its own field, and getter and setter agree.
