@@ -181,7 +181,7 @@ def main(argv=None) -> int:
         files = sorted(f for f in os.listdir(os.path.join(a.out, "continuum")) if f.endswith(".vtu"))
         # the instant nearest the maximum bend of the continuum vault (its largest chord shortening)
         r = runs["continuum"]
-        t_bend = float(r.result["time"][int(np.argmax(r.result["pole.chordShortening"]))])
+        t_bend = float(r.result["pole.timeMaxChordShortening"][-1])  # the FMU's own record of the maximum bend
         times = [float(read_vtu(os.path.join(a.out, "continuum", f))["TimeValue"].ravel()[0]) for f in files]
         best = files[int(np.argmin([abs(t - t_bend) for t in times]))]
         draw_fields(os.path.join(a.out, "continuum", best), os.path.join(a.out, "fig9_fields.png"))
