@@ -1,10 +1,12 @@
 """The best pole for a vaulter, and the take-off speed a vaulter needs for a pole (issue 13, item 5).
 
-Best pole: for a given vaulter (vaulter.mass, vaulter.takeoffSpeed, vaulter.takeoffAngle) search the pole's Young's
-modulus pole.E (and, with --length-range, its length pole.length) that maximises the VALID maximum height
-vault.hMax. The flex number is not an input of the FMU yet (pole.flexNumber is calculated from E), so the search
-runs over E and reports the optimum's flex number; a tapered pole is not available yet (issue 13 item 2), so the
-taper is not a search variable.
+Best pole: for a given vaulter (vaulter.mass, vaulter.takeoffSpeed, vaulter.takeoffAngle) search the pole that
+maximises the VALID maximum height vault.hMax: its stiffness, given either as Young's modulus pole.E (--stiffness E,
+the default, --e-range in GPa) or as the flex number a pole maker quotes (--stiffness flex, --flex-range in cm: the
+FMU calibrates pole.E to pole.flexTarget with pole.stiffnessFrom = flexNumber), optionally its length pole.length
+(--length-range) and its taper pole.radiusTipRatio (--taper-range: the outer radius at the tip over the radius at
+the butt; the wall follows pole.thicknessTipRatio, fixed by --set). It reports the optimum's flex number and the
+modulus the FMU used (pole.modulusUsed).
 
 An invalid trial (vault.valid false: the maximum height not reached 0 to 0.8 m behind the box) must not win, but a
 yes/no flag gives an optimiser nothing to follow. The search maximises the penalised objective
@@ -15,10 +17,11 @@ which is continuous in the pole's parameters (a kink where a trial turns invalid
 and falls by K metres per metre outside. A failed simulation scores FAILED (-10 m). The answer is the best
 evaluated trial that the FMU itself calls valid (vault.valid), never an invalid one.
 
-Method: a coarse scan (--scan points of E; times --length-scan lengths) run in parallel as one batch on Dask (a
-LocalCluster of --workers processes, or --scheduler), then a refinement with scipy.optimize: a bounded scalar
-search (Brent's method, minimize_scalar(method="bounded")) between the best scan point's neighbours for E alone,
-Nelder-Mead with bounds on (E, length) otherwise. A tqdm bar counts the evaluations; a PNG shows the search.
+Method: a coarse scan (--scan points of the stiffness, times --length-scan lengths, times --taper-scan tapers) run
+in parallel as one batch on Dask (a LocalCluster of --workers processes, or --scheduler), then a refinement with
+scipy.optimize: a bounded scalar search (Brent's method, minimize_scalar(method="bounded")) between the best scan
+point's neighbours for the stiffness alone, Nelder-Mead with bounds (in unit coordinates over the ranges, started
+from the best scan point with one scan step per variable) otherwise. A tqdm bar counts the evaluations; a PNG shows the search.
 
 Speed for a pole (--speed-for H): for the given pole (--set pole.E=..., pole.length) and vaulter mass and angle,
 the take-off speed v0 at which a VALID trial reaches h_max = H. A scan of v0 over --v-range finds the valid
@@ -29,6 +32,7 @@ or says why no speed in the range works.
 Examples:
     polevault-best-pole target/fmu/PoleVault.fmu --mass 80 --speed 8 --angle 18
     polevault-best-pole target/fmu/PoleVault.fmu --e-range 30:45 --length-range 4.0:4.6 --scheduler tcp://127.0.0.1:8786
+    polevault-best-pole target/fmu/PoleVault.fmu --stiffness flex --flex-range 12:20 --taper-range 0.8:1.0
     polevault-best-pole target/fmu/PoleVault.fmu --speed-for 7.3 --set pole.E=35e9
 
 Exit code: 0 when a valid optimum (or speed) was found, 1 when none was, 2 for bad arguments or no cluster.
@@ -37,6 +41,7 @@ Exit code: 0 when a valid optimum (or speed) was found, 1 when none was, 2 for b
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import sys
 import time
@@ -135,6 +140,40 @@ class Evaluator:
         return max(valid, key=lambda e: e.h) if valid else None
 
 
+@dataclass(frozen=True)
+class Var:
+    """One searched parameter: its FMI name, its range in FMI units, the scan points over it, and how it is shown
+    (value / scale in `unit`)."""
+
+    name: str
+    lo: float
+    hi: float
+    n_scan: int
+    scale: float = 1.0
+    unit: str = ""
+
+    def label(self) -> str:
+        return f"{self.name} ({self.unit})" if self.unit else self.name
+
+    def shown(self, value: float) -> float:
+        return value / self.scale
+
+
+def e_var(e_range: tuple[float, float] = (30e9, 45e9), n_scan: int = 16) -> Var:
+    """Young's modulus pole.E over e_range (Pa), shown in GPa."""
+    return Var("pole.E", e_range[0], e_range[1], n_scan, 1e9, "GPa")
+
+
+def flex_var(flex_range: tuple[float, float] = (12.0, 20.0), n_scan: int = 16) -> Var:
+    """The flex number pole.flexTarget (cm) the FMU calibrates the pole to (needs pole.stiffnessFrom = flexNumber
+    among the fixed parameters: FLEX_MODE)."""
+    return Var("pole.flexTarget", flex_range[0], flex_range[1], n_scan, 1.0, "cm")
+
+
+#: the fixed parameter that makes the FMU calibrate pole.E to pole.flexTarget (enumeration item flexNumber)
+FLEX_MODE = {"pole.stiffnessFrom": 2}
+
+
 @dataclass
 class PoleResult:
     best: Evaluation | None  # the best valid trial evaluated
@@ -144,13 +183,20 @@ class PoleResult:
     bounds: list  # their (lo, hi)
     scipy_result: object = None
     wall_time: float = 0.0
+    modulus: float | None = None  # pole.modulusUsed of the best pole, Pa
+    searched: list = field(default_factory=list)  # the Var of each searched name
+
+
+def pole_figures(fmu_path: str, case: dict) -> tuple[float, float]:
+    """(pole.flexNumber in cm, pole.modulusUsed in Pa), calculated parameters, for the pole of `case`."""
+    fmu_dir = pf.extract(fmu_path)
+    run = pf.simulate(fmu_dir, start_values=case, output=["pole.flexNumber", "pole.modulusUsed"], stop_time=0.01)
+    return run.final("pole.flexNumber"), run.final("pole.modulusUsed")
 
 
 def flex_number(fmu_path: str, case: dict) -> float:
     """pole.flexNumber (a calculated parameter, cm) for the pole of `case`."""
-    fmu_dir = pf.extract(fmu_path)
-    run = pf.simulate(fmu_dir, start_values=case, output=["pole.flexNumber"], stop_time=0.01)
-    return run.final("pole.flexNumber")
+    return pole_figures(fmu_path, case)[0]
 
 
 def search_pole(
@@ -161,57 +207,67 @@ def search_pole(
     n_length: int = 5,
     xatol: float = 1e-3,
     maxfev: int = 40,
+    variables: list[Var] | None = None,
 ) -> PoleResult:
-    """Coarse parallel scan, then scipy refinement of the penalised objective; see the module's docstring."""
+    """Coarse parallel scan, then scipy refinement of the penalised objective; see the module's docstring.
+    `variables` (the first one the stiffness) replaces the E and length ranges when given."""
     from scipy import optimize
 
     t0 = time.perf_counter()
-    e_lo, e_hi = e_range
-    es = np.linspace(e_lo, e_hi, n_scan)
-    if length_range is None:
-        variables, bounds = ["pole.E"], [(e_lo, e_hi)]
-        scan = ev.batch([{"pole.E": float(e)} for e in es], "scan")
-        i = int(np.argmax([s.objective for s in scan]))
-        lo, hi = es[max(i - 1, 0)], es[min(i + 1, n_scan - 1)]
-        scale = 1e9  # optimise in GPa
+    if variables is None:
+        variables = [e_var(e_range, n_scan)]
+        if length_range is not None:
+            variables.append(Var("pole.length", length_range[0], length_range[1], n_length, 1.0, "m"))
+    if not variables:
+        raise ValueError("search_pole: no variable to search")
+    axes = [np.linspace(v.lo, v.hi, v.n_scan) for v in variables]
+    grid = [{v.name: float(x) for v, x in zip(variables, point)} for point in itertools.product(*axes)]
+    scan = ev.batch(grid, "scan")
+    i = int(np.argmax([s.objective for s in scan]))
+    if len(variables) == 1:
+        v = variables[0]
+        xs = axes[0]
+        lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, v.n_scan - 1)]
         res = optimize.minimize_scalar(
-            lambda g: -ev({"pole.E": float(g * scale)}, "refine").objective,
-            bounds=(lo / scale, hi / scale),
+            lambda g: -ev({v.name: float(g * v.scale)}, "refine").objective,
+            bounds=(lo / v.scale, hi / v.scale),
             method="bounded",
             options={"xatol": xatol, "maxiter": maxfev},
         )
     else:
-        l_lo, l_hi = length_range
-        ls = np.linspace(l_lo, l_hi, n_length)
-        variables, bounds = ["pole.E", "pole.length"], [(e_lo, e_hi), (l_lo, l_hi)]
-        grid = [{"pole.E": float(e), "pole.length": float(l)} for l in ls for e in es]
-        scan = ev.batch(grid, "scan")
-        i = int(np.argmax([s.objective for s in scan]))
         # unit coordinates: 0..1 over each range
-        span = np.array([e_hi - e_lo, l_hi - l_lo])
-        low = np.array([e_lo, l_lo])
+        low = np.array([v.lo for v in variables])
+        span = np.array([v.hi - v.lo for v in variables])
 
         def case_of(u):
             p = low + np.clip(u, 0, 1) * span
-            return {"pole.E": float(p[0]), "pole.length": float(p[1])}
+            return {v.name: float(x) for v, x in zip(variables, p)}
 
-        u0 = (np.array([grid[i]["pole.E"], grid[i]["pole.length"]]) - low) / span
-        step = np.array([1 / max(n_scan - 1, 1), 1 / max(n_length - 1, 1)])
-        simplex = np.array([u0, u0 + [step[0], 0], u0 + [0, step[1]]])
-        simplex = np.clip(simplex, 0, 1)
-        for k in (1, 2):  # a vertex clipped onto the first: step the other way
-            if np.allclose(simplex[k], u0):
-                simplex[k] = np.clip(u0 - [step[0], 0] if k == 1 else u0 - [0, step[1]], 0, 1)
+        u0 = (np.array([grid[i][v.name] for v in variables]) - low) / span
+        n = len(variables)
+        simplex = [u0]
+        for k, v in enumerate(variables):
+            step = np.zeros(n)
+            step[k] = 1 / max(v.n_scan - 1, 1)
+            vertex = np.clip(u0 + step, 0, 1)
+            if np.allclose(vertex, u0):  # on the upper bound: step the other way
+                vertex = np.clip(u0 - step, 0, 1)
+            simplex.append(vertex)
         res = optimize.minimize(
             lambda u: -ev(case_of(u), "refine").objective,
             u0,
             method="Nelder-Mead",
-            bounds=[(0, 1), (0, 1)],
-            options={"initial_simplex": simplex, "xatol": xatol, "fatol": 1e-4, "maxfev": maxfev},
+            bounds=[(0, 1)] * n,
+            options={"initial_simplex": np.array(simplex), "xatol": xatol, "fatol": 1e-4, "maxfev": maxfev},
         )
     best = ev.best_valid()
-    fn = flex_number(ev.fmu_path, best.case) if best is not None else None
-    return PoleResult(best, list(ev.history), fn, variables, bounds, res, time.perf_counter() - t0)
+    fn = modulus = None
+    if best is not None:
+        fn, modulus = pole_figures(ev.fmu_path, best.case)
+    return PoleResult(
+        best, list(ev.history), fn, [v.name for v in variables], [(v.lo, v.hi) for v in variables], res,
+        time.perf_counter() - t0, modulus, list(variables),
+    )
 
 
 # --- the take-off speed for a pole -------------------------------------------------------------------------------
@@ -312,13 +368,15 @@ def _pyplot():
 def plot_pole(result: PoleResult, path: str, title: str = "") -> None:
     plt = _pyplot()
     hist = result.history
-    if len(result.variables) == 1:
+    searched = result.searched or [e_var()]
+    if len(searched) == 1:
+        var = searched[0]
         fig, (ax, ax2) = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
         for phase, marker in (("scan", "o"), ("refine", "x")):
-            pts = sorted([e for e in hist if e.phase == phase], key=lambda e: e.case["pole.E"])
+            pts = sorted([e for e in hist if e.phase == phase and var.name in e.case], key=lambda e: e.case[var.name])
             if not pts:
                 continue
-            e = np.array([p.case["pole.E"] for p in pts]) / 1e9
+            e = np.array([var.shown(p.case[var.name]) for p in pts])
             ax.plot(e, [p.objective for p in pts], marker, ls="-" if phase == "scan" else "none",
                     color="C0" if phase == "scan" else "C3", label=f"objective J ({phase})", ms=5)
             v = np.array([p.valid for p in pts])
@@ -328,8 +386,9 @@ def plot_pole(result: PoleResult, path: str, title: str = "") -> None:
             ax2.plot(e, [p.x for p in pts], marker, color="C0" if phase == "scan" else "C3", label=phase)
         b = result.best
         if b is not None:
-            eb = b.case["pole.E"] / 1e9
-            ax.plot([eb], [b.h], "*", color="gold", mec="k", ms=16, label=f"optimum {eb:.3f} GPa, {b.h:.3f} m")
+            eb = var.shown(b.case[var.name])
+            ax.plot([eb], [b.h], "*", color="gold", mec="k", ms=16,
+                    label=f"optimum {eb:.3f} {var.unit}, {b.h:.3f} m")
             ax2.axvline(eb, color="gold", lw=1)
         ax2.axhspan(*VALID_X, color="C2", alpha=0.15, label="valid: x at h_max in [0, 0.8] m")
         hs = [e.h for e in hist if math.isfinite(e.h)]
@@ -337,29 +396,40 @@ def plot_pole(result: PoleResult, path: str, title: str = "") -> None:
             ax.set_ylim(min(hs) - 1.0, max(hs) + 0.3)
         ax.set_ylabel("h_max and J (m)")
         ax.legend(fontsize=7, loc="lower right")
-        ax2.set_xlabel("pole.E (GPa)")
+        ax2.set_xlabel(var.label())
         ax2.set_ylabel("vault.xAtHMax (m)")
         ax2.legend(fontsize=7)
         ax.set_title(title or "best pole: penalised objective J = h_max - K dist(x, [0, 0.8] m)", fontsize=9)
     else:
+        va, vb = searched[0], searched[1]
+        others = searched[2:]
         fig, ax = plt.subplots(figsize=(7.5, 5.5))
         scan = [e for e in hist if e.phase == "scan"]
-        sc = ax.scatter([p.case["pole.E"] / 1e9 for p in scan], [p.case["pole.length"] for p in scan],
-                        c=[p.objective for p in scan], cmap="viridis", s=60,
-                        vmin=np.percentile([p.objective for p in scan], 20))
-        fig.colorbar(sc, label="objective J (m)")
+        # each (first, second) point of the scan: the best over the other searched variables
+        cells: dict = {}
         for p in scan:
+            key = (p.case[va.name], p.case[vb.name])
+            if key not in cells or p.objective > cells[key].objective:
+                cells[key] = p
+        pts = list(cells.values())
+        objs = [p.objective for p in pts]
+        sc = ax.scatter([va.shown(p.case[va.name]) for p in pts], [vb.shown(p.case[vb.name]) for p in pts],
+                        c=objs, cmap="viridis", s=60, vmin=np.percentile(objs, 20))
+        over = f", best over {', '.join(o.name for o in others)}" if others else ""
+        fig.colorbar(sc, label=f"objective J (m){over}")
+        for p in pts:
             if p.valid:
-                ax.plot(p.case["pole.E"] / 1e9, p.case["pole.length"], "o", mfc="none", mec="C2", ms=11)
+                ax.plot(va.shown(p.case[va.name]), vb.shown(p.case[vb.name]), "o", mfc="none", mec="C2", ms=11)
         ref = [e for e in hist if e.phase == "refine"]
-        ax.plot([p.case["pole.E"] / 1e9 for p in ref], [p.case["pole.length"] for p in ref], "x-", color="C3",
-                lw=0.7, ms=5, label="Nelder-Mead evaluations")
+        ax.plot([va.shown(p.case[va.name]) for p in ref], [vb.shown(p.case[vb.name]) for p in ref], "x-",
+                color="C3", lw=0.7, ms=5, label="Nelder-Mead evaluations")
         b = result.best
         if b is not None:
-            ax.plot(b.case["pole.E"] / 1e9, b.case["pole.length"], "*", color="gold", mec="k", ms=16,
-                    label=f"optimum h_max {b.h:.3f} m")
-        ax.set_xlabel("pole.E (GPa)")
-        ax.set_ylabel("pole.length (m)")
+            extra = "".join(f", {o.name} {o.shown(b.case[o.name]):.3f}" for o in others)
+            ax.plot(va.shown(b.case[va.name]), vb.shown(b.case[vb.name]), "*", color="gold", mec="k", ms=16,
+                    label=f"optimum h_max {b.h:.3f} m{extra}")
+        ax.set_xlabel(va.label())
+        ax.set_ylabel(vb.label())
         ax.legend(fontsize=8)
         ax.set_title(title or "best pole (green rings: valid scan trials)", fontsize=9)
     fig.tight_layout()
@@ -411,10 +481,17 @@ def main(argv=None) -> int:
     ap.add_argument("--speed", type=float, help="vaulter.takeoffSpeed, m/s (default: the FMU's)")
     ap.add_argument("--angle", type=float, help="vaulter.takeoffAngle in DEGREES (default: the FMU's)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="any other fixed parameter")
+    ap.add_argument("--stiffness", choices=["E", "flex"], default="E",
+                    help="search the stiffness as pole.E (E, the default) or as the flex number pole.flexTarget (flex)")
     ap.add_argument("--e-range", type=_range, default=(30.0, 45.0), metavar="LO:HI", help="E in GPa (30:45)")
-    ap.add_argument("--scan", type=int, default=16, help="scan points of E (16)")
+    ap.add_argument("--flex-range", type=_range, default=(12.0, 20.0), metavar="LO:HI",
+                    help="flex number in cm, with --stiffness flex (12:20)")
+    ap.add_argument("--scan", type=int, default=16, help="scan points of the stiffness (16)")
     ap.add_argument("--length-range", type=_range, metavar="LO:HI", help="also search pole.length, m")
     ap.add_argument("--length-scan", type=int, default=5, help="scan points of the length (5)")
+    ap.add_argument("--taper-range", type=_range, metavar="LO:HI",
+                    help="also search the taper pole.radiusTipRatio (tip radius / butt radius, at most 1)")
+    ap.add_argument("--taper-scan", type=int, default=3, help="scan points of the taper (3)")
     ap.add_argument("--penalty", type=float, default=PENALTY, help=f"K, m per m outside [0, 0.8] m ({PENALTY})")
     ap.add_argument("--maxfev", type=int, default=40, help="refinement evaluations at most (40)")
     ap.add_argument("--speed-for", type=float, metavar="H", help="instead: the take-off speed for a valid h_max = H m")
@@ -439,6 +516,28 @@ def main(argv=None) -> int:
         if a.speed_for is not None:
             ap.error("--speed and --speed-for: the speed is what --speed-for finds")
         fixed["vaulter.takeoffSpeed"] = a.speed
+    searched = None
+    if a.speed_for is None:
+        if a.stiffness == "flex":
+            if a.flex_range[0] <= 0:
+                ap.error(f"--flex-range {a.flex_range[0]}:{a.flex_range[1]}: a flex number is positive (cm)")
+            if "pole.E" in fixed:
+                ap.error("--stiffness flex with --set pole.E: the flex number sets the stiffness")
+            fixed.update(FLEX_MODE)
+            searched = [flex_var(a.flex_range, a.scan)]
+        else:
+            searched = [e_var((a.e_range[0] * 1e9, a.e_range[1] * 1e9), a.scan)]
+        if a.length_range:
+            searched.append(Var("pole.length", a.length_range[0], a.length_range[1], a.length_scan, 1.0, "m"))
+        if a.taper_range:
+            if not (0 < a.taper_range[0] and a.taper_range[1] <= 1):
+                ap.error(f"--taper-range {a.taper_range[0]}:{a.taper_range[1]}: pole.radiusTipRatio lies in (0, 1]")
+            searched.append(Var("pole.radiusTipRatio", a.taper_range[0], a.taper_range[1], a.taper_scan, 1.0, ""))
+        for v in searched:
+            if v.name in fixed:
+                ap.error(f"{v.name} is searched, so it cannot also be fixed by --set")
+            if v.n_scan < 2:
+                ap.error(f"scan points of {v.name}: at least 2, not {v.n_scan}")
     try:
         model = pf.Model.read(a.fmu)
         sweep.check_parameters(model, [fixed])
@@ -466,30 +565,38 @@ def main(argv=None) -> int:
                 print(f"error: no Dask cluster: {e}", file=sys.stderr)
                 return 2
         if a.speed_for is None:
-            n = a.scan * (a.length_scan if a.length_range else 1) + a.maxfev
+            n = int(np.prod([v.n_scan for v in searched])) + a.maxfev
         else:
             n = a.v_scan + 40
         bar = tqdm(total=n, desc="vaults", unit="vault", file=sys.stderr, disable=True if a.no_progress else None)
         ev = Evaluator(a.fmu, fixed, client=client, penalty=a.penalty, bar=bar)
         where = "in this process" if a.serial else (f"on {a.scheduler}" if a.scheduler else "on a LocalCluster")
         if a.speed_for is None:
-            r = search_pole(ev, (a.e_range[0] * 1e9, a.e_range[1] * 1e9), a.scan, a.length_range, a.length_scan,
-                            maxfev=a.maxfev)
+            r = search_pole(ev, maxfev=a.maxfev, variables=searched)
             bar.close()
             png = a.png or "results/best_pole.png"
             _mkdir_for(png)
-            plot_pole(r, png)
+            mass = fixed.get("vaulter.mass", _start(model, "vaulter.mass"))
+            speed = fixed.get("vaulter.takeoffSpeed", _start(model, "vaulter.takeoffSpeed"))
+            angle = math.degrees(fixed.get("vaulter.takeoffAngle", _start(model, "vaulter.takeoffAngle")))
+            plot_pole(r, png, f"best pole for a {mass:g} kg vaulter taking off at {speed:g} m/s, {angle:.4g} deg: "
+                              f"J = h_max - K dist(x, [0, 0.8] m)")
             print(f"{len(r.history)} vaults {where} in {r.wall_time:.1f} s; objective J = h_max - {a.penalty} m/m x "
                   f"distance of x at h_max from [0, 0.8] m; figure {png}")
             if r.best is None:
                 print("no valid trial: no pole in the range lets this vaulter clear validly")
                 return 1
             b = r.best
-            length = b.case.get("pole.length", _start(model, "pole.length"))
-            print(f"best pole: pole.E = {b.case['pole.E'] / 1e9:.4f} GPa, pole.length = {length:.4f} m, "
+            values = ", ".join(
+                f"{v.name} = {v.shown(b.case[v.name]):.4f}{' ' + v.unit if v.unit else ''}" for v in searched
+            )
+            length = b.case.get("pole.length", fixed.get("pole.length", _start(model, "pole.length")))
+            taper = b.case.get("pole.radiusTipRatio", fixed.get("pole.radiusTipRatio",
+                                                                _start(model, "pole.radiusTipRatio")))
+            print(f"best pole: {values}")
+            print(f"  pole.E used {r.modulus / 1e9:.4f} GPa, length {length:.4f} m, radius tip ratio {taper:.4f}, "
                   f"flex number {r.flex_number:.3f} cm, pole.EI = {b.row.get('pole.EI'):.1f} N m^2")
             print(f"  h_max = {b.h:.4f} m (valid), x at h_max = {b.x:.4f} m")
-            print("  (taper: not available in the FMU yet, so not searched)")
             return 0
         r = speed_for_height(ev, a.speed_for, a.v_range, a.v_scan)
         bar.close()

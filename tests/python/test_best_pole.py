@@ -101,3 +101,48 @@ def test_console_script_is_installed():
     assert exe, "polevault-best-pole is not on PATH (source scripts/venv.sh)"
     p = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=60)
     assert p.returncode == 0 and "--speed-for" in p.stdout
+
+
+def test_the_pole_searched_by_its_flex_number_is_the_pole_searched_by_e(fmu_path, grid_rows):
+    # the same optimum by the other stiffness variable: the FMU calibrates pole.E to pole.flexTarget
+    valid = [r for r in grid_rows if r["vault.valid"]]
+    best_grid = max(valid, key=lambda r: r["vault.hMax"])
+    flex_best_grid = best_pole.flex_number(fmu_path, {"pole.E": best_grid["pole.E"]})
+    ev = best_pole.Evaluator(fmu_path, fixed=dict(best_pole.FLEX_MODE))
+    res = best_pole.search_pole(ev, variables=[best_pole.flex_var((12.0, 20.0), 16)])
+    assert res.variables == ["pole.flexTarget"]
+    assert res.best is not None and res.best.valid
+    flex_opt = res.best.case["pole.flexTarget"]
+    # within one grid step of the flex scan (8/15 cm) of the E sweep's best valid pole, and no lower h_max
+    assert abs(flex_opt - flex_best_grid) <= 8 / 15 + 1e-9, (flex_opt, flex_best_grid)
+    assert res.best.h >= best_grid["vault.hMax"] - 1e-9
+    # the calibrated pole is that pole: its flex number is the target, its modulus within 1 GPa of the grid's
+    assert res.flex_number == pytest.approx(flex_opt, rel=1e-6)
+    assert abs(res.modulus - best_grid["pole.E"]) <= 1e9
+
+
+def test_command_line_searches_flex_number_and_taper(fmu_path, tmp_path):
+    png = tmp_path / "taper.png"
+    p = subprocess.run(
+        [sys.executable, "-m", "polevault_tools.best_pole", fmu_path, "--serial", "--no-progress", "--stiffness",
+         "flex", "--flex-range", "14:18", "--scan", "5", "--taper-range", "0.8:1.0", "--taper-scan", "3",
+         "--maxfev", "20", "--png", str(png)],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert p.returncode == 0, p.stdout + p.stderr
+    line = next(ln for ln in p.stdout.splitlines() if ln.startswith("best pole: "))
+    assert "pole.flexTarget = " in line and "pole.radiusTipRatio = " in line, line
+    taper = float(line.split("pole.radiusTipRatio = ")[1].split()[0])
+    assert 0.8 <= taper <= 1.0
+    assert "(valid)" in p.stdout
+    assert png.is_file() and png.stat().st_size > 10_000
+
+
+def test_command_line_refuses_a_searched_parameter_that_is_also_fixed(fmu_path):
+    p = subprocess.run(
+        [sys.executable, "-m", "polevault_tools.best_pole", fmu_path, "--serial", "--no-progress", "--stiffness",
+         "flex", "--set", "pole.E=35e9"],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert p.returncode == 2
+    assert "--stiffness flex with --set pole.E" in p.stderr
