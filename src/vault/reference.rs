@@ -17,31 +17,76 @@
 use super::body::{self, Posture};
 use super::{ReferenceSet, VaultError, VaultParams};
 
-/// The keyframe sets of `vaulter.reference`, one reference vault per item (the FMU reads each from its
+impl ReferenceSet {
+    /// Every keyframe set, in item order.
+    pub const ALL: [ReferenceSet; 2] = [ReferenceSet::Drucker2018, ReferenceSet::Retimed];
+
+    /// The file the set is read from, in the FMUs' `resources/` (and in this repository's `resources/`).
+    pub const fn file_name(self) -> &'static str {
+        match self {
+            ReferenceSet::Drucker2018 => "reference_vault.csv",
+            ReferenceSet::Retimed => "retimed_vault.csv",
+        }
+    }
+
+    /// The text of the file built into the crate.
+    fn builtin_text(self) -> &'static str {
+        match self {
+            ReferenceSet::Drucker2018 => include_str!("../../resources/reference_vault.csv"),
+            ReferenceSet::Retimed => include_str!("../../resources/retimed_vault.csv"),
+        }
+    }
+}
+
+/// The keyframe sets of `vaulter.reference`, one reference vault per item (the FMUs read each from their
 /// resources at instantiation).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReferenceVaults {
-    /// drucker2018: `reference_vault.csv`.
-    pub drucker2018: ReferenceVault,
-    /// retimed: `retimed_vault.csv`.
-    pub retimed: ReferenceVault,
+    /// Indexed by item order, as [`ReferenceSet::ALL`].
+    sets: [ReferenceVault; ReferenceSet::ALL.len()],
 }
 
 impl ReferenceVaults {
     /// The sets built into the crate.
     pub fn builtin() -> Self {
         Self {
-            drucker2018: ReferenceVault::builtin_set(ReferenceSet::Drucker2018),
-            retimed: ReferenceVault::builtin_set(ReferenceSet::Retimed),
+            sets: ReferenceSet::ALL.map(ReferenceVault::builtin_set),
         }
+    }
+
+    /// Every set from its file in `dir` ([`ReferenceSet::file_name`]). A file that cannot be read gives the
+    /// built-in set and a warning naming the file; a file that exists but does not parse is an error naming it.
+    pub fn load(dir: &std::path::Path) -> Result<(Self, Vec<String>), VaultError> {
+        let mut warnings = vec![];
+        let mut sets = Self::builtin().sets;
+        for (set, slot) in ReferenceSet::ALL.into_iter().zip(sets.iter_mut()) {
+            let path = dir.join(set.file_name());
+            match std::fs::read_to_string(&path) {
+                Ok(text) => {
+                    *slot = ReferenceVault::parse(&text).map_err(|e| match e {
+                        VaultError::Reference(m) => {
+                            VaultError::Reference(format!("{}: {m}", path.display()))
+                        }
+                        other => other,
+                    })?
+                }
+                Err(e) => warnings.push(format!(
+                    "cannot read {}: {e}; using the built-in reference vault {}",
+                    path.display(),
+                    set.file_name()
+                )),
+            }
+        }
+        Ok((Self { sets }, warnings))
     }
 
     /// The set `set`.
     pub fn get(&self, set: ReferenceSet) -> &ReferenceVault {
-        match set {
-            ReferenceSet::Drucker2018 => &self.drucker2018,
-            ReferenceSet::Retimed => &self.retimed,
-        }
+        let i = ReferenceSet::ALL
+            .iter()
+            .position(|s| *s == set)
+            .expect("every set is in ReferenceSet::ALL");
+        &self.sets[i]
     }
 }
 
@@ -319,11 +364,8 @@ impl ReferenceVault {
     /// The built-in keyframe set `set` (`vaulter.reference`): [`builtin`](Self::builtin) for drucker2018,
     /// `resources/retimed_vault.csv` for retimed (see its header for where its numbers come from).
     pub fn builtin_set(set: ReferenceSet) -> Self {
-        match set {
-            ReferenceSet::Drucker2018 => Self::builtin(),
-            ReferenceSet::Retimed => Self::parse(include_str!("../../resources/retimed_vault.csv"))
-                .expect("built-in resources/retimed_vault.csv is valid"),
-        }
+        Self::parse(set.builtin_text())
+            .unwrap_or_else(|e| panic!("built-in resources/{} is invalid: {e}", set.file_name()))
     }
 
     /// The built-in keyframe set that the parameters select (`vaulter.reference`).

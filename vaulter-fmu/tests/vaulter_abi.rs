@@ -11,7 +11,7 @@ use polevault::fmi::ffi::{
     fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status,
     fmi2String,
 };
-use polevault::vault::{ReferenceVault, Vault, VaultParams};
+use polevault::vault::{ReferenceSet, ReferenceVault, Vault, VaultParams};
 use vaulter_fmu::vr;
 use vaulter_fmu::*;
 
@@ -134,10 +134,18 @@ struct Point {
 }
 
 fn record_builtin(h: f64, t_end: f64) -> (Vec<Point>, f64, f64) {
-    let p = VaultParams::default();
+    record_builtin_set(h, t_end, ReferenceSet::Drucker2018)
+}
+
+/// [`record_builtin`] with the keyframe set `set` (`vaulter.reference`).
+fn record_builtin_set(h: f64, t_end: f64, set: ReferenceSet) -> (Vec<Point>, f64, f64) {
+    let p = VaultParams {
+        vaulter_reference: set,
+        ..VaultParams::default()
+    };
     let l = p.pole_length;
     let n = p.pole_n_elements;
-    let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
+    let mut v = Vault::new(p, ReferenceVault::builtin_set(set)).unwrap();
     // The raw rate of φ at take-off (the filter starts on it), from the tip velocity as the vault's sensor.
     let st = v.state();
     let d = Model::node_dof(n, 0);
@@ -186,9 +194,22 @@ fn start(f: &Fmu, p0: &Point, dphi0: f64) {
 
 #[test]
 fn follows_the_builtin_vault_from_its_recorded_phi_and_hrel() {
+    follows_the_builtin_vault(ReferenceSet::Drucker2018);
+}
+
+/// The same with `vaulter.reference` = retimed on both sides.
+#[test]
+fn follows_the_builtin_retimed_vault() {
+    follows_the_builtin_vault(ReferenceSet::Retimed);
+}
+
+fn follows_the_builtin_vault(set: ReferenceSet) {
     let h = 1e-3;
-    let (pts, dphi0, release_time) = record_builtin(h, 1.6);
+    let (pts, dphi0, release_time) = record_builtin_set(h, 1.6, set);
     let f = Fmu::new();
+    let item = set as i32;
+    // SAFETY: one value.
+    assert_eq!(unsafe { fmi2SetInteger(f.c, &vr::REFERENCE, 1, &item) }, OK);
     start(&f, &pts[0], dphi0);
     let (mut worst1, mut worst2, mut n1, mut n2) = (0.0f64, 0.0f64, 0, 0);
     let mut first_release = None;
@@ -218,7 +239,7 @@ fn follows_the_builtin_vault_from_its_recorded_phi_and_hrel() {
         }
     }
     println!(
-        "phase 1: {n1} points, largest |rel - built-in| = {worst1:.3e} m; phase 2: {n2} points, {worst2:.3e} m; \
+        "{set:?}: phase 1: {n1} points, largest |rel - built-in| = {worst1:.3e} m; phase 2: {n2} points, {worst2:.3e} m; \
          switch at point {switch_k:?}; release: built-in {release_time:.4} s, Vaulter.release from {first_release:?} s"
     );
     // Phase 1: the same readings through the same filter and the same Eq. (4): what the built-in vault enforced.

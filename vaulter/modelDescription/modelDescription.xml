@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Vaulter" guid="{e96e2e97-7ad8-8e8e-a577-2f7c379e98c8}" description="The six-segment vaulter of Druecker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018), Table 1 and Eq. 1, with its technique control (Eq. 4 on the reference keyframes, the switch and the release rule): from the pole&apos;s chord angle and the relative height of the mass (PoleVault.fmu) to the prescribed mass-centre position in the tip frame and the release" version="0.1.0" license="MIT" generationTool="vaulter 0.1.0 (Rust; generated from vaulter/src/lib.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Vaulter" guid="{4079caa2-9ed6-8914-b8e5-33cc9a529cc0}" description="The six-segment vaulter of Druecker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018), Table 1 and Eq. 1, with its technique control (Eq. 4 on the reference keyframes, the switch and the release rule): from the pole&apos;s chord angle and the relative height of the mass (PoleVault.fmu) to the prescribed mass-centre position in the tip frame and the release" version="0.1.0" license="MIT" generationTool="vaulter 0.1.0 (Rust; generated from vaulter/src/lib.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Vaulter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -20,6 +20,12 @@
       <Enumeration>
         <Item name="linear" value="1" description="Straight lines between keyframes, as in the paper (the relative velocity jumps at keyframes)"/>
         <Item name="monotoneCubic" value="2" description="C1 monotone cubic (Fritsch-Carlson) through the same keyframes"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ReferenceSet" description="Keyframe set of the reference vault">
+      <Enumeration>
+        <Item name="drucker2018" value="1" description="resources/reference_vault.csv: postures after Druecker et al. (2018), section 2.1"/>
+        <Item name="retimed" value="2" description="resources/retimed_vault.csv: the same postures re-timed towards the timing of real vaults"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -47,121 +53,124 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 5 -->
+    <ScalarVariable name="vaulter.reference" valueReference="5" description="Keyframe set of the technique: drucker2018 (the paper&apos;s postures) or retimed (re-timed towards real vaults); as PoleVault.fmu&apos;s vaulter.reference" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="ReferenceSet" start="1"/>
+    </ScalarVariable>
+    <!-- index 6 -->
     <ScalarVariable name="pole.chordAngle" valueReference="200" description="Chord angle phi of the pole above the horizontal (Eq. 3): PoleVault.fmu&apos;s pole.chordAngle" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="0.5235987755982988"/>
     </ScalarVariable>
-    <!-- index 6 -->
+    <!-- index 7 -->
     <ScalarVariable name="vaulter.hRel" valueReference="201" description="Relative height h_m,rel = h_m / L of the vaulter&apos;s mass (Eq. 3): PoleVault.fmu&apos;s vaulter.hRel" causality="input" variability="continuous">
       <Real unit="1" start="0.3125"/>
     </ScalarVariable>
-    <!-- index 7 -->
+    <!-- index 8 -->
     <ScalarVariable name="vaulter.theta1" valueReference="202" description="Joint angle theta1 (rad; the column theta1_deg of reference_vault.csv); used when vaulter.useJointAngles = true" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="2.8448866807507573"/>
     </ScalarVariable>
-    <!-- index 8 -->
+    <!-- index 9 -->
     <ScalarVariable name="vaulter.theta2" valueReference="203" description="Joint angle theta2 (rad; the column theta2_deg of reference_vault.csv); used when vaulter.useJointAngles = true" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="0.0"/>
     </ScalarVariable>
-    <!-- index 9 -->
+    <!-- index 10 -->
     <ScalarVariable name="vaulter.theta3" valueReference="204" description="Joint angle theta3 (rad; the column theta3_deg of reference_vault.csv); used when vaulter.useJointAngles = true" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="0.017453292519943295"/>
     </ScalarVariable>
-    <!-- index 10 -->
+    <!-- index 11 -->
     <ScalarVariable name="vaulter.theta4" valueReference="205" description="Joint angle theta4 (rad; the column theta4_deg of reference_vault.csv); used when vaulter.useJointAngles = true" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="0.0"/>
     </ScalarVariable>
-    <!-- index 11 -->
+    <!-- index 12 -->
     <ScalarVariable name="vaulter.theta5" valueReference="206" description="Joint angle theta5 (rad; the column theta5_deg of reference_vault.csv); used when vaulter.useJointAngles = true" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="0.15707963267948966"/>
     </ScalarVariable>
-    <!-- index 12 -->
+    <!-- index 13 -->
     <ScalarVariable name="vaulter.theta6" valueReference="207" description="Joint angle theta6 (rad; the column theta6_deg of reference_vault.csv); used when vaulter.useJointAngles = true" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="-0.6283185307179586"/>
     </ScalarVariable>
-    <!-- index 13 -->
+    <!-- index 14 -->
     <ScalarVariable name="vaulter.xRel" valueReference="300" description="Prescribed mass-centre position along the tip-frame axis x2 (to PoleVault.fmu&apos;s input.xRel)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 14 -->
+    <!-- index 15 -->
     <ScalarVariable name="vaulter.yRel" valueReference="301" description="Prescribed mass-centre position along the tip-frame axis y2 (to PoleVault.fmu&apos;s input.yRel)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 15 -->
+    <!-- index 16 -->
     <ScalarVariable name="vaulter.vxRel" valueReference="302" description="Time derivative of vaulter.xRel" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 16 -->
+    <!-- index 17 -->
     <ScalarVariable name="vaulter.vyRel" valueReference="303" description="Time derivative of vaulter.yRel" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 18 -->
     <ScalarVariable name="vaulter.release" valueReference="304" description="true once the vaulter releases the pole (to PoleVault.fmu&apos;s input.release)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 19 -->
     <ScalarVariable name="vault.phase" valueReference="305" description="Phase of the technique: 1 = control by the pole angle, 2 = control by the relative height, 3 = flight" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 20 -->
     <ScalarVariable name="body.x[1]" valueReference="310" description="x in the tip frame x2-y2 of body point 1 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 21 -->
     <ScalarVariable name="body.x[2]" valueReference="311" description="x in the tip frame x2-y2 of body point 2 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 22 -->
     <ScalarVariable name="body.x[3]" valueReference="312" description="x in the tip frame x2-y2 of body point 3 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 23 -->
     <ScalarVariable name="body.x[4]" valueReference="313" description="x in the tip frame x2-y2 of body point 4 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 24 -->
     <ScalarVariable name="body.x[5]" valueReference="314" description="x in the tip frame x2-y2 of body point 5 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 25 -->
     <ScalarVariable name="body.x[6]" valueReference="315" description="x in the tip frame x2-y2 of body point 6 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 26 -->
     <ScalarVariable name="body.x[7]" valueReference="316" description="x in the tip frame x2-y2 of body point 7 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 27 -->
     <ScalarVariable name="body.y[1]" valueReference="320" description="y in the tip frame x2-y2 of body point 1 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 28 -->
     <ScalarVariable name="body.y[2]" valueReference="321" description="y in the tip frame x2-y2 of body point 2 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 29 -->
     <ScalarVariable name="body.y[3]" valueReference="322" description="y in the tip frame x2-y2 of body point 3 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 30 -->
     <ScalarVariable name="body.y[4]" valueReference="323" description="y in the tip frame x2-y2 of body point 4 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 31 -->
     <ScalarVariable name="body.y[5]" valueReference="324" description="y in the tip frame x2-y2 of body point 5 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 32 -->
     <ScalarVariable name="body.y[6]" valueReference="325" description="y in the tip frame x2-y2 of body point 6 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 33 -->
     <ScalarVariable name="body.y[7]" valueReference="326" description="y in the tip frame x2-y2 of body point 7 of 7 (hands, elbow, shoulder, crown, hip, knee, ankle)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="13" dependencies=""/>
       <Unknown index="14" dependencies=""/>
       <Unknown index="15" dependencies=""/>
       <Unknown index="16" dependencies=""/>
@@ -181,28 +190,29 @@
       <Unknown index="30" dependencies=""/>
       <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -34,11 +34,11 @@ use std::sync::Arc;
 
 use polevault::fmi::cosim::{CoSimModel, Description, ModelVariable, Slave, StepError};
 use polevault::fmi::variables::{
-    Causality, UnitDef, VarType, Variability, INTERPOLATION_ENUMERATION,
+    Causality, UnitDef, VarType, Variability, INTERPOLATION_ENUMERATION, REFERENCE_SET_ENUMERATION,
 };
 use polevault::vault::{
-    com, segment_endpoints, Interpolation, Phase, Posture, Readings, ReferenceVault, Technique,
-    VaultParams,
+    com, segment_endpoints, Interpolation, Phase, Posture, Readings, ReferenceSet, ReferenceVault,
+    ReferenceVaults, Technique, VaultParams,
 };
 
 /// The model identifier (shared library Vaulter.so).
@@ -53,8 +53,9 @@ pub const GUID: &str = match std::str::from_utf8(&GUID_TEXT) {
     Err(_) => panic!("the GUID is ASCII"),
 };
 
-/// The file the reference keyframes are read from, inside the FMU's `resources/`.
-pub const REFERENCE_FILE: &str = "reference_vault.csv";
+/// The file the paper's reference keyframes are read from, inside the FMU's `resources/` (each keyframe set of
+/// `vaulter.reference` has its own file, [`ReferenceSet::file_name`]).
+pub const REFERENCE_FILE: &str = ReferenceSet::Drucker2018.file_name();
 
 // ------------------------------------------------------------------------------------------------ the table
 
@@ -68,6 +69,8 @@ pub mod vr {
     pub const INTERPOLATION: u32 = 3;
     /// vaulter.useJointAngles
     pub const USE_JOINT_ANGLES: u32 = 4;
+    /// vaulter.reference
+    pub const REFERENCE: u32 = 5;
     /// pole.chordAngle (input)
     pub const PHI: u32 = 200;
     /// vaulter.hRel (input)
@@ -239,6 +242,8 @@ pub static VARIABLES: &[ModelVariable] = &[
         "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic"),
     param("vaulter.useJointAngles", vr::USE_JOINT_ANGLES, VarType::Boolean, None, 0.0,
         "true: the posture is the inputs vaulter.theta1..6 (Eq. 1) instead of the built-in technique (Eq. 4)"),
+    param("vaulter.reference", vr::REFERENCE, VarType::Enumeration("ReferenceSet"), None, 1.0,
+        "Keyframe set of the technique: drucker2018 (the paper's postures) or retimed (re-timed towards real vaults); as PoleVault.fmu's vaulter.reference"),
     ModelVariable {
         display_unit: DEG,
         ..input("pole.chordAngle", vr::PHI, "rad", 30.0 * RAD,
@@ -320,7 +325,7 @@ static DESCRIPTION: Description = Description {
     version: env!("CARGO_PKG_VERSION"),
     generation_tool: concat!("vaulter ", env!("CARGO_PKG_VERSION"), " (Rust; generated from vaulter/src/lib.rs)"),
     units: &VAULTER_UNITS,
-    enumerations: &[INTERPOLATION_ENUMERATION],
+    enumerations: &[INTERPOLATION_ENUMERATION, REFERENCE_SET_ENUMERATION],
     log_categories: &[("logEvents", "Technique events: phase switch, release.")],
     default_experiment: [0.0, 2.5, 0.001],
 };
@@ -330,8 +335,9 @@ static DESCRIPTION: Description = Description {
 /// Vaulter.fmu's model state.
 #[derive(Clone, Debug)]
 pub struct Vaulter {
-    reference: Arc<ReferenceVault>,
-    /// control.switchAngle, control.releaseHeight, control.interpolation (the rest unused).
+    /// Every keyframe set; `params.vaulter_reference` chooses the one used.
+    references: Arc<ReferenceVaults>,
+    /// control.switchAngle, control.releaseHeight, control.interpolation, vaulter.reference (the rest unused).
     params: VaultParams,
     use_joint_angles: bool,
     /// Inputs: φ, h_m,rel, θ1..θ6.
@@ -410,9 +416,9 @@ fn points_of(p: &Posture) -> [[f64; 2]; 7] {
 }
 
 impl Vaulter {
-    fn new(reference: ReferenceVault) -> Self {
+    fn new(references: ReferenceVaults) -> Self {
         let mut v = Self {
-            reference: Arc::new(reference),
+            references: Arc::new(references),
             params: VaultParams::default(),
             use_joint_angles: false,
             phi: 30.0 * RAD,
@@ -433,9 +439,14 @@ impl Vaulter {
         v
     }
 
-    /// A model with the built-in reference vault.
+    /// A model with the built-in keyframe sets.
     pub fn builtin() -> Self {
-        Self::new(ReferenceVault::builtin())
+        Self::new(ReferenceVaults::builtin())
+    }
+
+    /// The keyframe set in use (`vaulter.reference`).
+    fn reference(&self) -> &ReferenceVault {
+        self.references.get(self.params.vaulter_reference)
     }
 
     /// The outputs.
@@ -470,9 +481,9 @@ impl Vaulter {
                 let posture = Posture { theta: th };
                 (com(&posture), points_of(&posture))
             } else {
-                let rel = t.target(p, &self.reference, r, s).expect("not in flight");
+                let rel = t.target(p, self.reference(), r, s).expect("not in flight");
                 let (phase, key) = t.table_key(r, s).expect("not in flight");
-                (rel, points_of(&posture_at(&self.reference, phase, key)))
+                (rel, points_of(&posture_at(self.reference(), phase, key)))
             }
         };
         let (rel, points) = shape(dt);
@@ -535,7 +546,7 @@ fn finite(name: &str, x: f64) -> Result<f64, String> {
 impl CoSimModel for Vaulter {
     const MAGIC: u64 = 0x5641_554c_5445_5246; // "VAULTERF"
     const STATE_MAGIC: [u8; 8] = *b"VLFMUST\0";
-    const STATE_VERSION: u32 = 1;
+    const STATE_VERSION: u32 = 2;
 
     fn guid() -> &'static str {
         GUID
@@ -551,22 +562,12 @@ impl CoSimModel for Vaulter {
         let Some(dir) = resources else {
             return Ok((
                 Self::builtin(),
-                Some("no resource directory; using the built-in reference vault".into()),
+                Some("no resource directory; using the built-in reference vault (and the other built-in keyframe sets)".into()),
             ));
         };
-        let path = dir.join(REFERENCE_FILE);
-        match std::fs::read_to_string(&path) {
-            Ok(text) => ReferenceVault::parse(&text)
-                .map(|r| (Self::new(r), None))
-                .map_err(|e| format!("{}: {e}", path.display())),
-            Err(e) => Ok((
-                Self::builtin(),
-                Some(format!(
-                    "cannot read {}: {e}; using the built-in reference vault",
-                    path.display()
-                )),
-            )),
-        }
+        let (references, warnings) = ReferenceVaults::load(&dir).map_err(|e| e.to_string())?;
+        let warning = (!warnings.is_empty()).then(|| warnings.join("; "));
+        Ok((Self::new(references), warning))
     }
 
     fn get(&self, v: &ModelVariable) -> Result<f64, String> {
@@ -584,6 +585,7 @@ impl CoSimModel for Vaulter {
             vr::RELEASE_HEIGHT => self.params.control_release_height,
             vr::INTERPOLATION => self.params.control_interpolation as i32 as f64,
             vr::USE_JOINT_ANGLES => f64::from(u8::from(self.use_joint_angles)),
+            vr::REFERENCE => self.params.vaulter_reference as i32 as f64,
             vr::PHI => self.phi,
             vr::HREL => self.hrel,
             r if (vr::THETA1..vr::THETA1 + 6).contains(&r) => self.theta[(r - vr::THETA1) as usize],
@@ -629,6 +631,13 @@ impl CoSimModel for Vaulter {
                 }
             }
             vr::USE_JOINT_ANGLES => self.use_joint_angles = x != 0.0,
+            vr::REFERENCE => {
+                self.params.vaulter_reference = ReferenceSet::from_i32(x as i32)
+                    .filter(|_| x.fract() == 0.0)
+                    .ok_or_else(|| {
+                        format!("{x} is not an item of ReferenceSet (1 = drucker2018, 2 = retimed)")
+                    })?
+            }
             vr::PHI => self.phi = finite(v.name, x)?,
             vr::HREL => self.hrel = finite(v.name, x)?,
             r if (vr::THETA1..vr::THETA1 + 6).contains(&r) => {
@@ -701,7 +710,7 @@ impl CoSimModel for Vaulter {
         // event, the readings extrapolated to it (Eq. 3 is linear over a step).
         let (mut tt, mut rem) = (t, h);
         for _ in 0..4 {
-            let e = tech.events(&p, &self.reference, &r, rem);
+            let e = tech.events(&p, self.reference(), &r, rem);
             if e.switched {
                 log(&format!("t = {tt:.4} s: pole angle {:.2} deg passes the switch angle, control by h_m,rel = {:.4}", r.phi.to_degrees(), r.hrel));
             }
@@ -734,7 +743,7 @@ impl CoSimModel for Vaulter {
                 hrel: r.hrel + r.dhrel * rem,
                 ..r
             };
-            if probe.events(&p, &self.reference, &ahead, 5.0 * h).released {
+            if probe.events(&p, self.reference(), &ahead, 5.0 * h).released {
                 out.release = true;
             }
         }
@@ -784,11 +793,12 @@ impl CoSimModel for Vaulter {
         for p in &o.dpoints {
             v.extend_from_slice(p);
         }
+        v.push(self.params.vaulter_reference as i32 as f64);
         v
     }
 
     fn load(fresh: &Self, d: &[f64]) -> Result<Self, String> {
-        const N: usize = 6 + 6 + 1 + 8 + 1 + 8 + 1 + 8 + 6 + 14 + 2 + 14;
+        const N: usize = 6 + 6 + 1 + 8 + 1 + 8 + 1 + 8 + 6 + 14 + 2 + 14 + 1;
         if d.len() != N {
             return Err(format!("{} numbers, a Vaulter state has {N}", d.len()));
         }
@@ -809,6 +819,12 @@ impl CoSimModel for Vaulter {
             let var = VARIABLES.iter().find(|w| w.vr == *r).expect("in the table");
             m.set(var, d[k]).map_err(|e| format!("{}: {e}", var.name))?;
         }
+        let var = VARIABLES
+            .iter()
+            .find(|w| w.vr == vr::REFERENCE)
+            .expect("in the table");
+        m.set(var, d[N - 1])
+            .map_err(|e| format!("{}: {e}", var.name))?;
         m.use_joint_angles = flag(d[3], "vaulter.useJointAngles")?;
         m.phi = d[4];
         m.hrel = d[5];
@@ -962,5 +978,53 @@ mod tests {
         bad[31] = 7.0; // phase
         assert!(Vaulter::load(&Vaulter::builtin(), &bad).is_err());
         assert!(Vaulter::load(&Vaulter::builtin(), &data[1..]).is_err());
+    }
+
+    /// `vaulter.reference` chooses the keyframe set (f(φ) of the chosen file at the start), refuses what is not an
+    /// item, and is kept in the model state.
+    #[test]
+    fn vaulter_reference_selects_the_keyframe_set() {
+        let var = |r: u32| VARIABLES.iter().find(|w| w.vr == r).unwrap();
+        let phi = 45.0 * RAD;
+        let run = |set: f64| {
+            let mut m = Vaulter::builtin();
+            m.set(var(vr::REFERENCE), set).unwrap();
+            m.set(var(vr::PHI), phi).unwrap();
+            m.initialize(0.0).unwrap();
+            m
+        };
+        let (paper, retimed) = (run(1.0), run(2.0));
+        for (m, set) in [
+            (&paper, ReferenceSet::Drucker2018),
+            (&retimed, ReferenceSet::Retimed),
+        ] {
+            // the first part of Eq. (4) is linear in φ whatever control.interpolation says
+            let want = ReferenceVault::builtin_set(set).com_by_angle(phi);
+            let got = m.outputs().rel;
+            assert!(
+                (got[0] - want[0]).abs() < 1e-12 && (got[1] - want[1]).abs() < 1e-12,
+                "{set:?}: {got:?} against {want:?}"
+            );
+            assert_eq!(m.get(var(vr::REFERENCE)).unwrap(), f64::from(set as i32));
+        }
+        let (a, b) = (paper.outputs().rel, retimed.outputs().rel);
+        assert!(
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() > 0.01,
+            "{a:?} {b:?}"
+        );
+        let mut m = Vaulter::builtin();
+        for bad in [0.0, 3.0, 1.5, f64::NAN] {
+            let e = m.set(var(vr::REFERENCE), bad).unwrap_err();
+            assert!(e.contains("is not an item of ReferenceSet"), "{e}");
+        }
+        assert_eq!(m.params.vaulter_reference, ReferenceSet::Drucker2018);
+        let back = Vaulter::load(&Vaulter::builtin(), &retimed.save()).unwrap();
+        assert_eq!(back.params.vaulter_reference, ReferenceSet::Retimed);
+        assert_eq!(back.outputs().rel, b);
+        let mut bad = retimed.save();
+        *bad.last_mut().unwrap() = 9.0;
+        assert!(Vaulter::load(&Vaulter::builtin(), &bad)
+            .unwrap_err()
+            .contains("vaulter.reference"));
     }
 }

@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use super::model_description::guid as this_guid;
 use super::state::ModelState;
 use super::variables::Calculated;
-use crate::vault::{ReferenceSet, ReferenceVault, ReferenceVaults, Vault, VaultParams};
+use crate::vault::{ReferenceSet, ReferenceVaults, Vault, VaultParams};
 
 /// fmi2Status.
 #[repr(C)]
@@ -52,9 +52,7 @@ pub const LAST_SUCCESSFUL_TIME: i32 = 2;
 pub const TERMINATED: i32 = 3;
 
 /// The file the reference vault is read from, inside the FMU's `resources/` folder.
-pub const REFERENCE_FILE: &str = "reference_vault.csv";
-/// The file of the `vaulter.reference` = retimed keyframe set, inside the FMU's `resources/` folder.
-pub const RETIMED_REFERENCE_FILE: &str = "retimed_vault.csv";
+pub const REFERENCE_FILE: &str = ReferenceSet::Drucker2018.file_name();
 
 /// Receives the log messages of an instance (the C logger callback behind [`super::ffi`], or a test's recorder).
 pub trait Logger: Send {
@@ -195,46 +193,18 @@ impl Instance {
         })
     }
 
-    /// The keyframe sets of `vaulter.reference` from `<resources>/reference_vault.csv` and
-    /// `<resources>/retimed_vault.csv`, each the built-in one with a warning when it cannot be read. A file that
-    /// exists but does not parse is an error.
+    /// The keyframe sets of `vaulter.reference`, each from its file in the resources
+    /// ([`ReferenceVaults::load`]: `reference_vault.csv`, `retimed_vault.csv`), the built-in one with a
+    /// warning when it cannot be read. A file that exists but does not parse is an error.
     fn load_references(
         resource_location: Option<&str>,
     ) -> Result<(ReferenceVaults, Vec<String>), String> {
-        let mut warnings = vec![];
-        let (drucker2018, w) = Self::load_reference(resource_location, REFERENCE_FILE)?;
-        warnings.extend(w);
-        let retimed = if resource_location.is_some() && warnings.is_empty() {
-            let (r, w) = Self::load_reference(resource_location, RETIMED_REFERENCE_FILE)?;
-            warnings.extend(w);
-            r
-        } else {
-            ReferenceVault::builtin_set(ReferenceSet::Retimed)
-        };
-        Ok((
-            ReferenceVaults {
-                drucker2018,
-                retimed,
-            },
-            warnings,
-        ))
-    }
-
-    /// The reference vault from `<resources>/<file>`, or the built-in one with a warning when the resources
-    /// cannot be found. A file that exists but does not parse is an error.
-    fn load_reference(
-        resource_location: Option<&str>,
-        file: &str,
-    ) -> Result<(ReferenceVault, Option<String>), String> {
-        let set = if file == RETIMED_REFERENCE_FILE {
-            ReferenceSet::Retimed
-        } else {
-            ReferenceSet::Drucker2018
-        };
         let fallback = |why: String| {
             Ok((
-                ReferenceVault::builtin_set(set),
-                Some(format!("{why}; using the built-in reference vault {file}")),
+                ReferenceVaults::builtin(),
+                vec![format!(
+                    "{why}; using the built-in reference vault {REFERENCE_FILE} (and the other built-in keyframe sets)"
+                )],
             ))
         };
         let Some(uri) = resource_location else {
@@ -243,13 +213,7 @@ impl Instance {
         let Some(dir) = file_uri_to_path(uri) else {
             return fallback(format!("fmuResourceLocation {uri:?} is not a file URI"));
         };
-        let path = dir.join(file);
-        match std::fs::read_to_string(&path) {
-            Ok(text) => ReferenceVault::parse(&text)
-                .map(|r| (r, None))
-                .map_err(|e| format!("{}: {e}", path.display())),
-            Err(e) => fallback(format!("cannot read {}: {e}", path.display())),
-        }
+        ReferenceVaults::load(&dir).map_err(|e| e.to_string())
     }
 }
 
@@ -289,6 +253,10 @@ pub(super) mod test_support {
 mod tests {
     use super::test_support::{new, Recorder};
     use super::*;
+    use crate::vault::ReferenceVault;
+
+    /// The file of the `vaulter.reference` = retimed keyframe set, inside the FMU's `resources/` folder.
+    const RETIMED_REFERENCE_FILE: &str = ReferenceSet::Retimed.file_name();
 
     #[test]
     fn instance_is_send() {
@@ -409,7 +377,7 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
         assert!(log.is_empty(), "{log:?}");
         assert_eq!(
-            i.unwrap().reference.retimed,
+            *i.unwrap().reference.get(ReferenceSet::Retimed),
             ReferenceVault::builtin_set(ReferenceSet::Retimed)
         );
     }

@@ -144,6 +144,24 @@ pub const INTERPOLATION_ENUMERATION: (&str, &str, &[EnumItem]) = (
     ],
 );
 
+/// The ReferenceSet enumeration (the keyframe set of the reference vault), also declared by Vaulter.fmu.
+pub const REFERENCE_SET_ENUMERATION: (&str, &str, &[EnumItem]) = (
+    "ReferenceSet",
+    "Keyframe set of the reference vault",
+    &[
+        (
+            "drucker2018",
+            ReferenceSet::Drucker2018 as i32,
+            "resources/reference_vault.csv: postures after Druecker et al. (2018), section 2.1",
+        ),
+        (
+            "retimed",
+            ReferenceSet::Retimed as i32,
+            "resources/retimed_vault.csv: the same postures re-timed towards the timing of real vaults",
+        ),
+    ],
+);
+
 /// The Enumeration types of TypeDefinitions; the values are those of the Rust enums.
 pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
     (
@@ -211,22 +229,7 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
             ),
         ],
     ),
-    (
-        "ReferenceSet",
-        "Keyframe set of the reference vault",
-        &[
-            (
-                "drucker2018",
-                ReferenceSet::Drucker2018 as i32,
-                "resources/reference_vault.csv: postures after Druecker et al. (2018), section 2.1",
-            ),
-            (
-                "retimed",
-                ReferenceSet::Retimed as i32,
-                "resources/retimed_vault.csv: the same postures re-timed towards the timing of real vaults",
-            ),
-        ],
-    ),
+    REFERENCE_SET_ENUMERATION,
 ];
 
 #[cfg(test)]

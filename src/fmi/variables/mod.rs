@@ -16,7 +16,8 @@ mod io;
 mod table;
 
 pub use declarations::{
-    EnumItem, LogCategory, UnitDef, ENUMERATIONS, INTERPOLATION_ENUMERATION, LOG_CATEGORIES, UNITS,
+    EnumItem, LogCategory, UnitDef, ENUMERATIONS, INTERPOLATION_ENUMERATION, LOG_CATEGORIES,
+    REFERENCE_SET_ENUMERATION, UNITS,
 };
 pub use io::{Calculated, InputSlot, Inputs};
 pub use table::VARIABLES;
