@@ -1,7 +1,10 @@
 //! Runs one vault through the Rust API and prints its headline results.
 //!
 //! `cargo run --release --example vault [-- [--json] [--trace DT] [--t-end T] [--csv FILE] [--vtk DIR
-//! [--vtk-every DT]] [name=value ...]]`
+//! [--vtk-every DT]] [--profile FILE] [name=value ...]]`
+//!
+//! `--profile FILE` reads a pole profile table (the format of `resources/pole_profile.csv`) and sets
+//! `pole.profile=table`.
 //!
 //! `--csv FILE` writes the mass's trajectory and velocity, the chord shortening and the energies every 10 ms.
 //! `--vtk DIR` (with `pole.model=continuum`) writes the deformed tube with its strain, stress and
@@ -13,8 +16,10 @@
 //! pole.initialVelocity=atRest vaulter.motionSource=external`. `--list` prints every parameter with its
 //! default. The vault advances in communication steps of 10 ms, like the FMU's default experiment.
 
-use polevault::engine::solid::{vtk::VtkSeries, SolidFields};
-use polevault::vault::{LogKind, ParamKind, ReferenceVault, Vault, VaultParams, PARAMETERS};
+use polevault::engine::solid::{vtk::VtkSeries, ProfileTable, SolidFields};
+use polevault::vault::{
+    LogKind, ParamKind, ProfileSource, ReferenceVault, Vault, VaultParams, PARAMETERS,
+};
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -57,6 +62,15 @@ fn parse(args: &[String]) -> Result<Args, String> {
             "--vtk-every" => a.vtk_every = number("--vtk-every", it.next())?,
             "--csv" => a.csv = Some(it.next().ok_or("--csv needs a file")?.clone()),
             "--vtk" => a.vtk = Some(it.next().ok_or("--vtk needs a directory")?.clone()),
+            "--profile" => {
+                let path = it.next().ok_or("--profile needs a file")?;
+                let text =
+                    std::fs::read_to_string(path).map_err(|e| format!("--profile {path}: {e}"))?;
+                let table =
+                    ProfileTable::parse(&text).map_err(|e| format!("--profile {path}: {e}"))?;
+                a.params.pole_profile_table = Some(table);
+                a.params.pole_profile = ProfileSource::Table;
+            }
             _ => {
                 let (k, v) = arg
                     .split_once('=')

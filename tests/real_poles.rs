@@ -487,3 +487,220 @@ fn a_real_pole_with_losses_continues_bit_identically_from_its_serialized_state()
         assert!(a.outputs().e_damping > 0.0 && a.outputs().e_friction > 0.0);
     }
 }
+
+// ---- a profile table (pole.profile = table, issue 13 item 2) ----
+
+use polevault::engine::solid::ProfileTable;
+use polevault::vault::{PoleModel, ProfileSource, VaultError};
+
+/// The pole of `p` with the profile table `stations` (and the standard taper and bump neutral).
+fn on_table(p: &VaultParams, stations: &[[f64; 4]]) -> VaultParams {
+    VaultParams {
+        pole_profile: ProfileSource::Table,
+        pole_profile_table: Some(ProfileTable::new(stations).unwrap()),
+        pole_radius_tip_ratio: 1.0,
+        pole_thickness_tip_ratio: 1.0,
+        pole_stiffness_bump: 0.0,
+        ..p.clone()
+    }
+}
+
+/// The table shipped in resources/pole_profile.csv (the FMU's default table).
+fn shipped_table() -> ProfileTable {
+    ProfileTable::parse(include_str!("../resources/pole_profile.csv")).unwrap()
+}
+
+#[test]
+fn a_profile_table_gives_the_standard_profile_it_samples() {
+    // Two stations are the linear taper exactly: the same sections, the same flex number and the same vault.
+    let taper = VaultParams {
+        pole_radius_tip_ratio: 0.8,
+        pole_thickness_tip_ratio: 0.9,
+        ..VaultParams::default()
+    };
+    let table = on_table(&taper, &[[0.0, 1.0, 1.0, 1.0], [1.0, 0.8, 0.9, 1.0]]);
+    for u in [0.0, 0.1, 0.37, 0.5, 0.99, 1.0] {
+        let (a, b) = (taper.section_at(1.0, u), table.section_at(1.0, u));
+        assert!(
+            (a.r_out - b.r_out).abs() <= 1e-17 && (a.wall - b.wall).abs() <= 1e-17,
+            "u {u}"
+        );
+        assert_eq!(a.e, b.e);
+    }
+    let (fa, fb) = (taper.flex_number().unwrap(), table.flex_number().unwrap());
+    println!("two-station table: flex {fb:.12} cm against the taper's {fa:.12} cm");
+    assert!((fa / fb - 1.0).abs() < 1e-12, "{fa} vs {fb}");
+    let (va, vb) = (vault(taper), vault(table));
+    println!(
+        "two-station table: h_max {:.9} m against the taper's {:.9} m",
+        vb.h_max, va.h_max
+    );
+    assert!((va.h_max - vb.h_max).abs() < 1e-9);
+    // 41 stations sampling the tapered pole with its raised-cosine bump: the flex number within 3e-4 (the
+    // table is linear between stations, the bump a cosine; found +1.8e-4).
+    let std = tapered();
+    let stations: Vec<[f64; 4]> = (0..=40)
+        .map(|k| {
+            let u = k as f64 / 40.0;
+            let s = std.section_at(1.0, u);
+            [
+                u,
+                s.r_out / std.pole_radius,
+                s.wall / std.pole_thickness,
+                s.e,
+            ]
+        })
+        .collect();
+    let sampled = on_table(&std, &stations);
+    let (fs, ft) = (std.flex_number().unwrap(), sampled.flex_number().unwrap());
+    println!(
+        "41-station table of the tapered, bumped pole: flex {ft:.6} cm against {fs:.6} cm ({:+.2e})",
+        ft / fs - 1.0
+    );
+    assert!((ft / fs - 1.0).abs() < 3e-4, "{ft} vs {fs}");
+}
+
+#[test]
+fn the_shipped_profile_table_s_flex_number_against_the_beam_equation() {
+    let p = on_table(&VaultParams::default(), &shipped_table().stations());
+    let e = p.pole_e;
+    let light = VaultParams {
+        flex_test_mass: 2.27,
+        pole_n_elements: 200,
+        ..p.clone()
+    };
+    let (fe, be) = (light.flex_number().unwrap(), beam_equation_flex(&light, e));
+    println!(
+        "shipped table, flex at 2.27 kg: FE {fe:.6} cm, beam equation {be:.6} cm ({:+.2e})",
+        fe / be - 1.0
+    );
+    assert!(
+        (fe / be - 1.0).abs() < 3e-4,
+        "FE {fe} vs beam equation {be}"
+    );
+    let (f, f0) = (
+        p.flex_number().unwrap(),
+        VaultParams::default().flex_number().unwrap(),
+    );
+    let ei = p.bending_stiffness_used().unwrap();
+    println!("shipped table: flex number {f:.4} cm (uniform {f0:.4} cm), pole.EI {ei:.1} N m2");
+    // The sail piece stiffens the middle more than the tip taper softens the top: stiffer than uniform.
+    assert!(f < f0, "{f} vs {f0}");
+    // EI at mid-length: 1.08 × (the wall 1.06 t) section of the middle.
+    let mid = VaultParams {
+        pole_thickness: 1.06 * p.pole_thickness,
+        ..VaultParams::default()
+    }
+    .section()
+    .ei()
+        * 1.08;
+    assert!((ei / mid - 1.0).abs() < 1e-12, "{ei} vs {mid}");
+    // Calibrated to a flex number, the table is scaled as a whole.
+    let q = by_flex(&p, 16.0);
+    assert!((q.flex_number_for(q.pole_modulus().unwrap()).unwrap() - 16.0).abs() < 1e-8);
+}
+
+#[test]
+fn a_profile_table_is_refused_with_a_taper_without_a_table_or_with_a_wall_beyond_the_radius() {
+    let p = on_table(&VaultParams::default(), &shipped_table().stations());
+    p.validate().unwrap();
+    let name_of = |q: VaultParams| match q.validate() {
+        Err(VaultError::InvalidParameter { name, msg }) => (name, msg),
+        other => panic!("{other:?}"),
+    };
+    for (q, want) in [
+        (
+            VaultParams {
+                pole_radius_tip_ratio: 0.9,
+                ..p.clone()
+            },
+            "pole.radiusTipRatio",
+        ),
+        (
+            VaultParams {
+                pole_thickness_tip_ratio: 0.9,
+                ..p.clone()
+            },
+            "pole.thicknessTipRatio",
+        ),
+        (
+            VaultParams {
+                pole_stiffness_bump: 0.2,
+                ..p.clone()
+            },
+            "pole.stiffnessBump",
+        ),
+    ] {
+        let (name, msg) = name_of(q);
+        assert_eq!(name, want);
+        assert!(
+            msg.contains("replaces the standard taper and bump"),
+            "{msg}"
+        );
+    }
+    let (name, msg) = name_of(VaultParams {
+        pole_profile_table: None,
+        ..p.clone()
+    });
+    assert_eq!(name, "pole.profile");
+    assert!(msg.contains("no profile table is given"), "{msg}");
+    // A wall of 0.021 m × 0.3 over a radius of 0.021 m × 0.5 at the tip: thicker than the radius there.
+    let thick = on_table(
+        &VaultParams {
+            pole_thickness: 0.0063,
+            ..VaultParams::default()
+        },
+        &[[0.0, 1.0, 1.0, 1.0], [1.0, 0.25, 1.0, 1.0]],
+    );
+    let (name, msg) = name_of(thick);
+    assert_eq!(name, "pole.profile");
+    assert!(
+        msg.contains("station u = 1") && msg.contains("thicker than"),
+        "{msg}"
+    );
+    // The continuum needs it hollow: equal wall and radius are refused there, taken by the beam.
+    let solid = on_table(
+        &VaultParams {
+            pole_thickness: 0.0105,
+            ..VaultParams::default()
+        },
+        &[[0.0, 1.0, 1.0, 1.0], [1.0, 0.5, 1.0, 1.0]],
+    );
+    solid.validate().unwrap();
+    let (name, msg) = name_of(VaultParams {
+        pole_model: PoleModel::Continuum,
+        ..solid
+    });
+    assert_eq!(name, "pole.profile");
+    assert!(msg.contains("hollow section"), "{msg}");
+    // With the standard profile a table given is ignored.
+    let ignored = VaultParams {
+        pole_profile: ProfileSource::Standard,
+        ..p.clone()
+    };
+    assert_eq!(
+        ignored.flex_number().unwrap(),
+        VaultParams::default().flex_number().unwrap()
+    );
+}
+
+#[test]
+fn a_vault_on_the_shipped_profile_table_closes_its_energy_balance_and_continues_from_its_state() {
+    let p = on_table(&VaultParams::default(), &shipped_table().stations());
+    let o = vault(p.clone());
+    println!(
+        "shipped table: h_max {:.4} m at x {:.4} m (valid {}), release {:.4} s, residual {:.2} J",
+        o.h_max, o.x_at_h_max, o.valid, o.release_time, o.e_residual
+    );
+    assert!(o.released && o.h_max > 3.0, "{o:?}");
+    // The table travels in the vault's state: a vault restored into one built without it goes on the same.
+    let mut a = Vault::new(p.clone(), ReferenceVault::builtin()).unwrap();
+    a.advance(0.3, &mut |_, _| {}).unwrap();
+    let mut bytes = vec![];
+    a.serialize(&mut bytes);
+    let mut b = Vault::deserialize(&bytes, ReferenceVault::builtin()).unwrap();
+    a.advance(0.6, &mut |_, _| {}).unwrap();
+    b.advance(0.6, &mut |_, _| {}).unwrap();
+    assert_eq!(a.outputs(), b.outputs());
+    assert_eq!(b.params().pole_profile_table, p.pole_profile_table);
+}

@@ -73,6 +73,36 @@ fn a_tapered_continuum_pole_s_flex_number_is_the_tapered_beam_s() {
     }
 }
 
+/// The profile table shipped in resources/pole_profile.csv (`pole.profile` = table) on both pole models: the
+/// same flex number to the models' own difference (the uniform pole's −0.1 %), and the table's stiffer
+/// middle and tapered top in both.
+#[test]
+fn the_continuum_pole_takes_a_profile_table_as_the_beam() {
+    let table = polevault::engine::solid::ProfileTable::parse(include_str!(
+        "../resources/pole_profile.csv"
+    ))
+    .unwrap();
+    let p = VaultParams {
+        pole_profile: polevault::vault::ProfileSource::Table,
+        pole_profile_table: Some(table),
+        ..VaultParams::default()
+    };
+    let (ub, uc) = flex_pair(&VaultParams::default());
+    let (fb, fc) = flex_pair(&p);
+    println!(
+        "profile table: beam {fb:.4} cm, continuum {fc:.4} cm ({:+.3} %; uniform {:+.3} %)",
+        100.0 * (fc / fb - 1.0),
+        100.0 * (uc / ub - 1.0)
+    );
+    assert!((fc / fb - 1.0).abs() < 5e-3, "{fc} vs {fb}");
+    assert!(
+        ((fc / fb) / (uc / ub) - 1.0).abs() < 1e-3,
+        "{fc} {fb} {uc} {ub}"
+    );
+    // stiffer than the uniform pole in both models (the sail piece)
+    assert!(fb < ub && fc < uc, "{fb} {fc} vs {ub} {uc}");
+}
+
 #[test]
 fn a_stiffness_bump_raises_the_continuum_flex_stiffness_as_the_beam_s() {
     let (ub, uc) = flex_pair(&VaultParams::default());

@@ -100,7 +100,10 @@ h<sub>max</sub>, its horizontal position relative to the box (a trial is <i>vali
 h<sub>max</sub>), the release time, chord shortening, forces, energies and their balance, and the pole's shape at
 stations along its length. With the motion source set to external, the relative position and the release come
 from the FMU's inputs instead, for an external musculoskeletal model or controller.</p>
-<p>The reference vault's data file is in <code>resources/</code>; the FMU finds it from the
+<p>The data files are in <code>resources/</code>: the keyframe sets of <code>vaulter.reference</code>
+(<code>reference_vault.csv</code>, <code>retimed_vault.csv</code>) and the pole profile table of
+<code>pole.profile</code> = table (<code>pole_profile.csv</code>: radius, wall and modulus ratios along the pole;
+replace it by your pole's stations, the format is in its header); the FMU finds them from the
 <code>resourceLocation</code> URI given to <code>fmi2Instantiate</code>.</p>
 "#;
 

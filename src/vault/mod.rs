@@ -39,8 +39,9 @@ pub use losses::BOX_FRICTION_RATE;
 pub use outputs::{Outputs, N_SHAPE_STATIONS};
 pub(crate) use params::for_each_parameter;
 pub use params::{
-    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel, PoleVelocity, Range,
-    ReferenceSet, StiffnessFrom, VaultParams, FLEX_TEST_GRAVITY, FLEX_TEST_MASS, PARAMETERS,
+    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel, PoleVelocity,
+    ProfileSource, Range, ReferenceSet, StiffnessFrom, VaultParams, FLEX_TEST_GRAVITY,
+    FLEX_TEST_MASS, PARAMETERS,
 };
 pub use presim::PoleProfile;
 pub use profile::MAX_PRE_BEND;

@@ -47,6 +47,16 @@ pub enum ReferenceSet {
     Retimed = 2,
 }
 
+/// Where the pole's profile along its length comes from (issue 13 item 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProfileSource {
+    /// The standard profile of parameters: linear taper, raised-cosine stiffness bump (each neutral by default).
+    Standard = 1,
+    /// A table of radius, wall and modulus ratios along the pole ([`VaultParams::pole_profile_table`]; the
+    /// FMU reads it from `resources/pole_profile.csv`).
+    Table = 2,
+}
+
 /// How the pole starts moving (paper section 2.4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PoleVelocity {
@@ -316,6 +326,7 @@ enum_param!(PoleModel, "PoleModel", ["beam" => Beam, "continuum" => Continuum]);
 enum_param!(Interpolation, "Interpolation", ["linear" => Linear, "monotoneCubic" => MonotoneCubic]);
 enum_param!(StiffnessFrom, "StiffnessFrom", ["youngsModulus" => YoungsModulus, "flexNumber" => FlexNumber]);
 enum_param!(ReferenceSet, "ReferenceSet", ["drucker2018" => Drucker2018, "retimed" => Retimed]);
+enum_param!(ProfileSource, "ProfileSource", ["standard" => Standard, "table" => Table]);
 
 /// THE list of parameters. Calls `$callback! { entries }` with one entry per parameter:
 ///
@@ -520,6 +531,12 @@ macro_rules! for_each_parameter {
             vaulter_reference: $crate::vault::ReferenceSet = $crate::vault::ReferenceSet::Drucker2018 => { vr: 44,
                 name: "vaulter.reference", unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Keyframe set of the reference vault: drucker2018 (the paper's postures) or retimed (re-timed towards real vaults)" };
+            /// Where the pole's profile comes from (issue 13 item 2): the standard taper and bump of the
+            /// parameters (the default), or the table [`VaultParams::pole_profile_table`] (the FMU reads it from
+            /// `resources/pole_profile.csv`), which then replaces the taper and the bump (they must be neutral).
+            pole_profile: $crate::vault::ProfileSource = $crate::vault::ProfileSource::Standard => { vr: 45,
+                name: "pole.profile", unit: None, display: None, range: $crate::vault::Range::ANY,
+                description: "Profile of the pole along its length: standard (pole.radiusTipRatio, pole.thicknessTipRatio, pole.stiffnessBump) or table (resources/pole_profile.csv: radius, wall and modulus ratios along the pole)" };
         }
     };
 }
@@ -564,11 +581,16 @@ macro_rules! define_params {
         pub struct VaultParams {
             $( $(#[$meta])* #[doc = concat!("\n\nFMI: `", $name, "` (value reference ", $vr, ").")]
             pub $field: $ty, )*
+            /// The profile table used when `pole.profile` = table (not an FMI variable: the FMU reads it from
+            /// `resources/pole_profile.csv`; the Rust API sets it here, e.g. from
+            /// [`ProfileTable::parse`](crate::engine::solid::ProfileTable::parse)). Ignored with the standard
+            /// profile.
+            pub pole_profile_table: Option<crate::engine::solid::ProfileTable>,
         }
 
         impl Default for VaultParams {
             fn default() -> Self {
-                Self { $( $field: $default, )* }
+                Self { $( $field: $default, )* pole_profile_table: None }
             }
         }
 
@@ -605,15 +627,40 @@ macro_rules! define_params {
             /// Appends every field (in list order) to a serialised state.
             pub(crate) fn write(&self, w: &mut Writer) {
                 // No `..`: a field missing from the list would not compile.
-                let VaultParams { $( $field, )* } = self;
+                let VaultParams { $( $field, )* pole_profile_table } = self;
                 $( ParamValue::write(*$field, w); )*
+                match pole_profile_table {
+                    None => w.u32(0),
+                    Some(t) => {
+                        let st = t.stations();
+                        w.u32(st.len() as u32);
+                        for s in st {
+                            w.f64s(&s);
+                        }
+                    }
+                }
             }
 
             /// Reads a parameter set written by [`write`](Self::write) (not validated: parameters may be in
             /// any state before an FMU's initialisation).
             pub(crate) fn read(r: &mut Reader) -> Result<Self, String> {
                 // Every field named, no `..Default::default()`: a field missing from the list would not compile.
-                Ok(VaultParams { $( $field: <$ty as ParamValue>::read(r, $name)?, )* })
+                $( let $field = <$ty as ParamValue>::read(r, $name)?; )*
+                let n = r.u32("profile table stations")? as usize;
+                let pole_profile_table = if n == 0 {
+                    None
+                } else {
+                    if n > crate::engine::solid::ProfileTable::MAX_STATIONS {
+                        return Err(format!("profile table: {n} stations"));
+                    }
+                    let mut st = Vec::with_capacity(n);
+                    for _ in 0..n {
+                        let v = r.f64s("profile table station", 4)?;
+                        st.push([v[0], v[1], v[2], v[3]]);
+                    }
+                    Some(crate::engine::solid::ProfileTable::new(&st).map_err(|e| format!("profile table: {e}"))?)
+                };
+                Ok(VaultParams { $( $field, )* pole_profile_table })
             }
 
             /// Sets the parameter with public name `name` from text (a number or an enumeration item): the
@@ -655,6 +702,9 @@ impl VaultParams {
                 name: "pole.thicknessTipRatio",
                 msg: format!("the wall at the tip ({t_tip} m) is thicker than the outer radius there ({r_tip} m, pole.radiusTipRatio)"),
             });
+        }
+        if self.pole_profile == ProfileSource::Table {
+            self.validate_profile_table()?;
         }
         if 2.0 * self.flex_test_overhang >= self.pole_length {
             return Err(VaultError::InvalidParameter {
@@ -715,6 +765,50 @@ impl VaultParams {
                             .into(),
                     });
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// `pole.profile` = table: a table is given, the standard taper and bump are neutral (the table replaces
+    /// them), and the wall stays within the radius at every station (hollow for the continuum).
+    fn validate_profile_table(&self) -> Result<(), VaultError> {
+        let Some(table) = &self.pole_profile_table else {
+            return Err(VaultError::InvalidParameter {
+                name: "pole.profile",
+                msg: "table, but no profile table is given (the FMU reads it from resources/pole_profile.csv; \
+                      the Rust API takes it in VaultParams::pole_profile_table)"
+                    .into(),
+            });
+        };
+        for (name, neutral) in [
+            ("pole.radiusTipRatio", self.pole_radius_tip_ratio == 1.0),
+            (
+                "pole.thicknessTipRatio",
+                self.pole_thickness_tip_ratio == 1.0,
+            ),
+            ("pole.stiffnessBump", self.pole_stiffness_bump == 0.0),
+        ] {
+            if !neutral {
+                return Err(VaultError::InvalidParameter {
+                    name,
+                    msg: "the profile comes from the table (pole.profile = table), which replaces the standard \
+                          taper and bump: leave this at its neutral value (1 for the tip ratios, 0 for the bump)"
+                        .into(),
+                });
+            }
+        }
+        let continuum = self.pole_model == PoleModel::Continuum;
+        for [u, r, t, _] in table.stations() {
+            let (r_u, t_u) = (self.pole_radius * r, self.pole_thickness * t);
+            if t_u > r_u || (continuum && t_u >= r_u) {
+                return Err(VaultError::InvalidParameter {
+                    name: "pole.profile",
+                    msg: format!(
+                        "the profile table's station u = {u} makes the wall ({t_u} m) {} the outer radius there ({r_u} m)",
+                        if continuum { "at least as thick as (the continuum pole needs a hollow section)" } else { "thicker than" }
+                    ),
+                });
             }
         }
         Ok(())
@@ -835,7 +929,11 @@ mod tests {
     /// changes (it is covered by [`continuum_changed`]).
     pub(crate) fn all_changed() -> VaultParams {
         let mut p = VaultParams::default();
-        for info in PARAMETERS.iter().filter(|i| i.name != "pole.model") {
+        // The profile table replaces the taper and bump changed here: continuum_changed takes it.
+        for info in PARAMETERS
+            .iter()
+            .filter(|i| i.name != "pole.model" && i.name != "pole.profile")
+        {
             let d = (info.get)(&p);
             let v = match info.kind {
                 ParamKind::Real => {
@@ -854,7 +952,8 @@ mod tests {
         p
     }
 
-    /// The continuum pole with its mesh parameters changed (losses and overhang neutral, as it requires).
+    /// The continuum pole with its mesh parameters changed (losses and overhang neutral, as it requires), on
+    /// a profile table.
     pub(crate) fn continuum_changed() -> VaultParams {
         let mut p = VaultParams::default();
         for (name, value) in [
@@ -862,9 +961,18 @@ mod tests {
             ("pole.nCirc", "26"),
             ("pole.nWall", "2"),
             ("pole.nAxial", "40"),
+            ("pole.profile", "table"),
         ] {
             p.set_by_name(name, value).unwrap();
         }
+        p.pole_profile_table = Some(
+            crate::engine::solid::ProfileTable::new(&[
+                [0.0, 1.0, 1.0, 1.0],
+                [0.4, 1.0, 1.1, 1.2],
+                [1.0, 0.9, 0.9, 1.0],
+            ])
+            .unwrap(),
+        );
         p
     }
 
@@ -962,7 +1070,21 @@ mod tests {
         let mut short = Reader::new(&w.0[..w.0.len() - 1]);
         assert!(VaultParams::read(&mut short)
             .unwrap_err()
+            .contains("profile table stations"));
+        // cut inside the parameters: the error names the last one
+        let mut w = Writer::default();
+        p.write(&mut w);
+        let mut short = Reader::new(&w.0[..w.0.len() - 5]);
+        assert!(VaultParams::read(&mut short)
+            .unwrap_err()
             .contains(PARAMETERS.last().unwrap().name));
+        // and inside the table
+        let mut w = Writer::default();
+        c.write(&mut w);
+        let mut short = Reader::new(&w.0[..w.0.len() - 1]);
+        assert!(VaultParams::read(&mut short)
+            .unwrap_err()
+            .contains("profile table station"));
     }
 
     #[test]

@@ -38,7 +38,7 @@
 //! found so that the flex number is `pole.flexTarget`: the deflection is nearly ∝ 1/E, so a secant on
 //! (ln E, ln f) from E = pole.E converges in a few flex tests, to 1e-10 relative (1e-9 cm).
 
-use super::{StiffnessFrom, VaultError, VaultParams, FLEX_TEST_GRAVITY};
+use super::{ProfileSource, StiffnessFrom, VaultError, VaultParams, FLEX_TEST_GRAVITY};
 use crate::engine::solid::TubeProfile;
 use crate::engine::{
     Constraint, CorotBeam, Dof, Model, NewtonSettings, NodeKind, Statics, TubeSection,
@@ -57,7 +57,8 @@ const FLEX_LOAD_STEPS: usize = 4;
 impl VaultParams {
     /// Whether the pole is a uniform tube (no taper, no stiffness bump).
     pub fn is_uniform_pole(&self) -> bool {
-        self.pole_radius_tip_ratio == 1.0
+        self.pole_profile == ProfileSource::Standard
+            && self.pole_radius_tip_ratio == 1.0
             && self.pole_thickness_tip_ratio == 1.0
             && self.pole_stiffness_bump == 0.0
     }
@@ -79,6 +80,10 @@ impl VaultParams {
             // normal is the beam's bend side (s, c) (see `Rig::beam`); in the flex test along +x, so −y is
             // along the load, as the beam's flex test lies.
             pre_bend: -self.pole_pre_bend,
+            table: match self.pole_profile {
+                ProfileSource::Standard => None,
+                ProfileSource::Table => self.pole_profile_table,
+            },
         }
     }
 

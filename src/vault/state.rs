@@ -18,7 +18,7 @@ use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
 
 /// THE version of the serialized layouts, of vault states and of FMU states (which embed a vault's body);
 /// bump it whenever either changes.
-pub(crate) const STATE_VERSION: u32 = 10;
+pub(crate) const STATE_VERSION: u32 = 11;
 
 /// Everything a vault state holds besides the parameters and the reference vault.
 struct Body {

@@ -81,3 +81,40 @@ def test_resources_are_found_from_a_uri_that_needs_escaping(fmu_dir, model, refe
     run = pf.simulate(str(odd), model=model, output=names)
     for n in names:
         assert run.final(n) == reference_run.final(n)
+
+
+def test_pole_profile_table_from_the_resources_is_the_rust_api_s(fmu_dir, model):
+    # the shipped resources/pole_profile.csv: the FMU's vault is the example's with --profile on the same file
+    names = ["vault.hMax", "vault.xAtHMax", "vault.releaseTime", "pole.flexNumber"]
+    run = pf.simulate(fmu_dir, model=model, start_values={"pole.profile": 2}, output=names)
+    cmd = ["cargo", "run", "--release", "--quiet", "--example", "vault", "--", "--json", "--profile",
+           "resources/pole_profile.csv"]
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=1800)
+    assert p.returncode == 0, p.stderr[-4000:]
+    text = p.stdout.strip()
+    rust = json.loads(text[text.find("{"):])
+    assert close(run.final("vault.hMax"), float(rust["h_max"])), (run.final("vault.hMax"), rust["h_max"])
+    assert close(run.final("vault.releaseTime"), float(rust["release_time"]))
+    assert run.final("pole.flexNumber") == pytest.approx(14.2490, abs=1e-4)
+
+
+def test_a_profile_table_put_into_the_extracted_fmu_is_used(fmu_dir, model, tmp_path):
+    # what a pole maker does: replace resources/pole_profile.csv by the pole's own stations. Two stations are the
+    # linear taper exactly, so the flex number is the standard taper's to 1e-12.
+    import shutil
+
+    mine = tmp_path / "fmu"
+    shutil.copytree(fmu_dir, mine)
+    (mine / "resources" / "pole_profile.csv").write_text(
+        "# my pole\nu,radius_ratio,wall_ratio,stiffness_ratio\n0,1,1,1\n1,0.8,0.9,1\n"
+    )
+    flex = ["pole.flexNumber"]
+    table = pf.simulate(str(mine), model=model, start_values={"pole.profile": 2}, output=flex, stop_time=0.01)
+    taper = pf.simulate(str(mine), model=model, output=flex, stop_time=0.01,
+                        start_values={"pole.radiusTipRatio": 0.8, "pole.thicknessTipRatio": 0.9})
+    assert table.final("pole.flexNumber") == pytest.approx(taper.final("pole.flexNumber"), rel=1e-12)
+    assert table.final("pole.flexNumber") == pytest.approx(21.987187870642, rel=1e-9)
+    # a broken table: the FMU does not instantiate, and says which file and line
+    (mine / "resources" / "pole_profile.csv").write_text("u,radius_ratio,wall_ratio,stiffness_ratio\n0,1,1\n")
+    with pytest.raises(Exception):
+        pf.simulate(str(mine), model=model, output=flex, stop_time=0.01)

@@ -29,6 +29,7 @@
 //! Node numbering: `node(ia, ic, iw) = (ia · n_cn + ic) · (n_wall + 1) + iw`, cross-section by cross-section.
 //! Element local axes: ξ₁ radial (iw), ξ₂ circumferential (ic, angle φ from +y towards +z), ξ₃ axial (ia).
 
+use super::ProfileTable;
 use std::f64::consts::PI;
 
 /// Mesh parameters.
@@ -74,6 +75,9 @@ pub struct TubeProfile {
     pub bump_center: f64,
     /// Pre-bend: signed sag (m) along the local +y axis of a half-sine axis (module header); 0: straight.
     pub pre_bend: f64,
+    /// A profile table (`pole.profile = table`): radius, wall and modulus ratios along u, replacing the
+    /// linear taper and the bump (which must then be neutral); `None`: the standard profile.
+    pub table: Option<ProfileTable>,
 }
 
 impl TubeProfile {
@@ -85,22 +89,32 @@ impl TubeProfile {
         bump_width: 0.3,
         bump_center: 0.5,
         pre_bend: 0.0,
+        table: None,
     };
 
     /// Outer radius at u of a tube with base radius `r` (the beam's `section_at` arithmetic).
     #[inline]
     pub fn radius_at(&self, r: f64, u: f64) -> f64 {
+        if let Some(t) = &self.table {
+            return r * t.at(u)[0];
+        }
         r * (1.0 + (self.radius_tip_ratio - 1.0) * u)
     }
 
     /// Wall thickness at u of a tube with base wall `t`.
     #[inline]
     pub fn wall_at(&self, t: f64, u: f64) -> f64 {
+        if let Some(table) = &self.table {
+            return t * table.at(u)[1];
+        }
         t * (1.0 + (self.wall_tip_ratio - 1.0) * u)
     }
 
     /// The modulus multiplier m(u) (the beam's `stiffness_multiplier` arithmetic).
     pub fn stiffness_multiplier(&self, u: f64) -> f64 {
+        if let Some(t) = &self.table {
+            return t.at(u)[2];
+        }
         let a = self.bump;
         if a == 0.0 {
             return 1.0;

@@ -78,7 +78,9 @@ impl Instance {
                 return r.clone();
             }
         }
-        let r = Calculated::of(&self.model.params).map_err(|e| describe(&e));
+        let r = self
+            .check_profile()
+            .and_then(|()| Calculated::of(&self.model.params).map_err(|e| describe(&e)));
         self.calc = Some((self.model.params.clone(), r.clone()));
         r
     }

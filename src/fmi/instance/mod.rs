@@ -17,7 +17,8 @@ use std::path::PathBuf;
 use super::model_description::guid as this_guid;
 use super::state::ModelState;
 use super::variables::Calculated;
-use crate::vault::{ReferenceSet, ReferenceVaults, Vault, VaultParams};
+use crate::engine::solid::ProfileTable;
+use crate::vault::{ProfileSource, ReferenceSet, ReferenceVaults, Vault, VaultParams};
 
 /// fmi2Status.
 #[repr(C)]
@@ -53,6 +54,8 @@ pub const TERMINATED: i32 = 3;
 
 /// The file the reference vault is read from, inside the FMU's `resources/` folder.
 pub const REFERENCE_FILE: &str = ReferenceSet::Drucker2018.file_name();
+/// The file the profile table of `pole.profile` = table is read from, inside the FMU's `resources/` folder.
+pub const PROFILE_FILE: &str = "pole_profile.csv";
 
 /// Receives the log messages of an instance (the C logger callback behind [`super::ffi`], or a test's recorder).
 pub trait Logger: Send {
@@ -115,6 +118,8 @@ pub struct Instance {
     log: Log,
     /// The keyframe sets of `vaulter.reference`.
     reference: ReferenceVaults,
+    /// The profile table of `pole.profile` = table (`resources/pole_profile.csv`), or why there is none.
+    profile: Result<ProfileTable, String>,
     model: ModelState,
     /// Outputs during initialization mode: a vault built from the current parameters (dropped when one changes).
     preview: Option<Vault>,
@@ -183,14 +188,58 @@ impl Instance {
                 return None;
             }
         };
-        Some(Instance {
+        let profile = match Self::load_profile(resource_location) {
+            Ok(p) => p,
+            Err(msg) => {
+                fail(msg);
+                return None;
+            }
+        };
+        let mut instance = Instance {
             log,
             reference,
+            profile,
             model: ModelState::fresh(),
             preview: None,
             calc: None,
             states: HashMap::new(),
-        })
+        };
+        instance.model.params.pole_profile_table = instance.profile.as_ref().ok().copied();
+        Some(instance)
+    }
+
+    /// The profile table of `pole.profile` = table from `<resources>/pole_profile.csv`: `Ok(Err(why))` when
+    /// there is none to read (only an error if the table is asked for), an error when the file exists but
+    /// does not parse.
+    fn load_profile(
+        resource_location: Option<&str>,
+    ) -> Result<Result<ProfileTable, String>, String> {
+        let Some(uri) = resource_location else {
+            return Ok(Err("fmuResourceLocation was NULL at fmi2Instantiate".into()));
+        };
+        let Some(dir) = file_uri_to_path(uri) else {
+            return Ok(Err(format!(
+                "fmuResourceLocation {uri:?} is not a file URI"
+            )));
+        };
+        let path = dir.join(PROFILE_FILE);
+        match std::fs::read_to_string(&path) {
+            Ok(text) => ProfileTable::parse(&text)
+                .map(Ok)
+                .map_err(|e| format!("{}: {e}", path.display())),
+            Err(e) => Ok(Err(format!("cannot read {}: {e}", path.display()))),
+        }
+    }
+
+    /// With `pole.profile` = table, an error saying why the FMU has no table (the parameters' own check would
+    /// only say that none is given).
+    pub(super) fn check_profile(&self) -> Result<(), String> {
+        match (&self.model.params.pole_profile, &self.profile) {
+            (ProfileSource::Table, Err(why)) => Err(format!(
+                "pole.profile = table needs resources/{PROFILE_FILE}: {why}"
+            )),
+            _ => Ok(()),
+        }
     }
 
     /// The keyframe sets of `vaulter.reference`, each from its file in the resources
@@ -257,6 +306,113 @@ mod tests {
 
     /// The file of the `vaulter.reference` = retimed keyframe set, inside the FMU's `resources/` folder.
     const RETIMED_REFERENCE_FILE: &str = ReferenceSet::Retimed.file_name();
+
+    /// `pole.profile` = table reads `resources/pole_profile.csv`: the calculated flex number is the Rust API's
+    /// with that table; without the file the table is refused at initialisation naming the file (the standard
+    /// profile still runs); a file that does not parse fails fmi2Instantiate naming it; fmi2Reset keeps it.
+    #[test]
+    fn pole_profile_table_is_read_from_the_resources() {
+        let dir =
+            std::env::temp_dir().join(format!("polevault fmi profile {}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // the keyframe files as shipped (so that no warning is logged)
+        std::fs::write(
+            dir.join(REFERENCE_FILE),
+            include_str!("../../../resources/reference_vault.csv"),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join(RETIMED_REFERENCE_FILE),
+            include_str!("../../../resources/retimed_vault.csv"),
+        )
+        .unwrap();
+        let uri = format!("file://{}", dir.display().to_string().replace(' ', "%20"));
+        let by = |n: &str| crate::fmi::variables::by_name(n).unwrap().vr;
+        let (profile, flex) = (by("pole.profile"), by("pole.flexNumber"));
+        let instantiate = || {
+            let rec = Recorder::default();
+            let i = Instance::instantiate(
+                Some("p"),
+                CO_SIMULATION,
+                Some(this_guid()),
+                Some(&uri),
+                false,
+                Some(Box::new(rec.clone())),
+            );
+            (i, rec)
+        };
+        let flex_of = |i: &mut Instance| {
+            let mut f = [f64::NAN];
+            let st = i.get_real(Ok(&[flex]), Ok(&mut f));
+            (st, f[0])
+        };
+        // no file: the standard profile runs, the table is refused at initialisation naming the file
+        let (i, rec) = instantiate();
+        let mut i = i.unwrap();
+        assert!(
+            rec.0.lock().unwrap().is_empty(),
+            "{:?}",
+            rec.0.lock().unwrap()
+        );
+        assert_eq!(i.set_integer(Ok(&[profile]), Ok(&[2])), Status::Ok);
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, false, 0.0), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Error);
+        let log = rec.0.lock().unwrap().clone();
+        assert!(
+            log.last()
+                .unwrap()
+                .2
+                .contains("pole.profile = table needs resources/pole_profile.csv"),
+            "{log:?}"
+        );
+        // the shipped table
+        let text = include_str!("../../../resources/pole_profile.csv");
+        std::fs::write(dir.join(PROFILE_FILE), text).unwrap();
+        let (i, rec) = instantiate();
+        let mut i = i.unwrap();
+        assert!(rec.0.lock().unwrap().is_empty());
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, false, 0.0), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        let (st, uniform) = flex_of(&mut i);
+        assert_eq!(st, Status::Ok, "{:?}", rec.0.lock().unwrap());
+        assert_eq!(
+            i.set_integer(Ok(&[profile]), Ok(&[2])),
+            Status::Ok,
+            "{:?}",
+            rec.0.lock().unwrap()
+        );
+        let (st, tabled) = flex_of(&mut i);
+        assert_eq!(st, Status::Ok);
+        let api = VaultParams {
+            pole_profile: ProfileSource::Table,
+            pole_profile_table: Some(ProfileTable::parse(text).unwrap()),
+            ..VaultParams::default()
+        };
+        assert_eq!(tabled, api.flex_number().unwrap());
+        assert_eq!(uniform, VaultParams::default().flex_number().unwrap());
+        assert_ne!(tabled, uniform);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        assert_eq!(i.reset(), Status::Ok);
+        assert_eq!(i.set_integer(Ok(&[profile]), Ok(&[2])), Status::Ok);
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, false, 0.0), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(flex_of(&mut i), (Status::Ok, tabled));
+        // a broken table: fmi2Instantiate fails naming the file and the line
+        std::fs::write(
+            dir.join(PROFILE_FILE),
+            "u,radius_ratio,wall_ratio,stiffness_ratio\n0,1,1,1\n0.5,1,1\n",
+        )
+        .unwrap();
+        let (i, rec) = instantiate();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(i.is_none());
+        let log = rec.0.lock().unwrap().clone();
+        assert!(
+            log[0].2.contains(PROFILE_FILE) && log[0].2.contains("line 3"),
+            "{log:?}"
+        );
+    }
 
     #[test]
     fn instance_is_send() {

@@ -238,6 +238,7 @@ impl Instance {
             "fmi2ExitInitializationMode",
             masks::EXIT_INITIALIZATION_MODE,
             |s| {
+                s.check_profile().map_err(Fail::error)?;
                 // The time step may have changed since fmi2SetupExperiment.
                 s.model
                     .params
@@ -274,6 +275,7 @@ impl Instance {
     pub fn reset(&mut self) -> Status {
         self.call("fmi2Reset", masks::RESET, |s| {
             s.model = ModelState::fresh();
+            s.model.params.pole_profile_table = s.profile.as_ref().ok().copied();
             s.preview = None;
             s.calc = None;
             Ok(Status::Ok)

@@ -3,7 +3,8 @@
 //! whose items are those of the Rust enums.
 
 use crate::vault::{
-    Interpolation, MotionSource, PoleModel, PoleVelocity, ReferenceSet, StiffnessFrom,
+    Interpolation, MotionSource, PoleModel, PoleVelocity, ProfileSource, ReferenceSet,
+    StiffnessFrom,
 };
 
 /// The log categories the FMU declares and filters by (fmi2SetDebugLogging).
@@ -230,6 +231,22 @@ pub const ENUMERATIONS: &[(&str, &str, &[EnumItem])] = &[
         ],
     ),
     REFERENCE_SET_ENUMERATION,
+    (
+        "ProfileSource",
+        "Where the pole's profile along its length comes from",
+        &[
+            (
+                "standard",
+                ProfileSource::Standard as i32,
+                "The standard profile of the parameters: linear taper (pole.radiusTipRatio, pole.thicknessTipRatio) and raised-cosine stiffness bump (pole.stiffnessBump)",
+            ),
+            (
+                "table",
+                ProfileSource::Table as i32,
+                "resources/pole_profile.csv: radius, wall and modulus ratios at stations along the pole, linear between them",
+            ),
+        ],
+    ),
 ];
 
 #[cfg(test)]
@@ -262,6 +279,7 @@ mod tests {
                 "Interpolation" => Interpolation::KIND,
                 "StiffnessFrom" => StiffnessFrom::KIND,
                 "ReferenceSet" => ReferenceSet::KIND,
+                "ProfileSource" => ProfileSource::KIND,
                 _ => panic!("unknown enumeration {name}"),
             };
             let ParamKind::Enumeration(rust_name, rust_items) = kind else {
