@@ -1,7 +1,8 @@
 //! The search behind `resources/retimed_vault.csv`: the paper's keyframe postures, re-timed (and the extension
 //! cut short) so that the vault runs in real time.
 //!
-//! `cargo run --release --example retime_search -- MODE [X...]`, MODE one of eval, trace, search, sweep, csv
+//! `cargo run --release --example retime_search -- MODE [X...] [name=value...] [vary=name:lo:hi:step...]`,
+//! MODE one of eval, trace, search, sweep, csv
 //!
 //! X is the parameter vector (default `40 50 6 1 1.1 1 0`, near the paper's timing;
 //! `40 50 6 1.2 1.1 0.65 -30` gives the committed `resources/retimed_vault.csv`):
@@ -28,6 +29,19 @@
 //! release 1.5–3.5 m/s and connector work 0.3–1.5 kJ (the last two are this search's estimates, not published
 //! ranges). `RETIME_FIX_RELEASE=1` keeps `release_height` at its start value; `RETIME_KIN_POLE=J` penalises
 //! a pole kinetic energy above J while the pole is held (the straightened pole stopping the mass).
+//!
+//! The scenario. After X, `name=value` arguments set any vault parameter (as the vault example's keys:
+//! `vaulter.plantLoss=0.18 vaulter.maxPower=1500 pole.length=4.4 pole.E=33e9`, angles in rad), and
+//! `vary=name:lo:hi:step` adds the parameter to the searched vector (from its `name=value` or default, first
+//! step `step`, kept in [lo, hi]); `control.releaseHeight` stays the X entry. `RETIME_FIX_KEYS=1` keeps X
+//! and searches the scenario only; `RETIME_ROUNDS=n` (default 6) the number of step-halving rounds. Costs
+//! added on request: `RETIME_VALID=1` a valid trial (x at h_max 0–0.8 m) and an energy balance within 1 % of
+//! the take-off kinetic energy; `RETIME_BEND=1` a chord shortening of 0.27–0.33; `RETIME_TREND=1` h_max
+//! rising by ≥ 1 cm from 95 to 100 and from 100 to 105 % of the pole's modulus, `RETIME_TREND=2` also from
+//! 90 to 95 and 105 to 110 %. In a scenario `sweep` runs pole.E from 80 to 120 % of the scenario's modulus
+//! in 2.5 % steps (pole.E given, whatever `pole.stiffnessFrom` said). `resources/realtime_vault.csv` (its
+//! header has the command) is `csv 32.5 59 6 2.1 1.17 0.63 -40` for the scenario
+//! `vaulter.plantLoss=0.18 vaulter.maxPower=1500 pole.E=33e9 pole.length=4.4`.
 
 use polevault::vault::{Outputs, ReferenceVault, Vault, VaultParams};
 
@@ -121,36 +135,71 @@ struct Metrics {
     shortening: f64,
     f_max: f64,
     kin_pole_max: f64,
+    /// Largest |energy residual| over the run over the mass's take-off kinetic energy.
+    residual: f64,
+    /// The base modulus the pole was built with (pole.E, or calibrated to pole.flexTarget).
+    modulus: f64,
+    /// Largest muscle power (W).
+    power: f64,
+    /// Whether the pole was released (before: `t_release` −1, `vz` 0).
+    released: bool,
 }
 
 static TRACE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-fn run(x: &[f64], e: f64) -> Option<Metrics> {
-    let reference = ReferenceVault::parse(&keyframes(x)).ok()?;
-    let p = VaultParams {
-        pole_e: e,
+/// A scenario parameter (`name=value` on the command line, or searched with `vary=name:lo:hi:step`).
+#[derive(Debug, Clone)]
+struct Scenario {
+    name: String,
+    value: f64,
+    /// Searched within [lo, hi] with the first step `step` (None: fixed).
+    range: Option<(f64, f64, f64)>,
+}
+
+/// The parameter set of a run: the defaults, `control.releaseHeight` from the keyframe vector, then the
+/// scenario parameters by name (pole.E from `e` when given: the stiffness sweep).
+fn params(x: &[f64], sc: &[Scenario], e: Option<f64>) -> Option<VaultParams> {
+    let mut p = VaultParams {
         control_release_height: x[4],
         ..VaultParams::default()
     };
+    for s in sc {
+        p.set_by_name(&s.name, &format!("{}", s.value)).ok()?;
+    }
+    if let Some(e) = e {
+        p.set_by_name("pole.stiffnessFrom", "youngsModulus").ok()?;
+        p.pole_e = e;
+    }
+    p.validate().ok()?;
+    Some(p)
+}
+
+fn run(x: &[f64], sc: &[Scenario], e: Option<f64>) -> Option<Metrics> {
+    let reference = ReferenceVault::parse(&keyframes(x)).ok()?;
+    let p = params(x, sc, e)?;
+    let modulus = p.pole_modulus().ok()?;
+    let ke0 = 0.5 * p.vaulter_mass * p.vaulter_takeoff_speed.powi(2);
     let mut v = Vault::new(p, reference).ok()?;
     let mut hist = vec![];
     let mut f_max: f64 = 0.0;
     let mut kin_pole_max: f64 = 0.0;
+    let mut residual: f64 = 0.0;
     let mut last: Outputs = v.outputs().clone();
     for k in 1..=3000 {
         v.advance(k as f64 * 1e-3, &mut |_, _| {}).ok()?;
         let o = v.outputs();
         hist.push((o.time, o.chord_shortening, o.released));
         f_max = f_max.max(o.connector_fx.hypot(o.connector_fy));
+        residual = residual.max(o.e_residual.abs());
         if !o.released && o.time > 0.1 {
             kin_pole_max = kin_pole_max.max(o.e_kin_pole);
         }
         if TRACE.load(std::sync::atomic::Ordering::Relaxed) && k % 50 == 0 {
             println!(
-                "t {:.3} phase {} mass ({:.3}, {:.3}) v ({:.3}, {:.3}) cs {:.3} phi {:.1} rel ({:.3}, {:.3}) F ({:.0}, {:.0}) strain {:.0} kin_pole {:.0} work {:.0}",
+                "t {:.3} phase {} mass ({:.3}, {:.3}) v ({:.3}, {:.3}) cs {:.3} phi {:.1} hrel {:.3} rel ({:.3}, {:.3}) F ({:.0}, {:.0}) strain {:.0} kin_pole {:.0} work {:.0} P {:.0}",
                 o.time, o.phase, o.mass_x, o.mass_y, o.mass_vx, o.mass_vy, o.chord_shortening,
-                o.chord_angle.to_degrees(), o.x_rel, o.y_rel, o.connector_fx, o.connector_fy, o.e_strain,
-                o.e_kin_pole, o.w_connector
+                o.chord_angle.to_degrees(), o.h_rel, o.x_rel, o.y_rel, o.connector_fx, o.connector_fy, o.e_strain,
+                o.e_kin_pole, o.w_connector, o.vaulter_max_muscle_power
             );
         }
         last = o.clone();
@@ -169,6 +218,7 @@ fn run(x: &[f64], e: f64) -> Option<Metrics> {
         t_straight,
         t_release: o.release_time,
         vz: o.release_vy,
+        released: o.released,
         work: o.w_connector,
         h_max: o.h_max,
         x_at: o.x_at_h_max,
@@ -176,6 +226,9 @@ fn run(x: &[f64], e: f64) -> Option<Metrics> {
         shortening: o.max_chord_shortening,
         f_max,
         kin_pole_max,
+        residual: residual / ke0,
+        modulus,
+        power: o.vaulter_max_muscle_power,
     })
 }
 
@@ -196,14 +249,48 @@ fn band(v: f64, lo: f64, hi: f64, scale: f64) -> f64 {
 }
 
 /// The bands: max bend 0.4–0.5 s, pole straight 1.0–1.1 s, release 1.2–1.4 s, vertical speed at release
-/// 1.5–3.5 m/s, connector work 0.3–1.5 kJ.
+/// 1.5–3.5 m/s, connector work 0.3–1.5 kJ; with `RETIME_VALID=1` also a valid trial (x at h_max 0–0.8 m) and
+/// an energy balance within 1 % of the take-off kinetic energy.
+/// Without a release the release time is −1 and the speed 0 (the committed retimed search's cost); with
+/// `RETIME_VALID=1` both count as missing (100 each).
 fn cost(m: &Metrics) -> f64 {
-    band(m.t_bend, 0.4, 0.5, 0.05)
+    let valid_mode = std::env::var_os("RETIME_VALID").is_some();
+    let (t_release, vz) = if valid_mode && !m.released {
+        (f64::NAN, f64::NAN)
+    } else {
+        (m.t_release, m.vz)
+    };
+    let mut c = band(m.t_bend, 0.4, 0.5, 0.05)
         + band(m.t_straight, 1.0, 1.1, 0.05)
-        + band(m.t_release, 1.2, 1.4, 0.05)
-        + band(m.vz, 1.5, 3.5, 0.5)
+        + band(t_release, 1.2, 1.4, 0.05)
+        + band(vz, 1.5, 3.5, 0.5)
         + band(m.work, 300.0, 1500.0, 200.0)
-        + band(m.kin_pole_max, 0.0, KIN_POLE_LIMIT.with(|k| *k), 100.0)
+        + band(m.kin_pole_max, 0.0, KIN_POLE_LIMIT.with(|k| *k), 100.0);
+    if valid_mode {
+        c += band(m.x_at, 0.0, 0.8, 0.2) + band(m.residual, 0.0, 0.01, 0.005);
+    }
+    c
+}
+
+/// `RETIME_BEND=1`: the largest chord shortening in the band of real vaults, 0.27–0.33. `RETIME_TREND=1`:
+/// the paper's stiffness trend at the candidate, h_max rising by at least 1 cm from 95 % to 100 % and from
+/// 100 % to 105 % of its modulus (two more vaults per candidate; `RETIME_TREND=2` also 90 → 95 % and
+/// 105 → 110 %).
+fn trend_cost(x: &[f64], sc: &[Scenario], m: &Metrics) -> f64 {
+    let mut c = 0.0;
+    if std::env::var_os("RETIME_BEND").is_some() {
+        c += band(m.shortening, 0.27, 0.33, 0.03);
+    }
+    if std::env::var_os("RETIME_TREND").is_some() {
+        let h = |f: f64| run(x, sc, Some(f * m.modulus)).map_or(f64::NAN, |m| m.h_max);
+        let (h95, h105) = (h(0.95), h(1.05));
+        c += band(m.h_max - h95, 0.01, 1e9, 0.02) + band(h105 - m.h_max, 0.01, 1e9, 0.02);
+        // RETIME_TREND=2: also from 90 % to 95 % and from 105 % to 110 % (four more vaults)
+        if std::env::var("RETIME_TREND").as_deref() == Ok("2") {
+            c += band(h95 - h(0.90), 0.01, 1e9, 0.02) + band(h(1.10) - h105, 0.01, 1e9, 0.02);
+        }
+    }
+    c
 }
 
 thread_local! {
@@ -215,15 +302,26 @@ thread_local! {
         .unwrap_or(1e9);
 }
 
-fn show(x: &[f64], m: &Option<Metrics>) {
+fn scenario_text(sc: &[Scenario]) -> String {
+    sc.iter()
+        .map(|s| format!("{}={}", s.name, s.value))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn show(x: &[f64], sc: &[Scenario], m: &Option<Metrics>) {
     match m {
         Some(m) => println!(
-            "x {:?}: bend {:.3} s ({:.3}), straight {:.3} s, release {:.3} s, vz {:.2} m/s, work {:.0} J, \
-             h_max {:.3} at x {:.3} ({}), F_max {:.0} N, pole KE max {:.0} J, cost {:.4}",
-            x, m.t_bend, m.shortening, m.t_straight, m.t_release, m.vz, m.work, m.h_max, m.x_at, m.valid,
-            m.f_max, m.kin_pole_max, cost(m)
+            "x {:?} {}: bend {:.3} s ({:.3}), straight {:.3} s, release {:.3} s, vz {:.2} m/s, work {:.0} J, \
+             h_max {:.3} at x {:.3} ({}), F_max {:.0} N, P_max {:.0} W, pole KE max {:.0} J, |residual| {:.4} \
+             of KE0, E {:.2} GPa, cost {:.4}",
+            x, scenario_text(sc), m.t_bend, m.shortening, m.t_straight,
+            if m.released { m.t_release } else { f64::NAN },
+            if m.released { m.vz } else { f64::NAN },
+            m.work, m.h_max,
+            m.x_at, m.valid, m.f_max, m.power, m.kin_pole_max, m.residual, m.modulus / 1e9, cost(m)
         ),
-        None => println!("x {x:?}: failed"),
+        None => println!("x {x:?} {}: failed", scenario_text(sc)),
     }
 }
 
@@ -231,23 +329,65 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mode = args.first().map(String::as_str).unwrap_or("eval");
     let mut x: Vec<f64> = DEFAULT_X.to_vec();
-    for (i, a) in args.iter().skip(1).enumerate() {
-        x[i] = a.parse().expect("number");
+    let mut sc: Vec<Scenario> = vec![];
+    let mut i = 0;
+    for a in args.iter().skip(1) {
+        if let Some(v) = a.strip_prefix("vary=") {
+            // vary=name:lo:hi:step, the start value from an earlier name=value or the parameter's default
+            let f: Vec<&str> = v.split(':').collect();
+            assert_eq!(f.len(), 4, "vary=name:lo:hi:step");
+            let num = |s: &str| s.parse::<f64>().expect("number");
+            let range = Some((num(f[1]), num(f[2]), num(f[3])));
+            match sc.iter_mut().find(|s| s.name == f[0]) {
+                Some(s) => s.range = range,
+                None => {
+                    let info = VaultParams::info(f[0]).expect("a parameter name");
+                    sc.push(Scenario {
+                        name: f[0].to_string(),
+                        value: (info.get)(&VaultParams::default()),
+                        range,
+                    })
+                }
+            }
+        } else if let Some((k, v)) = a.split_once('=') {
+            let value = v.parse::<f64>().unwrap_or_else(|_| {
+                // an enumeration item (pole.stiffnessFrom=flexNumber): its number
+                let mut p = VaultParams::default();
+                p.set_by_name(k, v).expect("a parameter and value");
+                (VaultParams::info(k).unwrap().get)(&p)
+            });
+            match sc.iter_mut().find(|s| s.name == k) {
+                Some(s) => s.value = value,
+                None => sc.push(Scenario {
+                    name: k.to_string(),
+                    value,
+                    range: None,
+                }),
+            }
+        } else {
+            x[i] = a.parse().expect("number");
+            i += 1;
+        }
     }
-    let e0 = VaultParams::default().pole_e;
     match mode {
         "csv" => print!("{}", keyframes(&x)),
-        "eval" => show(&x, &run(&x, e0)),
+        "eval" => show(&x, &sc, &run(&x, &sc, None)),
         "trace" => {
             TRACE.store(true, std::sync::atomic::Ordering::Relaxed);
-            show(&x, &run(&x, e0))
+            show(&x, &sc, &run(&x, &sc, None))
         }
         "sweep" => {
-            for k in 0..16 {
-                let e = 30e9 + k as f64 * 1e9;
-                let m = run(&x, e);
-                print!("E {:.0} GPa: ", e / 1e9);
-                show(&x, &m);
+            // E = 30…45 GPa on the default pole; on another scenario 80…120 % of its modulus in 2.5 % steps
+            let e0 = run(&x, &sc, None).map(|m| m.modulus);
+            let es: Vec<f64> = match (sc.is_empty(), e0) {
+                (true, _) => (0..16).map(|k| 30e9 + k as f64 * 1e9).collect(),
+                (false, Some(e0)) => (0..17).map(|k| e0 * (0.8 + 0.025 * k as f64)).collect(),
+                (false, None) => vec![],
+            };
+            for e in es {
+                let m = run(&x, &sc, Some(e));
+                print!("E {:.2} GPa: ", e / 1e9);
+                show(&x, &sc, &m);
             }
         }
         "search" => {
@@ -259,33 +399,58 @@ fn main() {
             if std::env::var_os("RETIME_FIX_RELEASE").is_some() {
                 (lo[4], hi[4]) = (x[4], x[4]);
             }
-            let c = |x: &[f64]| run(x, e0).map_or(1e9, |m| cost(&m));
-            let mut best = c(&x);
-            show(&x, &run(&x, e0));
-            for _round in 0..6 {
-                for i in 0..x.len() {
+            // RETIME_FIX_KEYS=1: keep every keyframe parameter, search only the scenario
+            if std::env::var_os("RETIME_FIX_KEYS").is_some() {
+                lo.copy_from_slice(&x);
+                hi.copy_from_slice(&x);
+            }
+            let mut sstep: Vec<f64> = sc.iter().map(|s| s.range.map_or(0.0, |r| r.2)).collect();
+            let rounds: usize = std::env::var("RETIME_ROUNDS")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(6);
+            let c = |x: &[f64], sc: &[Scenario]| match run(x, sc, None) {
+                None => 1e9,
+                Some(m) => cost(&m) + trend_cost(x, sc, &m),
+            };
+            let mut best = c(&x, &sc);
+            show(&x, &sc, &run(&x, &sc, None));
+            for _round in 0..rounds {
+                for i in 0..x.len() + sc.len() {
+                    if i < x.len() && lo[i] == hi[i] {
+                        continue;
+                    }
+                    if i >= x.len() && sc[i - x.len()].range.is_none() {
+                        continue;
+                    }
                     for dir in [1.0, -1.0] {
-                        let mut y = x.clone();
-                        y[i] = (y[i] + dir * step[i]).clamp(lo[i], hi[i]);
+                        let (mut y, mut sy) = (x.clone(), sc.clone());
+                        if i < x.len() {
+                            y[i] = (y[i] + dir * step[i]).clamp(lo[i], hi[i]);
+                        } else {
+                            let s = &mut sy[i - x.len()];
+                            let (l, h, _) = s.range.unwrap();
+                            s.value = (s.value + dir * sstep[i - x.len()]).clamp(l, h);
+                        }
                         if y[1] <= y[0] + 1.0 {
                             continue;
                         }
-                        let cy = c(&y);
+                        let cy = c(&y, &sy);
                         if cy < best {
                             best = cy;
-                            x = y;
-                            show(&x, &run(&x, e0));
+                            (x, sc) = (y, sy);
+                            show(&x, &sc, &run(&x, &sc, None));
                             break;
                         }
                     }
                 }
-                for s in step.iter_mut() {
+                for s in step.iter_mut().chain(sstep.iter_mut()) {
                     *s *= 0.6;
                 }
             }
             println!("best cost {best}");
-            show(&x, &run(&x, e0));
+            show(&x, &sc, &run(&x, &sc, None));
         }
-        _ => eprintln!("modes: eval, search, sweep, csv"),
+        _ => eprintln!("modes: eval, trace, search, sweep, csv"),
     }
 }

@@ -1,0 +1,191 @@
+//! A reference vault towards a real vault's timing for one whole scenario (issue 13 item 4):
+//! `resources/realtime_vault.csv` (loaded from the file, not wired into `vaulter.reference`) with a 4.4 m
+//! pole of 33 GPa, 18 % of the take-off energy lost at the plant, the muscles limited to 1.5 kW and the
+//! release at h_m,rel = 1.17 (see the file's header). Asserts the timing bands of real vaults, the vertical
+//! speed and connector work at the release, a valid trial, the energy balance and the stiffness trend, with
+//! the values measured when the file was made (`cargo test --release --test realtime_vault -- --nocapture`).
+
+use polevault::vault::{Outputs, ReferenceVault, Vault, VaultParams};
+
+/// The scenario of `resources/realtime_vault.csv`, pole.E = `e`.
+fn scenario(e: f64) -> VaultParams {
+    let mut p = VaultParams::default();
+    for (k, v) in [
+        ("pole.length", "4.4"),
+        ("pole.E", "33e9"),
+        ("vaulter.takeoffSpeed", "8"),
+        ("vaulter.plantLoss", "0.18"),
+        ("vaulter.maxPower", "1500"),
+        ("control.releaseHeight", "1.17"),
+    ] {
+        p.set_by_name(k, v).unwrap();
+    }
+    p.pole_e = e;
+    p
+}
+
+const E0: f64 = 33e9;
+
+fn reference() -> ReferenceVault {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/realtime_vault.csv");
+    ReferenceVault::from_file(&path).expect("resources/realtime_vault.csv parses")
+}
+
+struct Run {
+    out: Outputs,
+    /// First time after the maximum bend, before the release, with the chord shortening under 1 %.
+    t_straight: Option<f64>,
+    /// Largest |energy residual| over the run.
+    residual: f64,
+}
+
+fn run(p: VaultParams) -> Run {
+    let mut v = Vault::new(p, reference()).expect("vault builds");
+    let mut hist = vec![];
+    let mut residual: f64 = 0.0;
+    for k in 1..=3000 {
+        v.advance(k as f64 * 1e-3, &mut |_, _| {})
+            .expect("no solver failure");
+        let o = v.outputs();
+        hist.push((o.time, o.chord_shortening, o.released));
+        residual = residual.max(o.e_residual.abs());
+        if v.finished() {
+            break;
+        }
+    }
+    let out = v.outputs().clone();
+    let t_straight = hist
+        .iter()
+        .find(|h| h.0 > out.time_max_chord_shortening && !h.2 && h.1 < 0.01)
+        .map(|h| h.0);
+    Run {
+        out,
+        t_straight,
+        residual,
+    }
+}
+
+fn near(v: f64, want: f64, tol: f64, what: &str) {
+    assert!(
+        (v - want).abs() <= tol,
+        "{what}: {v} (measured {want} ± {tol})"
+    );
+}
+
+#[test]
+fn the_file_is_the_paper_s_postures_and_take_off() {
+    let r = reference();
+    let paper = ReferenceVault::builtin();
+    // Same take-off posture as the paper's set: the same initial state and pre-simulation.
+    assert_eq!(r.takeoff_com(), paper.takeoff_com());
+    assert_ne!(r, paper);
+    // The scenario is a real pole's length and a valid parameter set; its flex number is printed.
+    let p = scenario(E0);
+    p.validate().unwrap();
+    let flex = p.flex_number().unwrap();
+    println!("realtime scenario pole: L 4.4 m, E 33 GPa, flex number {flex:.2} cm");
+    assert!((4.3..=5.2).contains(&p.pole_length));
+}
+
+#[test]
+fn realtime_vault_timing_speed_work_and_balance() {
+    let p = scenario(E0);
+    let ke0 = 0.5 * p.vaulter_mass * p.vaulter_takeoff_speed.powi(2);
+    let r = run(p);
+    let o = &r.out;
+    println!(
+        "realtime: max bend {:.3} s (chord shortening {:.3}), pole straight {:?}, release {:.3} s, \
+         vertical speed at release {:.2} m/s, connector work {:.0} J, h_max {:.3} m at x {:.3} m (valid {}), \
+         plant loss {:.0} J, peak muscle power {:.0} W, largest |residual| {:.2} J ({:.3} % of {:.0} J)",
+        o.time_max_chord_shortening,
+        o.max_chord_shortening,
+        r.t_straight,
+        o.release_time,
+        o.release_vy,
+        o.w_connector,
+        o.h_max,
+        o.x_at_h_max,
+        o.valid,
+        o.e_plant_loss,
+        o.vaulter_max_muscle_power,
+        r.residual,
+        100.0 * r.residual / ke0,
+        ke0
+    );
+    assert!(o.released);
+    // The bands of real vaults, all three timings.
+    assert!((0.4..=0.5).contains(&o.time_max_chord_shortening));
+    let t_straight = r
+        .t_straight
+        .expect("the pole is straight again before the release");
+    assert!((1.0..=1.1).contains(&t_straight), "{t_straight}");
+    assert!((1.2..=1.4).contains(&o.release_time), "{}", o.release_time);
+    // Vertical speed at release and connector work in the ranges a real vault reaches (estimates).
+    assert!((1.5..=3.5).contains(&o.release_vy), "{}", o.release_vy);
+    assert!(
+        (300.0..=1500.0).contains(&o.w_connector),
+        "{}",
+        o.w_connector
+    );
+    // A valid trial, the muscles at their limit, the balance closed.
+    assert!(o.valid && (0.0..=0.8).contains(&o.x_at_h_max));
+    assert!(o.vaulter_max_muscle_power <= 1500.0 * 1.001);
+    assert!(r.residual < 0.005 * ke0, "{}", r.residual);
+    near(o.e_plant_loss, 0.18 * ke0, 1e-9, "plant loss");
+    // What was measured when the file was made.
+    near(o.time_max_chord_shortening, 0.486, 0.005, "max bend time");
+    near(o.max_chord_shortening, 0.230, 0.005, "max chord shortening");
+    near(t_straight, 1.097, 0.005, "pole straight");
+    near(o.release_time, 1.269, 0.005, "release");
+    near(o.release_vy, 3.10, 0.05, "vertical speed at release");
+    near(o.w_connector, 1273.0, 10.0, "connector work");
+    near(o.h_max, 5.638, 0.01, "h_max");
+    near(o.x_at_h_max, 0.684, 0.03, "x at h_max");
+}
+
+#[test]
+fn realtime_vault_keeps_the_stiffness_trend() {
+    // pole.E from 80 to 120 % of the scenario's 33 GPa in 2.5 % steps
+    let rows: Vec<_> = (0..17)
+        .map(|k| {
+            let e = E0 * (0.8 + 0.025 * k as f64);
+            let o = run(scenario(e)).out;
+            println!(
+                "realtime E {:.2} GPa: h_max {:.4} m at x {:.3} m, valid {}, released {}, release {:.3} s, \
+                 max bend {:.3} s",
+                e / 1e9,
+                o.h_max,
+                o.x_at_h_max,
+                o.valid,
+                o.released,
+                o.release_time,
+                o.time_max_chord_shortening
+            );
+            (o.h_max, o.x_at_h_max, o.valid)
+        })
+        .collect();
+    // h_max rises with E at every step from 80 % up to 107.5 % (35.5 GPa), past the valid range into the
+    // first backward failures (as the paper's); measured 4.607 → 5.695 m.
+    assert!(
+        rows[..=11].windows(2).all(|w| w[1].0 > w[0].0),
+        "h_max rises with E to 35.5 GPa"
+    );
+    near(rows[0].0, 4.607, 0.01, "h_max at 26.4 GPa");
+    near(rows[11].0, 5.695, 0.01, "h_max at 35.5 GPa");
+    // One valid range, 100–105 % (33.0–34.65 GPa); softer poles fail forwards, stiffer ones backwards.
+    let first = rows.iter().position(|r| r.2).expect("a valid trial");
+    let last = rows.iter().rposition(|r| r.2).unwrap();
+    assert_eq!((first, last), (8, 10));
+    assert!(
+        rows[..first].iter().all(|r| r.1 > 0.8),
+        "too soft: forwards"
+    );
+    assert!(
+        rows[last + 1..].iter().all(|r| r.1 < 0.0),
+        "too stiff: backwards"
+    );
+    // Unlike the paper's unlimited vaulter the trend has a maximum past the valid range: at 120 % the
+    // power-limited vaulter leaves the straightened pole with less vertical speed (measured 5.278 m).
+    assert!(rows[16].0 < rows[11].0 - 0.3);
+}
