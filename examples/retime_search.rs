@@ -34,7 +34,8 @@
 //! `vaulter.plantLoss=0.18 vaulter.maxPower=1500 pole.length=4.4 pole.E=33e9`, angles in rad), and
 //! `vary=name:lo:hi:step` adds the parameter to the searched vector (from its `name=value` or default, first
 //! step `step`, kept in [lo, hi]); `control.releaseHeight` stays the X entry. `RETIME_FIX_KEYS=1` keeps X
-//! and searches the scenario only; `RETIME_ROUNDS=n` (default 6) the number of step-halving rounds. Costs
+//! and searches the scenario only; `RETIME_ROUNDS=n` (default 6) the number of step-shrinking rounds;
+//! `RETIME_COMM=s` the communication step (default 1 ms: the pole-straight time is sampled at it). Costs
 //! added on request: `RETIME_VALID=1` a valid trial (x at h_max 0–0.8 m) and an energy balance within 1 % of
 //! the take-off kinetic energy; `RETIME_BEND=1` a chord shortening of 0.27–0.33; `RETIME_TREND=1` h_max
 //! rising by ≥ 1 cm from 95 to 100 and from 100 to 105 % of the pole's modulus, `RETIME_TREND=2` also from
@@ -185,8 +186,13 @@ fn run(x: &[f64], sc: &[Scenario], e: Option<f64>) -> Option<Metrics> {
     let mut kin_pole_max: f64 = 0.0;
     let mut residual: f64 = 0.0;
     let mut last: Outputs = v.outputs().clone();
-    for k in 1..=3000 {
-        v.advance(k as f64 * 1e-3, &mut |_, _| {}).ok()?;
+    // RETIME_COMM: the communication step (s, default 1 ms; the vault example and the FMU use 10 ms)
+    let comm: f64 = std::env::var("RETIME_COMM")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1e-3);
+    for k in 1..=(3.0 / comm).round() as usize {
+        v.advance(k as f64 * comm, &mut |_, _| {}).ok()?;
         let o = v.outputs();
         hist.push((o.time, o.chord_shortening, o.released));
         f_max = f_max.max(o.connector_fx.hypot(o.connector_fy));
@@ -194,7 +200,9 @@ fn run(x: &[f64], sc: &[Scenario], e: Option<f64>) -> Option<Metrics> {
         if !o.released && o.time > 0.1 {
             kin_pole_max = kin_pole_max.max(o.e_kin_pole);
         }
-        if TRACE.load(std::sync::atomic::Ordering::Relaxed) && k % 50 == 0 {
+        if TRACE.load(std::sync::atomic::Ordering::Relaxed)
+            && k % ((0.05 / comm).round() as usize).max(1) == 0
+        {
             println!(
                 "t {:.3} phase {} mass ({:.3}, {:.3}) v ({:.3}, {:.3}) cs {:.3} phi {:.1} hrel {:.3} rel ({:.3}, {:.3}) F ({:.0}, {:.0}) strain {:.0} kin_pole {:.0} work {:.0} P {:.0}",
                 o.time, o.phase, o.mass_x, o.mass_y, o.mass_vx, o.mass_vy, o.chord_shortening,

@@ -97,7 +97,7 @@ fn realtime_vault_timing_speed_work_and_balance() {
     println!(
         "realtime: max bend {:.3} s (chord shortening {:.3}), pole straight {:?}, release {:.3} s, \
          vertical speed at release {:.2} m/s, connector work {:.0} J, h_max {:.3} m at x {:.3} m (valid {}), \
-         plant loss {:.0} J, peak muscle power {:.0} W, largest |residual| {:.2} J ({:.3} % of {:.0} J)",
+         plant loss {:.0} J, peak muscle power {:.0} W (limited for {:.3} s), largest |residual| {:.2} J ({:.3} % of {:.0} J)",
         o.time_max_chord_shortening,
         o.max_chord_shortening,
         r.t_straight,
@@ -109,6 +109,7 @@ fn realtime_vault_timing_speed_work_and_balance() {
         o.valid,
         o.e_plant_loss,
         o.vaulter_max_muscle_power,
+        o.vaulter_limit_time,
         r.residual,
         100.0 * r.residual / ke0,
         ke0
