@@ -1,10 +1,12 @@
 //! Runs one vault through the Rust API and prints its headline results.
 //!
 //! `cargo run --release --example vault [-- [--json] [--trace DT] [--t-end T] [--csv FILE] [--vtk DIR
-//! [--vtk-every DT]] [--profile FILE] [name=value ...]]`
+//! [--vtk-every DT]] [--profile FILE] [--scenario SET] [name=value ...]]`
 //!
 //! `--profile FILE` reads a pole profile table (the format of `resources/pole_profile.csv`) and sets
-//! `pole.profile=table`.
+//! `pole.profile=table`. `--scenario SET` sets `vaulter.reference=SET` and the parameters of that keyframe
+//! set's scenario (its `# scenario:` line; `realTime`: the vault in the timing of real vaults); the
+//! `name=value` arguments after it override them.
 //!
 //! `--csv FILE` writes the mass's trajectory and velocity, the chord shortening and the energies every 10 ms.
 //! `--vtk DIR` (with `pole.model=continuum`) writes the deformed tube with its strain, stress and
@@ -62,6 +64,17 @@ fn parse(args: &[String]) -> Result<Args, String> {
             "--vtk-every" => a.vtk_every = number("--vtk-every", it.next())?,
             "--csv" => a.csv = Some(it.next().ok_or("--csv needs a file")?.clone()),
             "--vtk" => a.vtk = Some(it.next().ok_or("--vtk needs a directory")?.clone()),
+            "--scenario" => {
+                let set = it
+                    .next()
+                    .ok_or("--scenario needs a keyframe set (realTime)")?;
+                a.params
+                    .set_by_name("vaulter.reference", set)
+                    .map_err(|e| format!("--scenario {set}: {e}"))?;
+                a.params
+                    .apply_scenario(&ReferenceVault::for_params(&a.params))
+                    .map_err(|e| format!("--scenario {set}: {e}"))?;
+            }
             "--profile" => {
                 let path = it.next().ok_or("--profile needs a file")?;
                 let text =

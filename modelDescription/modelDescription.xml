@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{63ae7a5f-c0bb-8b6d-ace5-ba799c684b6c}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PoleVault" guid="{1b7a41ee-6e9e-8344-b438-0af286ef3d42}" description="Finite-element simulation of pole vaulting after Drücker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018): a corotational beam pole planted in the box and a point-mass vaulter whose relative motion at the pole tip follows the reference vault or external inputs" version="0.1.0" license="MIT" generationTool="polevault 0.1.0 (Rust; generated from src/fmi/variables.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PoleVault" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -88,6 +88,7 @@
       <Enumeration>
         <Item name="drucker2018" value="1" description="resources/reference_vault.csv: postures after Druecker et al. (2018), section 2.1"/>
         <Item name="retimed" value="2" description="resources/retimed_vault.csv: the same postures re-timed towards the timing of real vaults"/>
+        <Item name="realTime" value="3" description="resources/realtime_vault.csv: re-timed to the timing of real vaults for the scenario of pole and loss parameters on its &apos;# scenario:&apos; line (the FMU warns at initialisation where the parameters differ)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="ProfileSource" description="Where the pole&apos;s profile along its length comes from">
@@ -266,7 +267,7 @@
       <Integer min="2" max="2000" start="60"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="vaulter.reference" valueReference="44" description="Keyframe set of the reference vault: drucker2018 (the paper&apos;s postures) or retimed (re-timed towards real vaults)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="vaulter.reference" valueReference="44" description="Keyframe set of the reference vault: drucker2018 (the paper&apos;s postures), retimed (re-timed towards real vaults) or realTime (re-timed with its scenario of pole and loss parameters to the timing of real vaults)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="ReferenceSet" start="1"/>
     </ScalarVariable>
     <!-- index 42 -->

@@ -1,25 +1,19 @@
-//! A reference vault towards a real vault's timing for one whole scenario (issue 13 item 4):
-//! `resources/realtime_vault.csv` (loaded from the file, not wired into `vaulter.reference`) with a 4.4 m
+//! A reference vault in the timing of real vaults for one whole scenario (issue 13 item 4):
+//! `vaulter.reference = realTime` (`resources/realtime_vault.csv`) with its `# scenario:` parameters: a 4.4 m
 //! pole of 33 GPa, 18 % of the take-off energy lost at the plant, the muscles limited to 1.5 kW and the
 //! release at h_m,rel = 1.17 (see the file's header). Asserts the timing bands of real vaults, the vertical
 //! speed and connector work at the release, a valid trial, the energy balance and the stiffness trend, with
 //! the values measured when the file was made (`cargo test --release --test realtime_vault -- --nocapture`).
 
-use polevault::vault::{Outputs, ReferenceVault, Vault, VaultParams};
+use polevault::vault::{Outputs, ReferenceSet, ReferenceVault, Vault, VaultParams};
 
-/// The scenario of `resources/realtime_vault.csv`, pole.E = `e`.
+/// `vaulter.reference = realTime` with the parameters of its scenario, pole.E = `e`.
 fn scenario(e: f64) -> VaultParams {
-    let mut p = VaultParams::default();
-    for (k, v) in [
-        ("pole.length", "4.4"),
-        ("pole.E", "33e9"),
-        ("vaulter.takeoffSpeed", "8"),
-        ("vaulter.plantLoss", "0.18"),
-        ("vaulter.maxPower", "1500"),
-        ("control.releaseHeight", "1.17"),
-    ] {
-        p.set_by_name(k, v).unwrap();
-    }
+    let mut p = VaultParams {
+        vaulter_reference: ReferenceSet::RealTime,
+        ..VaultParams::default()
+    };
+    p.apply_scenario(&reference()).unwrap();
     p.pole_e = e;
     p
 }
@@ -27,9 +21,61 @@ fn scenario(e: f64) -> VaultParams {
 const E0: f64 = 33e9;
 
 fn reference() -> ReferenceVault {
+    ReferenceVault::builtin_set(ReferenceSet::RealTime)
+}
+
+/// The scenario line of the file is the scenario these figures were measured for, and the file read from
+/// disk is the built-in set.
+#[test]
+fn the_scenario_is_read_from_the_file() {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/realtime_vault.csv");
-    ReferenceVault::from_file(&path).expect("resources/realtime_vault.csv parses")
+    let file = ReferenceVault::from_file(&path).expect("resources/realtime_vault.csv parses");
+    assert_eq!(file, reference());
+    let got: Vec<(&str, &str)> = file
+        .scenario()
+        .iter()
+        .map(|(k, v)| (k.as_str(), v.as_str()))
+        .collect();
+    assert_eq!(
+        got,
+        [
+            ("pole.length", "4.4"),
+            ("pole.E", "33e9"),
+            ("vaulter.plantLoss", "0.18"),
+            ("vaulter.maxPower", "1500"),
+            ("control.releaseHeight", "1.17"),
+        ]
+    );
+    let p = scenario(E0);
+    assert!(p.scenario_differences(&file).is_empty());
+    let d = VaultParams::default().scenario_differences(&file);
+    assert_eq!(d.len(), 5, "{d:?}");
+    assert_eq!(d[0], "pole.length = 4.2 (the set was made for 4.4)");
+    // The paper's set has no scenario.
+    assert!(ReferenceVault::builtin().scenario().is_empty());
+    // A scenario item that is not a parameter, or a value it does not take, is refused naming the line.
+    let text = std::fs::read_to_string(&path).unwrap();
+    for (bad, want) in [
+        (
+            "# scenario: pole.lenght=4.4",
+            "line 1: scenario item 'pole.lenght=4.4'",
+        ),
+        ("# scenario: pole.length=-1", "line 1: scenario: "),
+        (
+            "# scenario: pole.length",
+            "line 1: scenario item 'pole.length' is not name=value",
+        ),
+        (
+            "# scenario: vaulter.reference=retimed",
+            "cannot choose the keyframe set itself",
+        ),
+    ] {
+        let e = ReferenceVault::parse(&format!("{bad}\n{text}"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(want), "{bad}: {e}");
+    }
 }
 
 struct Run {

@@ -236,6 +236,46 @@ def headline(run: Run) -> dict:
     return out
 
 
+#: The keyframe file of each item of vaulter.reference, in the FMU's resources/ (ReferenceSet::file_name in Rust;
+#: tests/python/test_simulate.py checks it against the FMU's enumeration and resources).
+REFERENCE_FILES = {
+    "drucker2018": "reference_vault.csv",
+    "retimed": "retimed_vault.csv",
+    "realTime": "realtime_vault.csv",
+}
+SCENARIO_DIRECTIVE = "scenario:"
+
+
+def scenario(fmu_dir: str, reference: str) -> dict:
+    """The parameters the keyframe set `reference` (an item of vaulter.reference) was made for: its file's
+    `# scenario: name=value ...` lines, as start values (strings, as written), with vaulter.reference itself
+    (its item's value from the model description), so that the dict is the whole scenario."""
+    if reference not in REFERENCE_FILES:
+        raise KeyError(f"{reference!r} is not an item of vaulter.reference ({', '.join(REFERENCE_FILES)})")
+    path = os.path.join(fmu_dir, "resources", REFERENCE_FILES[reference])
+    import xml.etree.ElementTree as ET
+
+    md = ET.parse(os.path.join(fmu_dir, "modelDescription.xml")).getroot()
+    items = {i.get("name"): int(i.get("value")) for t in md.iter("SimpleType") if t.get("name") == "ReferenceSet"
+             for i in t.iter("Item")}
+    if reference not in items:
+        raise KeyError(f"{reference!r} is not an item of this FMU's vaulter.reference ({', '.join(items)})")
+    values = {"vaulter.reference": items[reference]}
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            t = line.strip()
+            if not t.startswith("#"):
+                continue
+            body = t[1:].strip()
+            if body.startswith(SCENARIO_DIRECTIVE):
+                for item in body[len(SCENARIO_DIRECTIVE):].split():
+                    name, sep, value = item.partition("=")
+                    if not sep:
+                        raise ValueError(f"{path}: scenario item {item!r} is not name=value")
+                    values[name] = value
+    return values
+
+
 def fmu_message(exc: BaseException) -> str:
     """What the FMU logged (errors and warnings) before `exc`, plus the exception itself."""
     log = getattr(exc, "fmu_log", None)

@@ -7,8 +7,12 @@ wall time) and writes to results/ (or --out):
   fig9_velocity.png  v_x and v_y of the mass over time (paper Fig. 9)
   energy.png         kinetic, strain and potential energy, connector work and the balance residual
 
-Usage: polevault-reference target/fmu/PoleVault.fmu [--out results] [--set NAME=VALUE ...]
+Usage: polevault-reference target/fmu/PoleVault.fmu [--out results] [--scenario SET] [--set NAME=VALUE ...]
 (or python scripts/run_reference.py ...)
+
+--scenario SET runs the keyframe set SET of vaulter.reference with the parameters it was made for (the
+'# scenario:' line of its file in the FMU's resources/; realTime: the vault in the timing of real vaults);
+--set values override them.
 """
 
 from __future__ import annotations
@@ -163,6 +167,10 @@ def plot_energy(result, model, path: str) -> None:
 def summarize(run: pf.Run, model: pf.Model) -> dict:
     h = pf.headline(run)
     h["wall_time"] = run.wall_time
+    h["pole.timeMaxChordShortening"] = (
+        run.final("pole.timeMaxChordShortening") if "pole.timeMaxChordShortening" in run.result.dtype.names
+        else float("nan")
+    )
     return h
 
 
@@ -175,7 +183,7 @@ def print_headline(h: dict, stop_time: float) -> None:
     print(f"  x at h_max            {f(h['vault.xAtHMax'], '.4f')} m")
     print(f"  valid trial           {h['vault.valid']}")
     print(f"  release time          {f(h['vault.releaseTime'], '.4f')} s")
-    print(f"  max chord shortening  {f(100 * h['pole.maxChordShortening'], '.2f')} %")
+    print(f"  max chord shortening  {f(100 * h['pole.maxChordShortening'], '.2f')} % at {f(h['pole.timeMaxChordShortening'], '.3f')} s")
     print(f"  energy residual       {f(h['energy.residual'], '.4g')} J (largest |residual| over the run)")
     print(f"  simulated             0 .. {stop_time:g} s")
     print(f"  wall time             {h['wall_time'] * 1000:.1f} ms")
@@ -186,18 +194,20 @@ def main(argv=None) -> int:
     ap.add_argument("fmu", help="path of PoleVault.fmu")
     ap.add_argument("--out", default="results", help="output folder (default results)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a parameter value")
+    ap.add_argument("--scenario", metavar="SET", choices=sorted(pf.REFERENCE_FILES),
+                    help="vaulter.reference = SET with the parameters of its scenario (realTime)")
     ap.add_argument("--stop-time", type=float, help="stop time (default: the FMU's default experiment)")
     ap.add_argument("--output-interval", type=float, help="output interval (default: the FMU's default experiment)")
     a = ap.parse_args(argv)
 
-    start_values = {}
+    fmu_dir = pf.extract(a.fmu)
+    start_values = pf.scenario(fmu_dir, a.scenario) if a.scenario else {}
     for s in a.set:
         if "=" not in s:
             ap.error(f"--set {s}: expected NAME=VALUE")
         k, v = s.split("=", 1)
         start_values[k.strip()] = v.strip()
 
-    fmu_dir = pf.extract(a.fmu)
     model = pf.Model.read(fmu_dir)
     try:
         run = pf.simulate(

@@ -45,6 +45,9 @@ pub enum ReferenceSet {
     Drucker2018 = 1,
     /// `resources/retimed_vault.csv`: the same postures re-timed towards the timing of real vaults.
     Retimed = 2,
+    /// `resources/realtime_vault.csv`: re-timed together with a scenario of real-pole and loss parameters
+    /// (its `# scenario:` line) so that the vault runs in the timing of real vaults.
+    RealTime = 3,
 }
 
 /// Where the pole's profile along its length comes from (issue 13 item 2).
@@ -325,7 +328,7 @@ enum_param!(PoleVelocity, "PoleVelocity", ["presimulated" => Presimulated, "atRe
 enum_param!(PoleModel, "PoleModel", ["beam" => Beam, "continuum" => Continuum]);
 enum_param!(Interpolation, "Interpolation", ["linear" => Linear, "monotoneCubic" => MonotoneCubic]);
 enum_param!(StiffnessFrom, "StiffnessFrom", ["youngsModulus" => YoungsModulus, "flexNumber" => FlexNumber]);
-enum_param!(ReferenceSet, "ReferenceSet", ["drucker2018" => Drucker2018, "retimed" => Retimed]);
+enum_param!(ReferenceSet, "ReferenceSet", ["drucker2018" => Drucker2018, "retimed" => Retimed, "realTime" => RealTime]);
 enum_param!(ProfileSource, "ProfileSource", ["standard" => Standard, "table" => Table]);
 
 /// THE list of parameters. Calls `$callback! { entries }` with one entry per parameter:
@@ -530,7 +533,7 @@ macro_rules! for_each_parameter {
             /// of real vaults (`resources/retimed_vault.csv`; see its header for what it reaches).
             vaulter_reference: $crate::vault::ReferenceSet = $crate::vault::ReferenceSet::Drucker2018 => { vr: 44,
                 name: "vaulter.reference", unit: None, display: None, range: $crate::vault::Range::ANY,
-                description: "Keyframe set of the reference vault: drucker2018 (the paper's postures) or retimed (re-timed towards real vaults)" };
+                description: "Keyframe set of the reference vault: drucker2018 (the paper's postures), retimed (re-timed towards real vaults) or realTime (re-timed with its scenario of pole and loss parameters to the timing of real vaults)" };
             /// Where the pole's profile comes from (issue 13 item 2): the standard taper and bump of the
             /// parameters (the default), or the table [`VaultParams::pole_profile_table`] (the FMU reads it from
             /// `resources/pole_profile.csv`), which then replaces the taper and the bump (they must be neutral).

@@ -13,19 +13,32 @@
 //! second part; either may be `-` or empty (the keyframe is then not in that table) but not both. The θ
 //! columns are θ1..θ6 in degrees as defined in [`super::body`]. Within each table the keys must increase
 //! strictly in file order, every number must be finite and each table needs at least two keyframes.
+//!
+//! A comment line `# scenario: name=value name=value ...` (any number of them) lists the parameters, by FMI
+//! name, that the set was made for ([`ReferenceVault::scenario`]; [`VaultParams::apply_scenario`] sets them,
+//! [`VaultParams::scenario_differences`] lists where a parameter set departs from them). Each item must be a
+//! parameter and a value it takes; `vaulter.reference` itself cannot be one.
 
 use super::body::{self, Posture};
-use super::{ReferenceSet, VaultError, VaultParams};
+use super::{ReferenceSet, VaultError, VaultParams, PARAMETERS};
+
+/// The comment that lists the parameters a keyframe set was made for: `# scenario: name=value name=value ...`.
+pub const SCENARIO_DIRECTIVE: &str = "scenario:";
 
 impl ReferenceSet {
     /// Every keyframe set, in item order.
-    pub const ALL: [ReferenceSet; 2] = [ReferenceSet::Drucker2018, ReferenceSet::Retimed];
+    pub const ALL: [ReferenceSet; 3] = [
+        ReferenceSet::Drucker2018,
+        ReferenceSet::Retimed,
+        ReferenceSet::RealTime,
+    ];
 
     /// The file the set is read from, in the FMUs' `resources/` (and in this repository's `resources/`).
     pub const fn file_name(self) -> &'static str {
         match self {
             ReferenceSet::Drucker2018 => "reference_vault.csv",
             ReferenceSet::Retimed => "retimed_vault.csv",
+            ReferenceSet::RealTime => "realtime_vault.csv",
         }
     }
 
@@ -34,6 +47,7 @@ impl ReferenceSet {
         match self {
             ReferenceSet::Drucker2018 => include_str!("../../resources/reference_vault.csv"),
             ReferenceSet::Retimed => include_str!("../../resources/retimed_vault.csv"),
+            ReferenceSet::RealTime => include_str!("../../resources/realtime_vault.csv"),
         }
     }
 }
@@ -130,6 +144,8 @@ pub struct ReferenceVault {
     keyframes: Vec<Keyframe>,
     angle_table: Vec<(f64, [f64; 2])>,
     hrel_table: Vec<(f64, [f64; 2])>,
+    /// The `# scenario:` parameters (FMI name, value as written), in file order.
+    scenario: Vec<(String, String)>,
 }
 
 impl Default for ReferenceVault {
@@ -233,10 +249,33 @@ impl ReferenceVault {
         // (key, line) of the previous entry of each table, for the monotonicity message
         let mut last_phi: Option<(f64, usize)> = None;
         let mut last_hrel: Option<(f64, usize)> = None;
+        let mut scenario: Vec<(String, String)> = Vec::new();
+        let mut probe = VaultParams::default();
 
         for (idx, raw) in text.lines().enumerate() {
             let line = idx + 1;
             let trimmed = raw.trim();
+            if let Some(list) = trimmed
+                .strip_prefix('#')
+                .and_then(|c| c.trim_start().strip_prefix(SCENARIO_DIRECTIVE))
+            {
+                for item in list.split_whitespace() {
+                    let (name, value) = item.split_once('=').ok_or_else(|| {
+                        err(line, format!("scenario item '{item}' is not name=value"))
+                    })?;
+                    probe
+                        .set_by_name(name, value)
+                        .map_err(|e| err(line, format!("scenario item '{item}': {e}")))?;
+                    if name == "vaulter.reference" {
+                        return Err(err(line, "the scenario cannot choose the keyframe set itself (vaulter.reference)"));
+                    }
+                    scenario.push((name.to_string(), value.to_string()));
+                }
+                probe
+                    .validate()
+                    .map_err(|e| err(line, format!("scenario: {e}")))?;
+                continue;
+            }
             if trimmed.is_empty() || trimmed.starts_with('#') {
                 continue;
             }
@@ -351,6 +390,7 @@ impl ReferenceVault {
             keyframes,
             angle_table,
             hrel_table,
+            scenario,
         })
     }
 
@@ -381,6 +421,12 @@ impl ReferenceVault {
             VaultError::Reference(m) => VaultError::Reference(format!("{}: {m}", path.display())),
             other => other,
         })
+    }
+
+    /// The parameters the set was made for (its `# scenario:` lines: FMI name, value as written), in file
+    /// order; empty for a set made for the default parameters.
+    pub fn scenario(&self) -> &[(String, String)] {
+        &self.scenario
     }
 
     /// All keyframes in file order.
@@ -432,5 +478,34 @@ impl ReferenceVault {
         let a = self.angle_table[self.angle_table.len() - 1].1;
         let b = self.hrel_table[0].1;
         (a[0] - b[0]).hypot(a[1] - b[1])
+    }
+}
+
+impl VaultParams {
+    /// Sets the parameters of `reference`'s scenario ([`ReferenceVault::scenario`]), the others unchanged.
+    pub fn apply_scenario(&mut self, reference: &ReferenceVault) -> Result<(), VaultError> {
+        for (name, value) in reference.scenario() {
+            self.set_by_name(name, value)?;
+        }
+        Ok(())
+    }
+
+    /// The parameters of `reference`'s scenario that these parameters do not have: "name = value (the set
+    /// was made for value)", in the scenario's order.
+    pub fn scenario_differences(&self, reference: &ReferenceVault) -> Vec<String> {
+        let mut want = self.clone();
+        if want.apply_scenario(reference).is_err() {
+            return vec!["the scenario does not apply".into()];
+        }
+        reference
+            .scenario()
+            .iter()
+            .filter_map(|(name, value)| {
+                let info = PARAMETERS.iter().find(|i| i.name == name)?;
+                let (have, made) = ((info.get)(self), (info.get)(&want));
+                (have.to_bits() != made.to_bits())
+                    .then(|| format!("{name} = {have} (the set was made for {value})"))
+            })
+            .collect()
     }
 }

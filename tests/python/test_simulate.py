@@ -118,3 +118,32 @@ def test_a_profile_table_put_into_the_extracted_fmu_is_used(fmu_dir, model, tmp_
     (mine / "resources" / "pole_profile.csv").write_text("u,radius_ratio,wall_ratio,stiffness_ratio\n0,1,1\n")
     with pytest.raises(Exception):
         pf.simulate(str(mine), model=model, output=flex, stop_time=0.01)
+
+
+def test_every_keyframe_set_has_its_file_in_the_resources(fmu_dir):
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(f"{fmu_dir}/modelDescription.xml").getroot()
+    t = [s for s in root.iter("SimpleType") if s.get("name") == "ReferenceSet"][0]
+    items = [i.get("name") for i in t.iter("Item")]
+    assert items == list(pf.REFERENCE_FILES)
+    for item, file in pf.REFERENCE_FILES.items():
+        assert (ROOT / "resources" / file).is_file() and __import__("os").path.isfile(f"{fmu_dir}/resources/{file}")
+
+
+def test_the_real_time_scenario_through_fmpy_runs_in_the_timing_of_real_vaults(fmu_dir, model):
+    sv = pf.scenario(fmu_dir, "realTime")
+    assert sv == {"vaulter.reference": 3, "pole.length": "4.4", "pole.E": "33e9", "vaulter.plantLoss": "0.18",
+                  "vaulter.maxPower": "1500", "control.releaseHeight": "1.17"}
+    assert pf.scenario(fmu_dir, "drucker2018") == {"vaulter.reference": 1}
+    names = ["vault.releaseTime", "pole.timeMaxChordShortening", "vault.releaseVy", "energy.connectorWork",
+             "vault.valid", "vault.hMax"]
+    run = pf.simulate(fmu_dir, model=model, start_values=sv, output=names)
+    # measured through the Rust API (tests/realtime_vault.rs) at 1 ms: 1.269 s, 0.486 s, 3.10 m/s, 1273 J, 5.638 m;
+    # the FMU's default experiment steps 10 ms on the same 1 ms solver grid
+    assert 1.2 <= run.final("vault.releaseTime") <= 1.4
+    assert 0.4 <= run.final("pole.timeMaxChordShortening") <= 0.5
+    assert 1.5 <= run.final("vault.releaseVy") <= 3.5
+    assert 300 <= run.final("energy.connectorWork") <= 1500
+    assert run.final("vault.valid")
+    assert run.final("vault.hMax") == pytest.approx(5.638, abs=0.01)

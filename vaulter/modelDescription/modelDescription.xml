@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Vaulter" guid="{4079caa2-9ed6-8914-b8e5-33cc9a529cc0}" description="The six-segment vaulter of Druecker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018), Table 1 and Eq. 1, with its technique control (Eq. 4 on the reference keyframes, the switch and the release rule): from the pole&apos;s chord angle and the relative height of the mass (PoleVault.fmu) to the prescribed mass-centre position in the tip frame and the release" version="0.1.0" license="MIT" generationTool="vaulter 0.1.0 (Rust; generated from vaulter/src/lib.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Vaulter" guid="{a50208bc-c041-8ca6-83f8-1f42013fb993}" description="The six-segment vaulter of Druecker, Schneider, Ghothra and Bargmann, Sports Engineering 21:85-93 (2018), Table 1 and Eq. 1, with its technique control (Eq. 4 on the reference keyframes, the switch and the release rule): from the pole&apos;s chord angle and the relative height of the mass (PoleVault.fmu) to the prescribed mass-centre position in the tip frame and the release" version="0.1.0" license="MIT" generationTool="vaulter 0.1.0 (Rust; generated from vaulter/src/lib.rs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Vaulter" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -26,6 +26,7 @@
       <Enumeration>
         <Item name="drucker2018" value="1" description="resources/reference_vault.csv: postures after Druecker et al. (2018), section 2.1"/>
         <Item name="retimed" value="2" description="resources/retimed_vault.csv: the same postures re-timed towards the timing of real vaults"/>
+        <Item name="realTime" value="3" description="resources/realtime_vault.csv: re-timed to the timing of real vaults for the scenario of pole and loss parameters on its &apos;# scenario:&apos; line (the FMU warns at initialisation where the parameters differ)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -53,7 +54,7 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="vaulter.reference" valueReference="5" description="Keyframe set of the technique: drucker2018 (the paper&apos;s postures) or retimed (re-timed towards real vaults); as PoleVault.fmu&apos;s vaulter.reference" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="vaulter.reference" valueReference="5" description="Keyframe set of the technique: drucker2018 (the paper&apos;s postures), retimed or realTime (re-timed towards real vaults; realTime for its scenario of PoleVault parameters); as PoleVault.fmu&apos;s vaulter.reference" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="ReferenceSet" start="1"/>
     </ScalarVariable>
     <!-- index 6 -->

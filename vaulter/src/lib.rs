@@ -37,8 +37,8 @@ use polevault::fmi::variables::{
     Causality, UnitDef, VarType, Variability, INTERPOLATION_ENUMERATION, REFERENCE_SET_ENUMERATION,
 };
 use polevault::vault::{
-    com, segment_endpoints, Interpolation, Phase, Posture, Readings, ReferenceSet, ReferenceVault,
-    ReferenceVaults, Technique, VaultParams,
+    com, segment_endpoints, Interpolation, ParamValue, Phase, Posture, Readings, ReferenceSet,
+    ReferenceVault, ReferenceVaults, Technique, VaultParams,
 };
 
 /// The model identifier (shared library Vaulter.so).
@@ -243,7 +243,7 @@ pub static VARIABLES: &[ModelVariable] = &[
     param("vaulter.useJointAngles", vr::USE_JOINT_ANGLES, VarType::Boolean, None, 0.0,
         "true: the posture is the inputs vaulter.theta1..6 (Eq. 1) instead of the built-in technique (Eq. 4)"),
     param("vaulter.reference", vr::REFERENCE, VarType::Enumeration("ReferenceSet"), None, 1.0,
-        "Keyframe set of the technique: drucker2018 (the paper's postures) or retimed (re-timed towards real vaults); as PoleVault.fmu's vaulter.reference"),
+        "Keyframe set of the technique: drucker2018 (the paper's postures), retimed or realTime (re-timed towards real vaults; realTime for its scenario of PoleVault parameters); as PoleVault.fmu's vaulter.reference"),
     ModelVariable {
         display_unit: DEG,
         ..input("pole.chordAngle", vr::PHI, "rad", 30.0 * RAD,
@@ -631,13 +631,7 @@ impl CoSimModel for Vaulter {
                 }
             }
             vr::USE_JOINT_ANGLES => self.use_joint_angles = x != 0.0,
-            vr::REFERENCE => {
-                self.params.vaulter_reference = ReferenceSet::from_i32(x as i32)
-                    .filter(|_| x.fract() == 0.0)
-                    .ok_or_else(|| {
-                        format!("{x} is not an item of ReferenceSet (1 = drucker2018, 2 = retimed)")
-                    })?
-            }
+            vr::REFERENCE => self.params.vaulter_reference = ReferenceSet::from_f64(x)?,
             vr::PHI => self.phi = finite(v.name, x)?,
             vr::HREL => self.hrel = finite(v.name, x)?,
             r if (vr::THETA1..vr::THETA1 + 6).contains(&r) => {
@@ -1013,7 +1007,7 @@ mod tests {
             "{a:?} {b:?}"
         );
         let mut m = Vaulter::builtin();
-        for bad in [0.0, 3.0, 1.5, f64::NAN] {
+        for bad in [0.0, 4.0, 1.5, f64::NAN] {
             let e = m.set(var(vr::REFERENCE), bad).unwrap_err();
             assert!(e.contains("is not an item of ReferenceSet"), "{e}");
         }

@@ -307,6 +307,30 @@ mod tests {
     /// The file of the `vaulter.reference` = retimed keyframe set, inside the FMU's `resources/` folder.
     const RETIMED_REFERENCE_FILE: &str = ReferenceSet::Retimed.file_name();
 
+    /// Every keyframe file of `vaulter.reference` as shipped, into `dir`.
+    fn write_keyframe_files(dir: &std::path::Path) {
+        for (set, text) in [
+            (
+                ReferenceSet::Drucker2018,
+                include_str!("../../../resources/reference_vault.csv"),
+            ),
+            (
+                ReferenceSet::Retimed,
+                include_str!("../../../resources/retimed_vault.csv"),
+            ),
+            (
+                ReferenceSet::RealTime,
+                include_str!("../../../resources/realtime_vault.csv"),
+            ),
+        ] {
+            assert_eq!(
+                ReferenceVault::parse(text).unwrap(),
+                ReferenceVault::builtin_set(set)
+            );
+            std::fs::write(dir.join(set.file_name()), text).unwrap();
+        }
+    }
+
     /// `pole.profile` = table reads `resources/pole_profile.csv`: the calculated flex number is the Rust API's
     /// with that table; without the file the table is refused at initialisation naming the file (the standard
     /// profile still runs); a file that does not parse fails fmi2Instantiate naming it; fmi2Reset keeps it.
@@ -316,16 +340,7 @@ mod tests {
             std::env::temp_dir().join(format!("polevault fmi profile {}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         // the keyframe files as shipped (so that no warning is logged)
-        std::fs::write(
-            dir.join(REFERENCE_FILE),
-            include_str!("../../../resources/reference_vault.csv"),
-        )
-        .unwrap();
-        std::fs::write(
-            dir.join(RETIMED_REFERENCE_FILE),
-            include_str!("../../../resources/retimed_vault.csv"),
-        )
-        .unwrap();
+        write_keyframe_files(&dir);
         let uri = format!("file://{}", dir.display().to_string().replace(' ', "%20"));
         let by = |n: &str| crate::fmi::variables::by_name(n).unwrap().vr;
         let (profile, flex) = (by("pole.profile"), by("pole.flexNumber"));
@@ -490,17 +505,97 @@ mod tests {
         assert!(retimed[0] > paper[0] + 0.05, "{retimed:?} {paper:?}");
     }
 
+    /// `vaulter.reference` = realTime with its scenario's parameters runs as the Rust API's scenario and
+    /// initialises with fmi2OK; with other parameters it still runs, but fmi2ExitInitializationMode answers
+    /// fmi2Warning naming each parameter that departs from the scenario.
+    #[test]
+    fn the_real_time_set_warns_where_the_parameters_depart_from_its_scenario() {
+        let set = ReferenceSet::RealTime;
+        let mut p = VaultParams {
+            vaulter_reference: set,
+            ..VaultParams::default()
+        };
+        p.apply_scenario(&ReferenceVault::builtin_set(set)).unwrap();
+        let by = |n: &str| crate::fmi::variables::by_name(n).unwrap().vr;
+        let start = |scenario: bool| {
+            let rec = Recorder::default();
+            let mut i = new(&rec);
+            rec.0.lock().unwrap().clear(); // the no-resources warning
+            assert_eq!(
+                i.set_integer(Ok(&[by("vaulter.reference")]), Ok(&[set as i32])),
+                Status::Ok
+            );
+            if scenario {
+                let names = [
+                    "pole.length",
+                    "pole.E",
+                    "vaulter.plantLoss",
+                    "vaulter.maxPower",
+                    "control.releaseHeight",
+                ];
+                let vrs: Vec<u32> = names.iter().map(|n| by(n)).collect();
+                let xs = [
+                    p.pole_length,
+                    p.pole_e,
+                    p.vaulter_plant_loss,
+                    p.vaulter_max_power,
+                    p.control_release_height,
+                ];
+                assert_eq!(i.set_real(Ok(&vrs), Ok(&xs)), Status::Ok);
+            }
+            assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
+            assert_eq!(i.enter_initialization_mode(), Status::Ok);
+            let st = i.exit_initialization_mode();
+            (i, rec, st)
+        };
+        let (mut i, rec, st) = start(true);
+        assert_eq!(st, Status::Ok);
+        assert!(
+            rec.0.lock().unwrap().is_empty(),
+            "{:?}",
+            rec.0.lock().unwrap()
+        );
+        for k in 0..250 {
+            assert_eq!(i.do_step(k as f64 * 0.01, 0.01, true), Status::Ok);
+        }
+        let mut out = [0.0; 2];
+        assert_eq!(
+            i.get_real(
+                Ok(&[by("vault.releaseTime"), by("vault.hMax")]),
+                Ok(&mut out)
+            ),
+            Status::Ok
+        );
+        let mut v = Vault::new(p.clone(), ReferenceVault::for_params(&p)).unwrap();
+        for k in 1..=250 {
+            v.advance(k as f64 * 0.01, &mut |_, _| {}).unwrap();
+        }
+        assert!((out[0] - v.outputs().release_time).abs() < 1e-9, "{out:?}");
+        assert!((out[1] - v.outputs().h_max).abs() < 1e-9, "{out:?}");
+        assert!((1.2..=1.4).contains(&out[0]), "{out:?}");
+        let (mut i, rec, st) = start(false);
+        assert_eq!(st, Status::Warning);
+        let log = rec.0.lock().unwrap().clone();
+        assert_eq!(log.len(), 1, "{log:?}");
+        assert_eq!(log[0].0, Status::Warning);
+        for want in [
+            "vaulter.reference = realTime",
+            "pole.length = 4.2 (the set was made for 4.4)",
+            "vaulter.maxPower = 0 (the set was made for 1500)",
+        ] {
+            assert!(log[0].2.contains(want), "{want}: {log:?}");
+        }
+        assert_eq!(i.do_step(0.0, 0.01, true), Status::Ok);
+    }
+
     /// Both keyframe files are read from the resources: a broken retimed_vault.csv is an error naming it; a
     /// missing one falls back to the built-in set with a warning.
     #[test]
     fn retimed_file_is_read_from_the_resources() {
         let dir = std::env::temp_dir().join(format!("polevault fmi rt {}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(
-            dir.join(REFERENCE_FILE),
-            include_str!("../../../resources/reference_vault.csv"),
-        )
-        .unwrap();
+        write_keyframe_files(&dir);
+        std::fs::remove_file(dir.join(RETIMED_REFERENCE_FILE)).unwrap();
         let uri = format!("file://{}", dir.display().to_string().replace(' ', "%20"));
         let instantiate = || {
             let rec = Recorder::default();

@@ -258,7 +258,24 @@ impl Instance {
                 s.model.last_successful_time = s.model.start_time;
                 s.model.terminate_requested = false;
                 s.model.machine = MachineState::StepComplete;
-                Ok(Status::Ok)
+                // A keyframe set made for a scenario of parameters: say where this instance departs from it.
+                let set = s.model.params.vaulter_reference;
+                let differ = s.model.params.scenario_differences(s.reference.get(set));
+                if differ.is_empty() {
+                    return Ok(Status::Ok);
+                }
+                s.log.status(
+                    Status::Warning,
+                    &format!(
+                        "fmi2ExitInitializationMode: vaulter.reference = {} was made for its scenario of \
+                         parameters (resources/{}); this instance differs: {}. Its timing is measured for the \
+                         scenario only",
+                        set.item_name(),
+                        set.file_name(),
+                        differ.join(", ")
+                    ),
+                );
+                Ok(Status::Warning)
             },
         )
     }

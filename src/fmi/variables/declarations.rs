@@ -160,6 +160,11 @@ pub const REFERENCE_SET_ENUMERATION: (&str, &str, &[EnumItem]) = (
             ReferenceSet::Retimed as i32,
             "resources/retimed_vault.csv: the same postures re-timed towards the timing of real vaults",
         ),
+        (
+            "realTime",
+            ReferenceSet::RealTime as i32,
+            "resources/realtime_vault.csv: re-timed to the timing of real vaults for the scenario of pole and loss parameters on its '# scenario:' line (the FMU warns at initialisation where the parameters differ)",
+        ),
     ],
 );
 
