@@ -1462,8 +1462,10 @@ fn every_parameter_survives_a_serialized_state() {
     let defaults = VaultParams::default();
     let mut wanted = Vec::new();
     // pole.model stays beam: the continuum refuses the changed losses and the flex-test overhang (its own round
-    // trip is in tests/continuum_vault.rs).
-    for info in PARAMETERS.iter().filter(|i| i.name != "pole.model") {
+    // trip is in tests/continuum_vault.rs). pole.profile stays standard: the table replaces the taper and bump
+    // changed here (the table's round trip through a state: tests/real_poles.rs, src/vault/params.rs).
+    let kept = |name: &str| name != "pole.model" && name != "pole.profile";
+    for info in PARAMETERS.iter().filter(|i| kept(i.name)) {
         let d = (info.get)(&defaults);
         let st = match info.kind {
             ParamKind::Real => {
@@ -1487,7 +1489,7 @@ fn every_parameter_survives_a_serialized_state() {
     let read = |g: &Fmu| -> Vec<f64> {
         PARAMETERS
             .iter()
-            .filter(|i| i.name != "pole.model")
+            .filter(|i| kept(i.name))
             .map(|info| match info.kind {
                 ParamKind::Real => g.get_reals(&[info.vr])[0],
                 _ => {
@@ -1520,7 +1522,7 @@ fn every_parameter_survives_a_serialized_state() {
         let after = read(&g);
         for ((info, a), b) in PARAMETERS
             .iter()
-            .filter(|i| i.name != "pole.model")
+            .filter(|i| kept(i.name))
             .zip(&before)
             .zip(&after)
         {

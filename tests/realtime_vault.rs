@@ -236,3 +236,52 @@ fn realtime_vault_keeps_the_stiffness_trend() {
     // power-limited vaulter leaves the straightened pole with less vertical speed (measured 5.278 m).
     assert!(rows[16].0 < rows[11].0 - 0.3);
 }
+
+/// Issue 13's "done when": a real pole given by its length and flex number, tapered and pre-bent, with every
+/// loss on (pole damping and box friction on top of the scenario's plant loss and power limit), keeps the
+/// real-time vault's timing inside the bands of real vaults, and its energy balance closed. The pre-bent,
+/// tapered pole at the scenario's 19.56 cm carries the vaulter too far (x at h_max 1.06 m, pole straight only
+/// at 1.167 s): a pole maker takes it a little stiffer, 18.5 cm (scanned 17–19 cm: valid from 18 cm on).
+#[test]
+fn a_real_pole_by_flex_number_tapered_pre_bent_with_losses_keeps_the_timing() {
+    let mut p = scenario(E0);
+    for (k, v) in [
+        ("pole.stiffnessFrom", "flexNumber"),
+        ("pole.flexTarget", "18.5"),
+        ("pole.radiusTipRatio", "0.9"),
+        ("pole.preBend", "0.05"),
+        ("pole.lossFactor", "0.02"),
+        ("box.frictionMoment", "10"),
+    ] {
+        p.set_by_name(k, v).unwrap();
+    }
+    let ke0 = 0.5 * p.vaulter_mass * p.vaulter_takeoff_speed.powi(2);
+    let r = run(p);
+    let o = &r.out;
+    println!(
+        "real pole (flex 18.5 cm, taper 0.9, pre-bend 5 cm, loss factor 0.02, box friction 10 N m): max bend \
+         {:.3} s, straight {:?}, release {:.3} s, vertical speed {:.2} m/s, connector work {:.0} J, h_max {:.3} m \
+         at x {:.3} m (valid {}), damping {:.0} J, friction {:.0} J, plant {:.0} J, largest |residual| {:.2} J",
+        o.time_max_chord_shortening,
+        r.t_straight,
+        o.release_time,
+        o.release_vy,
+        o.w_connector,
+        o.h_max,
+        o.x_at_h_max,
+        o.valid,
+        o.e_damping,
+        o.e_friction,
+        o.e_plant_loss,
+        r.residual
+    );
+    assert!(o.released);
+    assert!((0.4..=0.5).contains(&o.time_max_chord_shortening));
+    let t_straight = r.t_straight.expect("straight before the release");
+    assert!((1.0..=1.1).contains(&t_straight), "{t_straight}");
+    assert!((1.2..=1.4).contains(&o.release_time), "{}", o.release_time);
+    assert!((1.5..=3.5).contains(&o.release_vy), "{}", o.release_vy);
+    assert!(o.valid, "x at h_max {}", o.x_at_h_max);
+    assert!(o.e_damping > 0.0 && o.e_friction > 0.0);
+    assert!(r.residual < 0.005 * ke0, "{}", r.residual);
+}

@@ -33,6 +33,7 @@ Examples:
     polevault-best-pole target/fmu/PoleVault.fmu --mass 80 --speed 8 --angle 18
     polevault-best-pole target/fmu/PoleVault.fmu --e-range 30:45 --length-range 4.0:4.6 --scheduler tcp://127.0.0.1:8786
     polevault-best-pole target/fmu/PoleVault.fmu --stiffness flex --flex-range 12:20 --taper-range 0.8:1.0
+    polevault-best-pole target/fmu/PoleVault.fmu --scenario realTime --stiffness flex --flex-range 15:24
     polevault-best-pole target/fmu/PoleVault.fmu --speed-for 7.3 --set pole.E=35e9
 
 Exit code: 0 when a valid optimum (or speed) was found, 1 when none was, 2 for bad arguments or no cluster.
@@ -481,6 +482,9 @@ def main(argv=None) -> int:
     ap.add_argument("--speed", type=float, help="vaulter.takeoffSpeed, m/s (default: the FMU's)")
     ap.add_argument("--angle", type=float, help="vaulter.takeoffAngle in DEGREES (default: the FMU's)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="any other fixed parameter")
+    ap.add_argument("--scenario", metavar="SET", choices=sorted(pf.REFERENCE_FILES),
+                    help="vaulter.reference = SET with the parameters of its scenario (realTime: the vault in the "
+                         "timing of real vaults); the searched parameters are left out of it, --set overrides it")
     ap.add_argument("--stiffness", choices=["E", "flex"], default="E",
                     help="search the stiffness as pole.E (E, the default) or as the flex number pole.flexTarget (flex)")
     ap.add_argument("--e-range", type=_range, default=(30.0, 45.0), metavar="LO:HI", help="E in GPa (30:45)")
@@ -508,6 +512,19 @@ def main(argv=None) -> int:
         fixed = sweep.parse_sets(a.set)
     except ValueError as e:
         ap.error(str(e))
+    if a.scenario:
+        try:
+            scen = pf.scenario(pf.extract(a.fmu), a.scenario)
+        except (KeyError, OSError, ValueError) as e:
+            print(f"error: --scenario {a.scenario}: {e}", file=sys.stderr)
+            return 2
+        # the stiffness and whatever else is searched come from the search, not from the scenario
+        searched_names = {"pole.E", "pole.flexTarget"}
+        if a.length_range:
+            searched_names.add("pole.length")
+        if a.taper_range:
+            searched_names.add("pole.radiusTipRatio")
+        fixed = {**{k: float(v) for k, v in scen.items() if k not in searched_names}, **fixed}
     if a.mass is not None:
         fixed["vaulter.mass"] = a.mass
     if a.angle is not None:
@@ -579,8 +596,9 @@ def main(argv=None) -> int:
             mass = fixed.get("vaulter.mass", _start(model, "vaulter.mass"))
             speed = fixed.get("vaulter.takeoffSpeed", _start(model, "vaulter.takeoffSpeed"))
             angle = math.degrees(fixed.get("vaulter.takeoffAngle", _start(model, "vaulter.takeoffAngle")))
-            plot_pole(r, png, f"best pole for a {mass:g} kg vaulter taking off at {speed:g} m/s, {angle:.4g} deg: "
-                              f"J = h_max - K dist(x, [0, 0.8] m)")
+            scen = f" ({a.scenario} scenario)" if a.scenario else ""
+            plot_pole(r, png, f"best pole for a {mass:g} kg vaulter taking off at {speed:g} m/s, {angle:.4g} deg"
+                              f"{scen}: J = h_max - K dist(x, [0, 0.8] m)")
             print(f"{len(r.history)} vaults {where} in {r.wall_time:.1f} s; objective J = h_max - {a.penalty} m/m x "
                   f"distance of x at h_max from [0, 0.8] m; figure {png}")
             if r.best is None:

@@ -146,3 +146,21 @@ def test_command_line_refuses_a_searched_parameter_that_is_also_fixed(fmu_path):
     )
     assert p.returncode == 2
     assert "--stiffness flex with --set pole.E" in p.stderr
+
+
+def test_command_line_searches_the_pole_for_the_real_time_scenario(fmu_path, tmp_path):
+    # the scenario's parameters except its pole.E (the search's): measured, 32 vaults, flex 18.333 cm, 5.700 m
+    png = tmp_path / "rt.png"
+    p = subprocess.run(
+        [sys.executable, "-m", "polevault_tools.best_pole", fmu_path, "--serial", "--no-progress", "--scenario",
+         "realTime", "--stiffness", "flex", "--flex-range", "15:24", "--scan", "16", "--png", str(png)],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert p.returncode == 0, p.stdout + p.stderr
+    line = next(ln for ln in p.stdout.splitlines() if ln.startswith("best pole: "))
+    flex = float(line.split("pole.flexTarget = ")[1].split()[0])
+    assert abs(flex - 18.333) < 0.6, line  # one scan step (0.6 cm)
+    assert "length 4.4000 m" in p.stdout and "(valid)" in p.stdout, p.stdout
+    h = float(p.stdout.split("h_max = ")[1].split()[0])
+    assert h == pytest.approx(5.70, abs=0.02)
+    assert png.is_file()
