@@ -33,7 +33,8 @@
 //! The scenario. After X, `name=value` arguments set any vault parameter (as the vault example's keys:
 //! `vaulter.plantLoss=0.18 vaulter.maxPower=1500 pole.length=4.4 pole.E=33e9`, angles in rad), and
 //! `vary=name:lo:hi:step` adds the parameter to the searched vector (from its `name=value` or default, first
-//! step `step`, kept in [lo, hi]); `control.releaseHeight` stays the X entry. `RETIME_FIX_KEYS=1` keeps X
+//! step `step`, kept in [lo, hi]); `control.releaseHeight` is the X entry unless a `control.releaseHeight=`
+//! or `vary=control.releaseHeight:…` argument sets it. `RETIME_FIX_KEYS=1` keeps X
 //! and searches the scenario only; `RETIME_ROUNDS=n` (default 6) the number of step-shrinking rounds;
 //! `RETIME_COMM=s` the communication step (default 1 ms: the pole-straight time is sampled at it). Costs
 //! added on request: `RETIME_VALID=1` a valid trial (x at h_max 0–0.8 m) and an energy balance within 1 % of

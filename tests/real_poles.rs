@@ -693,7 +693,8 @@ fn a_vault_on_the_shipped_profile_table_closes_its_energy_balance_and_continues_
         o.h_max, o.x_at_h_max, o.valid, o.release_time, o.e_residual
     );
     assert!(o.released && o.h_max > 3.0, "{o:?}");
-    // The table travels in the vault's state: a vault restored into one built without it goes on the same.
+    // The table travels in the vault's state: a vault deserialized from it (its parameters, the table among
+    // them, come from the state) goes on exactly as the original.
     let mut a = Vault::new(p.clone(), ReferenceVault::builtin()).unwrap();
     a.advance(0.3, &mut |_, _| {}).unwrap();
     let mut bytes = vec![];

@@ -5,7 +5,9 @@
 //! speed and connector work at the release, a valid trial, the energy balance and the stiffness trend, with
 //! the values measured when the file was made (`cargo test --release --test realtime_vault -- --nocapture`).
 
-use polevault::vault::{Outputs, ReferenceSet, ReferenceVault, Vault, VaultParams};
+mod common;
+use common::timing::timed_run as run;
+use polevault::vault::{ReferenceSet, ReferenceVault, VaultParams};
 
 /// `vaulter.reference = realTime` with the parameters of its scenario, pole.E = `e`.
 fn scenario(e: f64) -> VaultParams {
@@ -52,6 +54,30 @@ fn the_scenario_is_read_from_the_file() {
     let d = VaultParams::default().scenario_differences(&file);
     assert_eq!(d.len(), 5, "{d:?}");
     assert_eq!(d[0], "pole.length = 4.2 (the set was made for 4.4)");
+    // With the stiffness from a flex number the calibrated modulus is compared, not pole.E (the first guess):
+    // the scenario pole's own flex number gives no difference, 18 cm names the calibrated modulus.
+    let flex = VaultParams {
+        pole_stiffness_from: polevault::vault::StiffnessFrom::FlexNumber,
+        pole_flex_target: p.flex_number().unwrap(),
+        pole_e: 37.5e9,
+        ..p.clone()
+    };
+    assert!(
+        flex.scenario_differences(&file).is_empty(),
+        "{:?}",
+        flex.scenario_differences(&file)
+    );
+    let d = VaultParams {
+        pole_flex_target: 18.0,
+        ..flex
+    }
+    .scenario_differences(&file);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert!(
+        d[0].starts_with("pole.E = ")
+            && d[0].contains("calibrated to pole.flexTarget = 18 cm (the set was made for 33e9)"),
+        "{d:?}"
+    );
     // The paper's set has no scenario.
     assert!(ReferenceVault::builtin().scenario().is_empty());
     // A scenario item that is not a parameter, or a value it does not take, is refused naming the line.
@@ -75,40 +101,6 @@ fn the_scenario_is_read_from_the_file() {
             .unwrap_err()
             .to_string();
         assert!(e.contains(want), "{bad}: {e}");
-    }
-}
-
-struct Run {
-    out: Outputs,
-    /// First time after the maximum bend, before the release, with the chord shortening under 1 %.
-    t_straight: Option<f64>,
-    /// Largest |energy residual| over the run.
-    residual: f64,
-}
-
-fn run(p: VaultParams) -> Run {
-    let mut v = Vault::new(p, reference()).expect("vault builds");
-    let mut hist = vec![];
-    let mut residual: f64 = 0.0;
-    for k in 1..=3000 {
-        v.advance(k as f64 * 1e-3, &mut |_, _| {})
-            .expect("no solver failure");
-        let o = v.outputs();
-        hist.push((o.time, o.chord_shortening, o.released));
-        residual = residual.max(o.e_residual.abs());
-        if v.finished() {
-            break;
-        }
-    }
-    let out = v.outputs().clone();
-    let t_straight = hist
-        .iter()
-        .find(|h| h.0 > out.time_max_chord_shortening && !h.2 && h.1 < 0.01)
-        .map(|h| h.0);
-    Run {
-        out,
-        t_straight,
-        residual,
     }
 }
 

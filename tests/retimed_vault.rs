@@ -3,34 +3,9 @@
 //! stiffness trend survives with it. The bands it does not reach (pole straight 1.0–1.1 s, release 1.2–1.4 s,
 //! see the file's header) are asserted as what they are today, so that a change shows.
 
-use polevault::vault::{Outputs, ReferenceSet, ReferenceVault, Vault, VaultParams};
-
-struct Run {
-    out: Outputs,
-    /// First time after the maximum bend, before the release, with the chord shortening under 1 %.
-    t_straight: Option<f64>,
-}
-
-fn run(p: VaultParams) -> Run {
-    let reference = ReferenceVault::for_params(&p);
-    let mut v = Vault::new(p, reference).expect("vault builds");
-    let mut hist = vec![];
-    for k in 1..=3000 {
-        v.advance(k as f64 * 1e-3, &mut |_, _| {})
-            .expect("no solver failure");
-        let o = v.outputs();
-        hist.push((o.time, o.chord_shortening, o.released));
-        if v.finished() {
-            break;
-        }
-    }
-    let out = v.outputs().clone();
-    let t_straight = hist
-        .iter()
-        .find(|h| h.0 > out.time_max_chord_shortening && !h.2 && h.1 < 0.01)
-        .map(|h| h.0);
-    Run { out, t_straight }
-}
+mod common;
+use common::timing::timed_run as run;
+use polevault::vault::{ReferenceSet, ReferenceVault, Vault, VaultParams};
 
 fn retimed(e: f64) -> VaultParams {
     VaultParams {
@@ -55,7 +30,9 @@ fn the_default_is_the_paper_s_set() {
     assert_eq!(q.vaulter_reference, ReferenceSet::Retimed);
     q.set_by_name("vaulter.reference", "1").unwrap();
     assert_eq!(q.vaulter_reference, ReferenceSet::Drucker2018);
-    assert!(q.set_by_name("vaulter.reference", "3").is_err());
+    q.set_by_name("vaulter.reference", "realTime").unwrap();
+    assert_eq!(q.vaulter_reference, ReferenceSet::RealTime);
+    assert!(q.set_by_name("vaulter.reference", "4").is_err());
 }
 
 #[test]

@@ -101,7 +101,8 @@ h<sub>max</sub>), the release time, chord shortening, forces, energies and their
 stations along its length. With the motion source set to external, the relative position and the release come
 from the FMU's inputs instead, for an external musculoskeletal model or controller.</p>
 <p>The data files are in <code>resources/</code>: the keyframe sets of <code>vaulter.reference</code>
-(<code>reference_vault.csv</code>, <code>retimed_vault.csv</code>) and the pole profile table of
+(<code>reference_vault.csv</code>, <code>retimed_vault.csv</code>, <code>realtime_vault.csv</code> with the
+scenario of parameters it was made for on its <code># scenario:</code> line) and the pole profile table of
 <code>pole.profile</code> = table (<code>pole_profile.csv</code>: radius, wall and modulus ratios along the pole;
 replace it by your pole's stations, the format is in its header); the FMU finds them from the
 <code>resourceLocation</code> URI given to <code>fmi2Instantiate</code>.</p>

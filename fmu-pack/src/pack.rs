@@ -8,7 +8,19 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 /// The file of the reference vault that `resources/` must contain.
-pub const REFERENCE_VAULT: &str = "reference_vault.csv";
+pub const REFERENCE_VAULT: &str = polevault::vault::ReferenceSet::Drucker2018.file_name();
+/// The files of every keyframe set of `vaulter.reference` that `resources/` must contain (the first is
+/// [`REFERENCE_VAULT`]).
+pub const KEYFRAME_FILES: [&str; polevault::vault::ReferenceSet::ALL.len()] = {
+    let all = polevault::vault::ReferenceSet::ALL;
+    let mut out = [""; polevault::vault::ReferenceSet::ALL.len()];
+    let mut i = 0;
+    while i < all.len() {
+        out[i] = all[i].file_name();
+        i += 1;
+    }
+    out
+};
 
 /// Everything an FMU is made of.
 #[derive(Clone, Debug)]
@@ -176,12 +188,15 @@ pub fn check_inputs(inputs: &Inputs) -> Result<(xml::Header, Vec<Checked>, Vec<E
             inputs.resources.display()
         )));
     }
-    let reference = inputs.resources.join(REFERENCE_VAULT);
-    if !reference.is_file() {
-        return Err(Error::new(format!(
-            "resources/{REFERENCE_VAULT} not found: {} does not exist; the FMU reads the reference vault from it at run time",
-            reference.display()
-        )));
+    // Every keyframe set of vaulter.reference: the FMU reads each from its file at run time.
+    for file in KEYFRAME_FILES {
+        let reference = inputs.resources.join(file);
+        if !reference.is_file() {
+            return Err(Error::new(format!(
+                "resources/{file} not found: {} does not exist; the FMU reads a keyframe set of vaulter.reference from it at run time",
+                reference.display()
+            )));
+        }
     }
     for (rel, path) in collect_files(&inputs.resources)? {
         let bytes = read_file(&path, "a resource", "")?;
@@ -316,11 +331,13 @@ mod tests {
         fs::create_dir_all(root.join("modelDescription")).unwrap();
         fs::write(root.join("modelDescription/modelDescription.xml"), &xml).unwrap();
         fs::create_dir_all(root.join("resources")).unwrap();
-        fs::write(
-            root.join("resources").join(REFERENCE_VAULT),
-            "# reference vault\nt,x\n0,1\n",
-        )
-        .unwrap();
+        for file in KEYFRAME_FILES {
+            fs::write(
+                root.join("resources").join(file),
+                "# reference vault\nt,x\n0,1\n",
+            )
+            .unwrap();
+        }
         let so = testlib::elf(root, &FMI2_CS_FUNCTIONS, GUID);
         let inputs = Inputs {
             model_description: root.join("modelDescription/modelDescription.xml"),
@@ -353,7 +370,9 @@ mod tests {
                 "modelDescription.xml",
                 "binaries/linux64/PoleVault.so",
                 "resources/extra/notes.txt",
+                "resources/realtime_vault.csv",
                 "resources/reference_vault.csv",
+                "resources/retimed_vault.csv",
                 "documentation/index.html"
             ]
         );
@@ -425,9 +444,15 @@ mod tests {
     #[test]
     fn missing_reference_vault_is_named() {
         let f = fixture();
+        fs::remove_file(f.inputs.resources.join("realtime_vault.csv")).unwrap();
+        let e = err(&f.inputs);
+        assert!(e.contains("resources/realtime_vault.csv not found"), "{e}");
         fs::remove_file(f.inputs.resources.join(REFERENCE_VAULT)).unwrap();
         let e = err(&f.inputs);
         assert!(e.contains("resources/reference_vault.csv not found"), "{e}");
+        for file in KEYFRAME_FILES {
+            let _ = fs::remove_file(f.inputs.resources.join(file));
+        }
         fs::remove_dir(&f.inputs.resources).unwrap();
         let e = err(&f.inputs);
         assert!(e.contains("resources folder not found"), "{e}");

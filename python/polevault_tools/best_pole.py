@@ -518,13 +518,16 @@ def main(argv=None) -> int:
         except (KeyError, OSError, ValueError) as e:
             print(f"error: --scenario {a.scenario}: {e}", file=sys.stderr)
             return 2
-        # the stiffness and whatever else is searched come from the search, not from the scenario
-        searched_names = {"pole.E", "pole.flexTarget"}
-        if a.length_range:
-            searched_names.add("pole.length")
-        if a.taper_range:
-            searched_names.add("pole.radiusTipRatio")
-        fixed = {**{k: float(v) for k, v in scen.items() if k not in searched_names}, **fixed}
+        # the stiffness and whatever else is searched come from the search, not from the scenario (with
+        # --speed-for nothing of the pole is searched: the scenario's pole is the pole)
+        searched_names = set()
+        if a.speed_for is None:
+            searched_names |= {"pole.E", "pole.flexTarget"}
+            if a.length_range:
+                searched_names.add("pole.length")
+            if a.taper_range:
+                searched_names.add("pole.radiusTipRatio")
+        fixed = {**{k: v for k, v in scen.items() if k not in searched_names}, **fixed}
     if a.mass is not None:
         fixed["vaulter.mass"] = a.mass
     if a.angle is not None:

@@ -248,19 +248,36 @@ SCENARIO_DIRECTIVE = "scenario:"
 
 def scenario(fmu_dir: str, reference: str) -> dict:
     """The parameters the keyframe set `reference` (an item of vaulter.reference) was made for: its file's
-    `# scenario: name=value ...` lines, as start values (strings, as written), with vaulter.reference itself
-    (its item's value from the model description), so that the dict is the whole scenario."""
-    if reference not in REFERENCE_FILES:
-        raise KeyError(f"{reference!r} is not an item of vaulter.reference ({', '.join(REFERENCE_FILES)})")
-    path = os.path.join(fmu_dir, "resources", REFERENCE_FILES[reference])
+    `# scenario: name=value ...` lines, as start values typed by the model description (Real: float, Integer:
+    int, Enumeration: the item's value, Boolean: bool), with vaulter.reference itself, so that the dict is the
+    whole scenario."""
     import xml.etree.ElementTree as ET
 
+    if reference not in REFERENCE_FILES:
+        raise KeyError(f"{reference!r} is not an item of vaulter.reference ({', '.join(REFERENCE_FILES)})")
     md = ET.parse(os.path.join(fmu_dir, "modelDescription.xml")).getroot()
-    items = {i.get("name"): int(i.get("value")) for t in md.iter("SimpleType") if t.get("name") == "ReferenceSet"
-             for i in t.iter("Item")}
-    if reference not in items:
-        raise KeyError(f"{reference!r} is not an item of this FMU's vaulter.reference ({', '.join(items)})")
-    values = {"vaulter.reference": items[reference]}
+    enums = {t.get("name"): {i.get("name"): int(i.get("value")) for i in t.iter("Item")}
+             for t in md.iter("SimpleType")}
+    variables = {v.get("name"): v for v in md.iter("ScalarVariable")}
+
+    def typed(name: str, text: str):
+        v = variables.get(name)
+        if v is None:
+            raise ValueError(f"scenario of {reference}: {name} is not a variable of this FMU")
+        t = next(iter(v))
+        if t.tag == "Enumeration":
+            items = enums[t.get("declaredType")]
+            if text in items:
+                return items[text]
+            return int(text)
+        if t.tag == "Integer":
+            return int(text)
+        if t.tag == "Boolean":
+            return text.lower() in ("true", "1")
+        return float(text)
+
+    values = {"vaulter.reference": typed("vaulter.reference", reference)}
+    path = os.path.join(fmu_dir, "resources", REFERENCE_FILES[reference])
     with open(path, encoding="utf-8") as f:
         for line in f:
             t = line.strip()
@@ -272,7 +289,7 @@ def scenario(fmu_dir: str, reference: str) -> dict:
                     name, sep, value = item.partition("=")
                     if not sep:
                         raise ValueError(f"{path}: scenario item {item!r} is not name=value")
-                    values[name] = value
+                    values[name] = typed(name, value)
     return values
 
 

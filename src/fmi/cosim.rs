@@ -115,8 +115,9 @@ pub trait CoSimModel: Clone + Send + 'static {
     fn set_input_derivative(&mut self, v: &ModelVariable, x: f64) -> Result<(), String>;
     /// The first time derivative of a Real output with `has_derivative`.
     fn output_derivative(&self, v: &ModelVariable) -> Result<f64, String>;
-    /// fmi2ExitInitializationMode at `start_time`: checks the parameters and starts the model.
-    fn initialize(&mut self, start_time: f64) -> Result<(), String>;
+    /// fmi2ExitInitializationMode at `start_time`: checks the parameters and starts the model. `Some` warning:
+    /// logged, and fmi2ExitInitializationMode answers fmi2Warning (the model is started all the same).
+    fn initialize(&mut self, start_time: f64) -> Result<Option<String>, String>;
     /// One communication step from `t` to `t + h`. On error the slave keeps the model as before the call.
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn FnMut(&str)) -> Result<(), StepError>;
     /// The model's state as numbers (for FMU states).
@@ -689,12 +690,18 @@ impl<M: CoSimModel> Fmi2Instance for Slave<M> {
             masks::EXIT_INITIALIZATION_MODE,
             |s| {
                 let mut model = s.s.model.clone();
-                model.initialize(s.s.start_time).map_err(error)?;
+                let warning = model.initialize(s.s.start_time).map_err(error)?;
                 s.s.model = model;
                 s.s.time = s.s.start_time;
                 s.s.last_successful_time = s.s.start_time;
                 s.s.machine = MachineState::StepComplete;
-                Ok(Status::Ok)
+                match warning {
+                    None => Ok(Status::Ok),
+                    Some(w) => {
+                        s.log_status(Status::Warning, &format!("fmi2ExitInitializationMode: {w}"));
+                        Ok(Status::Warning)
+                    }
+                }
             },
         )
     }

@@ -529,8 +529,10 @@ macro_rules! for_each_parameter {
                 range: $crate::vault::Range::closed(2.0, 2000.0),
                 description: "Continuum pole: solid elements along the axis" };
             /// The keyframe set of the reference vault (issue 13 item 4): the paper's postures
-            /// (`resources/reference_vault.csv`, the default) or the same postures re-timed towards the timing
-            /// of real vaults (`resources/retimed_vault.csv`; see its header for what it reaches).
+            /// (`resources/reference_vault.csv`, the default), the same postures re-timed towards the timing
+            /// of real vaults (`resources/retimed_vault.csv`), or re-timed together with a scenario of pole and
+            /// loss parameters to the timing of real vaults (`resources/realtime_vault.csv`, its `# scenario:`
+            /// line; see [`VaultParams::apply_scenario`]). Each file's header says what it reaches.
             vaulter_reference: $crate::vault::ReferenceSet = $crate::vault::ReferenceSet::Drucker2018 => { vr: 44,
                 name: "vaulter.reference", unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Keyframe set of the reference vault: drucker2018 (the paper's postures), retimed (re-timed towards real vaults) or realTime (re-timed with its scenario of pole and loss parameters to the timing of real vaults)" };

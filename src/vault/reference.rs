@@ -17,7 +17,8 @@
 //! A comment line `# scenario: name=value name=value ...` (any number of them) lists the parameters, by FMI
 //! name, that the set was made for ([`ReferenceVault::scenario`]; [`VaultParams::apply_scenario`] sets them,
 //! [`VaultParams::scenario_differences`] lists where a parameter set departs from them). Each item must be a
-//! parameter and a value it takes; `vaulter.reference` itself cannot be one.
+//! parameter and a value it takes (the default parameters with the scenario must validate, so a scenario
+//! cannot choose `pole.profile = table`: it has no table to give); `vaulter.reference` itself cannot be one.
 
 use super::body::{self, Posture};
 use super::{ReferenceSet, VaultError, VaultParams, PARAMETERS};
@@ -70,7 +71,19 @@ impl ReferenceVaults {
 
     /// Every set from its file in `dir` ([`ReferenceSet::file_name`]). A file that cannot be read gives the
     /// built-in set and a warning naming the file; a file that exists but does not parse is an error naming it.
+    /// A folder that cannot be read at all gives every built-in set and one warning.
     pub fn load(dir: &std::path::Path) -> Result<(Self, Vec<String>), VaultError> {
+        if let Err(e) = std::fs::read_dir(dir) {
+            return Ok((
+                Self::builtin(),
+                vec![format!(
+                    "cannot read the resources folder {}: {e}; using the built-in reference vault {} (and the \
+                     other built-in keyframe sets)",
+                    dir.display(),
+                    ReferenceSet::Drucker2018.file_name()
+                )],
+            ));
+        }
         let mut warnings = vec![];
         let mut sets = Self::builtin().sets;
         for (set, slot) in ReferenceSet::ALL.into_iter().zip(sets.iter_mut()) {
@@ -402,7 +415,8 @@ impl ReferenceVault {
     }
 
     /// The built-in keyframe set `set` (`vaulter.reference`): [`builtin`](Self::builtin) for drucker2018,
-    /// `resources/retimed_vault.csv` for retimed (see its header for where its numbers come from).
+    /// `resources/retimed_vault.csv` for retimed, `resources/realtime_vault.csv` for realTime (see each file's
+    /// header for where its numbers come from).
     pub fn builtin_set(set: ReferenceSet) -> Self {
         Self::parse(set.builtin_text())
             .unwrap_or_else(|e| panic!("built-in resources/{} is invalid: {e}", set.file_name()))
@@ -502,7 +516,23 @@ impl VaultParams {
             .iter()
             .filter_map(|(name, value)| {
                 let info = PARAMETERS.iter().find(|i| i.name == name)?;
-                let (have, made) = ((info.get)(self), (info.get)(&want));
+                let made = (info.get)(&want);
+                // With the stiffness from a flex number pole.E is only the calibration's first guess: the
+                // modulus the pole is built with is the one to compare.
+                if name == "pole.E" && self.pole_stiffness_from == super::StiffnessFrom::FlexNumber {
+                    return match self.pole_modulus() {
+                        Ok(e) if ((e - made) / made).abs() <= 1e-6 => None,
+                        Ok(e) => Some(format!(
+                            "pole.E = {e} calibrated to pole.flexTarget = {} cm (the set was made for {value})",
+                            self.pole_flex_target
+                        )),
+                        Err(_) => Some(format!(
+                            "pole.E: the calibration to pole.flexTarget = {} cm fails (the set was made for {value})",
+                            self.pole_flex_target
+                        )),
+                    };
+                }
+                let have = (info.get)(self);
                 (have.to_bits() != made.to_bits())
                     .then(|| format!("{name} = {have} (the set was made for {value})"))
             })

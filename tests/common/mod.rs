@@ -1,6 +1,8 @@
 //! Shared builders for the engine tests.
 #![allow(dead_code)]
 
+pub mod timing;
+
 use polevault::engine::solid::TubeMeshParams;
 use polevault::engine::{
     ContinuumMaterial, ContinuumPole, Model, NewtonSettings, PoleNodes, Statics, TubeSection,

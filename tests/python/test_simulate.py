@@ -114,10 +114,14 @@ def test_a_profile_table_put_into_the_extracted_fmu_is_used(fmu_dir, model, tmp_
                         start_values={"pole.radiusTipRatio": 0.8, "pole.thicknessTipRatio": 0.9})
     assert table.final("pole.flexNumber") == pytest.approx(taper.final("pole.flexNumber"), rel=1e-12)
     assert table.final("pole.flexNumber") == pytest.approx(21.987187870642, rel=1e-9)
-    # a broken table: the FMU does not instantiate, and says which file and line
+    # a broken table: the standard profile still runs; the table is refused naming the file and the line
     (mine / "resources" / "pole_profile.csv").write_text("u,radius_ratio,wall_ratio,stiffness_ratio\n0,1,1\n")
-    with pytest.raises(Exception):
-        pf.simulate(str(mine), model=model, output=flex, stop_time=0.01)
+    ok = pf.simulate(str(mine), model=model, output=flex, stop_time=0.01)
+    assert ok.final("pole.flexNumber") == pytest.approx(15.0187, abs=1e-4)
+    with pytest.raises(Exception) as e:
+        pf.simulate(str(mine), model=model, start_values={"pole.profile": 2}, output=flex, stop_time=0.01)
+    msg = pf.fmu_message(e.value)
+    assert "pole_profile.csv" in msg and "line 2: 4 fields expected" in msg, msg
 
 
 def test_every_keyframe_set_has_its_file_in_the_resources(fmu_dir):
@@ -133,8 +137,8 @@ def test_every_keyframe_set_has_its_file_in_the_resources(fmu_dir):
 
 def test_the_real_time_scenario_through_fmpy_runs_in_the_timing_of_real_vaults(fmu_dir, model):
     sv = pf.scenario(fmu_dir, "realTime")
-    assert sv == {"vaulter.reference": 3, "pole.length": "4.4", "pole.E": "33e9", "vaulter.plantLoss": "0.18",
-                  "vaulter.maxPower": "1500", "control.releaseHeight": "1.17"}
+    assert sv == {"vaulter.reference": 3, "pole.length": 4.4, "pole.E": 33e9, "vaulter.plantLoss": 0.18,
+                  "vaulter.maxPower": 1500.0, "control.releaseHeight": 1.17}
     assert pf.scenario(fmu_dir, "drucker2018") == {"vaulter.reference": 1}
     names = ["vault.releaseTime", "pole.timeMaxChordShortening", "vault.releaseVy", "energy.connectorWork",
              "vault.valid", "vault.hMax"]

@@ -34,3 +34,19 @@ def test_coupled_vault_reproduces_the_builtin_vault(fmu_path, vaulter_fmu):
     # Measured: 7.6583 m built in, 7.6581 m coupled; release at the communication point nearest 0.7132 s.
     assert abs(hmax - href) < 0.01, (hmax, href)
     assert abs(released_at - release_time) <= 0.5e-3 + 1e-9, (released_at, release_time)
+
+
+def test_vaulter_fmu_ships_every_keyframe_set_and_instantiates_without_a_warning(vaulter_fmu):
+    import zipfile
+
+    from polevault_tools import fmu as pf
+    from helpers import Slave
+
+    names = zipfile.ZipFile(vaulter_fmu).namelist()
+    for file in pf.REFERENCE_FILES.values():
+        assert f"resources/{file}" in names, names
+    fmu_dir = pf.extract(vaulter_fmu)
+    model = pf.Model.read(fmu_dir)
+    s = Slave(fmu_dir, model, name="vaulter")
+    assert s.log.records == [], s.log.text()
+    s.free()

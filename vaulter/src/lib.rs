@@ -678,7 +678,7 @@ impl CoSimModel for Vaulter {
         }
     }
 
-    fn initialize(&mut self, start_time: f64) -> Result<(), String> {
+    fn initialize(&mut self, start_time: f64) -> Result<Option<String>, String> {
         let mut t = self.start_technique(start_time);
         let r = t.sense(
             start_time,
@@ -690,7 +690,29 @@ impl CoSimModel for Vaulter {
         self.technique = Some(t);
         self.prev = Some((start_time, self.hrel, self.theta));
         self.der = None;
-        Ok(())
+        // A keyframe set made for a scenario of parameters: say where this vaulter's own parameters depart
+        // from it (the pole's and the losses' are PoleVault.fmu's).
+        let set = self.params.vaulter_reference;
+        let own = [
+            "control.switchAngle",
+            "control.releaseHeight",
+            "control.interpolation",
+        ];
+        let differ: Vec<String> = self
+            .params
+            .scenario_differences(self.reference())
+            .into_iter()
+            .filter(|d| own.iter().any(|n| d.starts_with(&format!("{n} "))))
+            .collect();
+        Ok((!differ.is_empty()).then(|| {
+            format!(
+                "vaulter.reference = {} was made for its scenario of parameters (resources/{}); this vaulter \
+                 differs: {}. Its timing is measured for the scenario only",
+                set.item_name(),
+                set.file_name(),
+                differ.join(", ")
+            )
+        }))
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn FnMut(&str)) -> Result<(), StepError> {
@@ -1020,5 +1042,27 @@ mod tests {
         assert!(Vaulter::load(&Vaulter::builtin(), &bad)
             .unwrap_err()
             .contains("vaulter.reference"));
+    }
+
+    /// realTime is a set for a scenario: the vaulter warns at initialisation where its own parameters
+    /// (control.releaseHeight here) depart from it, and not when they are the scenario's.
+    #[test]
+    fn the_real_time_set_warns_where_the_vaulter_departs_from_its_scenario() {
+        let var = |r: u32| VARIABLES.iter().find(|w| w.vr == r).unwrap();
+        let mut m = Vaulter::builtin();
+        m.set(var(vr::REFERENCE), 3.0).unwrap();
+        assert_eq!(m.params.vaulter_reference, ReferenceSet::RealTime);
+        let w = m.clone().initialize(0.0).unwrap().expect("a warning");
+        assert!(
+            w.contains("vaulter.reference = realTime")
+                && w.contains("control.releaseHeight = 1.1 (the set was made for 1.17)"),
+            "{w}"
+        );
+        // the pole's and the losses' parameters of the scenario are PoleVault's, not named here
+        assert!(!w.contains("pole.length"), "{w}");
+        m.set(var(vr::RELEASE_HEIGHT), 1.17).unwrap();
+        assert_eq!(m.initialize(0.0).unwrap(), None);
+        let mut paper = Vaulter::builtin();
+        assert_eq!(paper.initialize(0.0).unwrap(), None);
     }
 }

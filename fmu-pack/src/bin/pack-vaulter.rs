@@ -2,7 +2,7 @@
 //! (`cargo build --release --lib -p vaulter-fmu`: it links polevault without PoleVault's fmi2 exports, so it
 //! cannot be built in the same cargo run as PoleVault), checks it and `vaulter/modelDescription/` like
 //! PoleVault's, and writes `<target dir>/fmu/Vaulter.fmu` (modelDescription.xml, binaries/linux64/Vaulter.so,
-//! resources/reference_vault.csv). With `--all-platforms`, as PoleVault.fmu's `--all-platforms`: linux64 for glibc
+//! resources/ with the keyframe files of every vaulter.reference set). With `--all-platforms`, as PoleVault.fmu's `--all-platforms`: linux64 for glibc
 //! 2.17, win64 and darwin64 (`binaries/<platform>/Vaulter.{so,dll,dylib}`), each checked the same way.
 //! documentation/ is not generated for Vaulter yet.
 //!
@@ -108,10 +108,13 @@ fn run() -> Result<(), Error> {
         entries.push((platform.entry(vaulter::MODEL_IDENTIFIER), bytes, 0o755));
         checked.push(c);
     }
-    let reference = root.join("resources").join(vaulter::REFERENCE_FILE);
-    let csv = std::fs::read(&reference)
-        .map_err(|e| Error::new(format!("cannot read {}: {e}", reference.display())))?;
-    entries.push((format!("resources/{}", vaulter::REFERENCE_FILE), csv, 0o644));
+    // Every keyframe set of vaulter.reference: Vaulter.fmu reads each from its file at run time.
+    for file in pack::KEYFRAME_FILES {
+        let reference = root.join("resources").join(file);
+        let csv = std::fs::read(&reference)
+            .map_err(|e| Error::new(format!("cannot read {}: {e}", reference.display())))?;
+        entries.push((format!("resources/{file}"), csv, 0o644));
+    }
     let dir = build::target_dir(&root).join("fmu");
     std::fs::create_dir_all(&dir)
         .map_err(|e| Error::new(format!("cannot create {}: {e}", dir.display())))?;

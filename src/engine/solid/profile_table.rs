@@ -12,7 +12,7 @@
 //! `u,radius_ratio,wall_ratio,stiffness_ratio`
 //!
 //! then one station per line: `u` strictly increasing from exactly 0 (the base) to exactly 1 (the tip),
-//! every ratio finite and > 0, the wall ratio at most what keeps the wall within the radius (checked against
+//! every ratio finite, > 0 and at most [`ProfileTable::MAX_RATIO`], the wall ratio at most what keeps the wall within the radius (checked against
 //! the pole's radius and wall when the vault is built), between 2 and [`ProfileTable::MAX_STATIONS`] stations.
 //! The table is held by value (a fixed array), so a profile stays `Copy` and a vault state carries it whole.
 
@@ -31,6 +31,8 @@ pub const PROFILE_TABLE_HEADER: [&str; 4] = ["u", "radius_ratio", "wall_ratio", 
 impl ProfileTable {
     /// Largest number of stations.
     pub const MAX_STATIONS: usize = 64;
+    /// Largest ratio (of the base radius, wall or modulus) a station may have.
+    pub const MAX_RATIO: f64 = 10.0;
 
     /// A table from its stations (u, radius ratio, wall ratio, stiffness ratio); the error says which
     /// station is wrong and why (1-based station numbers).
@@ -55,6 +57,13 @@ impl ProfileTable {
             for (j, name) in PROFILE_TABLE_HEADER[1..].iter().enumerate() {
                 if s[1 + j] <= 0.0 {
                     return Err(at(format!("{name} {} is not > 0", s[1 + j])));
+                }
+                if s[1 + j] > Self::MAX_RATIO {
+                    return Err(at(format!(
+                        "{name} {} is more than {} (a ratio of the pole's base value)",
+                        s[1 + j],
+                        Self::MAX_RATIO
+                    )));
                 }
             }
             if k > 0 && s[0] <= stations[k - 1][0] {
@@ -86,6 +95,8 @@ impl ProfileTable {
     pub fn parse(text: &str) -> Result<Self, String> {
         let mut header_seen = false;
         let mut stations = vec![];
+        // a byte-order mark (spreadsheets write one) is not part of the header
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let l = raw.trim();
@@ -151,7 +162,8 @@ impl ProfileTable {
     #[inline]
     pub fn at(&self, u: f64) -> [f64; 3] {
         let us = &self.u[..self.n];
-        if u <= us[0] {
+        // (NaN: the base's ratios, not an index out of range)
+        if !(u > us[0]) {
             return self.ratios[0];
         }
         if u >= us[self.n - 1] {
@@ -187,6 +199,11 @@ mod tests {
         let m = t.at(0.75);
         assert!((m[0] - 0.85).abs() < 1e-15 && (m[1] - 0.95).abs() < 1e-15);
         assert_eq!(t.at(0.5), [0.9, 1.0, 1.2]);
+        assert_eq!(t.at(f64::NAN), [1.0, 1.0, 1.0]);
+        let bom = ProfileTable::parse(
+            "\u{feff}u,radius_ratio,wall_ratio,stiffness_ratio\n0,1,1,1\n1,1,1,1\n",
+        );
+        assert!(bom.is_ok(), "{bom:?}");
     }
 
     #[test]
@@ -222,6 +239,10 @@ mod tests {
                 "stiffness_ratio -1 is not > 0",
             ),
             (&format!("{h}0,1,1,inf\n1,1,1,1\n"), "inf is not finite"),
+            (
+                &format!("{h}0,1,1,11\n1,1,1,1\n"),
+                "stiffness_ratio 11 is more than 10",
+            ),
         ];
         for (text, want) in cases {
             let e = ProfileTable::parse(text).unwrap_err();

@@ -93,6 +93,7 @@ impl Instance {
                     self.model.machine.name()
                 ));
             }
+            self.check_profile()?;
             let v = self
                 .model
                 .initial_vault(self.reference.get(self.model.params.vaulter_reference))

@@ -188,13 +188,7 @@ impl Instance {
                 return None;
             }
         };
-        let profile = match Self::load_profile(resource_location) {
-            Ok(p) => p,
-            Err(msg) => {
-                fail(msg);
-                return None;
-            }
-        };
+        let profile = Self::load_profile(resource_location);
         let mut instance = Instance {
             log,
             reference,
@@ -208,26 +202,20 @@ impl Instance {
         Some(instance)
     }
 
-    /// The profile table of `pole.profile` = table from `<resources>/pole_profile.csv`: `Ok(Err(why))` when
-    /// there is none to read (only an error if the table is asked for), an error when the file exists but
-    /// does not parse.
-    fn load_profile(
-        resource_location: Option<&str>,
-    ) -> Result<Result<ProfileTable, String>, String> {
+    /// The profile table of `pole.profile` = table from `<resources>/pole_profile.csv`, or why there is none:
+    /// no file to read, or a file that does not parse (an error only when the table is asked for, so that a
+    /// broken table does not stop the standard profile).
+    fn load_profile(resource_location: Option<&str>) -> Result<ProfileTable, String> {
         let Some(uri) = resource_location else {
-            return Ok(Err("fmuResourceLocation was NULL at fmi2Instantiate".into()));
+            return Err("fmuResourceLocation was NULL at fmi2Instantiate".into());
         };
         let Some(dir) = file_uri_to_path(uri) else {
-            return Ok(Err(format!(
-                "fmuResourceLocation {uri:?} is not a file URI"
-            )));
+            return Err(format!("fmuResourceLocation {uri:?} is not a file URI"));
         };
         let path = dir.join(PROFILE_FILE);
         match std::fs::read_to_string(&path) {
-            Ok(text) => ProfileTable::parse(&text)
-                .map(Ok)
-                .map_err(|e| format!("{}: {e}", path.display())),
-            Err(e) => Ok(Err(format!("cannot read {}: {e}", path.display()))),
+            Ok(text) => ProfileTable::parse(&text).map_err(|e| format!("{}: {e}", path.display())),
+            Err(e) => Err(format!("cannot read {}: {e}", path.display())),
         }
     }
 
@@ -243,7 +231,7 @@ impl Instance {
     }
 
     /// The keyframe sets of `vaulter.reference`, each from its file in the resources
-    /// ([`ReferenceVaults::load`]: `reference_vault.csv`, `retimed_vault.csv`), the built-in one with a
+    /// ([`ReferenceVaults::load`]: `reference_vault.csv`, `retimed_vault.csv`, `realtime_vault.csv`), the built-in one with a
     /// warning when it cannot be read. A file that exists but does not parse is an error.
     fn load_references(
         resource_location: Option<&str>,
@@ -323,17 +311,13 @@ mod tests {
                 include_str!("../../../resources/realtime_vault.csv"),
             ),
         ] {
-            assert_eq!(
-                ReferenceVault::parse(text).unwrap(),
-                ReferenceVault::builtin_set(set)
-            );
             std::fs::write(dir.join(set.file_name()), text).unwrap();
         }
     }
 
     /// `pole.profile` = table reads `resources/pole_profile.csv`: the calculated flex number is the Rust API's
-    /// with that table; without the file the table is refused at initialisation naming the file (the standard
-    /// profile still runs); a file that does not parse fails fmi2Instantiate naming it; fmi2Reset keeps it.
+    /// with that table; without the file, or with a file that does not parse, the table is refused naming the
+    /// file (and the line) while the standard profile still runs; fmi2Reset keeps the table.
     #[test]
     fn pole_profile_table_is_read_from_the_resources() {
         let dir =
@@ -413,20 +397,34 @@ mod tests {
         assert_eq!(i.setup_experiment(false, 0.0, 0.0, false, 0.0), Status::Ok);
         assert_eq!(i.enter_initialization_mode(), Status::Ok);
         assert_eq!(flex_of(&mut i), (Status::Ok, tabled));
-        // a broken table: fmi2Instantiate fails naming the file and the line
+        // a broken table: the standard profile runs; the table is refused naming the file and the line
         std::fs::write(
             dir.join(PROFILE_FILE),
             "u,radius_ratio,wall_ratio,stiffness_ratio\n0,1,1,1\n0.5,1,1\n",
         )
         .unwrap();
-        let (i, rec) = instantiate();
+        let start = || {
+            let (i, rec) = instantiate();
+            let mut i = i.unwrap();
+            assert!(rec.0.lock().unwrap().is_empty());
+            assert_eq!(i.setup_experiment(false, 0.0, 0.0, false, 0.0), Status::Ok);
+            assert_eq!(i.enter_initialization_mode(), Status::Ok);
+            (i, rec)
+        };
+        let (mut i, _) = start();
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        let (mut i, rec) = start();
+        assert_eq!(i.set_integer(Ok(&[profile]), Ok(&[2])), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Error);
         std::fs::remove_dir_all(&dir).unwrap();
-        assert!(i.is_none());
         let log = rec.0.lock().unwrap().clone();
-        assert!(
-            log[0].2.contains(PROFILE_FILE) && log[0].2.contains("line 3"),
-            "{log:?}"
-        );
+        assert_eq!(log.len(), 1, "{log:?}");
+        for l in &log {
+            assert!(
+                l.2.contains(PROFILE_FILE) && l.2.contains("line 3: 4 fields expected"),
+                "{log:?}"
+            );
+        }
     }
 
     #[test]

@@ -258,8 +258,12 @@ impl Instance {
                 s.model.last_successful_time = s.model.start_time;
                 s.model.terminate_requested = false;
                 s.model.machine = MachineState::StepComplete;
-                // A keyframe set made for a scenario of parameters: say where this instance departs from it.
+                // A keyframe set made for a scenario of parameters: say where this instance departs from it
+                // (an external driver does not use the keyframes).
                 let set = s.model.params.vaulter_reference;
+                if s.model.params.vaulter_motion_source == crate::vault::MotionSource::External {
+                    return Ok(Status::Ok);
+                }
                 let differ = s.model.params.scenario_differences(s.reference.get(set));
                 if differ.is_empty() {
                     return Ok(Status::Ok);
