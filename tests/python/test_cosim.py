@@ -113,7 +113,7 @@ def test_enumerations_as_integers(tmp_path, fmu_path, builtin_at_step):
     out = tmp_path / "PoleVault.fmu"
     assert cosim.enumerations_as_integers(fmu_path, out) == [
         "pole.initialVelocity", "vaulter.motionSource", "control.interpolation", "pole.stiffnessFrom", "pole.model",
-        "vaulter.reference"]
+        "vaulter.reference", "pole.profile"]
     with zipfile.ZipFile(fmu_path) as a, zipfile.ZipFile(out) as b:
         assert a.namelist() == b.namelist()
         for n in a.namelist():
