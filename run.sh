@@ -14,6 +14,8 @@ cargo run --release -p fmu-pack --bin pack-vaulter
 FMU="${CARGO_TARGET_DIR:-target}/fmu/PoleVault.fmu"
 echo "==> polevault-reference $FMU"
 polevault-reference "$FMU" --out results
+echo "==> polevault-reference $FMU --scenario realTime (the vault in the timing of real vaults)"
+polevault-reference "$FMU" --scenario realTime --out results/realtime
 echo "==> polevault-fig8 $FMU"
 polevault-fig8 "$FMU" --out results
 echo "==> polevault-fig9 $FMU --vtk (beam vs continuum, VTK of the continuum vault)"

@@ -223,6 +223,8 @@ def main(argv=None) -> int:
 
     os.makedirs(a.out, exist_ok=True)
     h = summarize(run, model)
+    if a.scenario:
+        print(f"scenario {a.scenario}: " + " ".join(f"{k}={v}" for k, v in start_values.items()))
     print_headline(h, run.stop_time)
     write_history(run.result, os.path.join(a.out, "history.csv"))
     plot_vault(run.result, model, os.path.join(a.out, "fig7_vault.png"))
