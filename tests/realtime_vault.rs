@@ -133,35 +133,17 @@ fn realtime_vault_timing_speed_work_and_balance() {
     let r = run(p);
     let o = &r.out;
     println!(
-        "realtime: max bend {:.3} s (chord shortening {:.3}), pole straight {:?}, release {:.3} s, \
-         vertical speed at release {:.2} m/s, connector work {:.0} J, h_max {:.3} m at x {:.3} m (valid {}), \
-         plant loss {:.0} J, peak muscle power {:.0} W (limited for {:.3} s), largest |residual| {:.2} J ({:.3} % of {:.0} J)",
-        o.time_max_chord_shortening,
-        o.max_chord_shortening,
-        r.t_straight,
-        o.release_time,
-        o.release_vy,
-        o.w_connector,
-        o.h_max,
-        o.x_at_h_max,
-        o.valid,
+        "realtime: {}, plant loss {:.0} J, peak muscle power {:.0} W (limited for {:.3} s), residual {:.3} % of {:.0} J",
+        r.summary(),
         o.e_plant_loss,
         o.vaulter_max_muscle_power,
         o.vaulter_limit_time,
-        r.residual,
         100.0 * r.residual / ke0,
         ke0
     );
-    assert!(o.released);
-    // The bands of real vaults, all three timings.
-    assert!((0.4..=0.5).contains(&o.time_max_chord_shortening));
-    let t_straight = r
-        .t_straight
-        .expect("the pole is straight again before the release");
-    assert!((1.0..=1.1).contains(&t_straight), "{t_straight}");
-    assert!((1.2..=1.4).contains(&o.release_time), "{}", o.release_time);
-    // Vertical speed at release and connector work in the ranges a real vault reaches (estimates).
-    assert!((1.5..=3.5).contains(&o.release_vy), "{}", o.release_vy);
+    // The bands of real vaults, all three timings and the vertical speed at release.
+    let t_straight = r.assert_real_vault_bands();
+    // Connector work in the range a real vault reaches (an estimate).
     assert!(
         (300.0..=1500.0).contains(&o.w_connector),
         "{}",
@@ -251,28 +233,14 @@ fn a_real_pole_by_flex_number_tapered_pre_bent_with_losses_keeps_the_timing() {
     let r = run(p);
     let o = &r.out;
     println!(
-        "real pole (flex 18.5 cm, taper 0.9, pre-bend 5 cm, loss factor 0.02, box friction 10 N m): max bend \
-         {:.3} s, straight {:?}, release {:.3} s, vertical speed {:.2} m/s, connector work {:.0} J, h_max {:.3} m \
-         at x {:.3} m (valid {}), damping {:.0} J, friction {:.0} J, plant {:.0} J, largest |residual| {:.2} J",
-        o.time_max_chord_shortening,
-        r.t_straight,
-        o.release_time,
-        o.release_vy,
-        o.w_connector,
-        o.h_max,
-        o.x_at_h_max,
-        o.valid,
+        "real pole (flex 18.5 cm, taper 0.9, pre-bend 5 cm, loss factor 0.02, box friction 10 N m): {}, damping \
+         {:.0} J, friction {:.0} J, plant {:.0} J",
+        r.summary(),
         o.e_damping,
         o.e_friction,
-        o.e_plant_loss,
-        r.residual
+        o.e_plant_loss
     );
-    assert!(o.released);
-    assert!((0.4..=0.5).contains(&o.time_max_chord_shortening));
-    let t_straight = r.t_straight.expect("straight before the release");
-    assert!((1.0..=1.1).contains(&t_straight), "{t_straight}");
-    assert!((1.2..=1.4).contains(&o.release_time), "{}", o.release_time);
-    assert!((1.5..=3.5).contains(&o.release_vy), "{}", o.release_vy);
+    r.assert_real_vault_bands();
     assert!(o.valid, "x at h_max {}", o.x_at_h_max);
     assert!(o.e_damping > 0.0 && o.e_friction > 0.0);
     assert!(r.residual < 0.005 * ke0, "{}", r.residual);

@@ -58,18 +58,8 @@ fn retimed_set_timing_speed_and_work() {
     let r = run(retimed(VaultParams::default().pole_e));
     let o = &r.out;
     println!(
-        "retimed: max bend {:.3} s (chord shortening {:.3}), pole straight {:?}, release {:.3} s, \
-         vertical speed at release {:.2} m/s, connector work {:.0} J, h_max {:.3} m at x {:.3} m (valid {}); \
-         paper's set: release {:.3} s, {:.2} m/s, {:.0} J",
-        o.time_max_chord_shortening,
-        o.max_chord_shortening,
-        r.t_straight,
-        o.release_time,
-        o.release_vy,
-        o.w_connector,
-        o.h_max,
-        o.x_at_h_max,
-        o.valid,
+        "retimed: {}; paper's set: release {:.3} s, {:.2} m/s, {:.0} J",
+        r.summary(),
         paper.release_time,
         paper.release_vy,
         paper.w_connector

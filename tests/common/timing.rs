@@ -14,6 +14,47 @@ pub struct TimedRun {
     pub residual: f64,
 }
 
+impl TimedRun {
+    /// The timing, speed, work and height in one line.
+    pub fn summary(&self) -> String {
+        let o = &self.out;
+        format!(
+            "max bend {:.3} s (chord shortening {:.3}), pole straight {:?}, release {:.3} s, vertical speed at \
+             release {:.2} m/s, connector work {:.0} J, h_max {:.3} m at x {:.3} m (valid {}), largest |residual| \
+             {:.2} J",
+            o.time_max_chord_shortening,
+            o.max_chord_shortening,
+            self.t_straight,
+            o.release_time,
+            o.release_vy,
+            o.w_connector,
+            o.h_max,
+            o.x_at_h_max,
+            o.valid,
+            self.residual
+        )
+    }
+
+    /// Asserts the timing bands of real vaults after take-off: maximum bend 0.4–0.5 s, pole straight again
+    /// 1.0–1.1 s, release 1.2–1.4 s, and a vertical speed at release of 1.5–3.5 m/s; returns the straight time.
+    pub fn assert_real_vault_bands(&self) -> f64 {
+        let o = &self.out;
+        assert!(o.released, "{}", self.summary());
+        assert!(
+            (0.4..=0.5).contains(&o.time_max_chord_shortening),
+            "{}",
+            self.summary()
+        );
+        let t_straight = self
+            .t_straight
+            .expect("the pole is straight again before the release");
+        assert!((1.0..=1.1).contains(&t_straight), "{}", self.summary());
+        assert!((1.2..=1.4).contains(&o.release_time), "{}", self.summary());
+        assert!((1.5..=3.5).contains(&o.release_vy), "{}", self.summary());
+        t_straight
+    }
+}
+
 /// The vault of `p` with the keyframe set it selects (`vaulter.reference`), in 1 ms steps until it is
 /// finished (at most 3 s).
 pub fn timed_run(p: VaultParams) -> TimedRun {
