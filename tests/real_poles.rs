@@ -117,6 +117,26 @@ fn beam_equation_flex(p: &VaultParams, e: f64) -> f64 {
     (0.5 * w - w_mid + shear) * 100.0
 }
 
+/// The flex test of `p` at a tenth of the load (linear there) on 200 elements against the beam equation, to
+/// 3e-4; prints the figures after `label`.
+fn light_flex_against_the_beam_equation(p: &VaultParams, label: &str) {
+    let light = VaultParams {
+        flex_test_mass: 2.27,
+        pole_n_elements: 200,
+        ..p.clone()
+    };
+    let fe = light.flex_number().unwrap();
+    let be = beam_equation_flex(&light, p.pole_e);
+    println!(
+        "{label}flex at 2.27 kg: FE {fe:.6} cm, beam equation {be:.6} cm ({:+.2e})",
+        fe / be - 1.0
+    );
+    assert!(
+        (fe / be - 1.0).abs() < 3e-4,
+        "FE {fe} vs beam equation {be}"
+    );
+}
+
 #[test]
 fn a_tapered_pole_s_flex_number_against_the_beam_equation() {
     for p in [
@@ -129,21 +149,7 @@ fn a_tapered_pole_s_flex_number_against_the_beam_equation() {
     ] {
         let e = p.pole_e;
         // The simulated test is nonlinear; at a tenth of the load it is linear to 1e-4 (found: 5e-5 to 1.0e-4).
-        let light = VaultParams {
-            flex_test_mass: 2.27,
-            pole_n_elements: 200,
-            ..p.clone()
-        };
-        let fe = light.flex_number().unwrap();
-        let be = beam_equation_flex(&light, e);
-        println!(
-            "flex at 2.27 kg: FE {fe:.6} cm, beam equation {be:.6} cm ({:+.2e})",
-            fe / be - 1.0
-        );
-        assert!(
-            (fe / be - 1.0).abs() < 3e-4,
-            "FE {fe} vs beam equation {be}"
-        );
+        light_flex_against_the_beam_equation(&p, "");
         // The flex number itself (22.7 kg, the default 40 elements): the large deflection stiffens the test,
         // 0.5–1.0 % below the linear value (found: −0.53 %, −0.90 %, −1.01 %).
         let fe = p.flex_number().unwrap();
@@ -563,21 +569,7 @@ fn a_profile_table_gives_the_standard_profile_it_samples() {
 #[test]
 fn the_shipped_profile_table_s_flex_number_against_the_beam_equation() {
     let p = on_table(&VaultParams::default(), &shipped_table().stations());
-    let e = p.pole_e;
-    let light = VaultParams {
-        flex_test_mass: 2.27,
-        pole_n_elements: 200,
-        ..p.clone()
-    };
-    let (fe, be) = (light.flex_number().unwrap(), beam_equation_flex(&light, e));
-    println!(
-        "shipped table, flex at 2.27 kg: FE {fe:.6} cm, beam equation {be:.6} cm ({:+.2e})",
-        fe / be - 1.0
-    );
-    assert!(
-        (fe / be - 1.0).abs() < 3e-4,
-        "FE {fe} vs beam equation {be}"
-    );
+    light_flex_against_the_beam_equation(&p, "shipped table, ");
     let (f, f0) = (
         p.flex_number().unwrap(),
         VaultParams::default().flex_number().unwrap(),

@@ -11,16 +11,11 @@ use std::path::{Path, PathBuf};
 pub const REFERENCE_VAULT: &str = polevault::vault::ReferenceSet::Drucker2018.file_name();
 /// The files of every keyframe set of `vaulter.reference` that `resources/` must contain (the first is
 /// [`REFERENCE_VAULT`]).
-pub const KEYFRAME_FILES: [&str; polevault::vault::ReferenceSet::ALL.len()] = {
-    let all = polevault::vault::ReferenceSet::ALL;
-    let mut out = [""; polevault::vault::ReferenceSet::ALL.len()];
-    let mut i = 0;
-    while i < all.len() {
-        out[i] = all[i].file_name();
-        i += 1;
-    }
-    out
-};
+pub fn keyframe_files() -> impl Iterator<Item = &'static str> {
+    polevault::vault::ReferenceSet::ALL
+        .into_iter()
+        .map(polevault::vault::ReferenceSet::file_name)
+}
 
 /// Everything an FMU is made of.
 #[derive(Clone, Debug)]
@@ -189,7 +184,7 @@ pub fn check_inputs(inputs: &Inputs) -> Result<(xml::Header, Vec<Checked>, Vec<E
         )));
     }
     // Every keyframe set of vaulter.reference: the FMU reads each from its file at run time.
-    for file in KEYFRAME_FILES {
+    for file in keyframe_files() {
         let reference = inputs.resources.join(file);
         if !reference.is_file() {
             return Err(Error::new(format!(
@@ -331,7 +326,7 @@ mod tests {
         fs::create_dir_all(root.join("modelDescription")).unwrap();
         fs::write(root.join("modelDescription/modelDescription.xml"), &xml).unwrap();
         fs::create_dir_all(root.join("resources")).unwrap();
-        for file in KEYFRAME_FILES {
+        for file in keyframe_files() {
             fs::write(
                 root.join("resources").join(file),
                 "# reference vault\nt,x\n0,1\n",
@@ -450,7 +445,7 @@ mod tests {
         fs::remove_file(f.inputs.resources.join(REFERENCE_VAULT)).unwrap();
         let e = err(&f.inputs);
         assert!(e.contains("resources/reference_vault.csv not found"), "{e}");
-        for file in KEYFRAME_FILES {
+        for file in keyframe_files() {
             let _ = fs::remove_file(f.inputs.resources.join(file));
         }
         fs::remove_dir(&f.inputs.resources).unwrap();

@@ -53,10 +53,6 @@ pub const GUID: &str = match std::str::from_utf8(&GUID_TEXT) {
     Err(_) => panic!("the GUID is ASCII"),
 };
 
-/// The file the paper's reference keyframes are read from, inside the FMU's `resources/` (each keyframe set of
-/// `vaulter.reference` has its own file, [`ReferenceSet::file_name`]).
-pub const REFERENCE_FILE: &str = ReferenceSet::Drucker2018.file_name();
-
 // ------------------------------------------------------------------------------------------------ the table
 
 /// Value references.

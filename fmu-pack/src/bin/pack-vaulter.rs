@@ -109,7 +109,7 @@ fn run() -> Result<(), Error> {
         checked.push(c);
     }
     // Every keyframe set of vaulter.reference: Vaulter.fmu reads each from its file at run time.
-    for file in pack::KEYFRAME_FILES {
+    for file in pack::keyframe_files() {
         let reference = root.join("resources").join(file);
         let csv = std::fs::read(&reference)
             .map_err(|e| Error::new(format!("cannot read {}: {e}", reference.display())))?;

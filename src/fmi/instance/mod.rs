@@ -189,17 +189,24 @@ impl Instance {
             }
         };
         let profile = Self::load_profile(resource_location);
-        let mut instance = Instance {
+        let model = Self::fresh_model(&profile);
+        Some(Instance {
             log,
             reference,
             profile,
-            model: ModelState::fresh(),
+            model,
             preview: None,
             calc: None,
             states: HashMap::new(),
-        };
-        instance.model.params.pole_profile_table = instance.profile.as_ref().ok().copied();
-        Some(instance)
+        })
+    }
+
+    /// The model state of a fresh instance (fmi2Instantiate, fmi2Reset): the default parameters with the
+    /// resources' profile table.
+    pub(super) fn fresh_model(profile: &Result<ProfileTable, String>) -> ModelState {
+        let mut m = ModelState::fresh();
+        m.params.pole_profile_table = profile.as_ref().ok().copied();
+        m
     }
 
     /// The profile table of `pole.profile` = table from `<resources>/pole_profile.csv`, or why there is none:

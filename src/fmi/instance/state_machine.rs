@@ -6,7 +6,7 @@
 
 use super::access::{check_clock, describe};
 use super::{Instance, NullArg, Status};
-use crate::fmi::state::{MachineState, ModelState};
+use crate::fmi::state::MachineState;
 
 /// The mask of allowed states of a function.
 pub(super) const fn mask(states: &[MachineState]) -> u32 {
@@ -295,8 +295,7 @@ impl Instance {
     /// fmi2Reset: back to the freshly instantiated state (logging settings and FMU states are kept).
     pub fn reset(&mut self) -> Status {
         self.call("fmi2Reset", masks::RESET, |s| {
-            s.model = ModelState::fresh();
-            s.model.params.pole_profile_table = s.profile.as_ref().ok().copied();
+            s.model = Instance::fresh_model(&s.profile);
             s.preview = None;
             s.calc = None;
             Ok(Status::Ok)
