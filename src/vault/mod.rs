@@ -19,6 +19,7 @@
 
 mod body;
 mod control;
+pub mod enumerations;
 mod events;
 mod history;
 mod losses;
@@ -29,7 +30,7 @@ mod profile;
 mod reference;
 mod rig;
 mod sensor;
-pub(crate) mod serial;
+pub mod serial;
 mod sim;
 mod state;
 
@@ -37,7 +38,7 @@ pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, S
 pub use control::{Events, Phase, Readings, Technique};
 pub use losses::BOX_FRICTION_RATE;
 pub use outputs::{Outputs, N_SHAPE_STATIONS};
-pub(crate) use params::for_each_parameter;
+pub use crate::for_each_parameter;
 pub use params::{
     field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel, PoleVelocity,
     ProfileSource, Range, ReferenceSet, StiffnessFrom, VaultParams, FLEX_TEST_GRAVITY,
@@ -47,9 +48,9 @@ pub use presim::PoleProfile;
 pub use profile::MAX_PRE_BEND;
 pub use reference::{Interpolation, Keyframe, ReferenceVault, ReferenceVaults};
 pub use sensor::SENSOR_TIME_CONSTANT;
-pub(crate) use sim::check_time_resolution;
+pub use sim::check_time_resolution;
 pub use sim::{time_resolution, LogKind, Vault, TIME_RESOLUTION};
-pub(crate) use state::STATE_VERSION;
+pub use state::STATE_VERSION;
 
 use crate::engine::SolverError;
 use std::fmt;

@@ -340,6 +340,7 @@ enum_param!(ProfileSource, "ProfileSource", ["standard" => Standard, "table" => 
 /// ```
 ///
 /// in value-reference order. [`VaultParams`] and the FMU's parameter variables are generated from it.
+#[macro_export]
 macro_rules! for_each_parameter {
     ($callback:ident) => {
         $callback! {
@@ -545,7 +546,6 @@ macro_rules! for_each_parameter {
         }
     };
 }
-pub(crate) use for_each_parameter;
 
 /// What documentation and tools need to know of one parameter (see [`PARAMETERS`]).
 #[derive(Clone, Copy, Debug)]
@@ -630,7 +630,7 @@ macro_rules! define_params {
             }
 
             /// Appends every field (in list order) to a serialised state.
-            pub(crate) fn write(&self, w: &mut Writer) {
+            pub fn write(&self, w: &mut Writer) {
                 // No `..`: a field missing from the list would not compile.
                 let VaultParams { $( $field, )* pole_profile_table } = self;
                 $( ParamValue::write(*$field, w); )*
@@ -648,7 +648,7 @@ macro_rules! define_params {
 
             /// Reads a parameter set written by [`write`](Self::write) (not validated: parameters may be in
             /// any state before an FMU's initialisation).
-            pub(crate) fn read(r: &mut Reader) -> Result<Self, String> {
+            pub fn read(r: &mut Reader) -> Result<Self, String> {
                 // Every field named, no `..Default::default()`: a field missing from the list would not compile.
                 $( let $field = <$ty as ParamValue>::read(r, $name)?; )*
                 let n = r.u32("profile table stations")? as usize;

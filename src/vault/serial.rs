@@ -7,21 +7,27 @@
 pub struct Writer(pub Vec<u8>);
 
 impl Writer {
+    /// Appends a u8.
     pub fn u8(&mut self, v: u8) {
         self.0.push(v);
     }
+    /// Appends a bool.
     pub fn bool(&mut self, v: bool) {
         self.u8(u8::from(v));
     }
+    /// Appends a u32 (little-endian).
     pub fn u32(&mut self, v: u32) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
+    /// Appends a i32 (little-endian).
     pub fn i32(&mut self, v: i32) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
+    /// Appends a u64 (little-endian).
     pub fn u64(&mut self, v: u64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
+    /// Appends a f64 (little-endian).
     pub fn f64(&mut self, v: f64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
@@ -42,6 +48,7 @@ pub struct Reader<'a> {
 }
 
 impl<'a> Reader<'a> {
+    /// A reader at the start of `bytes`.
     pub fn new(bytes: &'a [u8]) -> Self {
         Self { bytes, pos: 0 }
     }
@@ -49,6 +56,7 @@ impl<'a> Reader<'a> {
     pub fn pos(&self) -> usize {
         self.pos
     }
+    /// The next `n` bytes; `what` names them in the error.
     pub fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
         let end = self
             .pos
@@ -70,9 +78,11 @@ impl<'a> Reader<'a> {
         a.copy_from_slice(self.take(N, what)?);
         Ok(a)
     }
+    /// Reads a u8.
     pub fn u8(&mut self, what: &str) -> Result<u8, String> {
         Ok(self.array::<1>(what)?[0])
     }
+    /// Reads a bool.
     pub fn bool(&mut self, what: &str) -> Result<bool, String> {
         match self.u8(what)? {
             0 => Ok(false),
@@ -80,15 +90,19 @@ impl<'a> Reader<'a> {
             v => Err(format!("{what}: {v} is not a boolean")),
         }
     }
+    /// Reads a u32 (little-endian).
     pub fn u32(&mut self, what: &str) -> Result<u32, String> {
         Ok(u32::from_le_bytes(self.array(what)?))
     }
+    /// Reads a i32 (little-endian).
     pub fn i32(&mut self, what: &str) -> Result<i32, String> {
         Ok(i32::from_le_bytes(self.array(what)?))
     }
+    /// Reads a u64 (little-endian).
     pub fn u64(&mut self, what: &str) -> Result<u64, String> {
         Ok(u64::from_le_bytes(self.array(what)?))
     }
+    /// Reads a f64 (little-endian).
     pub fn f64(&mut self, what: &str) -> Result<f64, String> {
         Ok(f64::from_le_bytes(self.array(what)?))
     }
@@ -120,7 +134,7 @@ impl<'a> Reader<'a> {
 /// One field list for both directions: a serialised layout is written and read by ONE function that calls
 /// these methods in order on a [`Writer`] (which appends each value) or a [`Reader`] (which overwrites each
 /// value with the one read), so the two directions cannot disagree on the order.
-pub(crate) trait Fields {
+pub trait Fields {
     /// A real.
     fn f64(&mut self, name: &'static str, v: &mut f64) -> Result<(), String>;
     /// A counter.

@@ -408,7 +408,7 @@ pub fn time_resolution(t: f64) -> f64 {
 }
 
 /// Ok when a clock at `t` resolves steps of `dt` (to [`TIME_RESOLUTION`] of them); the error names `name`.
-pub(crate) fn check_time_resolution(name: &'static str, t: f64, dt: f64) -> Result<(), VaultError> {
+pub fn check_time_resolution(name: &'static str, t: f64, dt: f64) -> Result<(), VaultError> {
     if !t.is_finite() {
         return Err(VaultError::InvalidInput {
             name,

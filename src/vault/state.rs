@@ -18,7 +18,7 @@ use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
 
 /// THE version of the serialized layouts, of vault states and of FMU states (which embed a vault's body);
 /// bump it whenever either changes.
-pub(crate) const STATE_VERSION: u32 = 11;
+pub const STATE_VERSION: u32 = 11;
 
 /// Everything a vault state holds besides the parameters and the reference vault.
 struct Body {
@@ -276,7 +276,7 @@ impl Vault {
     }
 
     /// Appends the body (everything but the parameters) to `w`.
-    pub(crate) fn write_body(&self, w: &mut Writer) {
+    pub fn write_body(&self, w: &mut Writer) {
         let mut b = Body::of(self);
         body(w, &mut b, 0).expect("writing cannot fail");
         w.f64(self.grid_origin);
@@ -290,7 +290,7 @@ impl Vault {
     }
 
     /// Reads a body written by [`write_body`](Self::write_body) for the parameters `p`, validating both.
-    pub(crate) fn read_body(
+    pub fn read_body(
         r: &mut Reader,
         p: VaultParams,
         reference: ReferenceVault,

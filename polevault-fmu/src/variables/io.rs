@@ -1,7 +1,7 @@
 //! The values the table binds besides the parameters and outputs: the calculated parameters (derived from
 //! the parameters, the flex test simulated) and the inputs with their first derivatives.
 
-use crate::vault::{VaultError, VaultParams};
+use polevault::vault::{VaultError, VaultParams};
 
 /// The calculated parameters, derived from [`VaultParams`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,7 +76,7 @@ pub struct Inputs {
 impl Default for Inputs {
     /// At rest at the take-off posture of the built-in reference vault, connector holding.
     fn default() -> Self {
-        let [x_rel, y_rel] = crate::vault::ReferenceVault::builtin().takeoff_com();
+        let [x_rel, y_rel] = polevault::vault::ReferenceVault::builtin().takeoff_com();
         Self {
             x_rel,
             y_rel,
@@ -141,7 +141,7 @@ mod tests {
         assert_eq!(c.modulus_used, 37.5e9);
         // Calibrated to a flex number: the same pole, found back from its flex number.
         let p = VaultParams {
-            pole_stiffness_from: crate::vault::StiffnessFrom::FlexNumber,
+            pole_stiffness_from: polevault::vault::StiffnessFrom::FlexNumber,
             pole_flex_target: c.flex_number,
             pole_e: 30e9,
             ..VaultParams::default()

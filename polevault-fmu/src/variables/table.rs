@@ -1,10 +1,10 @@
 //! THE table: [`VARIABLES`], sorted by value reference. The parameters are generated from the one parameter
-//! list of [`crate::vault::VaultParams`] (the `for_each_parameter!` callback below): name, value reference,
+//! list of [`polevault::vault::VaultParams`] (the `for_each_parameter!` callback below): name, value reference,
 //! type, unit, range (as min/max), description and the getter/setter all come from there. The calculated
 //! parameters, inputs and outputs follow, one line each.
 
 use super::{Binding, Causality, Initial, InputSlot, VarType, Variability, Variable};
-use crate::vault::{ParamKind, ParamValue};
+use polevault::vault::{ParamKind, ParamValue};
 
 /// The FMI type of a parameter kind.
 const fn param_type(kind: ParamKind) -> VarType {
@@ -120,7 +120,7 @@ macro_rules! shape {
 
 const DEG: Option<&str> = Some("deg");
 
-/// Generates [`VARIABLES`]: the parameters from the one list of [`crate::vault::VaultParams`] (called back by
+/// Generates [`VARIABLES`]: the parameters from the one list of [`polevault::vault::VaultParams`] (called back by
 /// `for_each_parameter!`), then the calculated parameters, inputs and outputs.
 macro_rules! variable_table {
     ($(
@@ -281,23 +281,23 @@ pub static VARIABLES: &[Variable] = &[
     };
 }
 
-crate::vault::for_each_parameter!(variable_table);
+polevault::vault::for_each_parameter!(variable_table);
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::variables::by_name;
-    use crate::vault::VaultParams;
+    use crate::variables::{by_name, param_field};
+    use polevault::vault::VaultParams;
 
     #[test]
     fn every_parameter_is_a_variable_with_its_declaration() {
-        use crate::vault::{field_name_of, PARAMETERS};
-        let mapped: Vec<_> = VARIABLES.iter().filter_map(|v| v.param_field()).collect();
+        use polevault::vault::{field_name_of, PARAMETERS};
+        let mapped: Vec<_> = VARIABLES.iter().filter_map(|v| param_field(v)).collect();
         assert_eq!(mapped.len(), PARAMETERS.len());
         for info in PARAMETERS {
             let v = by_name(info.name).unwrap();
             assert_eq!(v.vr, info.vr, "{}", info.name);
-            assert_eq!(v.param_field(), Some(info.field));
+            assert_eq!(param_field(v), Some(info.field));
             assert_eq!(info.field, field_name_of(v.name));
             assert_eq!(
                 (v.unit, v.display_unit, v.description),

@@ -1,0 +1,273 @@
+//! PoleVault.fmu's model on the generic slave: [`PoleVault`] holds the parameters, the inputs, the vault and
+//! what the resources gave (the keyframe sets, the profile table), and implements [`fmi2::CoSimModel`]. Its
+//! jobs live in their own files: `access` (values, calculated parameters, outputs and their derivatives),
+//! `step` (the communication step) and, beside this folder, `crate::state` (its bytes in FMU states).
+
+mod access;
+mod step;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use fmi2::{CoSimModel, Context, Description, ModelError, Start, StepError, StepLog, Variable};
+use polevault::engine::solid::ProfileTable;
+use polevault::vault::{
+    MotionSource, ProfileSource, ReferenceSet, ReferenceVault, ReferenceVaults, Vault, VaultError,
+    VaultParams,
+};
+
+use crate::variables::{self, Binding, Calculated, Inputs, VARIABLES};
+
+/// The file the reference vault is read from, inside the FMU's `resources/` folder.
+pub const REFERENCE_FILE: &str = ReferenceSet::Drucker2018.file_name();
+/// The file the profile table of `pole.profile` = table is read from, inside the FMU's `resources/` folder.
+pub const PROFILE_FILE: &str = "pole_profile.csv";
+
+/// The model of one PoleVault.fmu instance.
+#[derive(Clone, Debug)]
+pub struct PoleVault {
+    /// The keyframe sets of `vaulter.reference` (read once at fmi2Instantiate; shared by the FMU states).
+    pub(crate) reference: Arc<ReferenceVaults>,
+    /// The profile table of `pole.profile` = table (`resources/pole_profile.csv`), or why there is none.
+    pub(crate) profile: Arc<Result<ProfileTable, String>>,
+    pub(crate) params: VaultParams,
+    pub(crate) inputs: Inputs,
+    /// Answer of fmi2GetBooleanStatus(fmi2Terminated).
+    pub(crate) terminate_requested: bool,
+    /// The time and the Real outputs ([`variables::real_outputs`] order) at the start of the last successful
+    /// fmi2DoStep (empty before the first): the backward difference of fmi2GetRealOutputDerivatives.
+    pub(crate) step_start: (f64, Vec<f64>),
+    /// Built by fmi2ExitInitializationMode.
+    pub(crate) vault: Option<Vault>,
+    /// Outputs during initialization mode: a vault built from the current parameters (dropped when one changes).
+    pub(crate) preview: Option<Vault>,
+    /// The calculated parameters of `params`.
+    pub(crate) calc: Option<(VaultParams, Result<Calculated, String>)>,
+}
+
+/// Ok when the clock at `t` (an FMU time) resolves the solver time step of `params` (the same rule as the
+/// vault's, see [`polevault::vault::TIME_RESOLUTION`]); the error names `what` and its value.
+pub(crate) fn check_clock(what: &str, t: f64, params: &VaultParams) -> Result<(), String> {
+    polevault::vault::check_time_resolution("t", t, params.solver_time_step).map_err(|e| match e {
+        VaultError::InvalidInput { msg, .. } => format!("{what} = {t:e} s refused: {msg}"),
+        e => e.to_string(),
+    })
+}
+
+/// A vault error, with a parameter named by its FMI variable.
+pub(crate) fn describe(e: &VaultError) -> String {
+    match e {
+        VaultError::InvalidParameter { name, msg } => match variables::by_name(name) {
+            Some(v) => format!("parameter {} (vr {}): {msg}", v.name, v.vr),
+            None => e.to_string(),
+        },
+        _ => e.to_string(),
+    }
+}
+
+impl PoleVault {
+    /// The model of a fresh instance with these resources.
+    fn fresh(reference: Arc<ReferenceVaults>, profile: Arc<Result<ProfileTable, String>>) -> Self {
+        let mut params = VaultParams::default();
+        params.pole_profile_table = profile.as_ref().as_ref().ok().copied();
+        PoleVault {
+            reference,
+            profile,
+            params,
+            inputs: Inputs::default(),
+            terminate_requested: false,
+            step_start: (0.0, Vec::new()),
+            vault: None,
+            preview: None,
+            calc: None,
+        }
+    }
+
+    /// A model without resources: the built-in keyframe sets, no profile table (for tests and tools).
+    pub fn builtin() -> Self {
+        Self::fresh(
+            Arc::new(ReferenceVaults::builtin()),
+            Arc::new(Err("no resources".into())),
+        )
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &VaultParams {
+        &self.params
+    }
+
+    /// The vault, from fmi2ExitInitializationMode on.
+    pub fn vault(&self) -> Option<&Vault> {
+        self.vault.as_ref()
+    }
+
+    /// The keyframe sets of `vaulter.reference` as read from the resources.
+    pub fn references(&self) -> &ReferenceVaults {
+        &self.reference
+    }
+
+    /// The profile table of `pole.profile` = table from `<resources>/pole_profile.csv`, or why there is none:
+    /// no file to read, or a file that does not parse (an error only when the table is asked for, so that a
+    /// broken table does not stop the standard profile).
+    fn load_profile(resources: &Result<PathBuf, String>) -> Result<ProfileTable, String> {
+        let dir = match resources {
+            Ok(d) => d,
+            Err(why) => return Err(format!("{why} at fmi2Instantiate")),
+        };
+        let path = dir.join(PROFILE_FILE);
+        match std::fs::read_to_string(&path) {
+            Ok(text) => ProfileTable::parse(&text).map_err(|e| format!("{}: {e}", path.display())),
+            Err(e) => Err(format!("cannot read {}: {e}", path.display())),
+        }
+    }
+
+    /// With `pole.profile` = table, an error saying why the FMU has no table (the parameters' own check would
+    /// only say that none is given).
+    pub(crate) fn check_profile(&self) -> Result<(), String> {
+        match (&self.params.pole_profile, self.profile.as_ref()) {
+            (ProfileSource::Table, Err(why)) => {
+                Err(format!("pole.profile = table needs resources/{PROFILE_FILE}: {why}"))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// The keyframe sets of `vaulter.reference`, each from its file in the resources
+    /// ([`ReferenceVaults::load`]), the built-in one with a warning when it cannot be read. A file that exists
+    /// but does not parse is an error.
+    fn load_references(resources: &Result<PathBuf, String>) -> Result<(ReferenceVaults, Vec<String>), String> {
+        match resources {
+            Ok(dir) => ReferenceVaults::load(dir).map_err(|e| e.to_string()),
+            Err(why) => Ok((
+                ReferenceVaults::builtin(),
+                vec![format!(
+                    "{why}; using the built-in reference vault {REFERENCE_FILE} (and the other built-in keyframe sets)"
+                )],
+            )),
+        }
+    }
+
+    /// The vault at the start of the experiment: with the built-in reference motion it starts from the
+    /// reference take-off posture; with an external driver from the relative position on the inputs.
+    pub(crate) fn initial_vault(&self, start_time: f64) -> Result<Vault, VaultError> {
+        let reference: &ReferenceVault = self.reference.get(self.params.vaulter_reference);
+        let rel0 = match self.params.vaulter_motion_source {
+            MotionSource::Reference => reference.takeoff_com(),
+            MotionSource::External => self.inputs.at(start_time),
+        };
+        Vault::new_at(self.params.clone(), reference.clone(), rel0, start_time)
+    }
+}
+
+/// PoleVault.fmu's instance: the generic slave of [`PoleVault`].
+pub type Instance = fmi2::Slave<PoleVault>;
+
+impl CoSimModel for PoleVault {
+    type Binding = Binding;
+    const MAGIC: u64 = 0x504f_4c45_5641_554c; // "POLEVAUL"
+    const STATE_MAGIC: [u8; 8] = *b"PVFMUST\0";
+    const STATE_VERSION: u32 = crate::state::FORMAT_VERSION;
+
+    fn guid() -> &'static str {
+        crate::description::GUID
+    }
+    fn description() -> &'static Description {
+        &crate::description::DESCRIPTION
+    }
+    fn variables() -> &'static [Variable<Binding>] {
+        VARIABLES
+    }
+    fn start(v: &Variable<Binding>) -> Option<Start> {
+        variables::start(v)
+    }
+    fn model_structure() -> fmi2::ModelStructure {
+        crate::description::model_structure()
+    }
+
+    fn instantiate(resources: Result<PathBuf, String>) -> Result<(Self, Vec<String>), ModelError> {
+        let (reference, warnings) = Self::load_references(&resources)?;
+        let profile = Self::load_profile(&resources);
+        Ok((Self::fresh(Arc::new(reference), Arc::new(profile)), warnings))
+    }
+
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ModelError> {
+        check_clock("startTime", start, &self.params)?;
+        if let Some(stop) = stop {
+            check_clock("stopTime", stop, &self.params)?;
+        }
+        // Inputs given before the experiment is set up hold at its start.
+        self.inputs.t_set = start;
+        Ok(())
+    }
+
+    fn get(&mut self, v: &Variable<Binding>, cx: &Context) -> Result<f64, ModelError> {
+        self.read(v, cx).map_err(ModelError::Message)
+    }
+
+    fn set(&mut self, values: &[(&'static Variable<Binding>, f64)], cx: &Context) -> Result<(), ModelError> {
+        self.write(values, cx)
+    }
+
+    fn set_input_derivatives(
+        &mut self,
+        values: &[(&'static Variable<Binding>, i32, f64)],
+        cx: &Context,
+    ) -> Result<(), ModelError> {
+        self.write_derivatives(values, cx)
+    }
+
+    fn output_derivatives(
+        &mut self,
+        vars: &[(&'static Variable<Binding>, i32)],
+        out: &mut [f64],
+        cx: &Context,
+    ) -> Result<(), ModelError> {
+        self.derivatives(vars, out, cx).map_err(ModelError::Message)
+    }
+
+    fn initialize(&mut self, cx: &Context) -> Result<Vec<String>, ModelError> {
+        self.check_profile()?;
+        // The time step may have changed since fmi2SetupExperiment.
+        self.params.validate().map_err(|e| describe(&e))?;
+        check_clock("startTime", cx.start_time, &self.params)?;
+        let vault = match self.preview.take() {
+            Some(v) => v,
+            None => self.initial_vault(cx.start_time).map_err(|e| describe(&e))?,
+        };
+        self.vault = Some(vault);
+        self.terminate_requested = false;
+        // A keyframe set made for a scenario of parameters: say where this instance departs from it (an
+        // external driver does not use the keyframes).
+        let set = self.params.vaulter_reference;
+        if self.params.vaulter_motion_source == MotionSource::External {
+            return Ok(Vec::new());
+        }
+        let differ = self.params.scenario_differences(self.reference.get(set));
+        if differ.is_empty() {
+            return Ok(Vec::new());
+        }
+        Ok(vec![format!(
+            "vaulter.reference = {} was made for its scenario of parameters (resources/{}); this instance \
+             differs: {}. Its timing is measured for the scenario only",
+            set.item_name(),
+            set.file_name(),
+            differ.join(", ")
+        )])
+    }
+
+    fn do_step(&mut self, cx: &Context, t_end: f64, log: &mut dyn StepLog) -> Result<(), StepError> {
+        self.step(cx, t_end, log)
+    }
+
+    fn terminated(&self) -> bool {
+        self.terminate_requested
+    }
+
+    fn save(&self, out: &mut Vec<u8>) {
+        crate::state::save(self, out)
+    }
+
+    fn load(fresh: &Self, bytes: &[u8], cx: &Context) -> Result<Self, ModelError> {
+        crate::state::load(fresh, bytes, cx).map_err(ModelError::Message)
+    }
+}
