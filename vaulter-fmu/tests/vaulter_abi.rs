@@ -7,7 +7,7 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use polevault::engine::Model;
-use polevault::fmi::ffi::{
+use fmi2::ffi::{
     fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status,
     fmi2String,
 };
@@ -398,8 +398,8 @@ fn joint_angle_inputs_override_the_technique() {
     let outs: Vec<u32> = VARIABLES
         .iter()
         .filter(|v| {
-            v.causality == polevault::fmi::variables::Causality::Output
-                && v.ty == polevault::fmi::variables::VarType::Real
+            v.causality == fmi2::Causality::Output
+                && v.ty == fmi2::VarType::Real
         })
         .map(|v| v.vr)
         .collect();
@@ -455,7 +455,7 @@ fn protocol_errors_are_refused_and_named() {
     assert!(h.log().last().unwrap().1.contains("Illegal call sequence"));
     // A wrong GUID, or PoleVault's: NULL.
     let name = CString::new("x").unwrap();
-    let pv = CString::new(polevault::fmi::GUID).unwrap();
+    let pv = CString::new(fmi2::guid_of(include_str!("../../modelDescription/modelDescription.xml"))).unwrap();
     // SAFETY: valid strings; NULL callbacks.
     assert!(
         unsafe { fmi2Instantiate(name.as_ptr(), 1, pv.as_ptr(), null(), null(), 0, 0) }.is_null()
@@ -563,7 +563,7 @@ fn fuzzed_calls_return_statuses() {
 /// `dependencies=""`: setting the inputs without a step changes no output (checked on every Real output).
 #[test]
 fn outputs_do_not_depend_directly_on_inputs() {
-    use polevault::fmi::variables::{Causality, VarType};
+    use fmi2::{Causality, VarType};
     let f = Fmu::new();
     // SAFETY: live instance.
     unsafe {
