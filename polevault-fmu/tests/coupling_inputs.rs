@@ -1,6 +1,9 @@
 //! The input semantics of external mode (issue 10 item 1) through the FMU instance, as a master drives it.
 
-use polevault::fmi::{by_name, Instance, Logger, StateHandle, Status, CO_SIMULATION, GUID};
+use fmi2::{Logger, StateSlot, Status, CO_SIMULATION};
+use polevault_fmu::{by_name, Instance, PoleVault, GUID};
+
+type StateHandle = Box<fmi2::Snapshot<PoleVault>>;
 use std::sync::{Arc, Mutex};
 
 #[derive(Clone, Default)]
@@ -114,9 +117,9 @@ impl Fmu {
         self.i.do_step(t, h, false)
     }
     fn save(&mut self) -> StateHandle {
-        let mut s: StateHandle = std::ptr::null_mut();
-        assert_eq!(self.i.get_fmu_state(Ok(&mut s)), Status::Ok);
-        s
+        let mut s = None;
+        assert_eq!(self.i.get_fmu_state(Ok(StateSlot::New(&mut s))), Status::Ok);
+        s.expect("a state")
     }
 }
 
@@ -226,8 +229,8 @@ fn replay_with(
     (o[0], o[1], discards)
 }
 
-fn restore(f: &mut Fmu, s: StateHandle) {
-    assert_eq!(f.i.set_fmu_state(s), Status::Ok);
+fn restore(f: &mut Fmu, s: &StateHandle) {
+    assert_eq!(f.i.set_fmu_state(Ok(s)), Status::Ok);
 }
 
 /// A smooth driver replayed at every communication step gives the same vault. The driver: the built-in vault's
@@ -308,7 +311,7 @@ fn a_step_redone_in_smaller_steps_with_the_same_inputs_succeeds() {
     let whole = f.reals(&["vaulter.xRel", "vaulter.yRel", "mass.x", "mass.y"]);
     for n in [2, 5, 10] {
         for repeat_values in [false, true] {
-            restore(&mut f, s);
+            restore(&mut f, &s);
             let h = 0.01 / n as f64;
             for j in 0..n {
                 let tj = t + j as f64 * h;
@@ -349,7 +352,7 @@ fn a_step_redone_in_smaller_steps_with_the_same_inputs_succeeds() {
                 g.last()
             );
         }
-        restore(&mut g, sg);
+        restore(&mut g, &sg);
     }
 }
 
@@ -364,7 +367,7 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
     let terminated = |f: &mut Fmu| {
         let mut b = 1;
         assert_eq!(
-            f.i.get_boolean_status(polevault::fmi::TERMINATED, Ok(&mut b)),
+            f.i.get_boolean_status(fmi2::TERMINATED, Ok(&mut b)),
             Status::Ok
         );
         b != 0
@@ -378,11 +381,11 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
         "{m}"
     );
     assert!(!terminated(&mut f));
-    restore(&mut f, s);
+    restore(&mut f, &s);
     // A line at 14 m/s is followed: from rest the transition overshoots to at most 14·4/3 = 18.7 m/s.
     f.set_der([14.0, 0.0]);
     assert_eq!(f.step(0.01, 0.01), Status::Ok, "{}", f.last());
-    restore(&mut f, s);
+    restore(&mut f, &s);
     // A jump of the value without derivatives: the rate estimated from the last two values is too fast.
     f.set_pos([u0[0] + 0.5, u0[1]]);
     assert_eq!(f.step(0.01, 0.01), Status::Discard);
@@ -394,7 +397,7 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
     );
     assert!(!terminated(&mut f));
     // With derivatives: the transition onto the new line would be too fast; the message says where to set it.
-    restore(&mut f, s);
+    restore(&mut f, &s);
     f.set_pos([u0[0] + 0.5, u0[1]]);
     f.set_der([0.0, 0.0]);
     assert_eq!(f.step(0.01, 0.01), Status::Discard);
@@ -406,12 +409,12 @@ fn limits_apply_to_the_enforced_motion_and_say_what_to_change() {
         "{m}"
     );
     // The same jump, smaller steps: the enforced motion is the same, so is the refusal.
-    restore(&mut f, s);
+    restore(&mut f, &s);
     f.set_pos([u0[0] + 0.5, u0[1]]);
     f.set_der([0.0, 0.0]);
     assert_eq!(f.step(0.01, 0.001), Status::Discard);
     // A line that leaves the body's reach.
-    restore(&mut f, s);
+    restore(&mut f, &s);
     f.set_der([-10.0, 0.0]);
     let mut t = 0.01;
     let st = loop {
@@ -469,7 +472,7 @@ fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
         f.set_pos(u);
         f.set_der([0.3, -0.2]);
     };
-    let names: Vec<&str> = polevault::fmi::variables::real_outputs()
+    let names: Vec<&str> = polevault_fmu::variables::real_outputs()
         .map(|(v, _)| v.name)
         .collect();
     let bits = |f: &mut Fmu| {
@@ -501,18 +504,18 @@ fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
     assert_eq!(b.step(0.2, 0.4e-3), Status::Ok);
     let s = b.save();
     let mut n = 0;
-    assert_eq!(b.i.serialized_fmu_state_size(s, Ok(&mut n)), Status::Ok);
+    assert_eq!(b.i.serialized_fmu_state_size(Ok(&s), Ok(&mut n)), Status::Ok);
     let mut buf = vec![0u8; n];
-    assert_eq!(b.i.serialize_fmu_state(s, Ok(&mut buf)), Status::Ok);
+    assert_eq!(b.i.serialize_fmu_state(Ok(&s), n, Ok(Some(&mut buf))), Status::Ok);
     let mut c = Fmu::new(true, &[], Some([-1.041, 0.310]));
-    let mut sc: StateHandle = std::ptr::null_mut();
+    let mut sc = None;
     assert_eq!(
         c.i.deserialize_fmu_state(Ok(&buf), Ok(&mut sc)),
         Status::Ok,
         "{}",
         c.last()
     );
-    restore(&mut c, sc);
+    restore(&mut c, &sc.unwrap());
     assert_eq!(bits(&mut c), bits(&mut b));
     for f in [&mut b, &mut c] {
         let mut t = 0.2004;
@@ -529,7 +532,7 @@ fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
 /// out of reach gets the vault of one that holds still, bit for bit.
 #[test]
 fn after_the_release_the_position_inputs_are_ignored() {
-    let names: Vec<&str> = polevault::fmi::variables::real_outputs()
+    let names: Vec<&str> = polevault_fmu::variables::real_outputs()
         .map(|(v, _)| v.name)
         .collect();
     let run = |wild: bool| {
@@ -560,7 +563,7 @@ fn after_the_release_the_position_inputs_are_ignored() {
 /// solver step).
 #[test]
 fn every_real_output_has_a_first_derivative() {
-    use polevault::fmi::variables::{real_outputs, Variability};
+    use polevault_fmu::variables::{real_outputs, Variability};
     let vrs: Vec<u32> = real_outputs().map(|(v, _)| v.vr).collect();
     let names: Vec<&str> = real_outputs().map(|(v, _)| v.name).collect();
     let orders = vec![1; vrs.len()];
@@ -609,7 +612,7 @@ fn every_real_output_has_a_first_derivative() {
         // A restored state gives the same derivatives.
         let s = f.save();
         assert_eq!(f.step(0.001, 0.001), Status::Ok);
-        restore(&mut f, s);
+        restore(&mut f, &s);
         let mut d2 = vec![0.0; vrs.len()];
         assert_eq!(
             f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d2)),

@@ -1,9 +1,10 @@
 //! `<ModelStructure>` checked against what the outputs actually depend on (issue 10 item 5): an input set
 //! without a step changes no output; each calculated parameter moves with exactly the parameters it declares.
 
-use polevault::fmi::model_description::{model_structure, CALCULATED_DEPENDENCIES};
-use polevault::fmi::variables::{Binding, Causality, VarType};
-use polevault::fmi::{by_name, Instance, Logger, Status, CO_SIMULATION, GUID, VARIABLES};
+use polevault_fmu::description::{model_structure, CALCULATED_DEPENDENCIES};
+use polevault_fmu::variables::{Binding, Causality, VarType};
+use fmi2::{Logger, Status, CO_SIMULATION};
+use polevault_fmu::{by_name, Instance, GUID, VARIABLES};
 use polevault::vault::{ParamKind, VaultParams, PARAMETERS};
 
 struct Quiet;
@@ -50,7 +51,7 @@ fn every_output_declares_no_direct_dependency() {
         .count();
     assert_eq!(s.outputs.len(), n_out);
     assert!(s.outputs.iter().all(|(_, d)| d.is_empty()));
-    let xml = polevault::fmi::model_description_xml();
+    let xml = polevault_fmu::model_description_xml();
     assert_eq!(
         xml.matches("<Unknown index=").count(),
         s.outputs.len() + s.initial_unknowns.len()
@@ -157,7 +158,7 @@ fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
         })
         .collect();
     let values = |p: &VaultParams| {
-        let c = polevault::fmi::variables::Calculated::of(p).unwrap();
+        let c = polevault_fmu::variables::Calculated::of(p).unwrap();
         calculated
             .iter()
             .map(|(_, _, get)| get(&c))

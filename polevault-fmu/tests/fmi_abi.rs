@@ -5,10 +5,11 @@ use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
-use polevault::fmi::ffi::*;
+use fmi2::ffi::*;
+use polevault_fmu::*;
 // fmi2Status is a C int at the ABI (issue 9); its constants carry the names of the Rust enum.
-use polevault::fmi::ffi::fmi2Status as Status;
-use polevault::fmi::{by_name, GUID, VARIABLES};
+use fmi2::ffi::fmi2Status as Status;
+use polevault_fmu::{by_name, GUID, VARIABLES};
 
 // ------------------------------------------------------------------------------------------ a recording logger
 
@@ -220,8 +221,8 @@ fn vr(name: &str) -> u32 {
 fn all_output_vrs() -> Vec<u32> {
     VARIABLES
         .iter()
-        .filter(|v| v.causality == polevault::fmi::variables::Causality::Output)
-        .filter(|v| v.ty == polevault::fmi::variables::VarType::Real)
+        .filter(|v| v.causality == polevault_fmu::variables::Causality::Output)
+        .filter(|v| v.ty == polevault_fmu::variables::VarType::Real)
         .map(|v| v.vr)
         .collect()
 }
@@ -1176,7 +1177,7 @@ fn panic_boundary() {
     f.init();
     f.clear();
     // SAFETY: live component.
-    let st = unsafe { guard(f.c, "fmi2DoStep", |_| panic!("boom at 50% load")) };
+    let st = unsafe { guard::<PoleVault>(f.c, "fmi2DoStep", |_| panic!("boom at 50% load")) };
     assert_eq!(st, Status::Fatal);
     let m = f.messages();
     let last = m.last().unwrap();
@@ -1205,8 +1206,8 @@ fn panic_boundary() {
     let g = Fmu::new();
     // SAFETY: live component.
     unsafe {
-        assert_eq!(guard(g.c, "x", |_| Status::Warning), Status::Warning);
-        let st = guard(g.c, "fmi2GetReal", |_| {
+        assert_eq!(guard::<PoleVault>(g.c, "x", |_| Status::Warning), Status::Warning);
+        let st = guard::<PoleVault>(g.c, "fmi2GetReal", |_| {
             std::panic::panic_any(String::from("owned"))
         });
         assert_eq!(st, Status::Fatal);

@@ -292,7 +292,7 @@ fn abi_stale_foreign_and_garbage_state_handles() {
 
 fn ffi_live(f: &Fmu) -> usize {
     // SAFETY: live component, not in a call.
-    unsafe { live_fmu_states(f.c) }.expect("a component")
+    unsafe { live_fmu_states::<PoleVault>(f.c) }.expect("a component")
 }
 
 /// Lengths no array can have, NULL and misaligned arrays: refused with a message, nothing read.
@@ -429,7 +429,7 @@ fn abi_second_thread_is_refused_and_the_owner_continues() {
         std::thread::spawn(move || {
             // SAFETY: live component.
             unsafe {
-                guard(f.c, "fmi2DoStep", |_| {
+                guard::<PoleVault>(f.c, "fmi2DoStep", |_| {
                     inside_tx.send(()).unwrap();
                     go_rx.recv().unwrap();
                     fmi2OK
@@ -997,7 +997,7 @@ fn fuzz_random_call_sequences() {
     let last_call = Arc::new(Mutex::new(String::new()));
     let (p2, l2) = (progress.clone(), last_call.clone());
     let result = within(limit, move || {
-        let vrs = polevault::fmi::VARIABLES.iter().map(|v| v.vr).collect();
+        let vrs = polevault_fmu::VARIABLES.iter().map(|v| v.vr).collect();
         let mut fz = Fuzz {
             rng: Rng(seed | 1),
             fmus: (0..3)
@@ -1272,9 +1272,9 @@ fn run_case(f: &Fmu, bytes: &[u8], counts: &Mutex<MutationCounts>) {
             } else if st == Status::Discard {
                 bump(|c| &mut c.discarded);
             }
-            let vrs: Vec<u32> = polevault::fmi::VARIABLES
+            let vrs: Vec<u32> = polevault_fmu::VARIABLES
                 .iter()
-                .filter(|v| v.ty == polevault::fmi::variables::VarType::Real)
+                .filter(|v| v.ty == polevault_fmu::variables::VarType::Real)
                 .map(|v| v.vr)
                 .collect();
             let mut out = vec![0.0; vrs.len()];

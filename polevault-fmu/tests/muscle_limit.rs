@@ -3,7 +3,8 @@
 //! being forced through, lags the reference and catches up. Numbers measured on the reference vault (Table 2
 //! pole, 10 ms communication steps as the FMU's default experiment).
 
-use polevault::fmi::{by_name, Instance, StateHandle, Status, CO_SIMULATION, GUID};
+use fmi2::{StateSlot, Status, CO_SIMULATION};
+use polevault_fmu::{by_name, Instance, GUID};
 use polevault::vault::{Outputs, ReferenceVault, Vault, VaultError, VaultParams};
 
 /// The reference vault's h_max (`cargo run --release --example vault -- --json`: 7.65843888265318640e0).
@@ -245,12 +246,13 @@ fn the_fmu_state_keeps_the_limiter_state() {
     for k in 0..45 {
         assert_eq!(a.do_step(k as f64 * 0.01, 0.01, true), Status::Ok);
     }
-    let mut s: StateHandle = std::ptr::null_mut();
-    assert_eq!(a.get_fmu_state(Ok(&mut s)), Status::Ok);
+    let mut s = None;
+    assert_eq!(a.get_fmu_state(Ok(StateSlot::New(&mut s))), Status::Ok);
+    let s = s.expect("a state");
     let mut n = 0;
-    assert_eq!(a.serialized_fmu_state_size(s, Ok(&mut n)), Status::Ok);
+    assert_eq!(a.serialized_fmu_state_size(Ok(&s), Ok(&mut n)), Status::Ok);
     let mut buf = vec![0u8; n];
-    assert_eq!(a.serialize_fmu_state(s, Ok(&mut buf)), Status::Ok);
+    assert_eq!(a.serialize_fmu_state(Ok(&s), n, Ok(Some(&mut buf))), Status::Ok);
     let at_save = watched(&mut a);
     assert!(
         f64::from_bits(at_save[1]) > 0.0,
@@ -261,12 +263,13 @@ fn the_fmu_state_keeps_the_limiter_state() {
     }
     let end = watched(&mut a);
     // Back to the saved state in the same instance, and into a fresh instance from the bytes.
-    assert_eq!(a.set_fmu_state(s), Status::Ok);
+    assert_eq!(a.set_fmu_state(Ok(&s)), Status::Ok);
     assert_eq!(watched(&mut a), at_save);
     let mut b = fmu(&params);
-    let mut sb: StateHandle = std::ptr::null_mut();
+    let mut sb = None;
     assert_eq!(b.deserialize_fmu_state(Ok(&buf), Ok(&mut sb)), Status::Ok);
-    assert_eq!(b.set_fmu_state(sb), Status::Ok);
+    let sb = sb.expect("a state");
+    assert_eq!(b.set_fmu_state(Ok(&sb)), Status::Ok);
     assert_eq!(watched(&mut b), at_save);
     for i in [&mut a, &mut b] {
         for k in 45..steps {
@@ -274,8 +277,6 @@ fn the_fmu_state_keeps_the_limiter_state() {
         }
         assert_eq!(watched(i), end);
     }
-    let mut st = s;
-    assert_eq!(a.free_fmu_state(Ok(&mut st)), Status::Ok);
-    let mut st = sb;
-    assert_eq!(b.free_fmu_state(Ok(&mut st)), Status::Ok);
+    assert_eq!(a.free_fmu_state(Ok(())), Status::Ok);
+    assert_eq!(b.free_fmu_state(Ok(())), Status::Ok);
 }

@@ -5,7 +5,7 @@
 use super::Slave;
 use crate::model::{CoSimModel, ModelError};
 use crate::status::{masks, Arg, Fail, MachineState, Res, Status};
-use crate::variable::{by_vr, Causality, VarType, Variable};
+use crate::variable::{by_vr, Causality, VarType, Variability, Variable};
 
 type Var<M> = Variable<<M as CoSimModel>::Binding>;
 
@@ -211,9 +211,10 @@ impl<M: CoSimModel> Slave<M> {
             let mut batch = Vec::with_capacity(vr.len());
             for ((r, o), x) in vr.iter().zip(order).zip(values) {
                 let v = lookup::<M>(*r)?;
-                if !(v.causality == Causality::Input && v.ty == VarType::Real) {
+                let continuous = v.variability == Variability::Continuous;
+                if !(v.causality == Causality::Input && v.ty == VarType::Real && continuous) {
                     return Err(Fail::error(format!(
-                        "{} is not a Real input; only Real inputs take derivatives",
+                        "{} is not a continuous Real input; only those take derivatives",
                         v.label()
                     )));
                 }

@@ -8,8 +8,9 @@ use std::sync::mpsc;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-pub use polevault::fmi::ffi::*;
-pub use polevault::fmi::{by_name, GUID};
+pub use fmi2::ffi::*;
+pub use polevault_fmu::*;
+pub use polevault_fmu::{by_name, GUID};
 
 pub type Status = fmi2Status;
 
