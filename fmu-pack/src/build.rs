@@ -1,4 +1,4 @@
-//! Building the libraries: the host build (`cargo build --release --lib -p polevault`, the default, fast and
+//! Building the libraries: the host build (`cargo build --release --lib -p polevault-fmu`, the default, fast and
 //! without extra tools) and the cross builds of `--all-platforms` with cargo-zigbuild, which also installs what
 //! they need (rustup targets, ziglang into the project's `.venv`, cargo-zigbuild) and says clearly what is missing
 //! when it cannot.
@@ -77,17 +77,17 @@ fn output(cmd: &mut Command) -> Option<String> {
         .then(|| String::from_utf8_lossy(&o.stdout).into_owned())
 }
 
-/// Runs `cargo build --release --lib -p polevault` and returns the path of the cdylib that cargo reports.
+/// Runs `cargo build --release --lib -p polevault-fmu` and returns the path of the cdylib that cargo reports.
 pub fn host_library(root: &Path) -> Result<PathBuf, Error> {
     let cargo = cargo();
-    eprintln!("fmu-pack: cargo build --release --lib -p polevault");
+    eprintln!("fmu-pack: cargo build --release --lib -p polevault-fmu");
     let output = Command::new(&cargo)
         .args([
             "build",
             "--release",
             "--lib",
             "-p",
-            "polevault",
+            "polevault-fmu",
             "--message-format=json-render-diagnostics",
         ])
         .current_dir(root)
@@ -96,12 +96,12 @@ pub fn host_library(root: &Path) -> Result<PathBuf, Error> {
         .map_err(|e| Error::new(format!("cannot run {cargo}: {e}")))?;
     if !output.status.success() {
         return Err(Error::new(format!(
-            "cargo build --release --lib -p polevault failed ({})",
+            "cargo build --release --lib -p polevault-fmu failed ({})",
             output.status
         )));
     }
     let stdout = String::from_utf8_lossy(&output.stdout);
-    let wanted = "libpolevault.so\"";
+    let wanted = "libpolevault_fmu.so\"";
     for line in stdout.lines().filter(|l| l.contains("compiler-artifact")) {
         if let Some(end) = line.find(wanted) {
             if let Some(start) = line[..end].rfind('"') {
@@ -112,12 +112,12 @@ pub fn host_library(root: &Path) -> Result<PathBuf, Error> {
             }
         }
     }
-    let fallback = target_dir(root).join("release/libpolevault.so");
+    let fallback = target_dir(root).join("release/libpolevault_fmu.so");
     if fallback.is_file() {
         Ok(fallback)
     } else {
         Err(Error::new(format!(
-            "cargo built polevault but reported no libpolevault.so, and {} does not exist (is crate-type cdylib set?)",
+            "cargo built polevault-fmu but reported no libpolevault_fmu.so, and {} does not exist (is crate-type cdylib set?)",
             fallback.display()
         )))
     }
@@ -241,8 +241,8 @@ pub struct FmuCrate<'a> {
 
 /// PoleVault.fmu's library.
 pub const POLEVAULT: FmuCrate<'static> = FmuCrate {
-    package: "polevault",
-    lib_name: "polevault",
+    package: "polevault-fmu",
+    lib_name: "polevault_fmu",
     model_identifier: crate::MODEL_IDENTIFIER,
 };
 
@@ -554,15 +554,15 @@ mod tests {
         let t = target_dir(root);
         assert_eq!(
             cross_library_path(root, Platform::Linux64, &POLEVAULT),
-            t.join("x86_64-unknown-linux-gnu/release/libpolevault.so")
+            t.join("x86_64-unknown-linux-gnu/release/libpolevault_fmu.so")
         );
         assert_eq!(
             cross_library_path(root, Platform::Win64, &POLEVAULT),
-            t.join("x86_64-pc-windows-gnu/release/polevault.dll")
+            t.join("x86_64-pc-windows-gnu/release/polevault_fmu.dll")
         );
         assert_eq!(
             cross_library_path(root, Platform::Darwin64, &POLEVAULT),
-            t.join("universal2-apple-darwin/release/libpolevault.dylib")
+            t.join("universal2-apple-darwin/release/libpolevault_fmu.dylib")
         );
         assert_eq!(GLIBC_CEILING.to_string(), "2.17");
     }

@@ -414,7 +414,7 @@ mod tests {
     }
 
     fn render(binaries: &[Checked]) -> (model::DocModel, String) {
-        let m = model::doc_model();
+        let m = model::doc_model::<polevault_fmu::PoleVault>();
         let xml = model::model_description_xml();
         let header = crate::xml::validate(&xml, model::MODEL_IDENTIFIER, model::GUID).unwrap();
         let page = index_html(&m, &header, binaries);

@@ -1,7 +1,7 @@
 //! fmu-pack: checks and packs the PoleVault libraries of every platform, the model description, resources and
 //! documentation into `PoleVault.fmu` (FMI 2.0 Co-Simulation).
 //!
-//! - [`model`]: the one module that reads polevault's API (constants and the typed variable table).
+//! - [`model`]: the one module that reads the models' API (PoleVault's constants, any model's typed variable table).
 //! - [`binary`]: static checks of each platform's binary with the `object` crate.
 //! - [`xml`]: validation of the model description with quick-xml.
 //! - [`doc`]: `documentation/index.html`.

@@ -14,7 +14,7 @@ Builds the release library, checks it and modelDescription/modelDescription.xml,
 target/fmu/PoleVault.fmu containing modelDescription.xml, binaries/<platform>/PoleVault.<so|dll|dylib>,
 resources/ and documentation/index.html.
 
-By default only the host library is built (cargo build --release --lib -p polevault) and packed as
+By default only the host library is built (cargo build --release --lib -p polevault-fmu) and packed as
 binaries/linux64/PoleVault.so; its glibc requirement is reported, not enforced.
 
 options:

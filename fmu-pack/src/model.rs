@@ -1,17 +1,16 @@
-//! The one module of fmu-pack that reads polevault's API: the model's constants and the typed variable table,
-//! turned into the plain rows that the documentation page prints. When polevault's table changes shape, this
-//! file is the one to adapt.
+//! The one module of fmu-pack that reads the models' API: PoleVault's constants, and any model's typed
+//! variable table (through `fmi2::CoSimModel`) turned into the plain rows that the documentation page prints.
 
-use polevault::fmi::variables::{self as table, Start, VarType};
+use fmi2::{CoSimModel, Start, VarType, Variable};
 
 /// `<CoSimulation modelIdentifier>` and the file name of the library in the FMU.
-pub const MODEL_IDENTIFIER: &str = polevault::fmi::MODEL_IDENTIFIER;
+pub const MODEL_IDENTIFIER: &str = polevault_fmu::MODEL_IDENTIFIER;
 /// The GUID the library was compiled with.
-pub const GUID: &str = polevault::fmi::GUID;
+pub const GUID: &str = polevault_fmu::GUID;
 
 /// The model description that the variable table generates.
 pub fn model_description_xml() -> String {
-    polevault::fmi::model_description_xml()
+    polevault_fmu::model_description_xml()
 }
 
 /// One variable as the documentation shows it.
@@ -58,7 +57,7 @@ fn real(x: f64) -> String {
     format!("{x:?}")
 }
 
-fn doc_variable(v: &table::Variable) -> DocVariable {
+fn doc_variable<M: CoSimModel>(v: &Variable<M::Binding>) -> DocVariable {
     let type_name = match v.ty {
         VarType::Real => "Real".to_string(),
         VarType::Integer => "Integer".to_string(),
@@ -70,7 +69,7 @@ fn doc_variable(v: &table::Variable) -> DocVariable {
         (Some(u), None) => u.to_string(),
         (None, _) => String::new(),
     };
-    let start = match v.start() {
+    let start = match M::start(v) {
         Some(Start::Real(x)) => real(x),
         Some(Start::Integer(i)) => i.to_string(),
         Some(Start::Boolean(b)) => b.to_string(),
@@ -99,15 +98,19 @@ fn doc_variable(v: &table::Variable) -> DocVariable {
     }
 }
 
-/// The documentation's view of polevault's table.
-pub fn doc_model() -> DocModel {
+/// The documentation's view of the table of model `M`.
+pub fn doc_model<M: CoSimModel>() -> DocModel {
+    let d = M::description();
+    let [t0, t1, h] = d.default_experiment;
     DocModel {
-        variables: polevault::fmi::VARIABLES.iter().map(doc_variable).collect(),
-        units: table::UNITS
+        variables: M::variables().iter().map(doc_variable::<M>).collect(),
+        units: d
+            .units
             .iter()
             .map(|u| (u.name, u.display.iter().map(|(d, _)| *d).collect()))
             .collect(),
-        enumerations: table::ENUMERATIONS
+        enumerations: d
+            .enumerations
             .iter()
             .map(|(name, description, items)| DocEnumeration {
                 name,
@@ -115,15 +118,8 @@ pub fn doc_model() -> DocModel {
                 items: items.to_vec(),
             })
             .collect(),
-        log_categories: table::LOG_CATEGORIES
-            .iter()
-            .map(|(c, d)| (c.name(), *d))
-            .collect(),
-        default_experiment: [
-            ("startTime", polevault::fmi::DEFAULT_START_TIME),
-            ("stopTime", polevault::fmi::DEFAULT_STOP_TIME),
-            ("stepSize", polevault::fmi::DEFAULT_STEP_SIZE),
-        ],
+        log_categories: d.log_categories.to_vec(),
+        default_experiment: [("startTime", t0), ("stopTime", t1), ("stepSize", h)],
     }
 }
 
@@ -133,8 +129,8 @@ mod tests {
 
     #[test]
     fn the_doc_model_covers_the_table() {
-        let m = doc_model();
-        assert_eq!(m.variables.len(), polevault::fmi::VARIABLES.len());
+        let m = doc_model::<polevault_fmu::PoleVault>();
+        assert_eq!(m.variables.len(), polevault_fmu::VARIABLES.len());
         let h = m.variables.iter().find(|v| v.name == "vault.hMax").unwrap();
         assert_eq!(
             (h.causality, h.type_name.as_str(), h.unit.as_str()),

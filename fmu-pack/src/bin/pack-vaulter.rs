@@ -1,10 +1,9 @@
 //! `cargo run --release -p fmu-pack --bin pack-vaulter`: builds Vaulter.fmu's library on its own
-//! (`cargo build --release --lib -p vaulter-fmu`: it links polevault without PoleVault's fmi2 exports, so it
-//! cannot be built in the same cargo run as PoleVault), checks it and `vaulter/modelDescription/` like
+//! (`cargo build --release --lib -p vaulter-fmu`), checks it and `vaulter/modelDescription/` like
 //! PoleVault's, and writes `<target dir>/fmu/Vaulter.fmu` (modelDescription.xml, binaries/linux64/Vaulter.so,
 //! resources/ with the keyframe files of every vaulter.reference set). With `--all-platforms`, as PoleVault.fmu's `--all-platforms`: linux64 for glibc
 //! 2.17, win64 and darwin64 (`binaries/<platform>/Vaulter.{so,dll,dylib}`), each checked the same way.
-//! documentation/ is not generated for Vaulter yet.
+//! documentation/index.html is generated from Vaulter's table as PoleVault's is from its.
 //!
 //! Kept apart from `main.rs` on purpose: the one place where fmu-pack knows Vaulter.fmu.
 
@@ -115,6 +114,12 @@ fn run() -> Result<(), Error> {
             .map_err(|e| Error::new(format!("cannot read {}: {e}", reference.display())))?;
         entries.push((format!("resources/{file}"), csv, 0o644));
     }
+    entries.push((
+        "documentation/index.html".into(),
+        fmu_pack::doc::index_html(&fmu_pack::model::doc_model::<vaulter::Vaulter>(), &header, &checked)
+            .into_bytes(),
+        0o644,
+    ));
     let dir = build::target_dir(&root).join("fmu");
     std::fs::create_dir_all(&dir)
         .map_err(|e| Error::new(format!("cannot create {}: {e}", dir.display())))?;
