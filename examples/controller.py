@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Driving the vaulter of PoleVault.fmu from your own controller: a template (issue 10, item 4).
+"""Driving the vaulter of PoleVault.fmu from your own controller: a template.
 
 Copy this file and replace `Controller.posture` (and, if you like, `Controller.wants_release`) with your own
 control law: a musculoskeletal model, a trained policy, a technique study. Everything else is the co-simulation

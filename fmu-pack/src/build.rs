@@ -133,9 +133,172 @@ pub struct CrossTools {
 const NETWORK_HINT: &str = "\n  (it needs the package registries: crates.io for cargo-zigbuild, PyPI for ziglang, and the Rust \
                             distribution server for rustup targets; install the missing piece by hand and run again)";
 
+/// One prerequisite of `--all-platforms` that is not on the machine.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MissingPrerequisite {
+    /// What is missing and what it is for.
+    pub what: String,
+    /// The command (or page) that installs it.
+    pub install: String,
+    /// fmu-pack installs it itself (rustup targets, ziglang, cargo-zigbuild) once the others are there.
+    pub installed_by_fmu_pack: bool,
+}
+
+/// What the cross builds need, as found on the machine by [`check_cross_prerequisites`].
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct CrossProbe {
+    /// The output of `rustup target list --installed`; `None` without rustup.
+    pub rustup_targets: Option<String>,
+    /// mingw-w64's `x86_64-w64-mingw32-gcc`, the linker of win64.
+    pub mingw_gcc: bool,
+    /// rust-lld of the toolchain, the linker of darwin64.
+    pub rust_lld: bool,
+    /// The project's virtualenv has a python.
+    pub venv_python: bool,
+    /// `python3 -m venv` can create it (only asked when it is missing).
+    pub python3_venv: bool,
+    /// ziglang is installed in the virtualenv.
+    pub ziglang: bool,
+    /// `cargo-zigbuild` runs.
+    pub cargo_zigbuild: bool,
+}
+
+impl CrossProbe {
+    /// Everything that is missing, in the order the cross builds need it.
+    pub fn missing(&self) -> Vec<MissingPrerequisite> {
+        let item = |what: String, install: String, by_us: bool| MissingPrerequisite {
+            what,
+            install,
+            installed_by_fmu_pack: by_us,
+        };
+        let mut m = Vec::new();
+        match &self.rustup_targets {
+            None => m.push(item(
+                "rustup (adds the Rust standard library of each target)".into(),
+                "install Rust with rustup: https://rustup.rs".into(),
+                false,
+            )),
+            Some(installed) => {
+                let absent: Vec<&str> = RUSTUP_TARGETS
+                    .iter()
+                    .copied()
+                    .filter(|t| !installed.lines().any(|l| l.trim() == *t))
+                    .collect();
+                if !absent.is_empty() {
+                    m.push(item(
+                        format!("the rustup targets {}", absent.join(", ")),
+                        format!("rustup target add {}", absent.join(" ")),
+                        true,
+                    ));
+                }
+            }
+        }
+        if !self.mingw_gcc {
+            m.push(item(
+                format!("{MINGW_GCC} (mingw-w64, the linker of win64)"),
+                "apt-get install -y gcc-mingw-w64-x86-64 (Debian/Ubuntu; Fedora: dnf install mingw64-gcc)"
+                    .into(),
+                false,
+            ));
+        }
+        if !self.rust_lld {
+            m.push(item(
+                "rust-lld (the linker of darwin64, shipped with rustup's toolchains)".into(),
+                "install Rust with rustup: https://rustup.rs".into(),
+                false,
+            ));
+        }
+        if !self.venv_python && !self.python3_venv {
+            m.push(item(
+                "python3 with venv (for the project's .venv, which holds ziglang)".into(),
+                "apt-get install -y python3-venv (Debian/Ubuntu)".into(),
+                false,
+            ));
+        }
+        if !self.ziglang {
+            m.push(item(
+                format!("zig (ziglang {ZIGLANG_VERSION} in the project's .venv, cargo-zigbuild's linker)"),
+                format!(".venv/bin/python -m pip install ziglang=={ZIGLANG_VERSION}"),
+                true,
+            ));
+        }
+        if !self.cargo_zigbuild {
+            m.push(item(
+                format!("cargo-zigbuild {CARGO_ZIGBUILD_VERSION} (builds linux64 for glibc 2.17 and darwin64)"),
+                format!("cargo install cargo-zigbuild --locked --version {CARGO_ZIGBUILD_VERSION}"),
+                true,
+            ));
+        }
+        m
+    }
+
+    /// The error of `--all-platforms` when something that fmu-pack cannot install is missing: it names every
+    /// missing piece and how to install it. `None` when fmu-pack can go on (installing the rest itself).
+    pub fn error(&self) -> Option<Error> {
+        let missing = self.missing();
+        if missing.iter().all(|m| m.installed_by_fmu_pack) {
+            return None;
+        }
+        let line = |m: &MissingPrerequisite| format!("\n  - {}: {}", m.what, m.install);
+        let mut msg = String::from(
+            "--all-platforms needs tools that are not installed (nothing was built or installed):",
+        );
+        for m in missing.iter().filter(|m| !m.installed_by_fmu_pack) {
+            msg.push_str(&line(m));
+        }
+        if missing.iter().any(|m| m.installed_by_fmu_pack) {
+            msg.push_str("\n  fmu-pack then installs these itself (or install them by hand):");
+            for m in missing.iter().filter(|m| m.installed_by_fmu_pack) {
+                msg.push_str(&line(m));
+            }
+        }
+        Some(Error::new(msg))
+    }
+}
+
+/// The prerequisites of `--all-platforms`, checked before anything is compiled or installed: fails at once,
+/// naming every missing tool and how to install it, when one that fmu-pack does not install itself (mingw-w64,
+/// rustup, rust-lld, python3's venv) is missing; otherwise says what it is about to install. wine is not needed
+/// here (the Windows binary is run under wine by `tests/python/test_platforms.py`, not by fmu-pack).
+pub fn check_cross_prerequisites(root: &Path) -> Result<(), Error> {
+    let venv_python = venv_dir(root).join("bin/python");
+    let has_venv = venv_python.is_file();
+    let probe = CrossProbe {
+        rustup_targets: output(Command::new("rustup").args(["target", "list", "--installed"])),
+        mingw_gcc: output(Command::new(MINGW_GCC).arg("--version")).is_some(),
+        rust_lld: rust_lld().is_ok(),
+        venv_python: has_venv,
+        python3_venv: has_venv
+            || output(Command::new("python3").args(["-c", "import venv, ensurepip"])).is_some(),
+        ziglang: has_venv
+            && output(Command::new(&venv_python).args(["-m", "ziglang", "version"])).is_some(),
+        cargo_zigbuild: output(Command::new("cargo-zigbuild").arg("--version")).is_some(),
+    };
+    if let Some(e) = probe.error() {
+        return Err(e);
+    }
+    for m in probe.missing() {
+        eprintln!(
+            "fmu-pack: missing {}: installing it ({})",
+            m.what, m.install
+        );
+    }
+    Ok(())
+}
+
+/// The project's virtualenv: `$POLEVAULT_VENV` or `<root>/.venv`.
+fn venv_dir(root: &Path) -> PathBuf {
+    std::env::var_os("POLEVAULT_VENV")
+        .map(PathBuf::from)
+        .map(|v| if v.is_absolute() { v } else { root.join(v) })
+        .unwrap_or_else(|| root.join(".venv"))
+}
+
 /// Makes sure the rustup targets, ziglang in `<root>/.venv` and cargo-zigbuild are there, installing each that is
-/// missing; errors name the missing piece and the command that installs it.
+/// missing; errors name the missing piece and the command that installs it. [`check_cross_prerequisites`] runs
+/// first, so a missing tool that fmu-pack cannot install stops it before anything is installed or compiled.
 pub fn ensure_cross_tools(root: &Path) -> Result<CrossTools, Error> {
+    check_cross_prerequisites(root)?;
     // rustup targets
     let installed = output(Command::new("rustup").args(["target", "list", "--installed"]))
         .ok_or_else(|| {
@@ -161,10 +324,7 @@ pub fn ensure_cross_tools(root: &Path) -> Result<CrossTools, Error> {
     }
 
     // ziglang in the project's virtualenv (scripts/venv.sh creates it from requirements.txt)
-    let venv = std::env::var_os("POLEVAULT_VENV")
-        .map(PathBuf::from)
-        .map(|v| if v.is_absolute() { v } else { root.join(v) })
-        .unwrap_or_else(|| root.join(".venv"));
+    let venv = venv_dir(root);
     let python = venv.join("bin/python");
     if !python.is_file() {
         run(
@@ -577,6 +737,63 @@ mod tests {
         );
         // Idempotent, and symbol lists are left alone.
         assert_eq!(libsystem_tbd_for_lld(&fixed), fixed);
+    }
+
+    #[test]
+    fn missing_prerequisites_are_named_with_their_install_commands() {
+        let all = CrossProbe {
+            rustup_targets: Some(RUSTUP_TARGETS.join("\n")),
+            mingw_gcc: true,
+            rust_lld: true,
+            venv_python: true,
+            python3_venv: true,
+            ziglang: true,
+            cargo_zigbuild: true,
+        };
+        assert!(all.missing().is_empty() && all.error().is_none());
+        // What fmu-pack installs itself does not stop it.
+        let installable = CrossProbe {
+            rustup_targets: Some("x86_64-unknown-linux-gnu\n".into()),
+            ziglang: false,
+            cargo_zigbuild: false,
+            ..all.clone()
+        };
+        assert_eq!(installable.missing().len(), 3);
+        assert!(installable.error().is_none());
+        // A fresh machine: mingw-w64 missing stops it at once, naming everything with its install command.
+        let fresh = CrossProbe {
+            mingw_gcc: false,
+            ..installable
+        };
+        let msg = fresh.error().unwrap().to_string();
+        assert!(
+            msg.starts_with(
+                "--all-platforms needs tools that are not installed (nothing was built"
+            ),
+            "{msg}"
+        );
+        for want in [
+            "x86_64-w64-mingw32-gcc (mingw-w64, the linker of win64): apt-get install -y gcc-mingw-w64-x86-64",
+            "fmu-pack then installs these itself",
+            "rustup target add x86_64-pc-windows-gnu x86_64-apple-darwin aarch64-apple-darwin",
+            "pip install ziglang==0.17.1",
+            "cargo install cargo-zigbuild --locked --version 0.25.0",
+        ] {
+            assert!(msg.contains(want), "{want:?} not in {msg}");
+        }
+        assert!(msg.find("mingw").unwrap() < msg.find("fmu-pack then").unwrap());
+        // No rustup, no rust-lld, no venv.
+        let bare = CrossProbe::default();
+        let msg = bare.error().unwrap().to_string();
+        for want in [
+            "rustup (",
+            "https://rustup.rs",
+            "rust-lld",
+            "python3-venv",
+            "mingw",
+        ] {
+            assert!(msg.contains(want), "{want:?} not in {msg}");
+        }
     }
 
     #[test]

@@ -1,4 +1,4 @@
-"""The best pole for a vaulter, and the take-off speed a vaulter needs for a pole (issue 13, item 5).
+"""The best pole for a vaulter, and the take-off speed a vaulter needs for a pole.
 
 Best pole: for a given vaulter (vaulter.mass, vaulter.takeoffSpeed, vaulter.takeoffAngle) search the pole that
 maximises the VALID maximum height vault.hMax: its stiffness, given either as Young's modulus pole.E (--stiffness E,

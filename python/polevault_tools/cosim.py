@@ -9,8 +9,8 @@ The SSD sources are committed in systems/; the .ssp archives contain the FMUs an
 SystemStructure.ssd at the top, the FMUs under resources/. Before zipping, every connector and parameter binding is
 checked against the FMUs' model descriptions (name, causality, type), and the SSD against the SSP 1.0 schema.
 
-What each engine takes from the file (measured with libcosimpy 0.0.6 and fmpy 0.3.32; see README "The vault as a
-system"):
+What each engine takes from the file (measured with libcosimpy 0.0.6 and fmpy 0.3.32; see docs/coupling.md, "The
+vault as a system"):
 - libcosim reads the components, their typed connectors (ssc:Real/Integer/Boolean/String; Enumeration and Binary
   are refused), the connections (with ssc:LinearTransformation), the first inline or .ssv parameter set of each
   component, and the step from the DefaultExperiment's OSP annotation (osp:FixedStepAlgorithm baseStepSize). It
@@ -619,8 +619,8 @@ def run(ssp, engine: str = "libcosim", **kwargs) -> Result:
 # --- drawing -----------------------------------------------------------------------------------------------------
 def tip_frame_angle(res: Result, pv: str = "PoleVault") -> np.ndarray:
     """The world angle ψ of the tip frame's x2 axis at every sample. PoleVault holds the mass at
-    p_m = p_tip + R(ψ) r with r = (vaulter.xRel, vaulter.yRel) (README "Constraints"; ψ = π − φ0 + θ_tip,
-    src/vault/sim.rs), so ψ = atan2(p_m − p_tip) − atan2(r) exactly wherever |r| is not small; after the release
+    p_m = p_tip + R(ψ) r with r = (vaulter.xRel, vaulter.yRel) (docs/model.md "Constraints"; ψ = π − φ0 + θ_tip),
+    so ψ = atan2(p_m − p_tip) − atan2(r) exactly wherever |r| is not small; after the release
     r is measured in the frame of the pole as it was left, which the same formula gives. Where |r| < 0.2 m (the
     COM passes the hands in the rock-back) the angle of the pole's last chord (stations 10–11) is used, shifted by
     the difference between the two interpolated from the neighbouring samples."""

@@ -1,4 +1,4 @@
-"""polevault-best-pole (issue 13 item 5): the optimiser against the 16-point stiffness sweep, and the take-off
+"""polevault-best-pole: the optimiser against the 16-point stiffness sweep, and the take-off
 speed for a given height."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""examples/controller.py (issue 10 item 4): a Python master driving PoleVault.fmu in external mode."""
+"""examples/controller.py: a Python master driving PoleVault.fmu in external mode."""
 
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def _run(fmu_path, *args):
     return p, values
 
 
-# Measured with the FMU of 2026-12-15 (before the input-semantics fix of issue 10): 1 ms: h_max 7.8717 m, x at
+# Measured with the FMU of 2026-12-15 (before the inputs were predicted from their last samples): 1 ms: h_max 7.8717 m, x at
 # h_max -0.296 m (invalid), release 0.711 s; 5 ms: 7.8252 m, -0.305 m; 10 ms: 7.159 m. The built-in reference
 # vault with the same linear tables (control.interpolation = linear): 7.8620 m, -0.483 m; with its default
 # monotone cubic tables 7.658 m. --swing-delay 10 at 1 ms: 7.8083 m, x at h_max -0.163 m.

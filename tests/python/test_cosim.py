@@ -1,4 +1,4 @@
-"""The vault as a system (issue 10 item 3): systems/*.ssd zipped with the built FMUs into .ssp files and run in
+"""The vault as a system: systems/*.ssd zipped with the built FMUs into .ssp files and run in
 libcosim (libcosimpy) and in fmpy's simulate_ssp.
 
 - PoleVault alone (systems/polevault.ssd, built-in vaulter): both engines give the reference vault's h_max within
@@ -153,7 +153,7 @@ def test_polevault_alone_matches_simulate_fmu(engine, polevault_ssp, builtin_at_
     assert abs(hl["x_at_h_max"] - ref.final("vault.xAtHMax")) < 1e-9
     assert abs(hl["release_time"] - ref.final("vault.releaseTime")) < 1e-9
     assert hl["valid"] == ref.final("vault.valid")
-    assert 7.6 < hl["h_max"] < 7.7  # the README's 7.658 m
+    assert 7.6 < hl["h_max"] < 7.7  # docs/results.md: 7.658 m
 
 
 def test_engines_agree_sample_by_sample(polevault_ssp):
@@ -174,7 +174,7 @@ def test_libcosim_parameter_override(polevault_ssp, builtin_at_step):
     ref = builtin_at_step(STEP, **{"pole.E": 36e9})
     assert abs(a.final("PoleVault.vault.hMax") - ref.final("vault.hMax")) < 1e-9
     assert abs(b.final("PoleVault.vault.hMax") - ref.final("vault.hMax")) < 1e-9
-    assert ref.final("vault.valid") is True  # README: 36 GPa is the best valid trial, 7.45 m
+    assert ref.final("vault.valid") is True  # docs/results.md: 36 GPa is the best valid trial, 7.45 m
 
 
 def test_libcosim_refuses_an_enumeration_binding(tmp_path, fmu_path):

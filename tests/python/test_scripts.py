@@ -168,7 +168,7 @@ def test_fig8_writes_csv_and_png_and_prints_the_best_trial(fig8):
 
 
 def test_fig8_trend_h_max_rises_with_stiffness_and_a_too_stiff_pole_fails(fig8):
-    """Issue 3's central result: across the valid trials h_max rises with EI, and a pole that is too stiff fails
+    """The paper's central result (Fig. 8): across the valid trials h_max rises with EI, and a pole that is too stiff fails
     (the mass reaches its maximum height before the box, x < 0)."""
     _, out = fig8
     rows = sweep.read_results(str(out / "fig8.csv"))

@@ -1,4 +1,4 @@
-"""Vaulter.fmu (issue 10 item 2): packed by `fmu-pack --bin pack-vaulter`, valid for fmpy and fmutool, and
+"""Vaulter.fmu: packed by `fmu-pack --bin pack-vaulter`, valid for fmpy and fmutool, and
 PoleVault.fmu driven by it (vaulter.motionSource = external) reproduces the built-in vault."""
 
 from __future__ import annotations

@@ -1,11 +1,11 @@
 """PoleVault.fmu (vaulter.motionSource = external) driven by Vaulter.fmu, coupled by name, against the built-in
 vaulter: a plain fmpy master (Jacobi: both FMUs step from the outputs at the same communication point). A smoke
-test of the coupling of issue 10 item 2, not the SSP of item 3.
+test of the coupling by a plain master (the SSP system is systems/vault.ssd).
 
     python vaulter/examples/couple_fmpy.py target/fmu/PoleVault.fmu target/fmu/Vaulter.fmu [step=1e-3]
 
-Measured (1 ms): built-in h_max 7.6583 m, coupled 7.6577 m; 0.5 ms: 7.6567 / 7.6572 m; 2 ms: 7.6584 / 7.6772 m
-(release one communication point late, 0.714 s instead of 0.7132 s); 5 ms: PoleVault.fmu discards (issue 10 item 1).
+Measured (docs/coupling.md): coupled h_max 7.6581 m against the built-in 7.6583 m at 1 ms (-0.2 mm); 0.5 ms
++1.4 mm, 2 ms -1.8 mm; 5 ms +5.8 cm (the release falls on the communication point 0.715 s instead of 0.7132 s).
 """
 import sys
 from fmpy import read_model_description, extract
@@ -48,7 +48,7 @@ def couple(PV_FMU, VA_FMU, h=1e-3):
             pv.setReal([P['input.xRel'], P['input.yRel']], [x, y])
             pv.setRealInputDerivatives([P['input.xRel'], P['input.yRel']], [1, 1], [vx, vy])
         else:
-            # After the release PoleVault.fmu still checks the position inputs (issue 10 item 1): hold them.
+            # After the release PoleVault.fmu still checks the position inputs: hold them.
             pv.setRealInputDerivatives([P['input.xRel'], P['input.yRel']], [1, 1], [0.0, 0.0])
         pv.setBoolean([P['input.release']], [bool(rel)])
         phi, hrel, mvy = pv.getReal([P['pole.chordAngle'], P['vaulter.hRel'], P['mass.vy']])
