@@ -31,6 +31,7 @@ mod rig;
 mod sensor;
 pub(crate) mod serial;
 mod sim;
+mod snapshot;
 mod state;
 
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};

@@ -19,6 +19,7 @@ use super::presim::{apply_profile, presimulate, PoleProfile};
 use super::rig::{settings, Rig};
 use super::sensor::{pole_angle, Sensor, TrackingFilter};
 use super::serial::Fields;
+use super::snapshot::{Records, Snapshot};
 use super::{MotionSource, Outputs, PoleVelocity, ReferenceVault, VaultError, VaultParams};
 use crate::engine::{Dof, Dynamics, Energies, GenAlpha, Model, SolverError, State, StepStats};
 
@@ -33,6 +34,10 @@ const MAX_REL_SPEED: f64 = 25.0;
 /// The largest time resolution (ulp of the time) allowed, as a fraction of the solver time step: 1e-6 keeps
 /// every step's length exact to a millionth (with the default 1 ms step, vault times up to ~8·10⁶ s).
 pub const TIME_RESOLUTION: f64 = 1e-6;
+
+/// The solver steps in blocks of this many steps of `solver.timeStep` (see [`Vault::advance`]): an event
+/// that ends a step early spreads the rest of its block over equal steps.
+pub const BLOCK_STEPS: usize = 10;
 
 /// Category of a log message produced while advancing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -382,12 +387,14 @@ pub struct Vault {
     pub(crate) metrics: Metrics,
     pub(crate) profile: Option<PoleProfile>,
     pub(crate) out: Outputs,
-    /// The time from which the solver steps of an external drive are counted: the grid t_grid + k·solver.timeStep.
+    /// The start of the time grid: the solver's steps are counted from it (see [`Vault::advance`]).
     pub(crate) grid_origin: f64,
-    /// With an external driver, after a call that ended between two grid points: the vault at the last grid
-    /// point (what the next call continues from), while `self` is the step from there to the end of the call
-    /// (what the outputs show). See [`Vault::advance`].
-    pub(crate) grid: Option<Box<Vault>>,
+    /// After a call that ended between two grid steps: the vault at the last grid step (what the next call
+    /// continues from), while `self` is the partial step from there to the end of the call (what the outputs
+    /// show). See [`Vault::advance`].
+    pub(crate) anchor: Option<Box<Snapshot>>,
+    /// The snapshot at the start of a call (its buffers kept for the next call).
+    pub(crate) spare: Option<Box<Snapshot>>,
 }
 
 pub(crate) fn solver_err(context: &'static str, time: f64) -> impl Fn(SolverError) -> VaultError {
@@ -523,7 +530,8 @@ impl Vault {
             profile,
             out: Outputs::default(),
             grid_origin: t0,
-            grid: None,
+            anchor: None,
+            spare: None,
         };
         let z = v.raw_sensor();
         // Start on the steady state of a ramp with the initial rate (estimate = reading).
@@ -640,71 +648,27 @@ impl Vault {
         Ok(())
     }
 
-    /// Advances to `t_end` in internal steps of at most `solver.timeStep`. On error the state is exactly as
-    /// before the call.
+    /// Advances to `t_end`. On error the state is exactly as before the call.
     ///
-    /// With an external driver (before the release) the solver steps stay on the grid grid_origin +
-    /// k·solver.timeStep whatever the calls: a call that ends between two grid points steps to the last one,
-    /// then takes a step from there to `t_end` for the outputs, which the next call drops to continue from the
-    /// grid point (the connector is enforced at the ends of the steps only, so the motion enforced over the
-    /// grid steps is the driver's whatever the communication step). Communication steps shorter than
-    /// solver.timeStep therefore do not refine the integration. A release asked at such a point keeps the
-    /// step to it (the release happens there).
+    /// THE time grid: the solver's steps do not depend on the times the vault is advanced to. They are the
+    /// steps of [`BLOCK_STEPS`]-step blocks from the start time t0: within the block that ends at
+    /// t0 + k·[`BLOCK_STEPS`]·solver.timeStep, equal steps of at most solver.timeStep to its end — the steps
+    /// t0 + j·solver.timeStep — except where an event (the switch, the release) ends a step early: the rest of
+    /// its block is then split into equal steps (no sliver step: the generalized-α recursions want
+    /// neighbouring steps of similar size). A call that ends on one of these steps (within 10⁻⁹ of the
+    /// solver step) stops there, so every sequence of calls at such times gives the same vault bit for bit.
+    ///
+    /// A call that ends between two steps of the grid (an off-grid communication point, or one closer than a
+    /// solver step to the last) keeps the vault at the last grid step (the anchor) and takes a partial step
+    /// from there to `t_end`, which is what the outputs, [`time`](Self::time) and a serialized state show;
+    /// the next call drops it and continues from the anchor. A partial step therefore never changes the
+    /// trajectory: communication steps shorter than solver.timeStep show the motion within the grid step
+    /// (each point one partial step from the last grid step) and do not refine the integration. After the
+    /// apex the mass only falls and the pole is frozen: the anchor stays at the apex and every call is one
+    /// closed-form step from it. With an external driver, inputs set at a partial step hold from the anchor
+    /// on (the connector is enforced at the ends of the steps); a release asked there keeps the partial step
+    /// (the release happens at that time).
     pub fn advance(
-        &mut self,
-        t_end: f64,
-        log: &mut dyn FnMut(LogKind, &str),
-    ) -> Result<(), VaultError> {
-        if self.params.vaulter_motion_source != MotionSource::External
-            || self.control.phase == Phase::Flight
-        {
-            return self.advance_direct(t_end, log);
-        }
-        let t0 = self.time();
-        if !(t_end.is_finite() && t_end >= t0) {
-            return Err(VaultError::InvalidInput {
-                name: "t_end",
-                msg: format!("{t_end} is before the time {t0}"),
-            });
-        }
-        let backup = self.clone();
-        let r = self.advance_on_grid(t_end, log);
-        if r.is_err() {
-            *self = backup;
-        }
-        r
-    }
-
-    fn advance_on_grid(
-        &mut self,
-        t_end: f64,
-        log: &mut dyn FnMut(LogKind, &str),
-    ) -> Result<(), VaultError> {
-        if let Some(mut committed) = self.grid.take() {
-            if !self.ext.release {
-                // Back to the last grid point, with the inputs as they are now.
-                committed.ext = self.ext;
-                *self = *committed;
-            }
-        }
-        let dt = self.params.solver_time_step;
-        let k = ((t_end - self.grid_origin) / dt + 1e-6).floor();
-        let t_grid = self.grid_origin + k * dt;
-        if (t_end - t_grid).abs() <= 1e-6 * dt || t_grid < self.time() - 1e-6 * dt {
-            // On the grid (or the vault is off it, after a restored state of another build): plain steps.
-            return self.advance_direct(t_end, log);
-        }
-        if t_grid > self.time() + 1e-6 * dt {
-            self.advance_direct(t_grid, log)?;
-        }
-        let committed = Box::new(self.clone());
-        self.advance_direct(t_end, log)?;
-        self.grid = Some(committed);
-        Ok(())
-    }
-
-    /// [`advance`](Self::advance) in equal steps of at most `solver.timeStep` from the current time.
-    fn advance_direct(
         &mut self,
         t_end: f64,
         log: &mut dyn FnMut(LogKind, &str),
@@ -717,52 +681,91 @@ impl Vault {
             });
         }
         check_time_resolution("t_end", t_end, self.params.solver_time_step)?;
-        // Everything a failed call must give back, without allocating: the engine's checkpoint and the
-        // vault's own small records.
-        self.dynamics.save_checkpoint(&self.rig.model);
-        let saved = (
-            self.ext,
-            self.control,
-            self.filter,
-            self.metrics,
-            self.out.clone(),
-        );
+        let spare = self.spare.take();
+        let start = self.save_into(spare);
+        let anchor = self.anchor.take();
         let a = self.dynamics.stats();
-        match self.advance_inner(t_end, log) {
-            Ok(()) => {
+        let result = self.advance_from(anchor.as_deref(), t_end, log);
+        match result {
+            Ok(new_anchor) => {
                 let b = self.dynamics.stats();
                 log(
                     LogKind::Solver,
                     &format!(
                         "t = {t0:.6} → {t_end:.6} s: {} steps, {} Newton iterations, {} step cuts",
-                        b.steps - a.steps,
-                        b.iterations - a.iterations,
-                        b.cuts - a.cuts
+                        b.steps.saturating_sub(a.steps),
+                        b.iterations.saturating_sub(a.iterations),
+                        b.cuts.saturating_sub(a.cuts)
                     ),
                 );
+                self.anchor = new_anchor;
+                self.spare = Some(start);
                 Ok(())
             }
             Err(e) => {
-                self.dynamics.restore_checkpoint(&mut self.rig.model);
-                (self.ext, self.control, self.filter, self.metrics, self.out) = saved;
+                self.restore_snapshot(&start);
+                self.anchor = anchor;
+                self.spare = Some(start);
                 Err(e)
             }
         }
     }
 
-    fn advance_inner(
+    /// The vault's records besides the engine.
+    fn records(&self) -> Records {
+        Records {
+            ext: self.ext,
+            control: self.control,
+            filter: self.filter,
+            metrics: self.metrics,
+            out: self.out.clone(),
+        }
+    }
+
+    /// The snapshot of the vault now, in the buffers of `slot` if it holds one.
+    pub(crate) fn save_into(&self, slot: Option<Box<Snapshot>>) -> Box<Snapshot> {
+        match slot {
+            Some(mut s) => {
+                s.save(&self.dynamics, &self.rig.model, self.records());
+                s
+            }
+            None => Box::new(Snapshot::new(&self.dynamics, &self.rig.model, self.records())),
+        }
+    }
+
+    /// Returns to snapshot `s`, bit for bit.
+    pub(crate) fn restore_snapshot(&mut self, s: &Snapshot) {
+        let r = s.restore(&mut self.dynamics, &mut self.rig.model);
+        (self.ext, self.control, self.filter, self.metrics, self.out) =
+            (r.ext, r.control, r.filter, r.metrics, r.out);
+    }
+
+    /// [`advance`](Self::advance) without the rollback: back to the `anchor` (if the vault is on a partial
+    /// step), along the grid to `t_end`, and a partial step to it if it lies between two grid steps; returns
+    /// the new anchor in that case.
+    fn advance_from(
         &mut self,
+        anchor: Option<&Snapshot>,
         t_end: f64,
         log: &mut dyn FnMut(LogKind, &str),
-    ) -> Result<(), VaultError> {
+    ) -> Result<Option<Box<Snapshot>>, VaultError> {
+        if let Some(a) = anchor {
+            if !(self.ext.release && self.control.phase != Phase::Flight) {
+                // Back to the last grid step, with the inputs as they are now.
+                let ext = self.ext;
+                self.restore_snapshot(a);
+                self.ext = ext;
+            }
+        }
         let dt = self.params.solver_time_step;
-        let eps = 1e-9 * dt;
+        let tol = 1e-9 * dt;
         // A bound on the internal steps of the call: no step is shorter than EVENT_SNAP of the equal steps
         // (events shorten a step to no less), plus slack; and every step must move the clock.
         let max_steps = ((t_end - self.time()) / dt / EVENT_SNAP).ceil() as u64 + 16;
         let mut steps = 0u64;
         let mut last = f64::NEG_INFINITY;
-        while self.time() < t_end - eps {
+        let mut pending: Option<Box<Snapshot>> = None;
+        while self.time() < t_end - tol {
             let t = self.time();
             steps += 1;
             if steps > max_steps || t <= last {
@@ -774,59 +777,121 @@ impl Vault {
                 });
             }
             last = t;
-            // Equal steps of at most `solver.timeStep` to the end of the call (no sliver at the end: the
-            // generalized-α recursions want neighbouring steps of similar size).
+            let h = self.grid_step(t);
+            if t + h > t_end + tol {
+                // The call may end inside this step: the grid step's start, to come back to.
+                pending = Some(self.save_into(pending.take()));
+            }
+            let sensor = self.sensor();
+            self.control_events(&sensor, h, log);
+            let h = event_step(self.control.phase, &self.params, &sensor, h);
+            let after_apex = self.control.phase == Phase::Flight && self.control.apex_logged;
+            if after_apex {
+                // The anchor stays at the apex (its event logged once); every call is one closed-form step.
+                let s = self.save_into(pending.take());
+                self.partial_step(t_end, log)?;
+                return Ok(Some(s));
+            }
+            if t + h > t_end + tol {
+                let s = pending.take().expect("saved when the step may pass the end");
+                self.restore_snapshot(&s);
+                self.partial_step(t_end, log)?;
+                return Ok(Some(s));
+            }
+            self.step(&sensor, t, h, log)?;
+        }
+        Ok(None)
+    }
+
+    /// The nominal step of the grid from `t`: equal steps of at most `solver.timeStep` to the end of its block
+    /// (see [`advance`](Self::advance)).
+    fn grid_step(&self, t: f64) -> f64 {
+        let dt = self.params.solver_time_step;
+        let block = BLOCK_STEPS as f64 * dt;
+        let k = ((t - self.grid_origin) / block + 1e-6).floor() + 1.0;
+        let remaining = self.grid_origin + k * block - t;
+        remaining / (remaining / dt - 1e-9).ceil().max(1.0)
+    }
+
+    /// A partial step from the current (grid) time to `t_end`, shorter than the grid step: equal steps of
+    /// at most `solver.timeStep`, events located as on the grid.
+    fn partial_step(
+        &mut self,
+        t_end: f64,
+        log: &mut dyn FnMut(LogKind, &str),
+    ) -> Result<(), VaultError> {
+        let dt = self.params.solver_time_step;
+        let eps = 1e-9 * dt;
+        let mut last = f64::NEG_INFINITY;
+        while self.time() < t_end - eps {
+            let t = self.time();
+            if t <= last {
+                return Err(VaultError::InvalidInput {
+                    name: "t_end",
+                    msg: format!("no progress at t = {t} s towards {t_end} s"),
+                });
+            }
+            last = t;
             let remaining = t_end - t;
             let h = remaining / (remaining / dt - 1e-9).ceil().max(1.0);
             let sensor = self.sensor();
             self.control_events(&sensor, h, log);
             let h = event_step(self.control.phase, &self.params, &sensor, h);
-            if self.control.phase == Phase::Flight {
-                // After the release only the mass is followed (as in the paper's Fig. 7): its flight is exact,
-                // and the pole is left where it was released. Up to the apex the steps sample the running
-                // maximum height; past it nothing is left to sample (the mass only falls, the pole is frozen),
-                // so the rest of the call is one closed-form step and a long call is cheap.
-                let h = if self.control.apex_logged {
-                    t_end - t
-                } else {
-                    h
-                };
-                self.dynamics.advance_free_masses(&self.rig.model, h);
-                self.update_outputs();
-                continue;
-            }
-            if self.params.vaulter_motion_source == MotionSource::External {
-                // The motion the connector is about to enforce must be one it can follow.
-                self.ext.check(t + h)?;
-            }
-            // The prescribed relative motion of Eq. (4) through the muscle limiter (`control`).
-            let Self {
-                params,
-                reference,
-                rig,
-                dynamics,
-                ext,
-                control,
-                ..
-            } = self;
-            let stats = super::control::connected_step(
-                params, reference, rig, dynamics, ext, control, &sensor, t, h,
-            )
-            .map_err(solver_err("step", t))?;
-            if stats.cuts > 0 {
-                log(
-                    LogKind::Solver,
-                    &format!(
-                        "t = {:.6} s: step of {h:.3e} s cut {} times, {} Newton iterations",
-                        t, stats.cuts, stats.iterations
-                    ),
-                );
-            }
-            self.update_outputs();
+            let h = if self.control.phase == Phase::Flight && self.control.apex_logged {
+                t_end - t
+            } else {
+                h
+            };
+            self.step(&sensor, t, h, log)?;
         }
         Ok(())
     }
 
+    /// One step from `t` by `h` with the readings `sensor` taken at its start: the free flight after the
+    /// release, else the connected step of the control law through the muscle limiter.
+    fn step(
+        &mut self,
+        sensor: &Sensor,
+        t: f64,
+        h: f64,
+        log: &mut dyn FnMut(LogKind, &str),
+    ) -> Result<(), VaultError> {
+        if self.control.phase == Phase::Flight {
+            // After the release only the mass is followed (as in the paper's Fig. 7): its flight is exact,
+            // and the pole is left where it was released.
+            self.dynamics.advance_free_masses(&self.rig.model, h);
+            self.update_outputs();
+            return Ok(());
+        }
+        if self.params.vaulter_motion_source == MotionSource::External {
+            // The motion the connector is about to enforce must be one it can follow.
+            self.ext.check(t + h)?;
+        }
+        let Self {
+            params,
+            reference,
+            rig,
+            dynamics,
+            ext,
+            control,
+            ..
+        } = self;
+        let stats = super::control::connected_step(
+            params, reference, rig, dynamics, ext, control, sensor, t, h,
+        )
+        .map_err(solver_err("step", t))?;
+        if stats.cuts > 0 {
+            log(
+                LogKind::Solver,
+                &format!(
+                    "t = {:.6} s: step of {h:.3e} s cut {} times, {} Newton iterations",
+                    t, stats.cuts, stats.iterations
+                ),
+            );
+        }
+        self.update_outputs();
+        Ok(())
+    }
     /// The connector's raw sensor readings (Eq. 3): φ from the tip position, h_m,rel from the mass height, and
     /// their rates from the velocities.
     pub(crate) fn raw_sensor(&self) -> Sensor {

@@ -280,9 +280,13 @@ impl Vault {
         let mut b = Body::of(self);
         body(w, &mut b, 0).expect("writing cannot fail");
         w.f64(self.grid_origin);
-        match &self.grid {
-            Some(g) => {
+        match &self.anchor {
+            Some(a) => {
+                // The anchor as a vault body of its own (no anchor in it).
                 w.bool(true);
+                let mut g = self.clone();
+                g.anchor = None;
+                g.restore_snapshot(a);
                 g.write_body(w);
             }
             None => w.bool(false),
@@ -345,7 +349,8 @@ impl Vault {
             profile: b.profile,
             out: Outputs::default(),
             grid_origin: 0.0,
-            grid: None,
+            anchor: None,
+            spare: None,
         };
         v.grid_origin = r.f64("grid origin").map_err(state_err)?;
         if !v.grid_origin.is_finite() {
@@ -356,12 +361,12 @@ impl Vault {
         }
         if r.bool("grid vault present").map_err(state_err)? {
             let g = Self::read_body(r, v.params.clone(), v.reference.clone())?;
-            if g.grid.is_some() || g.time() > v.time() {
+            if g.anchor.is_some() || g.time() > v.time() {
                 return Err(VaultError::State(
                     "grid vault: nested, or after the vault's time".into(),
                 ));
             }
-            v.grid = Some(Box::new(g));
+            v.anchor = Some(g.save_into(None));
         }
         // The running metrics are restored, so recomputing the outputs from the configuration changes none.
         v.update_outputs();
