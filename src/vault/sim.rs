@@ -966,7 +966,9 @@ mod tests {
         let start = std::time::Instant::now();
         v.advance(10_000.0, &mut |_, _| {}).unwrap();
         assert!(start.elapsed().as_secs_f64() < 0.1);
-        assert_eq!(v.solver_stats().steps, steps + 1);
+        // After the apex every call is one closed-form step from the anchor at the apex (the last call's
+        // step dropped): the count is the same.
+        assert_eq!(v.solver_stats().steps, steps);
         assert_eq!(v.outputs().h_max, h_max);
         assert!((v.time() - 10_000.0).abs() < 1e-9);
         // Exact ballistics: the energy balance still closes.
