@@ -435,21 +435,28 @@ fn invalid_parameters_name_the_parameter() {
     }
 }
 
-/// A call that fails after several successful internal steps (0.3 s steps: the vault gets past 0.6 s, then
-/// Newton fails even after cutting) gives everything back: outputs, state bytes, counters.
+/// A call that fails after several successful internal steps gives everything back: outputs, state bytes,
+/// counters. (An external line that leaves the body's reach some 0.2 s on: the connector refuses it after
+/// about 200 steps. Coarse solver steps of 0.3 s no longer make Newton fail: on the grid of blocks the
+/// vault gets through them.)
 #[test]
 fn a_call_failing_midway_restores_the_state_bit_for_bit() {
     let p = VaultParams {
-        solver_time_step: 0.3,
+        vaulter_motion_source: polevault::vault::MotionSource::External,
         ..VaultParams::default()
     };
     let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
+    let rel = ReferenceVault::builtin().takeoff_com();
+    v.set_external_input(rel[0], rel[1], 2.0, 0.0, false).unwrap();
     let before = v.outputs().clone();
     let mut bytes0 = vec![];
     v.serialize(&mut bytes0);
     let e = v.advance(1.5, &mut |_, _| {}).unwrap_err();
     match &e {
-        VaultError::Solver { time, .. } => assert!(*time > 0.5, "failed at {time}: not midway"),
+        VaultError::InvalidInput { name, msg } => {
+            assert_eq!(*name, "input.xRel");
+            assert!(msg.contains("at t = 0."), "{msg}");
+        }
         other => panic!("{other}"),
     }
     assert_eq!(v.outputs(), &before);

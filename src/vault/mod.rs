@@ -18,9 +18,12 @@
 //! - `serial`: the little-endian writer and checked reader shared by vault and FMU states.
 
 mod body;
+mod clock;
 mod control;
+mod error;
 mod events;
-mod history;
+mod input;
+mod limiter;
 mod losses;
 mod outputs;
 mod params;
@@ -33,9 +36,14 @@ pub(crate) mod serial;
 mod sim;
 mod snapshot;
 mod state;
+mod technique;
 
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};
-pub use control::{Events, Phase, Readings, Technique};
+pub use clock::{time_resolution, TIME_RESOLUTION};
+pub(crate) use clock::check_time_resolution;
+pub use control::Phase;
+pub use error::VaultError;
+pub use input::{InputSample, INPUT_TRANSITION_TIME};
 pub use losses::BOX_FRICTION_RATE;
 pub use outputs::{Outputs, N_SHAPE_STATIONS};
 pub(crate) use params::for_each_parameter;
@@ -48,71 +56,6 @@ pub use presim::PoleProfile;
 pub use profile::MAX_PRE_BEND;
 pub use reference::{Interpolation, Keyframe, ReferenceVault, ReferenceVaults};
 pub use sensor::SENSOR_TIME_CONSTANT;
-pub(crate) use sim::check_time_resolution;
-pub use sim::{time_resolution, LogKind, Vault, TIME_RESOLUTION};
+pub use sim::{LogKind, Vault, BLOCK_STEPS};
 pub(crate) use state::STATE_VERSION;
-
-use crate::engine::SolverError;
-use std::fmt;
-
-/// Everything that can go wrong in a vault; every variant names what was wrong.
-#[derive(Clone, Debug, PartialEq)]
-pub enum VaultError {
-    /// A parameter is out of range; `name` is its public (FMI) name.
-    InvalidParameter {
-        /// Public name of the parameter (`solver.timeStep`).
-        name: &'static str,
-        /// What is wrong with its value.
-        msg: String,
-    },
-    /// No parameter has this public name.
-    UnknownParameter(String),
-    /// An external input or a requested time cannot be used.
-    InvalidInput {
-        /// The input (`input.xRel`, `t_end`, …).
-        name: &'static str,
-        /// What is wrong with it.
-        msg: String,
-    },
-    /// The reference vault data could not be read.
-    Reference(String),
-    /// The engine did not converge even after cutting the step; the state is as before the call.
-    Solver {
-        /// Vault time at the start of the failed step.
-        time: f64,
-        /// What was being solved ("step", "pre-simulation", "flex test", …).
-        context: &'static str,
-        /// The engine's error.
-        source: SolverError,
-    },
-    /// A serialized state is malformed or holds a value that would be refused.
-    State(String),
-}
-
-impl fmt::Display for VaultError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            VaultError::InvalidParameter { name, msg } => {
-                write!(f, "invalid parameter {name}: {msg}")
-            }
-            VaultError::UnknownParameter(name) => write!(f, "no parameter is named {name:?}"),
-            VaultError::InvalidInput { name, msg } => write!(f, "invalid input {name}: {msg}"),
-            VaultError::Reference(m) => write!(f, "reference vault: {m}"),
-            VaultError::Solver {
-                time,
-                context,
-                source,
-            } => write!(f, "solver failed at t = {time} s ({context}): {source}"),
-            VaultError::State(m) => write!(f, "serialized state: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for VaultError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            VaultError::Solver { source, .. } => Some(source),
-            _ => None,
-        }
-    }
-}
+pub use technique::{Events, Readings, Technique};

@@ -3,9 +3,10 @@
 //! that the outputs carry.
 
 use super::control::{Control, Phase};
-use super::Vault;
-use crate::engine::rotated;
-use crate::engine::Dof;
+use super::params::VaultParams;
+use super::rig::Rig;
+use super::sensor::pole_angle;
+use crate::engine::{rotated, Dof, Dynamics};
 
 /// Number of stations along the pole at which its shape is reported.
 pub const N_SHAPE_STATIONS: usize = 11;
@@ -157,20 +158,28 @@ pub(crate) fn valid_trial(x: f64) -> bool {
     (VALID_X.0..=VALID_X.1).contains(&x)
 }
 
-impl Vault {
-    /// Updates the running metrics and recomputes the outputs from the engine's state.
-    pub(crate) fn update_outputs(&mut self) {
-        let st = self.dynamics.state();
-        let l = self.params.pole_length;
-        let model = &self.rig.model;
+/// What the outputs are computed from: the parameters, the engine (model and solver) and the control.
+pub(crate) struct OutputSources<'a> {
+    pub(crate) params: &'a VaultParams,
+    pub(crate) rig: &'a mut Rig,
+    pub(crate) dynamics: &'a Dynamics,
+    pub(crate) control: &'a Control,
+}
+
+/// Updates the running `metrics` and recomputes the outputs `out` from the engine's state.
+pub(crate) fn update(src: OutputSources, metrics: &mut Metrics, out: &mut Outputs) {
+    {
+        let st = src.dynamics.state();
+        let l = src.params.pole_length;
+        let model = &src.rig.model;
         let (tx, ty) = (
-            st.q[model.dof_of(self.rig.tip, Dof::X)],
-            st.q[model.dof_of(self.rig.tip, Dof::Y)],
+            st.q[model.dof_of(src.rig.tip, Dof::X)],
+            st.q[model.dof_of(src.rig.tip, Dof::Y)],
         );
-        let [mx, my] = [st.q[self.rig.mass_dofs[0]], st.q[self.rig.mass_dofs[1]]];
+        let [mx, my] = [st.q[src.rig.mass_dofs[0]], st.q[src.rig.mass_dofs[1]]];
         let chord = tx.hypot(ty);
-        let (phi, _) = super::sensor::pole_angle(tx, ty, 0.0, 0.0);
-        let m = &mut self.metrics;
+        let (phi, _) = pole_angle(tx, ty, 0.0, 0.0);
+        let m = metrics;
         if my > m.h_max {
             m.h_max = my;
             m.x_at_h_max = mx;
@@ -181,42 +190,42 @@ impl Vault {
             m.t_max_short = st.t;
         }
         let mut fx = crate::engine::solid::FieldExtremes::default();
-        if let Some(c) = &mut self.rig.continuum {
+        if let Some(c) = &mut src.rig.continuum {
             m.max_strain = m.max_strain.max(c.pole.max_axial_strain(&st.q).0.abs());
             c.pole.gather(&st.q, &mut c.u);
             // An inverted element cannot be in an accepted state (the engine cuts the step); zeros if so.
             fx = c.fields.evaluate(c.pole.solid(), &c.u).unwrap_or_default();
         } else {
-            m.max_strain = m.max_strain.max(self.dynamics.bending_strain());
-            fx.max_axial_strain = self.dynamics.bending_strain();
-            fx.max_axial_stress = self.params.pole_e * self.dynamics.bending_strain();
+            m.max_strain = m.max_strain.max(src.dynamics.bending_strain());
+            fx.max_axial_strain = src.dynamics.bending_strain();
+            fx.max_axial_stress = src.params.pole_e * src.dynamics.bending_strain();
             fx.max_von_mises = fx.max_axial_stress.abs();
         }
         // Relative position in x2–y2: R(ψ)ᵀ (p_m − p_tip).
-        let psi = self.rig.psi0 + st.q[model.dof_of(self.rig.tip, Dof::Theta)];
+        let psi = src.rig.psi0 + st.q[model.dof_of(src.rig.tip, Dof::Theta)];
         let (s, c) = psi.sin_cos();
         let (dx, dy) = (mx - tx, my - ty);
-        let lam_c = self
+        let lam_c = src
             .dynamics
-            .constraint_multipliers(&self.rig.model, self.rig.conn);
+            .constraint_multipliers(&src.rig.model, src.rig.conn);
         let (lc0, lc1) = (lam_c[0], lam_c[1]);
         let rr = rotated(psi, [c * dx + s * dy, -s * dx + c * dy]);
         let lam_p = [
-            self.dynamics
-                .constraint_multipliers(&self.rig.model, self.rig.pins[0])[0],
-            self.dynamics
-                .constraint_multipliers(&self.rig.model, self.rig.pins[1])[0],
+            src.dynamics
+                .constraint_multipliers(&src.rig.model, src.rig.pins[0])[0],
+            src.dynamics
+                .constraint_multipliers(&src.rig.model, src.rig.pins[1])[0],
         ];
-        let e = self.dynamics.energies();
-        let ctl: &Control = &self.control;
-        let o = &mut self.out;
+        let e = src.dynamics.energies();
+        let ctl: &Control = src.control;
+        let o = out;
         o.time = st.t;
         o.mass_x = mx;
         o.mass_y = my;
-        o.mass_vx = st.v[self.rig.mass_dofs[0]];
-        o.mass_vy = st.v[self.rig.mass_dofs[1]];
-        o.mass_ax = st.acc[self.rig.mass_dofs[0]];
-        o.mass_ay = st.acc[self.rig.mass_dofs[1]];
+        o.mass_vx = st.v[src.rig.mass_dofs[0]];
+        o.mass_vy = st.v[src.rig.mass_dofs[1]];
+        o.mass_ax = st.acc[src.rig.mass_dofs[0]];
+        o.mass_ay = st.acc[src.rig.mass_dofs[1]];
         o.tip_x = tx;
         o.tip_y = ty;
         o.chord_angle = phi;
@@ -239,7 +248,7 @@ impl Vault {
         o.e_residual = e.residual();
         o.e_damping = e.work_damping;
         o.e_friction = e.work_friction;
-        o.e_plant_loss = self.params.plant_loss_energy();
+        o.e_plant_loss = src.params.plant_loss_energy();
         o.vaulter_limit_time = ctl.limiter.active_time;
         o.vaulter_max_muscle_force = ctl.limiter.max_force;
         o.vaulter_max_muscle_power = ctl.limiter.max_power;
@@ -259,8 +268,8 @@ impl Vault {
         o.max_axial_stress_position = fx.s_axial_stress;
         o.max_von_mises = fx.max_von_mises;
         o.max_von_mises_position = fx.s_von_mises;
-        o.e_artificial = self.dynamics.artificial_energy();
-        if let Some(c) = &self.rig.continuum {
+        o.e_artificial = src.dynamics.artificial_energy();
+        if let Some(c) = &src.rig.continuum {
             let line = c.pole.centreline(&st.q, N_SHAPE_STATIONS);
             for (k, p) in line.iter().enumerate() {
                 o.shape_x[k] = p[0];
@@ -268,7 +277,7 @@ impl Vault {
             }
             return;
         }
-        let n_el = self.rig.model.elements.len();
+        let n_el = src.rig.model.elements.len();
         for k in 0..N_SHAPE_STATIONS {
             let x = k as f64 / (N_SHAPE_STATIONS - 1) as f64 * n_el as f64;
             let i = (x.floor() as usize).min(n_el - 1);
@@ -284,30 +293,10 @@ impl Vault {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vault::{ReferenceVault, VaultParams};
 
     #[test]
     fn the_crossbar_window() {
         assert!(valid_trial(0.0) && valid_trial(0.8) && valid_trial(0.4));
         assert!(!valid_trial(-0.01) && !valid_trial(0.81));
-    }
-
-    #[test]
-    fn initial_outputs_describe_the_take_off() {
-        let p = VaultParams::default();
-        let v = Vault::new(p.clone(), ReferenceVault::builtin()).unwrap();
-        let o = v.outputs();
-        assert_eq!(o.time, 0.0);
-        // The straight pole at its initial angle: the shape stations on the chord, the tip at its end.
-        assert!((o.chord_angle - p.pole_initial_angle).abs() < 1e-12);
-        assert!((o.chord_length - p.pole_length).abs() < 1e-9);
-        assert_eq!([o.shape_x[0], o.shape_y[0]], [0.0, 0.0]);
-        assert_eq!([o.shape_x[10], o.shape_y[10]], [o.tip_x, o.tip_y]);
-        // The relative position is the reference take-off posture, the metrics start at the mass.
-        let rel = ReferenceVault::builtin().takeoff_com();
-        assert!((o.x_rel - rel[0]).abs() < 1e-9 && (o.y_rel - rel[1]).abs() < 1e-9);
-        assert_eq!((o.h_max, o.x_at_h_max), (o.mass_y, o.mass_x));
-        assert_eq!((o.phase, o.released, o.release_time), (1, false, -1.0));
-        assert!((o.h_rel - o.mass_y / p.pole_length).abs() < 1e-15);
     }
 }

@@ -9,7 +9,7 @@ use super::profile::{add_pole, centre_line, stations};
 use super::{PoleModel, VaultError, VaultParams};
 use crate::engine::rotated;
 use crate::engine::solid::SolidFields;
-use crate::engine::{ContinuumMaterial, ContinuumPole, Model, NewtonSettings};
+use crate::engine::{ContinuumMaterial, ContinuumPole, Dof, Dynamics, Model, NewtonSettings};
 use std::sync::Arc;
 
 /// The continuum pole of a rig (`pole.model = continuum`) and the scratch of its field outputs.
@@ -160,6 +160,15 @@ impl Rig {
             .connector_target()
             .expect("the rig's connector constraint");
         (rel, c.is_active())
+    }
+
+    /// The connector force on the mass in the tip frame x2–y2 at the engine's current state (N).
+    pub(crate) fn connector_force(&self, dynamics: &Dynamics) -> [f64; 2] {
+        let st = dynamics.state();
+        let psi = self.psi0 + st.q[self.model.dof_of(self.tip, Dof::Theta)];
+        let lam = dynamics.constraint_multipliers(&self.model, self.conn);
+        // The force on the mass is −λ (global); in x2–y2 it is R(ψ)ᵀ(−λ) = R(−ψ)(−λ).
+        rotated(-psi, [-lam[0], -lam[1]])
     }
 
     /// Restores the connector's target and whether it holds (from a serialized state).

@@ -7,7 +7,7 @@
 use super::control::Control;
 use super::outputs::{Metrics, Outputs};
 use super::sensor::TrackingFilter;
-use super::sim::External;
+use super::input::External;
 use crate::engine::{Checkpoint, Dynamics, Model};
 
 /// The vault's records besides the engine: what a step changes outside the engine.

@@ -12,7 +12,8 @@ use super::presim::PoleProfile;
 use super::rig::{settings, Rig};
 use super::sensor::TrackingFilter;
 use super::serial::{Fields, Reader, Writer};
-use super::sim::{check_time_resolution, External};
+use super::clock::check_time_resolution;
+use super::input::External;
 use super::{ReferenceVault, Vault, VaultError, VaultParams};
 use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
 
