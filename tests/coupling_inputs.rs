@@ -1,4 +1,4 @@
-//! The input semantics of external mode (issue 10 item 1) through the FMU instance, as a master drives it.
+//! The input semantics of external mode through the FMU instance, as a master drives it.
 
 use polevault::fmi::{by_name, Instance, Logger, StateHandle, Status, CO_SIMULATION, GUID};
 use std::sync::{Arc, Mutex};

@@ -1,4 +1,4 @@
-//! `<ModelStructure>` checked against what the outputs actually depend on (issue 10 item 5): an input set
+//! `<ModelStructure>` checked against what the outputs actually depend on: an input set
 //! without a step changes no output; each calculated parameter moves with exactly the parameters it declares.
 
 use polevault::fmi::model_description::{model_structure, CALCULATED_DEPENDENCIES};

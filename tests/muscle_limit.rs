@@ -1,5 +1,5 @@
-//! The limit on the force and power the vaulter's muscles give through the connector (issue 13 item 3,
-//! `vaulter.maxForce`, `vaulter.maxPower`): the prescribed relative motion slows down at the limit instead of
+//! The limit on the force and power the vaulter's muscles give through the connector
+//! (`vaulter.maxForce`, `vaulter.maxPower`): the prescribed relative motion slows down at the limit instead of
 //! being forced through, lags the reference and catches up. Numbers measured on the reference vault (Table 2
 //! pole, 10 ms communication steps as the FMU's default experiment).
 

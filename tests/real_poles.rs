@@ -1,4 +1,4 @@
-//! Real poles (issue 13 items 1–2): a pole given by its flex number, tapered and pre-bent poles, a stiffer
+//! Real poles: a pole given by its flex number, tapered and pre-bent poles, a stiffer
 //! middle. The numbers are checked against independent calculations made here.
 
 use polevault::engine::{Element, TubeSection};
@@ -289,7 +289,7 @@ fn a_pre_bent_tapered_pole_vaults_and_closes_its_energy_balance() {
     );
 }
 
-// ---- losses (issue 13 item 3) ----
+// ---- losses ----
 
 use polevault::engine::{Dissipation, Dynamics, GenAlpha, Model, NewtonSettings};
 
@@ -494,7 +494,7 @@ fn a_real_pole_with_losses_continues_bit_identically_from_its_serialized_state()
     }
 }
 
-// ---- a profile table (pole.profile = table, issue 13 item 2) ----
+// ---- a profile table (pole.profile = table) ----
 
 use polevault::engine::solid::ProfileTable;
 use polevault::vault::{PoleModel, ProfileSource, VaultError};

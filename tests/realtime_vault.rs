@@ -1,4 +1,4 @@
-//! A reference vault in the timing of real vaults for one whole scenario (issue 13 item 4):
+//! A reference vault in the timing of real vaults for one whole scenario:
 //! `vaulter.reference = realTime` (`resources/realtime_vault.csv`) with its `# scenario:` parameters: a 4.4 m
 //! pole of 33 GPa, 18 % of the take-off energy lost at the plant, the muscles limited to 1.5 kW and the
 //! release at h_m,rel = 1.17 (see the file's header). Asserts the timing bands of real vaults, the vertical
@@ -211,7 +211,7 @@ fn realtime_vault_keeps_the_stiffness_trend() {
     assert!(rows[16].0 < rows[11].0 - 0.3);
 }
 
-/// Issue 13's "done when": a real pole given by its length and flex number, tapered and pre-bent, with every
+/// A real pole given by its length and flex number, tapered and pre-bent, with every
 /// loss on (pole damping and box friction on top of the scenario's plant loss and power limit), keeps the
 /// real-time vault's timing inside the bands of real vaults, and its energy balance closed. The pre-bent,
 /// tapered pole at the scenario's 19.56 cm carries the vaulter too far (x at h_max 1.06 m, pole straight only

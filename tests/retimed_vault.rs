@@ -1,5 +1,5 @@
-//! The re-timed reference vault (`vaulter.reference` = retimed, `resources/retimed_vault.csv`, issue 13
-//! item 4) against the paper's set: what it reaches of the timing of real vaults, and that the paper's
+//! The re-timed reference vault (`vaulter.reference` = retimed, `resources/retimed_vault.csv`)
+//! against the paper's set: what it reaches of the timing of real vaults, and that the paper's
 //! stiffness trend survives with it. The bands it does not reach (pole straight 1.0–1.1 s, release 1.2–1.4 s,
 //! see the file's header) are asserted as what they are today, so that a change shows.
 

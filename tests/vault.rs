@@ -436,8 +436,8 @@ fn invalid_parameters_name_the_parameter() {
 }
 
 /// A call that fails after several successful internal steps gives everything back: outputs, state bytes,
-/// counters. (An external line that leaves the body's reach some 0.2 s on: the connector refuses it after
-/// about 200 steps. Coarse solver steps of 0.3 s no longer make Newton fail: on the grid of blocks the
+/// counters. (An external line at 6 m/s that leaves the body's reach within 0.6 s: the connector refuses it after
+/// a few hundred steps. Coarse solver steps of 0.3 s no longer make Newton fail: on the grid of blocks the
 /// vault gets through them.)
 #[test]
 fn a_call_failing_midway_restores_the_state_bit_for_bit() {
@@ -447,7 +447,7 @@ fn a_call_failing_midway_restores_the_state_bit_for_bit() {
     };
     let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
     let rel = ReferenceVault::builtin().takeoff_com();
-    v.set_external_input(rel[0], rel[1], 2.0, 0.0, false).unwrap();
+    v.set_external_input(rel[0], rel[1], 6.0, 0.0, false).unwrap();
     let before = v.outputs().clone();
     let mut bytes0 = vec![];
     v.serialize(&mut bytes0);

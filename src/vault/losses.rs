@@ -1,4 +1,4 @@
-//! The losses of a real vault that the paper leaves out (issue 13 item 3; Drücker et al. 2018, section 4:
+//! The losses of a real vault that the paper leaves out (Drücker et al. 2018, section 4:
 //! "since dissipative effects are neglected, the computed height is slightly larger"), each off by default:
 //! material damping of the pole (`pole.lossFactor` at `pole.lossFrequency`), the energy lost at the plant
 //! (`vaulter.plantLoss`) and friction in the box (`box.frictionMoment`). The energy balance books each:

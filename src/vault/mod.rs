@@ -1,21 +1,22 @@
 //! The vault of Drücker et al. (2018), section 2, on top of the pole engine: vaulter body model, reference
 //! vault, motion control (Eq. 3–4), connector release, flight, initial conditions and outcome metrics.
 //!
-//! Where each job lives:
+//! Where each job lives (each file imports only files below it in this list):
+//! - `error`, `clock`, `serial`: [`VaultError`], the time resolution a clock must have, the little-endian
+//!   writer and checked reader shared by vault and FMU states.
 //! - [`params`](VaultParams): THE parameter list (one declaration per parameter) and its validation.
 //! - `body`, `reference`: the 6-segment vaulter of Table 1 and the reference vault (keyframe tables).
-//! - `sim`: the [`Vault`] — construction of the initial state and the stepping loop.
-//! - `rig`: the engine model (pole, pin, mass, connector) and where its parts sit.
-//! - `profile`: the pole as built — taper, stiffness bump, pre-bend, the flex test and the calibration of E.
-//! - `losses`: the losses the paper leaves out (pole damping, plant, box friction), off by default.
-//! - `presim`: the pre-simulation of section 2.4 and the cubic fit of the initial pole velocity.
+//! - `profile`, `rig`, `losses`, `presim`: the pole as built, the engine model, the losses, the
+//!   pre-simulation of section 2.4.
 //! - `sensor`: the Eq. (3) readings φ, h_m,rel and the tracking filter of φ.
-//! - `control`: THE control law — phases, Eq. (4) f(φ) / f(h_m,rel), the switch and the release rule.
-//! - `events`: location of the switch and the release inside a step.
+//! - `input`: the external inputs — the driver's samples ([`InputSample`]) and the predictor of the motion.
+//! - `limiter`: the muscle limiter and the search for a limited step's progress factor.
+//! - `control`: THE control law — phases, Eq. (4), the switch, the release rule and the prescription of a
+//!   step; `events`: location of the switch and the release inside a step; `technique`: the law stand-alone.
 //! - `outputs`: the [`Outputs`] a vault reports and the running metrics.
-//! - `history`: runs with recorded outputs.
+//! - `snapshot`: THE rollback (engine checkpoint and the vault's records).
 //! - `state`: the serialized state (one field list for writing and reading) and its version.
-//! - `serial`: the little-endian writer and checked reader shared by vault and FMU states.
+//! - `sim`: the [`Vault`] — construction, THE time grid and the stepping loop that drives the engine.
 
 mod body;
 mod clock;

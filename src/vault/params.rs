@@ -38,7 +38,7 @@ pub enum MotionSource {
     External = 2,
 }
 
-/// Which keyframe set the reference vault uses (issue 13 item 4).
+/// Which keyframe set the reference vault uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ReferenceSet {
     /// `resources/reference_vault.csv`: the postures after the paper's section 2.1 (the default).
@@ -50,7 +50,7 @@ pub enum ReferenceSet {
     RealTime = 3,
 }
 
-/// Where the pole's profile along its length comes from (issue 13 item 2).
+/// Where the pole's profile along its length comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ProfileSource {
     /// The standard profile of parameters: linear taper, raised-cosine stiffness bump (each neutral by default).
@@ -69,7 +69,7 @@ pub enum PoleVelocity {
     AtRest = 2,
 }
 
-/// Where the pole's stiffness comes from (issue 13 item 1).
+/// Where the pole's stiffness comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StiffnessFrom {
     /// `pole.E` as given.
@@ -78,7 +78,7 @@ pub enum StiffnessFrom {
     FlexNumber = 2,
 }
 
-/// How the pole is discretised (issue 12).
+/// How the pole is discretised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PoleModel {
     /// Corotational Euler–Bernoulli beams along the axis (`pole.nElements`).
@@ -428,7 +428,7 @@ macro_rules! for_each_parameter {
                 name: "control.interpolation", unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Interpolation of the reference COM tables between keyframes: linear (the paper) or monotone cubic" };
             /// Where the pole's stiffness comes from: `pole.E` as given (the paper), or `pole.E` found from the
-            /// simulated flex test so that the flex number is `pole.flexTarget` (issue 13 item 1). FMI variables
+            /// simulated flex test so that the flex number is `pole.flexTarget`. FMI variables
             /// cannot change causality, so `pole.E` stays a parameter (ignored in the flexNumber mode) and the
             /// modulus actually used is the calculated parameter `pole.modulusUsed`.
             pole_stiffness_from: $crate::vault::StiffnessFrom = $crate::vault::StiffnessFrom::YoungsModulus => { vr: 21,
@@ -507,7 +507,7 @@ macro_rules! for_each_parameter {
             vaulter_max_power: f64 = 0.0 => { vr: 36, name: "vaulter.maxPower", unit: Some("W"), display: None,
                 range: $crate::vault::Range::NON_NEGATIVE,
                 description: "Largest power F.v_rel the muscles give through the connector (the prescribed motion slows down at it; 0 = no limit)" };
-            /// Discretisation of the pole (issue 12): `beam` (the default) or `continuum` (3D Neo-Hookean solid
+            /// Discretisation of the pole: `beam` (the default) or `continuum` (3D Neo-Hookean solid
             /// tube). Pre-simulation, control, release, flight and every output work with both; the
             /// pre-simulation always runs on the beam (the profile is a centreline velocity field).
             pole_model: $crate::vault::PoleModel = $crate::vault::PoleModel::Beam => { vr: 40, name: "pole.model",
@@ -528,7 +528,7 @@ macro_rules! for_each_parameter {
             pole_n_axial: usize = 60 => { vr: 43, name: "pole.nAxial", unit: None, display: None,
                 range: $crate::vault::Range::closed(2.0, 2000.0),
                 description: "Continuum pole: solid elements along the axis" };
-            /// The keyframe set of the reference vault (issue 13 item 4): the paper's postures
+            /// The keyframe set of the reference vault: the paper's postures
             /// (`resources/reference_vault.csv`, the default), the same postures re-timed towards the timing
             /// of real vaults (`resources/retimed_vault.csv`), or re-timed together with a scenario of pole and
             /// loss parameters to the timing of real vaults (`resources/realtime_vault.csv`, its `# scenario:`
@@ -536,7 +536,7 @@ macro_rules! for_each_parameter {
             vaulter_reference: $crate::vault::ReferenceSet = $crate::vault::ReferenceSet::Drucker2018 => { vr: 44,
                 name: "vaulter.reference", unit: None, display: None, range: $crate::vault::Range::ANY,
                 description: "Keyframe set of the reference vault: drucker2018 (the paper's postures), retimed (re-timed towards real vaults) or realTime (re-timed with its scenario of pole and loss parameters to the timing of real vaults)" };
-            /// Where the pole's profile comes from (issue 13 item 2): the standard taper and bump of the
+            /// Where the pole's profile comes from: the standard taper and bump of the
             /// parameters (the default), or the table [`VaultParams::pole_profile_table`] (the FMU reads it from
             /// `resources/pole_profile.csv`), which then replaces the taper and the bump (they must be neutral).
             pole_profile: $crate::vault::ProfileSource = $crate::vault::ProfileSource::Standard => { vr: 45,

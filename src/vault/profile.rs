@@ -1,4 +1,4 @@
-//! The pole as it is built (issue 13 items 1–2): its profile along the length (linear taper of the outer
+//! The pole as it is built: its profile along the length (linear taper of the outer
 //! radius and of the wall, a raised-cosine stiffness multiplier for a stiffer middle, a pre-bend), the
 //! simulated flex test of that pole, and the calibration of the modulus from a flex number.
 //!
