@@ -42,7 +42,10 @@ fn the_vault_does_not_depend_on_the_communication_step() {
         };
         let t_end = 1.8;
         let (base, _) = run(&p, 0.01, t_end);
-        assert!(base.released && (base.time - t_end).abs() < 1e-12, "{vel:?}");
+        assert!(
+            base.released && (base.time - t_end).abs() < 1e-12,
+            "{vel:?}"
+        );
         for comm in ON_GRID {
             let (o, _) = run(&p, comm, t_end);
             assert_eq!(figures(&o), figures(&base), "{vel:?}, step {comm}");

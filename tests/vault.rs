@@ -447,7 +447,8 @@ fn a_call_failing_midway_restores_the_state_bit_for_bit() {
     };
     let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
     let rel = ReferenceVault::builtin().takeoff_com();
-    v.set_external_input(rel[0], rel[1], 6.0, 0.0, false).unwrap();
+    v.set_external_input(rel[0], rel[1], 6.0, 0.0, false)
+        .unwrap();
     let before = v.outputs().clone();
     let mut bytes0 = vec![];
     v.serialize(&mut bytes0);

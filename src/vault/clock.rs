@@ -55,5 +55,4 @@ mod tests {
         // t + Δt == t: a step of 1e-17 s at t = 1 s.
         assert!(check_time_resolution("t_end", 1.0, 1e-17).is_err());
     }
-
 }

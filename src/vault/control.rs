@@ -95,10 +95,9 @@ impl Control {
             (Phase::PoleAngle, MotionSource::Reference) => {
                 q.reference.com_by_angle(s.phi + s.dphi * dt)
             }
-            (Phase::RelativeHeight, MotionSource::Reference) => q.reference.com_by_hrel_with(
-                self.table_hrel(s.hrel + s.dhrel * dt),
-                q.interpolation,
-            ),
+            (Phase::RelativeHeight, MotionSource::Reference) => q
+                .reference
+                .com_by_hrel_with(self.table_hrel(s.hrel + s.dhrel * dt), q.interpolation),
         })
     }
 
@@ -111,7 +110,8 @@ impl Control {
     ) -> Prescription<'a> {
         // While lagging: the lag now, of which a step takes up the fraction h / CATCH_UP_TIME.
         let lag = if self.limiter.lagging {
-            self.target(&q, t, t).map(|f| [f[0] - r_n[0], f[1] - r_n[1]])
+            self.target(&q, t, t)
+                .map(|f| [f[0] - r_n[0], f[1] - r_n[1]])
         } else {
             None
         };
@@ -238,11 +238,33 @@ mod tests {
         let r = ReferenceVault::builtin();
         let mut c = Control::start();
         let s = sensor(40.0, 0.5);
-        let by_angle = c.target(&TargetQuery { source: p.vaulter_motion_source, interpolation: p.control_interpolation, reference: &r, ext: &ext(false), sensor: &s }, 0.0, 0.0)
+        let by_angle = c
+            .target(
+                &TargetQuery {
+                    source: p.vaulter_motion_source,
+                    interpolation: p.control_interpolation,
+                    reference: &r,
+                    ext: &ext(false),
+                    sensor: &s,
+                },
+                0.0,
+                0.0,
+            )
             .unwrap();
         assert_eq!(by_angle, r.com_by_angle(s.phi));
         // The reading is extrapolated over the step.
-        let later = c.target(&TargetQuery { source: p.vaulter_motion_source, interpolation: p.control_interpolation, reference: &r, ext: &ext(false), sensor: &s }, 0.0, 0.01)
+        let later = c
+            .target(
+                &TargetQuery {
+                    source: p.vaulter_motion_source,
+                    interpolation: p.control_interpolation,
+                    reference: &r,
+                    ext: &ext(false),
+                    sensor: &s,
+                },
+                0.0,
+                0.01,
+            )
             .unwrap();
         assert_eq!(later, r.com_by_angle(s.phi + 0.01));
         assert!(!c.switch_due(&p, &sensor(50.0, 0.5), 1e-3));
@@ -254,7 +276,18 @@ mod tests {
         assert!((c.table_hrel(0.5) - table[0].0).abs() < 1e-15);
         assert!((c.table_hrel(p.control_release_height) - table[table.len() - 1].0).abs() < 1e-12);
         let s = sensor(70.0, 0.5);
-        let by_hrel = c.target(&TargetQuery { source: p.vaulter_motion_source, interpolation: p.control_interpolation, reference: &r, ext: &ext(false), sensor: &s }, 0.0, 0.0)
+        let by_hrel = c
+            .target(
+                &TargetQuery {
+                    source: p.vaulter_motion_source,
+                    interpolation: p.control_interpolation,
+                    reference: &r,
+                    ext: &ext(false),
+                    sensor: &s,
+                },
+                0.0,
+                0.0,
+            )
             .unwrap();
         assert_eq!(
             by_hrel,
@@ -277,7 +310,17 @@ mod tests {
         assert!(c.release_due(&p, &ext(false), &sensor(80.0, 1.1 - 0.05e-3), 1e-3));
         c.phase = Phase::Flight;
         assert_eq!(
-            c.target(&TargetQuery { source: p.vaulter_motion_source, interpolation: p.control_interpolation, reference: &r, ext: &ext(false), sensor: &sensor(80.0, 1.2) }, 0.0, 0.1),
+            c.target(
+                &TargetQuery {
+                    source: p.vaulter_motion_source,
+                    interpolation: p.control_interpolation,
+                    reference: &r,
+                    ext: &ext(false),
+                    sensor: &sensor(80.0, 1.2)
+                },
+                0.0,
+                0.1
+            ),
             None
         );
     }
@@ -297,7 +340,18 @@ mod tests {
         );
         assert!(!c.release_due(&p, &ext(false), &s, 1e-3));
         assert!(c.release_due(&p, &ext(true), &s, 1e-3));
-        let at = c.target(&TargetQuery { source: p.vaulter_motion_source, interpolation: p.control_interpolation, reference: &r, ext: &ext(false), sensor: &s }, 0.0, 0.5)
+        let at = c
+            .target(
+                &TargetQuery {
+                    source: p.vaulter_motion_source,
+                    interpolation: p.control_interpolation,
+                    reference: &r,
+                    ext: &ext(false),
+                    sensor: &s,
+                },
+                0.0,
+                0.5,
+            )
             .unwrap();
         assert_eq!(at, [0.1 + 0.5, 0.2 - 0.5]);
     }

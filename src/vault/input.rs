@@ -430,7 +430,6 @@ impl InputSample {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

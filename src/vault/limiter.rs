@@ -351,11 +351,7 @@ impl<'p> LimitSearch<'p> {
     fn finish(&self, last: Option<Trial>) -> Next {
         match last.filter(|x| self.within(x) || self.trials < MAX_LIMIT_TRIALS) {
             Some(x) => Next::Accept(x),
-            None => Next::Rerun(
-                self.best_in
-                    .or(self.least_over)
-                    .map_or(self.a_cap, |b| b.a),
-            ),
+            None => Next::Rerun(self.best_in.or(self.least_over).map_or(self.a_cap, |b| b.a)),
         }
     }
 }

@@ -40,8 +40,8 @@ mod state;
 mod technique;
 
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};
-pub use clock::{time_resolution, TIME_RESOLUTION};
 pub(crate) use clock::check_time_resolution;
+pub use clock::{time_resolution, TIME_RESOLUTION};
 pub use control::Phase;
 pub use error::VaultError;
 pub use input::{InputSample, INPUT_TRANSITION_TIME};

@@ -29,7 +29,6 @@ use crate::engine::{
     Checkpoint, Dof, Dynamics, Energies, GenAlpha, Model, SolverError, State, StepStats,
 };
 
-
 /// The solver steps in blocks of this many steps of `solver.timeStep` (see [`Vault::advance`]): an event
 /// that ends a step early spreads the rest of its block over equal steps.
 pub const BLOCK_STEPS: usize = 10;
@@ -42,7 +41,6 @@ pub enum LogKind {
     /// Newton statistics, step cuts.
     Solver,
 }
-
 
 /// One vault simulation.
 #[derive(Clone, Debug)]
@@ -74,8 +72,6 @@ pub(crate) fn solver_err(context: &'static str, time: f64) -> impl Fn(SolverErro
         source,
     }
 }
-
-
 
 impl Vault {
     /// Builds the initial state of a vault (section 2.4): pole straight at `pole.initialAngle`, base pinned,
@@ -363,7 +359,11 @@ impl Vault {
                 s.save(&self.dynamics, &self.rig.model, self.records());
                 s
             }
-            None => Box::new(Snapshot::new(&self.dynamics, &self.rig.model, self.records())),
+            None => Box::new(Snapshot::new(
+                &self.dynamics,
+                &self.rig.model,
+                self.records(),
+            )),
         }
     }
 
@@ -427,7 +427,9 @@ impl Vault {
                 return Ok(Some(s));
             }
             if t + h > t_end + tol {
-                let s = pending.take().expect("saved when the step may pass the end");
+                let s = pending
+                    .take()
+                    .expect("saved when the step may pass the end");
                 self.restore_snapshot(&s);
                 self.partial_step(t_end, log)?;
                 return Ok(Some(s));
@@ -795,5 +797,4 @@ mod tests {
             v.outputs().e_residual
         );
     }
-
 }

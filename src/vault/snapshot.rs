@@ -5,9 +5,9 @@
 //! keeps the snapshot at the last step it completed (the grid anchor) and continues from it next time.
 
 use super::control::Control;
+use super::input::External;
 use super::outputs::{Metrics, Outputs};
 use super::sensor::TrackingFilter;
-use super::input::External;
 use crate::engine::{Checkpoint, Dynamics, Model};
 
 /// The vault's records besides the engine: what a step changes outside the engine.
@@ -52,5 +52,4 @@ impl Snapshot {
         dynamics.restore(model, &self.engine);
         self.records.clone()
     }
-
 }

@@ -6,14 +6,14 @@
 //! one: the parameters by [`VaultParams::validate`] (the error names the parameter), the clock by the same
 //! time-resolution rule as a start time, every real finite, and the records consistent with each other.
 
+use super::clock::check_time_resolution;
 use super::control::{Control, Phase};
+use super::input::External;
 use super::outputs::{Metrics, Outputs};
 use super::presim::PoleProfile;
 use super::rig::{settings, Rig};
 use super::sensor::TrackingFilter;
 use super::serial::{Fields, Reader, Writer};
-use super::clock::check_time_resolution;
-use super::input::External;
 use super::{ReferenceVault, Vault, VaultError, VaultParams};
 use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
 
