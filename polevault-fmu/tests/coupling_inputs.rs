@@ -1,4 +1,4 @@
-//! The input semantics of external mode (issue 10 item 1) through the FMU instance, as a master drives it.
+//! The input semantics of external mode through the FMU instance, as a master drives it.
 
 use fmi2::{Logger, StateSlot, Status, CO_SIMULATION};
 use polevault_fmu::{by_name, Instance, PoleVault, GUID};
