@@ -123,7 +123,9 @@ fn vault_rig(p: TubeMeshParams, steps: usize) -> (Model, Dynamics) {
         max_cuts: 6,
         length_scale: p.length,
     };
-    let mut d = Dynamics::new(&m, 0.0, m.reference_q(), v0, GenAlpha::new(0.8), settings).unwrap();
+    let mut d = Dynamics::config(GenAlpha::new(0.8), settings)
+        .start(&m, 0.0, m.reference_q(), v0)
+        .unwrap();
     d.project_velocities(&m, &vec![0.0; m.n_lagrange()])
         .unwrap();
     for _ in 0..steps {

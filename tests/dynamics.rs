@@ -27,7 +27,9 @@ fn swinging_cantilever(n: usize, rho_inf: f64, v_tip: f64) -> (Model, Dynamics, 
         max_cuts: 4,
         length_scale: L,
     };
-    let d = Dynamics::new(&m, 0.0, q0, v0, GenAlpha::new(rho_inf), settings).unwrap();
+    let d = Dynamics::config(GenAlpha::new(rho_inf), settings)
+        .start(&m, 0.0, q0, v0)
+        .unwrap();
     (m, d, *nodes.last().unwrap())
 }
 
@@ -88,7 +90,9 @@ fn base_excited_tip(n: usize, h: f64) -> [f64; 2] {
         max_cuts: 4,
         length_scale: L,
     };
-    let mut d = Dynamics::new(&m, 0.0, q0, v0, GenAlpha::new(0.9), settings).unwrap();
+    let mut d = Dynamics::config(GenAlpha::new(0.9), settings)
+        .start(&m, 0.0, q0, v0)
+        .unwrap();
     let steps = (0.4 / h).round() as usize;
     for _ in 0..steps {
         d.advance(&mut m, h, &mut |m, _, t| {
@@ -163,7 +167,9 @@ fn pinned_support_does_not_drift_and_connector_does_no_work() {
         max_cuts: 4,
         length_scale: L,
     };
-    let mut d = Dynamics::new(&m, 0.0, q0, v0, GenAlpha::new(1.0), settings).unwrap();
+    let mut d = Dynamics::config(GenAlpha::new(1.0), settings)
+        .start(&m, 0.0, q0, v0)
+        .unwrap();
     let mut drift = 0.0f64;
     let mut res = 0.0f64;
     let mut drop = 0.0f64;

@@ -321,16 +321,10 @@ fn pinned_free_tip(p: &VaultParams, beta: f64, t_end: f64, h: f64) -> Vec<f64> {
         length_scale: l,
     };
     let d = Dissipation::new(&m, beta, None);
-    let mut dy = Dynamics::with_dissipation(
-        &m,
-        0.0,
-        m.reference_q(),
-        v,
-        GenAlpha::new(1.0),
-        settings,
-        Some(d),
-    )
-    .unwrap();
+    let mut dy = Dynamics::config(GenAlpha::new(1.0), settings)
+        .dissipation(Some(d))
+        .start(&m, 0.0, m.reference_q(), v)
+        .unwrap();
     let steps = (t_end / h).round() as usize;
     let mut y = Vec::with_capacity(steps);
     for _ in 0..steps {

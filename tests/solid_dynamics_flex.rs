@@ -143,7 +143,9 @@ fn an_inverted_element_is_a_typed_error_that_cuts_the_step() {
         max_cuts: 2,
         length_scale: L,
     };
-    let mut dy = Dynamics::new(&m, 0.0, m.reference_q(), v0, GenAlpha::new(0.8), settings).unwrap();
+    let mut dy = Dynamics::config(GenAlpha::new(0.8), settings)
+        .start(&m, 0.0, m.reference_q(), v0)
+        .unwrap();
     let q0 = dy.state().q.clone();
     let err = dy.advance(&mut m, 1e-3, &mut |_, _, _| {}).unwrap_err();
     println!("{err}");

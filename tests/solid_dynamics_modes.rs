@@ -108,15 +108,9 @@ fn pinned_free_frequencies_match_the_beam() {
         v0[mb.dof_of(nd, Dof::Y)] = v;
         v0[mb.dof_of(nd, Dof::Theta)] = w;
     }
-    let db = Dynamics::new(
-        &mb,
-        0.0,
-        mb.reference_q(),
-        v0,
-        GenAlpha::new(1.0),
-        settings(),
-    )
-    .unwrap();
+    let db = Dynamics::config(GenAlpha::new(1.0), settings())
+        .start(&mb, 0.0, mb.reference_q(), v0)
+        .unwrap();
     let (bb, bt) = (xyt(&mb, nodes[0]), xyt(&mb, nodes[n_el]));
     let t0 = std::time::Instant::now();
     let (xb, drift_b) = vibrate(&mut mb, db, bb, bt);
@@ -135,15 +129,9 @@ fn pinned_free_frequencies_match_the_beam() {
     v0[mc.dof_of(pn.base, Dof::Theta)] = profile(0.0).1;
     v0[mc.dof_of(pn.tip, Dof::Y)] = profile(1.0).0;
     v0[mc.dof_of(pn.tip, Dof::Theta)] = profile(1.0).1;
-    let dc = Dynamics::new(
-        &mc,
-        0.0,
-        mc.reference_q(),
-        v0,
-        GenAlpha::new(1.0),
-        settings(),
-    )
-    .unwrap();
+    let dc = Dynamics::config(GenAlpha::new(1.0), settings())
+        .start(&mc, 0.0, mc.reference_q(), v0)
+        .unwrap();
     let (cb, ct) = (xyt(&mc, pn.base), xyt(&mc, pn.tip));
     let t0 = std::time::Instant::now();
     let (xc, drift_c) = vibrate(&mut mc, dc, cb, ct);

@@ -68,15 +68,9 @@ fn swing(mut m: Model, base: usize, tip: usize, rho_inf: f64, drive: bool, t_end
         max_cuts: 6,
         length_scale: L,
     };
-    let mut d = Dynamics::new(
-        &m,
-        0.0,
-        m.reference_q(),
-        v0,
-        GenAlpha::new(rho_inf),
-        settings,
-    )
-    .unwrap();
+    let mut d = Dynamics::config(GenAlpha::new(rho_inf), settings)
+        .start(&m, 0.0, m.reference_q(), v0)
+        .unwrap();
     d.project_velocities(&m, &vec![0.0; m.n_lagrange()])
         .unwrap();
     let e0 = d.energies().kinetic_masses + d.energies().kinetic_beams;

@@ -21,7 +21,7 @@ use std::time::Instant;
 use polevault::engine::solid::fields::{element_field, von_mises, ElementAxes};
 use polevault::engine::solid::hex8::{Hex8, Hex8Eval, XI};
 use polevault::engine::solid::material::{det3, inv3};
-use polevault::engine::solid::vtk::{write_vtu, VtuLayout, VTK_HEXAHEDRON};
+use polevault::engine::solid::vtk::{write_vtu, VtuFrame, VtuLayout, VTK_HEXAHEDRON};
 use polevault::engine::solid::{
     NeoHooke, RefFix, SolidFields, SolidModel, SolidStatics, TubeMesh, TubeMeshParams, VtkSeries,
 };
@@ -869,7 +869,14 @@ fn vtk_files_round_trip() {
 
     // not mirrored: the half model alone
     let mut buf = Vec::new();
-    write_vtu(&mut buf, &m, &u, &fields.cells, 0.125, false).unwrap();
+    let frame = VtuFrame {
+        model: &m,
+        u: &u,
+        cells: &fields.cells,
+        time: 0.125,
+        mirror: false,
+    };
+    write_vtu(&mut buf, &frame).unwrap();
     let vh = parse_vtu(std::str::from_utf8(&buf).unwrap());
     assert_eq!((vh.n_points, vh.n_cells), (nn, ne));
     println!("pvd: {:?}; files in {}", pvd, dir.display());

@@ -74,6 +74,18 @@ pub(crate) struct GroupScratch {
     pub bufs: Vec<super::solid::AssemblyBuffers>,
 }
 
+/// Where a continuum pole sits in its model: the base point (x, y) and axis angle α of the solid, the model
+/// nodes (base, tip) of its reference nodes with their (x, y, θ) dofs, and the first global dof of its
+/// internal block.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Placement {
+    pub base: [f64; 2],
+    pub angle: f64,
+    pub nodes: [usize; 2],
+    pub node_dofs: [[usize; 3]; 2],
+    pub first: usize,
+}
+
 impl ContinuumPole {
     /// Index of the base reference node (for [`reference_state`](Self::reference_state)).
     pub const BASE: usize = 0;
@@ -86,12 +98,15 @@ impl ContinuumPole {
     pub(crate) fn new(
         mesh: TubeMeshParams,
         mat: ContinuumMaterial,
-        base: [f64; 2],
-        angle: f64,
-        nodes: [usize; 2],
-        node_dofs: [[usize; 3]; 2],
-        first: usize,
+        at: Placement,
     ) -> Result<Self, Hex8Error> {
+        let Placement {
+            base,
+            angle,
+            nodes,
+            node_dofs,
+            first,
+        } = at;
         let nh = NeoHooke::from_e_nu(mat.e, mat.nu, mat.rho);
         let solid = SolidModel::new(TubeMesh::new(mesh), nh, [RefFix::FREE; 2])?;
         let n = solid.n_dof;

@@ -41,7 +41,7 @@ pub use beam::{wrap_angle, BeamEval, CorotBeam};
 pub use constraint::{rotated, Constraint};
 pub use continuum::{ContinuumMaterial, ContinuumPole};
 pub use damping::{Dissipation, NodeFriction};
-pub use dynamics::{Checkpoint, Dynamics, Energies, GenAlpha, State, StepStats};
+pub use dynamics::{Checkpoint, Dynamics, DynamicsConfig, Energies, GenAlpha, State, StepStats};
 pub use element::{Element, ElementEval};
 pub use error::{ElementError, SolverError};
 pub use layout::{Dof, DofLayout, NodeKind};

@@ -10,7 +10,7 @@
 
 use super::beam::CorotBeam;
 use super::constraint::Constraint;
-use super::continuum::{ContinuumMaterial, ContinuumPole};
+use super::continuum::{ContinuumMaterial, ContinuumPole, Placement};
 use super::element::Element;
 use super::error::SolverError;
 use super::layout::{Dof, DofLayout, NodeKind};
@@ -193,7 +193,14 @@ impl Model {
         let nd = |m: &Self, n| [Dof::X, Dof::Y, Dof::Theta].map(|d| m.dof_of(n, d));
         let node_dofs = [nd(self, b), nd(self, t)];
         let first = self.layout.n_dof();
-        let pole = ContinuumPole::new(mesh, mat, base, angle, [b, t], node_dofs, first)
+        let at = Placement {
+            base,
+            angle,
+            nodes: [b, t],
+            node_dofs,
+            first,
+        };
+        let pole = ContinuumPole::new(mesh, mat, at)
             .map_err(|e| SolverError::Setup(format!("continuum pole mesh: {e:?}")))?;
         let block = self.layout.push_internal(pole.internal_dofs().len());
         debug_assert_eq!(self.layout.range(block), pole.internal_dofs());

@@ -69,8 +69,9 @@ pub(crate) fn presimulate(
     vel[mass_dofs[0]] = v0[0];
     vel[mass_dofs[1]] = v0[1];
     let ga = GenAlpha::new(p.solver_rho_inf);
-    let mut d =
-        Dynamics::new(&model, 0.0, model.reference_q(), vel, ga, settings(p)).map_err(err(0.0))?;
+    let mut d = Dynamics::config(ga, settings(p))
+        .start(&model, 0.0, model.reference_q(), vel)
+        .map_err(err(0.0))?;
     // Every correction with its own matrix, as before modified Newton: the fit below picks the nodal speed
     // maximum, a discrete choice, and the pre-simulation's iterates end near the tolerance (its round-off
     // floor is high: a near-massless pole), so iterates that differ within the tolerance would move the

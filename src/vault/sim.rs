@@ -496,7 +496,8 @@ impl Vault {
         vel[mass_dofs[0]] = v0[0];
         vel[mass_dofs[1]] = v0[1];
         let ga = GenAlpha::new(params.solver_rho_inf);
-        let mut dynamics = Dynamics::new(model, t0, q0, vel, ga, settings(&params))
+        let mut dynamics = Dynamics::config(ga, settings(&params))
+            .start(model, t0, q0, vel)
             .map_err(solver_err("take-off", t0))?;
         // The losses act from the first step on (implicitly: v_{n+1} in the step), not in the initial
         // accelerations: the pre-simulated velocities carry local bending rates between the nodes, which the

@@ -322,15 +322,9 @@ impl Vault {
             iterations: count(b.stats[1])?,
             cuts: count(b.stats[2])?,
         };
-        let dynamics = Dynamics::from_state(
-            &rig.model,
-            b.state,
-            energy,
-            total,
-            GenAlpha::new(p.solver_rho_inf),
-            settings(&p),
-        )
-        .map_err(|e| VaultError::State(e.to_string()))?;
+        let dynamics = Dynamics::config(GenAlpha::new(p.solver_rho_inf), settings(&p))
+            .resume(&rig.model, b.state, energy, total)
+            .map_err(|e| VaultError::State(e.to_string()))?;
         let mut dynamics = dynamics;
         dynamics.set_dissipation(super::losses::dissipation(&p, &rig.model));
         let mut v = Self {

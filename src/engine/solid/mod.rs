@@ -56,4 +56,4 @@ pub use model::{AssemblyBuffers, NodeKind, RefFix, SolidEnergies, SolidModel};
 pub use profile_table::{ProfileTable, PROFILE_TABLE_HEADER};
 pub use sparse::{SolidLlt, SparseError};
 pub use statics::{SolidSolveError, SolidStaticStats, SolidStatics};
-pub use vtk::{write_pvd, write_vtu, VtkSeries};
+pub use vtk::{write_pvd, write_vtu, VtkSeries, VtuFrame};

@@ -148,16 +148,32 @@ pub fn cell_array_names() -> impl Iterator<Item = (&'static str, usize)> {
     CELL_ARRAYS.iter().map(|a| (a.0, a.1))
 }
 
-/// Write the `.vtu` of the state `u` of model `m` with the element fields `cells` (from
-/// [`SolidFields::evaluate`] at the same `u`) to `w`. `time` goes into the field data `TimeValue`.
-pub fn write_vtu<W: Write>(
-    w: &mut W,
-    m: &SolidModel,
-    u: &[f64],
-    cells: &[ElementField],
-    time: f64,
-    mirror: bool,
-) -> io::Result<()> {
+/// One frame of a `.vtu`: the state `u` of `model` with the element fields `cells` (from
+/// [`SolidFields::evaluate`] at the same `u`) at `time` (the field data `TimeValue`), mirrored into the
+/// full tube or not.
+#[derive(Clone, Copy, Debug)]
+pub struct VtuFrame<'a> {
+    /// The solid.
+    pub model: &'a SolidModel,
+    /// Its unknowns.
+    pub u: &'a [f64],
+    /// One field record per element.
+    pub cells: &'a [ElementField],
+    /// Time (s).
+    pub time: f64,
+    /// Whether the half model is mirrored into the full tube.
+    pub mirror: bool,
+}
+
+/// Write the `.vtu` of `frame` to `w`.
+pub fn write_vtu<W: Write>(w: &mut W, frame: &VtuFrame) -> io::Result<()> {
+    let VtuFrame {
+        model: m,
+        u,
+        cells,
+        time,
+        mirror,
+    } = *frame;
     assert_eq!(cells.len(), m.elems.len(), "one field record per element");
     let lay = VtuLayout::new(m, mirror);
     let nn = m.mesh.nodes.len();
@@ -167,7 +183,7 @@ pub fn write_vtu<W: Write>(
     s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         s,
-        "<!-- PoleVault continuum pole (issue 12): deformed configuration at t = {time:e} s. Tube L = {} m, \
+        "<!-- PoleVault continuum pole: deformed configuration at t = {time:e} s. Tube L = {} m, \
          R = {} m, t = {} m, mesh {} x {} x {} (around x wall x axial), Neo-Hookean E = {} Pa, mu = {} Pa, \
          kappa = {} Pa. {} Cell data at the element centroid (one-point element); wall_* = corner values \
          of largest magnitude; s = reference arc length from the base (m). -->",
@@ -380,7 +396,14 @@ impl VtkSeries {
         let name = format!("{}_{:04}.vtu", self.stem, self.steps.len());
         let path = self.dir.join(&name);
         let mut w = BufWriter::new(File::create(&path)?);
-        write_vtu(&mut w, m, u, &fields.cells, t, self.mirror)?;
+        let frame = VtuFrame {
+            model: m,
+            u,
+            cells: &fields.cells,
+            time: t,
+            mirror: self.mirror,
+        };
+        write_vtu(&mut w, &frame)?;
         w.flush()?;
         self.steps.push((t, name));
         let mut w = BufWriter::new(File::create(self.pvd_path())?);

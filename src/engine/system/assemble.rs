@@ -4,7 +4,9 @@
 //! constraints) into the residual and, when asked, into the matrix values at the slots laid out by
 //! `System::new`.
 
-use super::{acc_max, add_aug_terms, AssemblyInfo, Coefficients, GroupSlots, Parts, Solver, System};
+use super::{
+    acc_max, add_aug_terms, AssemblyInfo, Coefficients, GroupSlots, Parts, Solver, System,
+};
 use crate::engine::continuum::ContinuumPole;
 use crate::engine::element::Element;
 use crate::engine::error::ElementError;

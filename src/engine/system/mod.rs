@@ -374,7 +374,6 @@ impl System {
     pub fn is_point_mass_dof(&self, i: usize) -> bool {
         self.point_mass_dof[i]
     }
-
 }
 
 #[cfg(test)]

@@ -131,7 +131,11 @@ impl Numbering {
 
     /// The solver with the symbolic factorisation of `pattern`: band LDLᵀ for a beam model, supernodal LDLᵀ
     /// with AMD for a model with a continuum pole.
-    pub fn symbolic(&self, model: &Model, pattern: &[(usize, usize)]) -> Result<Solver, LinsolveError> {
+    pub fn symbolic(
+        &self,
+        model: &Model,
+        pattern: &[(usize, usize)],
+    ) -> Result<Solver, LinsolveError> {
         Ok(if model.continuum_poles().is_empty() {
             Solver::Band(SparseLdlt::new(self.n(), pattern)?)
         } else {
