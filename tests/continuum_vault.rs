@@ -1,5 +1,5 @@
 //! The paper's reference vault with the continuum pole (`pole.model = continuum`, default mesh 24 × 2 × 60,
-//! half model) through the Rust API, against the beam (issue 12 items 4–6).
+//! half model) through the Rust API, against the beam.
 //!
 //! Measured (this machine, h = 1 ms, ρ∞ = 0.8):
 //!
@@ -18,7 +18,9 @@
 //! one-point element carries only by its hourglass stiffness. It is reported next to the strain energy
 //! (`energy.artificial`).
 //!
-//! `cargo test --release --test continuum_vault -- --nocapture` (≈ 25–60 s wall, two runs of the beam too).
+//! The whole vault on the default mesh is heavy (≈ 30 s): it is `#[ignore]`d and runs in `.ci/run`
+//! (`cargo test --release --test continuum_vault -- --ignored --nocapture`); `cargo test` runs the same
+//! comparison on a coarse mesh (12 × 1 × 24, ≈ 3 s) with the same kinds of bounds.
 
 use polevault::vault::{PoleModel, ReferenceVault, Vault, VaultParams};
 
@@ -42,10 +44,15 @@ struct Outcome {
 }
 
 fn run(model: PoleModel) -> Outcome {
-    let p = VaultParams {
+    run_with(VaultParams {
         pole_model: model,
         ..VaultParams::default()
-    };
+    })
+}
+
+/// The whole vault with `p` (its pole model and mesh).
+fn run_with(p: VaultParams) -> Outcome {
+    let model = p.pole_model;
     let l = p.pole_length;
     let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
     let o = v.outputs();
@@ -99,13 +106,8 @@ fn run(model: PoleModel) -> Outcome {
     }
 }
 
-#[test]
-fn the_continuum_reference_vault_against_the_beam() {
-    let beam = run(PoleModel::Beam);
-    let t0 = std::time::Instant::now();
-    let cont = run(PoleModel::Continuum);
-    let wall = t0.elapsed().as_secs_f64();
-    for (name, r) in [("beam", &beam), ("continuum", &cont)] {
+fn print_outcomes(beam: &Outcome, cont: &Outcome) {
+    for (name, r) in [("beam", beam), ("continuum", cont)] {
         println!(
             "{name:9}: h_max {:.4} m at x {:.3} m, release {:.4} s, max chord shortening {:.4}, balance {:.3} %, \
              strain peak {:.0} J, hourglass {:.2} % at the peak (max {:.2} %), axial strain {:.4} at s = {:.2} m, \
@@ -124,6 +126,62 @@ fn the_continuum_reference_vault_against_the_beam() {
             r.von_mises * 1e-6
         );
     }
+}
+
+/// The same comparison on a coarse mesh, 12 × 1 × 24 (one element through the wall: its hourglass share is
+/// higher, see the module doc).
+#[test]
+fn the_continuum_reference_vault_against_the_beam_on_a_coarse_mesh() {
+    let beam = run(PoleModel::Beam);
+    let t0 = std::time::Instant::now();
+    let cont = run_with(VaultParams {
+        pole_model: PoleModel::Continuum,
+        pole_n_circ: 12,
+        pole_n_wall: 1,
+        pole_n_axial: 24,
+        ..VaultParams::default()
+    });
+    let wall = t0.elapsed().as_secs_f64();
+    print_outcomes(&beam, &cont);
+    println!("continuum (coarse) wall time {wall:.1} s");
+    assert!(beam.finished && cont.finished);
+    assert!(cont.balance < 5e-3, "continuum balance {}", cont.balance);
+    assert!(beam.balance < 5e-3);
+    assert!(beam.hourglass_max == 0.0);
+    assert!(
+        cont.hourglass_at_peak > 0.0 && cont.hourglass_max < 0.05,
+        "hourglass share {} at the peak, max {}",
+        cont.hourglass_at_peak,
+        cont.hourglass_max
+    );
+    let dh = cont.h_max - beam.h_max;
+    assert!(
+        dh.abs() < 0.15,
+        "continuum h_max {} vs beam {}",
+        cont.h_max,
+        beam.h_max
+    );
+    assert!((cont.release - beam.release).abs() < 0.02);
+    assert!((cont.max_short - beam.max_short).abs() < 0.02);
+    assert!(
+        (cont.axial.0.abs() / beam.axial.0.abs() - 1.0).abs() < 0.25,
+        "axial strain {} vs beam {}",
+        cont.axial.0,
+        beam.axial.0
+    );
+    assert!((0.5..3.7).contains(&cont.axial.1), "{:?}", cont.axial);
+    assert!(cont.von_mises > 0.8 * cont.stress && cont.stress > 0.0);
+}
+
+/// The reference vault on the default mesh against the beam (heavy, ≈ 30 s).
+#[test]
+#[ignore = "heavy: runs in .ci/run"]
+fn the_continuum_reference_vault_against_the_beam() {
+    let beam = run(PoleModel::Beam);
+    let t0 = std::time::Instant::now();
+    let cont = run(PoleModel::Continuum);
+    let wall = t0.elapsed().as_secs_f64();
+    print_outcomes(&beam, &cont);
     println!("continuum wall time {wall:.1} s");
     // Both reach the apex and finish.
     assert!(beam.finished && cont.finished);

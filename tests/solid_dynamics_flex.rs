@@ -1,7 +1,7 @@
 //! The continuum pole in the engine's `Statics` (the same `Model`/`System` as in dynamics): the paper's flex
 //! test (section 2.2) — the pole pin-supported at both reference nodes (the tip free to slide along the
 //! axis), 22.7 kg at mid-span spread over the mid cross-section, no self-weight — against the 40-element
-//! beam's flex number (15.02 cm for the Table 2 pole). Issue 12 asks for 0.5 %.
+//! beam's flex number (15.02 cm for the Table 2 pole). The target is 0.5 %.
 //!
 //! `cargo test --release --test solid_dynamics_flex -- --nocapture`
 

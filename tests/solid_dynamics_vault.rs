@@ -16,7 +16,9 @@
 //! plastic start) closes to ~1e-3 for both models; free vibration conserves energy to 1.6e-5
 //! (`solid_dynamics_modes.rs`).
 //!
-//! `cargo test --release --test solid_dynamics_vault -- --nocapture`
+//! `cargo test --release --test solid_dynamics_vault -- --nocapture` runs each check on a coarse mesh
+//! (12 × n_wall × 24) with the same kinds of bounds; the runs on the default mesh are heavy (≈ 30 s) and
+//! `#[ignore]`d: `.ci/run` runs them (`-- --ignored`).
 
 mod common;
 use common::*;
@@ -48,8 +50,26 @@ struct Run {
     seconds: f64,
 }
 
-/// Builds the vault rig on `model` (pole already in it, tip node `tip`, base node `base`), runs `t_end`.
-fn swing(mut m: Model, base: usize, tip: usize, rho_inf: f64, drive: bool, t_end: f64) -> Run {
+/// A run of the rig: its length (s), the generalized-α ρ∞, whether the connector is driven.
+#[derive(Clone, Copy)]
+struct Swing {
+    t_end: f64,
+    rho_inf: f64,
+    drive: bool,
+}
+
+/// The default mesh's n_circ and n_axial.
+const DEFAULT_MESH: [usize; 2] = [24, 60];
+/// The coarse mesh of the light checks.
+const COARSE_MESH: [usize; 2] = [12, 24];
+
+/// Builds the vault rig on `model` (pole already in it, tip node `tip`, base node `base`), runs `s`.
+fn swing(mut m: Model, base: usize, tip: usize, s: Swing) -> Run {
+    let Swing {
+        t_end,
+        rho_inf,
+        drive,
+    } = s;
     let phi = 30f64.to_radians();
     let psi0 = std::f64::consts::PI - phi;
     m.pin(base);
@@ -123,11 +143,15 @@ fn swing(mut m: Model, base: usize, tip: usize, rho_inf: f64, drive: bool, t_end
     run
 }
 
-/// The continuum run; the mesh's n_circ, n_axial, n_wall from the environment (N_CIRC, N_AXIAL, N_WALL) for
-/// convergence studies, else the default 24 × 1 × 60 (n_wall = `n_wall`).
-fn continuum(t_end: f64, rho_inf: f64, drive: bool, n_wall: usize) -> Run {
+/// The continuum run on `[n_circ, n_axial]` with `n_wall`; the mesh's n_circ, n_axial, n_wall from the
+/// environment (N_CIRC, N_AXIAL, N_WALL) for convergence studies.
+fn continuum(s: Swing, mesh: [usize; 2], n_wall: usize) -> Run {
     let env = |k: &str, d: usize| std::env::var(k).map_or(d, |v| v.parse().unwrap());
-    let (n_circ, n_axial, n_wall) = (env("N_CIRC", 24), env("N_AXIAL", 60), env("N_WALL", n_wall));
+    let (n_circ, n_axial, n_wall) = (
+        env("N_CIRC", mesh[0]),
+        env("N_AXIAL", mesh[1]),
+        env("N_WALL", n_wall),
+    );
     let sec = table2_section(37.5e9);
     let mesh = TubeMeshParams {
         length: L,
@@ -144,15 +168,15 @@ fn continuum(t_end: f64, rho_inf: f64, drive: bool, n_wall: usize) -> Run {
     let phi = 30f64.to_radians();
     let (m, pn) =
         Model::continuum_pole(9.81, mesh, mat, [0.0, 0.0], std::f64::consts::PI - phi).unwrap();
-    swing(m, pn.base, pn.tip, rho_inf, drive, t_end)
+    swing(m, pn.base, pn.tip, s)
 }
 
-fn beam40(t_end: f64, rho_inf: f64, drive: bool) -> Run {
+fn beam40(s: Swing) -> Run {
     let sec = table2_section(37.5e9);
     let phi = 30f64.to_radians();
     let mut m = Model::new(9.81);
     let nodes = m.add_beam([0.0, 0.0], [-L * phi.cos(), L * phi.sin()], 40, &sec);
-    swing(m, nodes[0], nodes[40], rho_inf, drive, t_end)
+    swing(m, nodes[0], nodes[40], s)
 }
 
 fn report(name: &str, r: &Run) {
@@ -172,13 +196,104 @@ fn report(name: &str, r: &Run) {
     );
 }
 
+/// The driven swing of 0.5 s (ρ∞ = 0.8), continuum on `mesh` with one element through the wall, and the beam.
+fn driven(mesh: [usize; 2]) -> (Run, Run) {
+    let s = Swing {
+        t_end: 0.5,
+        rho_inf: 0.8,
+        drive: true,
+    };
+    let c = continuum(s, mesh, 1);
+    report("continuum", &c);
+    let b = beam40(s);
+    report("beam (40)", &b);
+    (c, b)
+}
+
+/// The held swing of 0.2 s without numerical damping (ρ∞ = 1), continuum on `mesh`, and the beam.
+fn held(mesh: [usize; 2]) -> (Run, Run) {
+    let s = Swing {
+        t_end: 0.2,
+        rho_inf: 1.0,
+        drive: false,
+    };
+    let c = continuum(s, mesh, 1);
+    report("continuum, rho_inf = 1, held", &c);
+    let b = beam40(s);
+    report("beam (40), rho_inf = 1, held", &b);
+    (c, b)
+}
+
+/// The driven swing to the strain energy's peak (≈ 0.25 s) with two elements through the wall.
+fn two_wall(mesh: [usize; 2]) -> Run {
+    let s = Swing {
+        t_end: 0.25,
+        rho_inf: 0.8,
+        drive: true,
+    };
+    let c = continuum(s, mesh, 2);
+    report("continuum, n_wall = 2", &c);
+    c
+}
+
 #[test]
+fn connector_driven_swing_closes_the_energy_balance_on_a_coarse_mesh() {
+    let (c, b) = driven(COARSE_MESH);
+    assert!(
+        c.strain_max > 100.0,
+        "the pole must bend: {} J",
+        c.strain_max
+    );
+    assert!(c.balance < 5e-3, "energy balance {}", c.balance);
+    assert!(
+        c.hourglass_share < 0.05,
+        "hourglass share {}",
+        c.hourglass_share
+    );
+    let dtip = (c.tip[0] - b.tip[0]).hypot(c.tip[1] - b.tip[1]);
+    println!("tip distance continuum (coarse)–beam after 0.5 s: {dtip:.4} m");
+    assert!(dtip < 0.15, "{dtip}");
+}
+
+#[test]
+fn held_connector_without_damping_conserves_energy_on_a_coarse_mesh() {
+    let (c, b) = held(COARSE_MESH);
+    assert!(
+        c.work.abs() < 1e-3 * 2500.0,
+        "a held connector does no work: {}",
+        c.work
+    );
+    assert!(c.balance < 1.5e-3, "energy balance {}", c.balance);
+    assert!(
+        c.balance < 3.0 * b.balance,
+        "{} vs the beam's {}",
+        c.balance,
+        b.balance
+    );
+}
+
+#[test]
+fn hourglass_energy_with_two_elements_through_the_wall_on_a_coarse_mesh() {
+    let c = two_wall(COARSE_MESH);
+    assert!(
+        c.strain_max > 500.0,
+        "the pole must bend: {} J",
+        c.strain_max
+    );
+    // 12 around: the coarse section's hourglass share is ≈ 3.4 % whatever the wall (1 % needs 24 around).
+    assert!(
+        c.hourglass_share < 0.045,
+        "hourglass share {}",
+        c.hourglass_share
+    );
+    assert!(c.balance < 5e-3, "energy balance {}", c.balance);
+}
+
+#[test]
+#[ignore = "heavy: runs in .ci/run"]
 fn connector_driven_swing_closes_the_energy_balance() {
     let t_end = 0.5;
-    let c = continuum(t_end, 0.8, true, 1);
-    report("continuum", &c);
-    let b = beam40(t_end, 0.8, true);
-    report("beam (40)", &b);
+    let (c, b) = driven(DEFAULT_MESH);
     assert!(
         c.strain_max > 100.0,
         "the pole must bend: {} J",
@@ -197,11 +312,9 @@ fn connector_driven_swing_closes_the_energy_balance() {
 }
 
 #[test]
+#[ignore = "heavy: runs in .ci/run"]
 fn held_connector_without_damping_conserves_energy() {
-    let c = continuum(0.2, 1.0, false, 1);
-    report("continuum, rho_inf = 1, held", &c);
-    let b = beam40(0.2, 1.0, false);
-    report("beam (40), rho_inf = 1, held", &b);
+    let (c, b) = held(DEFAULT_MESH);
     assert!(
         c.work.abs() < 1e-3 * 2500.0,
         "a held connector does no work: {}",
@@ -217,10 +330,10 @@ fn held_connector_without_damping_conserves_energy() {
 }
 
 #[test]
+#[ignore = "heavy: runs in .ci/run"]
 fn hourglass_energy_under_one_percent_with_two_elements_through_the_wall() {
     // To the strain energy's peak (≈ 0.25 s).
-    let c = continuum(0.25, 0.8, true, 2);
-    report("continuum, n_wall = 2", &c);
+    let c = two_wall(DEFAULT_MESH);
     assert!(
         c.strain_max > 500.0,
         "the pole must bend: {} J",

@@ -1,4 +1,4 @@
-//! Field recovery and VTK export of the continuum pole (issue 12, item 5), with numbers:
+//! Field recovery and VTK export of the continuum pole, with numbers:
 //! * the Cauchy stress of Eq. 2 equals J⁻¹ F S Fᵀ of the element's S;
 //! * the corner (wall) strain recovery equals the exact normal strains of the trilinear field on a box
 //!   element, and its energy equals the element's hourglass energy;

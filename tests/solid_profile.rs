@@ -1,8 +1,9 @@
-//! The continuum pole takes the pole profile of issue 13 item 2 (taper of the outer radius and the wall,
-//! stiffness bump), against the beam pole with the same profile.
+//! The continuum pole takes the beam's pole profile (taper of the outer radius and the wall, stiffness
+//! bump, pre-bend), against the beam pole with the same profile.
 //!
-//! `cargo test --release --test solid_profile -- --nocapture` prints the measured figures (≈ 50 s: one
-//! whole continuum vault).
+//! `cargo test --release --test solid_profile -- --nocapture` prints the measured figures; the whole
+//! continuum vault on the default mesh (≈ 40 s) is `#[ignore]`d and runs in `.ci/run` (`-- --ignored`),
+//! `cargo test` runs it on a coarse mesh (12 × 1 × 24).
 
 use polevault::engine::solid::{SolidModel, TubeMesh, TubeProfile};
 use polevault::vault::{PoleModel, ReferenceVault, Vault, VaultParams};
@@ -317,16 +318,48 @@ fn whole_vault(p: VaultParams) -> (f64, f64, f64) {
     (o.h_max, o.release_time, balance)
 }
 
-/// The whole reference vault on a tapered, bumped and pre-bent pole: the continuum as the beam, within the
-/// uniform poles' difference (−3.1 cm, `tests/continuum_vault.rs`), and its energy balance closed (≈ 40 s).
-#[test]
-fn a_tapered_bumped_pre_bent_continuum_pole_vaults_as_the_beam() {
-    let p = VaultParams {
+/// The tapered, bumped and pre-bent pole of the vault tests.
+fn profiled() -> VaultParams {
+    VaultParams {
         pole_stiffness_bump: 0.3,
         pole_stiffness_bump_width: 0.5,
         pole_pre_bend: 0.08,
         ..taper()
+    }
+}
+
+/// The whole reference vault on the profiled pole with a coarse continuum mesh (12 × 1 × 24): the
+/// continuum as the beam within the coarse mesh's difference, its energy balance closed.
+#[test]
+fn a_tapered_bumped_pre_bent_continuum_pole_on_a_coarse_mesh_vaults_as_the_beam() {
+    let p = profiled();
+    let (hb, rb, bb) = whole_vault(p.clone());
+    let coarse = VaultParams {
+        pole_n_circ: 12,
+        pole_n_wall: 1,
+        pole_n_axial: 24,
+        ..continuum(&p)
     };
+    let (hc, rc, bc) = whole_vault(coarse);
+    println!(
+        "profiled pole, coarse mesh: h_max beam {hb:.4} m, continuum {hc:.4} m ({:+.1} cm); release \
+         {rb:.4} / {rc:.4} s; largest |residual| {:.3} % / {:.3} % of the take-off energy",
+        100.0 * (hc - hb),
+        100.0 * bb,
+        100.0 * bc
+    );
+    assert!((hc - hb).abs() < 0.15, "{hc} vs {hb}");
+    assert!((rc - rb).abs() < 0.02, "{rc} vs {rb}");
+    assert!(bc < 5e-3, "{bc}");
+}
+
+/// The whole reference vault on a tapered, bumped and pre-bent pole: the continuum as the beam, within the
+/// uniform poles' difference (−3.1 cm, `tests/continuum_vault.rs`), and its energy balance closed (heavy,
+/// ≈ 40 s).
+#[test]
+#[ignore = "heavy: runs in .ci/run"]
+fn a_tapered_bumped_pre_bent_continuum_pole_vaults_as_the_beam() {
+    let p = profiled();
     let (hb, rb, bb) = whole_vault(p.clone());
     let (hc, rc, bc) = whole_vault(continuum(&p));
     println!(

@@ -1,4 +1,4 @@
-//! Dissipation in the dynamics (issue 13 item 3): stiffness-proportional (Rayleigh β) material damping of
+//! Dissipation in the dynamics: stiffness-proportional (Rayleigh β) material damping of
 //! the corotational beams, and a Coulomb friction moment against the rotation of one element's chord (the
 //! pole's end turning in the box).
 //!

@@ -8,7 +8,7 @@
 //! Newton driver (newton.rs) → [`Statics`] (statics.rs) and [`Dynamics`] (dynamics.rs). Every item has one
 //! path: `engine::Item`.
 //!
-//! The continuum pole (issue 12) is an element group of the same model: [`Model::continuum_pole`] /
+//! The continuum pole is an element group of the same model: [`Model::continuum_pole`] /
 //! [`Model::add_continuum_pole`] put a [`ContinuumPole`] (continuum.rs, on the parts of [`solid`]) between
 //! two ordinary (x, y, θ) reference nodes ([`PoleNodes`]); a model holding one is solved by the supernodal
 //! LDLᵀ with AMD of supernodal.rs ([`SupernodalLdlt`]), a beam model keeps the band solver ([`Solver`]).

@@ -166,8 +166,8 @@ pub(crate) fn solve_with(
         }
         let floor = ROUND_OFF_FACTOR * f64::EPSILON * r.k_ref * l / f_ref;
         // An increment that no longer falls while the residual sits far below the tolerance is round-off of
-        // the linear solve, not a correction: the iterate is converged (issue 10: 25 iterations at a scaled
-        // residual of 2.2e-11 with increments of 5e-7 were rejected).
+        // the linear solve, not a correction: the iterate is converged (a case seen in a vault: 25 iterations at
+        // a scaled residual of 2.2e-11 with increments of 5e-7 were rejected).
         let stalled = it >= 3 && residual <= STALLED_RESIDUAL * tol && increment >= 0.5 * previous;
         let converged = match rule {
             Convergence::Scaled => {
@@ -249,7 +249,7 @@ mod tests {
 
     #[test]
     fn a_stalled_increment_at_a_residual_far_below_the_tolerance_is_converged() {
-        // The case of issue 10: scaled residual 2.2e-11, increments stuck at 5e-7 (tol·L = 4.2e-8).
+        // The stalled case: scaled residual 2.2e-11, increments stuck at 5e-7 (tol·L = 4.2e-8).
         assert_eq!(run(2.2e-11, &[5.0e-7]).unwrap(), 3);
         // Falling increments are followed to the tolerance as before.
         assert_eq!(run(2.2e-11, &[1e-3, 1e-5, 1e-7, 1e-9]).unwrap(), 4);

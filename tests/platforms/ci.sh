@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 11, called from .ci/run: builds PoleVault.fmu and Vaulter.fmu for linux64 (glibc 2.17), win64 and darwin64
+# Called from .ci/run: builds PoleVault.fmu and Vaulter.fmu for linux64 (glibc 2.17), win64 and darwin64
 # with `fmu-pack --all-platforms` and `pack-vaulter --all-platforms`, then runs tests/python/test_platforms.py on
 # them: fmu-pack's, binutils' and llvm-objdump's static checks of the binaries, the Windows binary under wine against the Linux one (tests/platforms/driver.c),
 # fmpy validate and fmutool -check. A fresh machine has none of the tools: this script installs the Debian

@@ -1,4 +1,4 @@
-//! Field recovery of a continuum-pole state (issue 12, item 5): per element the deformation gradient F, the
+//! Field recovery of a continuum-pole state: per element the deformation gradient F, the
 //! Green–Lagrange strain E, the Cauchy stress σ of Eq. 2, the von Mises stress, the axial (fibre) stretch,
 //! strain and stress — and, because one integration point sits at mid-wall, the same quantities at the
 //! element's eight corners (inner and outer wall surface), recovered from the element's own hourglass

@@ -12,7 +12,7 @@
 //!   of circumradius ρ: area n/2 ρ² sin φ, I = n ρ⁴ sin φ (2 + cos φ)/24, φ = 2π/n, isotropic). Mass and
 //!   bending stiffness then do not carry the O((π/n)²) faceting error; without it n_circ = 16 loses ≈ 1.3 % of I.
 //!
-//! * **Profile** ([`TubeProfile`], issue 13 item 2, the beam pole's law in `vault/profile.rs`): at the
+//! * **Profile** ([`TubeProfile`], the beam pole's law in `vault/profile.rs`): at the
 //!   axial fraction u = X/L of a node ring the outer radius is R (1 + (r_tip − 1) u) and the wall
 //!   t (1 + (t_tip − 1) u), each ring with its own exact-section polygon radii; each element gets the
 //!   modulus multiplier m(u) of the raised-cosine stiffness bump at its axial centre (the mean u of its

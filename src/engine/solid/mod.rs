@@ -1,4 +1,4 @@
-//! The continuum pole (issue 12): a 3D hexahedral Neo-Hookean tube (Eq. 2 of Drücker et al. 2018) with rigid
+//! The continuum pole: a 3D hexahedral Neo-Hookean tube (Eq. 2 of Drücker et al. 2018) with rigid
 //! end ties to two reference nodes that carry the same unknowns as a beam node (x, y, θ), so the rest of
 //! the engine can treat it as one more element group. Self-contained: its own dof layout, sparsity pattern,
 //! (optionally two-threaded) assembly, supernodal LLᵀ with AMD ordering and a static Newton solver.
@@ -31,7 +31,7 @@
 //!   the solid's unknowns or factorise the solid block with [`SolidLlt`] and condense it onto the reference
 //!   unknowns (6 of them): the coupling to the rest of the model is through those 6 only.
 //! * **Errors**: `Hex8Error::Inverted` (det F ≤ 0) should make the Newton driver cut the step.
-//! * **Fields** (issue 12 item 5): build one [`SolidFields`] per run, call [`SolidFields::evaluate`] with the
+//! * **Fields**: build one [`SolidFields`] per run, call [`SolidFields::evaluate`] with the
 //!   converged unknowns after each step (no allocation; 0.3–1.3 ms at the default mesh on this shared machine,
 //!   i.e. 3–13 % of one Newton iteration) for the per-step outputs (largest axial strain and stress and
 //!   largest von Mises stress with their arc length s, outside the tie end zones); at chosen instants

@@ -1,4 +1,4 @@
-//! A pole profile given as a table along the length (issue 13 item 2, `pole.profile = table`): at stations
+//! A pole profile given as a table along the length (`pole.profile = table`): at stations
 //! u = s/L from the base (0) to the tip (1) the outer radius, the wall thickness and the modulus as ratios of
 //! the pole's base values (`pole.radius`, `pole.thickness`, and the modulus `pole.E` or the one calibrated
 //! to the flex number), linear between the stations. It replaces the standard taper and stiffness bump of

@@ -1,4 +1,4 @@
-//! VTK export of a continuum-pole state for ParaView (issue 12, item 5): the deformed mesh as a VTK XML
+//! VTK export of a continuum-pole state for ParaView: the deformed mesh as a VTK XML
 //! unstructured grid (`.vtu`, ASCII, one `VTK_HEXAHEDRON` = 12 per element) and a `.pvd` collection of
 //! time steps. Pure Rust, no dependency. File format: Kitware, "VTK File Formats" (VTK User's Guide,
 //! §"XML File Formats": `VTKFile type="UnstructuredGrid"` with `Points`, `Cells` (connectivity, offsets,
