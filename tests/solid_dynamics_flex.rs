@@ -1,7 +1,7 @@
 //! The continuum pole in the engine's `Statics` (the same `Model`/`System` as in dynamics): the paper's flex
 //! test (section 2.2) — the pole pin-supported at both reference nodes (the tip free to slide along the
 //! axis), 22.7 kg at mid-span spread over the mid cross-section, no self-weight — against the 40-element
-//! beam's flex number (15.02 cm for the Table 2 pole). Issue 12 asks for 0.5 %.
+//! beam's flex number (15.02 cm for the Table 2 pole). The target is 0.5 %.
 //!
 //! `cargo test --release --test solid_dynamics_flex -- --nocapture`
 
@@ -143,7 +143,9 @@ fn an_inverted_element_is_a_typed_error_that_cuts_the_step() {
         max_cuts: 2,
         length_scale: L,
     };
-    let mut dy = Dynamics::new(&m, 0.0, m.reference_q(), v0, GenAlpha::new(0.8), settings).unwrap();
+    let mut dy = Dynamics::config(GenAlpha::new(0.8), settings)
+        .start(&m, 0.0, m.reference_q(), v0)
+        .unwrap();
     let q0 = dy.state().q.clone();
     let err = dy.advance(&mut m, 1e-3, &mut |_, _, _| {}).unwrap_err();
     println!("{err}");
