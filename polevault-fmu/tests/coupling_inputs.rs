@@ -584,10 +584,26 @@ fn every_real_output_has_a_first_derivative() {
             f.i.get_real_output_derivatives(Ok(&vrs), Ok(&orders), Ok(&mut d1)),
             Status::Ok
         );
+        // The exact ones: the rate is the output named beside it.
+        let exact = [
+            ("mass.x", "mass.vx"),
+            ("mass.y", "mass.vy"),
+            ("mass.vx", "mass.ax"),
+            ("mass.vy", "mass.ay"),
+            ("tip.x", "tip.vx"),
+            ("tip.y", "tip.vy"),
+            ("tip.vx", "tip.ax"),
+            ("tip.vy", "tip.ay"),
+            ("tip.angle", "tip.angularVelocity"),
+            ("tip.angularVelocity", "tip.angularAcceleration"),
+        ];
         for (k, (v, _)) in real_outputs().enumerate() {
             let fd = (y1[k] - y0[k]) / 0.001;
+            if let Some((_, rate)) = exact.iter().find(|(n, _)| *n == v.name) {
+                assert_eq!(d1[k].to_bits(), f.reals(&[rate])[0].to_bits(), "{}", v.name);
+                continue;
+            }
             match v.name {
-                "mass.x" | "mass.y" | "mass.vx" | "mass.vy" => {}
                 _ if v.variability != Variability::Continuous => {
                     assert_eq!((d0[k], d1[k]), (0.0, 0.0))
                 }

@@ -35,6 +35,20 @@ pub struct Outputs {
     pub tip_x: f64,
     /// Pole tip height.
     pub tip_y: f64,
+    /// Angle ψ of the tip frame x2–y2 (the pole's tangent at the tip) above the horizontal.
+    pub tip_angle: f64,
+    /// Velocity of the pole tip, horizontal.
+    pub tip_vx: f64,
+    /// Velocity of the pole tip, vertical.
+    pub tip_vy: f64,
+    /// Acceleration of the pole tip, horizontal.
+    pub tip_ax: f64,
+    /// Acceleration of the pole tip, vertical.
+    pub tip_ay: f64,
+    /// Angular velocity dψ/dt of the tip frame.
+    pub tip_omega: f64,
+    /// Angular acceleration d²ψ/dt² of the tip frame.
+    pub tip_alpha: f64,
     /// φ, Eq. (3).
     pub chord_angle: f64,
     /// Distance from the box end to the tip.
@@ -228,6 +242,14 @@ pub(crate) fn update(src: OutputSources, metrics: &mut Metrics, out: &mut Output
         o.mass_ay = st.acc[src.rig.mass_dofs[1]];
         o.tip_x = tx;
         o.tip_y = ty;
+        let tip = |d: Dof| model.dof_of(src.rig.tip, d);
+        o.tip_angle = psi;
+        o.tip_vx = st.v[tip(Dof::X)];
+        o.tip_vy = st.v[tip(Dof::Y)];
+        o.tip_ax = st.acc[tip(Dof::X)];
+        o.tip_ay = st.acc[tip(Dof::Y)];
+        o.tip_omega = st.v[tip(Dof::Theta)];
+        o.tip_alpha = st.acc[tip(Dof::Theta)];
         o.chord_angle = phi;
         o.chord_length = chord;
         o.chord_shortening = short;

@@ -48,7 +48,7 @@ impl PoleVault {
             Binding::Input(InputSlot::XRel) => self.inputs.at(cx.time)[0],
             Binding::Input(InputSlot::YRel) => self.inputs.at(cx.time)[1],
             Binding::Input(InputSlot::Release) => f64::from(u8::from(self.inputs.release)),
-            Binding::OutReal(get) => get(self.outputs(cx)?),
+            Binding::OutReal { get, .. } => get(self.outputs(cx)?),
             Binding::OutInt(get) => f64::from(get(self.outputs(cx)?)),
             Binding::OutBool(get) => f64::from(u8::from(get(self.outputs(cx)?))),
         })

@@ -90,6 +90,14 @@ pub const UNITS: &[UnitDef] = &[
         display: &[("deg", 57.29577951308232)],
         ..unit("rad", 0, 0, 0)
     },
+    UnitDef {
+        rad: 1,
+        ..unit("rad/s", 0, 0, -1)
+    },
+    UnitDef {
+        rad: 1,
+        ..unit("rad/s2", 0, 0, -2)
+    },
     unit("1", 0, 0, 0),
 ];
 

@@ -48,7 +48,12 @@ pub enum Binding {
     /// An input.
     Input(InputSlot),
     /// A Real output.
-    OutReal(fn(&Outputs) -> f64),
+    OutReal {
+        /// Reads the output.
+        get: fn(&Outputs) -> f64,
+        /// Its time derivative where the vault knows it exactly (fmi2GetRealOutputDerivatives), else `None`.
+        rate: Option<fn(&Outputs) -> f64>,
+    },
     /// An Integer output.
     OutInt(fn(&Outputs) -> i32),
     /// A Boolean output.
@@ -69,7 +74,7 @@ pub fn start(v: &Variable) -> Option<Start> {
         Binding::Input(InputSlot::XRel) => Some(Start::Real(i.x_rel)),
         Binding::Input(InputSlot::YRel) => Some(Start::Real(i.y_rel)),
         Binding::Input(InputSlot::Release) => Some(Start::Boolean(i.release)),
-        Binding::Calculated(_) | Binding::OutReal(_) | Binding::OutInt(_) | Binding::OutBool(_) => None,
+        Binding::Calculated(_) | Binding::OutReal { .. } | Binding::OutInt(_) | Binding::OutBool(_) => None,
     }
 }
 
@@ -91,13 +96,11 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
     fmi2::by_name(VARIABLES, name)
 }
 
-/// The first derivative of a Real output that the vault knows exactly: the mass's velocity and acceleration.
+/// The first derivative of a Real output that the vault knows exactly (its binding's `rate`): the velocities
+/// and accelerations of the mass and of the tip frame.
 pub fn output_derivative(vr: u32, out: &Outputs) -> Option<f64> {
-    match by_vr(vr)?.name {
-        "mass.x" => Some(out.mass_vx),
-        "mass.y" => Some(out.mass_vy),
-        "mass.vx" => Some(out.mass_ax),
-        "mass.vy" => Some(out.mass_ay),
+    match by_vr(vr)?.binding {
+        Binding::OutReal { rate: Some(rate), .. } => Some(rate(out)),
         _ => None,
     }
 }
@@ -105,7 +108,7 @@ pub fn output_derivative(vr: u32, out: &Outputs) -> Option<f64> {
 /// Every Real output (its variable and reader), in table order: what an output-derivative record holds.
 pub fn real_outputs() -> impl Iterator<Item = (&'static Variable, fn(&Outputs) -> f64)> {
     VARIABLES.iter().filter_map(|v| match v.binding {
-        Binding::OutReal(get) => Some((v, get)),
+        Binding::OutReal { get, .. } => Some((v, get)),
         _ => None,
     })
 }
@@ -177,7 +180,7 @@ mod tests {
                 (v.ty, v.binding),
                 (_, Binding::Param { .. })
                     | (VarType::Real, Binding::Calculated(_))
-                    | (VarType::Real, Binding::OutReal(_))
+                    | (VarType::Real, Binding::OutReal { .. })
                     | (
                         VarType::Real,
                         Binding::Input(InputSlot::XRel | InputSlot::YRel)

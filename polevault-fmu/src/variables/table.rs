@@ -4,7 +4,7 @@
 //! parameters, inputs and outputs follow, one line each.
 
 use super::{Binding, Causality, Initial, InputSlot, VarType, Variability, Variable};
-use polevault::vault::{ParamKind, ParamValue};
+use polevault::vault::{Outputs, ParamKind, ParamValue};
 
 /// The FMI type of a parameter kind.
 const fn param_type(kind: ParamKind) -> VarType {
@@ -44,6 +44,12 @@ macro_rules! calculated {
 
 macro_rules! out {
     ($vr:expr, $name:expr, Real, $variability:ident, $unit:expr, $display:expr, $field:ident, $desc:expr) => {
+        out!($vr, $name, Real, $variability, $unit, $display, $field, None, $desc)
+    };
+    ($vr:expr, $name:expr, Real, $variability:ident, $unit:expr, $display:expr, $field:ident => $rate:ident, $desc:expr) => {
+        out!($vr, $name, Real, $variability, $unit, $display, $field, Some(|o: &Outputs| o.$rate), $desc)
+    };
+    ($vr:expr, $name:expr, Real, $variability:ident, $unit:expr, $display:expr, $field:ident, $rate:expr, $desc:expr) => {
         Variable {
             name: $name,
             vr: $vr,
@@ -56,7 +62,7 @@ macro_rules! out {
             min: None,
             max: None,
             description: $desc,
-            binding: Binding::OutReal(|o| o.$field),
+            binding: Binding::OutReal { get: |o| o.$field, rate: $rate },
         }
     };
     ($vr:expr, $name:expr, Integer, $field:ident, $desc:expr) => {
@@ -113,7 +119,7 @@ macro_rules! shape {
                 $n,
                 " of 11, equally spaced along the pole from the box (1) to the tip (11)"
             ),
-            binding: Binding::OutReal(|o| o.$field[$i]),
+            binding: Binding::OutReal { get: |o| o.$field[$i], rate: None },
         }
     };
 }
@@ -203,14 +209,14 @@ pub static VARIABLES: &[Variable] = &[
         binding: Binding::Input(InputSlot::Release),
     },
     // ---- outputs ----
-    out!(300, "mass.x", Real, Continuous, "m", None, mass_x, "Horizontal position of the vaulter's mass (global frame, origin at the planting box)"),
-    out!(301, "mass.y", Real, Continuous, "m", None, mass_y, "Height of the vaulter's mass above the ground"),
-    out!(302, "mass.vx", Real, Continuous, "m/s", None, mass_vx, "Horizontal velocity of the vaulter's mass"),
-    out!(303, "mass.vy", Real, Continuous, "m/s", None, mass_vy, "Vertical velocity of the vaulter's mass"),
+    out!(300, "mass.x", Real, Continuous, "m", None, mass_x => mass_vx, "Horizontal position of the vaulter's mass (global frame, origin at the planting box)"),
+    out!(301, "mass.y", Real, Continuous, "m", None, mass_y => mass_vy, "Height of the vaulter's mass above the ground"),
+    out!(302, "mass.vx", Real, Continuous, "m/s", None, mass_vx => mass_ax, "Horizontal velocity of the vaulter's mass"),
+    out!(303, "mass.vy", Real, Continuous, "m/s", None, mass_vy => mass_ay, "Vertical velocity of the vaulter's mass"),
     out!(304, "mass.ax", Real, Continuous, "m/s2", None, mass_ax, "Horizontal acceleration of the vaulter's mass"),
     out!(305, "mass.ay", Real, Continuous, "m/s2", None, mass_ay, "Vertical acceleration of the vaulter's mass"),
-    out!(306, "tip.x", Real, Continuous, "m", None, tip_x, "Horizontal position of the pole tip"),
-    out!(307, "tip.y", Real, Continuous, "m", None, tip_y, "Height of the pole tip"),
+    out!(306, "tip.x", Real, Continuous, "m", None, tip_x => tip_vx, "Horizontal position of the pole tip"),
+    out!(307, "tip.y", Real, Continuous, "m", None, tip_y => tip_vy, "Height of the pole tip"),
     out!(308, "pole.chordAngle", Real, Continuous, "rad", DEG, chord_angle, "Chord angle phi of the pole above the horizontal (Eq. 3)"),
     out!(309, "pole.chordLength", Real, Continuous, "m", None, chord_length, "Distance from the pole's box end to its tip"),
     out!(310, "pole.chordShortening", Real, Continuous, "1", None, chord_shortening, "Relative chord shortening 1 - chord / L"),
@@ -254,6 +260,14 @@ pub static VARIABLES: &[Variable] = &[
     out!(354, "pole.maxVonMises", Real, Continuous, "Pa", None, max_von_mises, "Largest von Mises stress in the pole wall now (beam: the uniaxial fibre stress)"),
     out!(355, "pole.maxVonMisesPosition", Real, Continuous, "m", None, max_von_mises_position, "Position of pole.maxVonMises along the pole from the base (beam: 0)"),
     out!(356, "energy.artificial", Real, Continuous, "J", None, e_artificial, "Artificial (hourglass) energy of the continuum pole, included in energy.strain (beam: 0)"),
+    // ---- the tip frame x2-y2 (what a body model holding the pole needs), with exact derivatives ----
+    out!(360, "tip.angle", Real, Continuous, "rad", DEG, tip_angle => tip_omega, "Angle psi of the tip frame x2-y2 above the horizontal: the pole's tangent at the upper tip, the frame of input.xRel, input.yRel"),
+    out!(361, "tip.vx", Real, Continuous, "m/s", None, tip_vx => tip_ax, "Horizontal velocity of the upper pole tip (the origin of x2-y2, where the hands hold)"),
+    out!(362, "tip.vy", Real, Continuous, "m/s", None, tip_vy => tip_ay, "Vertical velocity of the upper pole tip"),
+    out!(363, "tip.ax", Real, Continuous, "m/s2", None, tip_ax, "Horizontal acceleration of the upper pole tip"),
+    out!(364, "tip.ay", Real, Continuous, "m/s2", None, tip_ay, "Vertical acceleration of the upper pole tip"),
+    out!(365, "tip.angularVelocity", Real, Continuous, "rad/s", None, tip_omega => tip_alpha, "Angular velocity d(tip.angle)/dt of the tip frame"),
+    out!(366, "tip.angularAcceleration", Real, Continuous, "rad/s2", None, tip_alpha, "Angular acceleration of the tip frame"),
     // ---- outputs: pole shape ----
     shape!(400, "x", shape_x, 0, "1"),
     shape!(400, "x", shape_x, 1, "2"),
