@@ -55,6 +55,8 @@ pub const CALCULATED_DEPENDENCIES: &[(&str, &[&str])] = &[
     ("pole.flexNumber", FLEX_DEPENDENCIES),
     ("pole.bucklingLoad", FLEX_DEPENDENCIES),
     ("pole.modulusUsed", FLEX_DEPENDENCIES),
+    ("vault.validXMin", &[]),
+    ("vault.validXMax", &[]),
 ];
 
 /// The inputs the initial outputs depend on: in external mode the vault starts from the relative position on

@@ -34,6 +34,8 @@ fn fields(f: &mut impl Fields, s: &mut PoleVault) -> Result<(), String> {
     f.bool("second derivative of input.xRel given", &mut i.second_given[0])?;
     f.bool("second derivative of input.yRel given", &mut i.second_given[1])?;
     f.bool("terminated", &mut s.terminate_requested)?;
+    f.bool("vaulter.applyScenario", &mut s.apply_scenario)?;
+    f.u64("parameters set by the importer", &mut s.host_set)?;
     let mut has_start = !s.step_start.1.is_empty();
     f.bool("step start present", &mut has_start)?;
     if has_start {
@@ -76,6 +78,13 @@ pub fn load(fresh: &PoleVault, bytes: &[u8], cx: &Context) -> Result<PoleVault, 
         ..fresh.clone()
     };
     fields(&mut r, &mut m)?;
+    if m.host_set >> PARAMETERS.len() != 0 {
+        return Err(format!(
+            "parameters set by the importer: {:#x} names more than the {} parameters",
+            m.host_set,
+            PARAMETERS.len()
+        ));
+    }
     let has_vault = r.bool("vault present")?;
     // Parameters as fmi2SetReal / fmi2SetInteger accept them: reals finite (counts and items are checked by
     // reading them).

@@ -56,7 +56,13 @@ fn every_output_declares_no_direct_dependency() {
         xml.matches("<Unknown index=").count(),
         s.outputs.len() + s.initial_unknowns.len()
     );
-    assert_eq!(xml.matches("dependencies=\"\"").count(), n_out);
+    // ... and the constants among the calculated parameters (the valid band) depend on nothing either.
+    let constants = VARIABLES
+        .iter()
+        .filter(|v| matches!(v.binding, Binding::Constant(_)))
+        .count();
+    assert_eq!(constants, 2);
+    assert_eq!(xml.matches("dependencies=\"\"").count(), n_out + constants);
 }
 
 /// Inputs set after a step, before the next: every output reads back bit for bit (dependencies="").
@@ -150,11 +156,14 @@ fn calculated_parameters_depend_on_exactly_their_declared_parameters() {
     }
     let calculated: Vec<_> = CALCULATED_DEPENDENCIES
         .iter()
-        .map(|(name, deps)| {
-            let Binding::Calculated(get) = by_name(name).unwrap().binding else {
-                panic!("{name} is not a calculated parameter")
-            };
-            (*name, *deps, get)
+        .filter_map(|(name, deps)| match by_name(name).unwrap().binding {
+            Binding::Calculated(get) => Some((*name, *deps, get)),
+            // a constant of the model: it depends on no parameter
+            Binding::Constant(_) => {
+                assert!(deps.is_empty(), "{name}");
+                None
+            }
+            _ => panic!("{name} is not a calculated parameter"),
         })
         .collect();
     let values = |p: &VaultParams| {

@@ -559,3 +559,59 @@ fn a_step_whose_end_the_clock_cannot_resolve_is_an_error() {
     assert!(msg.starts_with("fmi2DoStep: the step's end"), "{msg}");
     assert!(msg.contains("solver.timeStep"), "{msg}");
 }
+
+/// `vaulter.applyScenario` = true: the parameters of the keyframe set's `# scenario:` line (read from the
+/// resources by the vault's one parser) take the scenario's values unless the importer set them; the values
+/// read back are the ones the vault is built with, and a scenario changed in the resources changes them.
+#[test]
+fn apply_scenario_takes_the_scenario_from_the_resources_unless_the_importer_sets_a_parameter() {
+    let dir = std::env::temp_dir().join(format!("polevault fmi scenario {}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for set in ReferenceSet::ALL {
+        let text = match set {
+            ReferenceSet::Drucker2018 => include_str!("../../resources/reference_vault.csv"),
+            ReferenceSet::Retimed => include_str!("../../resources/retimed_vault.csv"),
+            ReferenceSet::RealTime => include_str!("../../resources/realtime_vault.csv"),
+        };
+        std::fs::write(dir.join(set.file_name()), text).unwrap();
+    }
+    let uri = format!("file://{}", dir.display().to_string().replace(' ', "%20"));
+    let by = |n: &str| by_name(n).unwrap().vr;
+    let run = |e: Option<f64>| {
+        let rec = Recorder::default();
+        let mut i = Instance::instantiate(Some("s"), CO_SIMULATION, Some(GUID), Some(&uri), false, Some(Box::new(rec.clone())))
+            .unwrap();
+        assert_eq!(i.set_integer(Ok(&[by("vaulter.reference")]), Ok(&[ReferenceSet::RealTime as i32])), Status::Ok);
+        assert_eq!(i.set_boolean(Ok(&[by("vaulter.applyScenario")]), Ok(&[1])), Status::Ok);
+        if let Some(e) = e {
+            assert_eq!(i.set_real(Ok(&[by("pole.E")]), Ok(&[e])), Status::Ok);
+        }
+        assert_eq!(i.setup_experiment(false, 0.0, 0.0, false, 0.0), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        let mut x = [0.0; 3];
+        let vrs = [by("pole.length"), by("pole.E"), by("vaulter.maxPower")];
+        assert_eq!(i.get_real(Ok(&vrs), Ok(&mut x)), Status::Ok);
+        let st = i.exit_initialization_mode();
+        let log = rec.0.lock().unwrap().clone();
+        (x, st, log)
+    };
+    // The scenario as the vault reads it.
+    let mut want = VaultParams::default();
+    want.apply_scenario(&ReferenceVault::builtin_set(ReferenceSet::RealTime)).unwrap();
+    let (x, st, log) = run(None);
+    assert_eq!(x, [want.pole_length, want.pole_e, want.vaulter_max_power]);
+    assert_eq!(st, Status::Ok, "{log:?}");
+    // pole.E set by the importer stays; the rest of the scenario applies; the warning names pole.E only.
+    let (x, st, log) = run(Some(30e9));
+    assert_eq!(x, [want.pole_length, 30e9, want.vaulter_max_power]);
+    assert_eq!(st, Status::Warning);
+    assert!(log.last().unwrap().2.contains("pole.E = 30000000000"), "{log:?}");
+    assert!(!log.last().unwrap().2.contains("pole.length"), "{log:?}");
+    // A scenario changed in the resources changes what the FMU applies.
+    let text = include_str!("../../resources/realtime_vault.csv").replace("pole.length=4.4", "pole.length=4.5");
+    assert_ne!(text, include_str!("../../resources/realtime_vault.csv"), "the shipped scenario names pole.length=4.4");
+    std::fs::write(dir.join(ReferenceSet::RealTime.file_name()), text).unwrap();
+    let (x, _, _) = run(None);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(x[0], 4.5);
+}

@@ -47,7 +47,7 @@ pub use control::Phase;
 pub use error::VaultError;
 pub use input::{InputSample, INPUT_TRANSITION_TIME};
 pub use losses::BOX_FRICTION_RATE;
-pub use outputs::{Outputs, N_SHAPE_STATIONS};
+pub use outputs::{Outputs, N_SHAPE_STATIONS, VALID_X};
 pub use crate::for_each_parameter;
 pub use params::{
     field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel, PoleVelocity,

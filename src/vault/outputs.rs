@@ -12,7 +12,8 @@ use crate::engine::{rotated, Dof, Dynamics};
 pub const N_SHAPE_STATIONS: usize = 11;
 
 /// Crossbar window behind the box for a valid trial (section 3, IAAF).
-const VALID_X: (f64, f64) = (0.0, 0.8);
+/// The valid trial: the maximum height reached between these distances behind the box (m), section 3.
+pub const VALID_X: (f64, f64) = (0.0, 0.8);
 
 /// Everything a vault reports at its current time. SI units, angles in radians.
 #[derive(Clone, Debug, PartialEq, Default)]

@@ -4,22 +4,22 @@
 //! values, and a failed call changes nothing.
 
 use fmi2::{Context, MachineState, ModelError, Variable};
-use polevault::vault::{MotionSource, Outputs};
+use polevault::vault::{MotionSource, Outputs, PARAMETERS};
 
-use super::{describe, PoleVault};
+use super::{check_profile, describe, PoleVault};
 use crate::variables::{self, Binding, Calculated, InputSlot, Variability};
 
 impl PoleVault {
     pub(crate) fn calculated(&mut self) -> Result<Calculated, String> {
+        let params = self.effective()?;
         if let Some((p, r)) = &self.calc {
-            if *p == self.params {
+            if *p == params {
                 return r.clone();
             }
         }
-        let r = self
-            .check_profile()
-            .and_then(|()| Calculated::of(&self.params).map_err(|e| describe(&e)));
-        self.calc = Some((self.params.clone(), r.clone()));
+        let r = check_profile(&params, &self.profile)
+            .and_then(|()| Calculated::of(&params).map_err(|e| describe(&e)));
+        self.calc = Some((params, r.clone()));
         r
     }
 
@@ -31,8 +31,9 @@ impl PoleVault {
                     cx.machine.name()
                 ));
             }
-            self.check_profile()?;
-            let v = self.initial_vault(cx.start_time).map_err(|e| describe(&e))?;
+            let params = self.effective()?;
+            check_profile(&params, &self.profile)?;
+            let v = self.initial_vault(&params, cx.start_time).map_err(|e| describe(&e))?;
             self.preview = Some(v);
         }
         match (&self.vault, &self.preview) {
@@ -43,7 +44,9 @@ impl PoleVault {
 
     pub(super) fn read(&mut self, v: &Variable<Binding>, cx: &Context) -> Result<f64, String> {
         Ok(match v.binding {
-            Binding::Param { get, .. } => get(&self.params),
+            Binding::Param { get, .. } => get(&self.effective()?),
+            Binding::ApplyScenario => f64::from(u8::from(self.apply_scenario)),
+            Binding::Constant(x) => x,
             Binding::Calculated(get) => get(&self.calculated()?),
             Binding::Input(InputSlot::XRel) => self.inputs.at(cx.time)[0],
             Binding::Input(InputSlot::YRel) => self.inputs.at(cx.time)[1],
@@ -61,13 +64,22 @@ impl PoleVault {
         cx: &Context,
     ) -> Result<(), ModelError> {
         let mut params = self.params.clone();
+        let (mut apply, mut host_set) = (self.apply_scenario, self.host_set);
         let mut inputs = self.inputs;
         if values.iter().any(|(v, _)| matches!(v.binding, Binding::Input(_))) {
             inputs.advance_to(cx.time);
         }
         for (v, x) in values {
             let r = match v.binding {
-                Binding::Param { set, .. } => set(&mut params, *x),
+                Binding::Param { set, .. } => {
+                    let k = PARAMETERS.iter().position(|i| i.name == v.name).expect("a parameter of the list");
+                    host_set |= 1 << k;
+                    set(&mut params, *x)
+                }
+                Binding::ApplyScenario => {
+                    apply = *x != 0.0;
+                    Ok(())
+                }
                 Binding::Input(InputSlot::XRel) => {
                     inputs.x_rel = *x;
                     Ok(())
@@ -86,10 +98,11 @@ impl PoleVault {
         }
         // The preview vault depends on the parameters and, with an external driver, on the inputs (its
         // starting posture).
-        if params != self.params || inputs != self.inputs {
+        if params != self.params || inputs != self.inputs || (apply, host_set) != (self.apply_scenario, self.host_set) {
             self.preview = None;
         }
         self.params = params;
+        (self.apply_scenario, self.host_set) = (apply, host_set);
         self.inputs = inputs;
         Ok(())
     }

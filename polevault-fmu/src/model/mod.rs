@@ -30,7 +30,12 @@ pub struct PoleVault {
     pub(crate) reference: Arc<ReferenceVaults>,
     /// The profile table of `pole.profile` = table (`resources/pole_profile.csv`), or why there is none.
     pub(crate) profile: Arc<Result<ProfileTable, String>>,
+    /// The parameters as the importer set them ([`PoleVault::effective`] adds the scenario's).
     pub(crate) params: VaultParams,
+    /// `vaulter.applyScenario`.
+    pub(crate) apply_scenario: bool,
+    /// The parameters the importer set (bit k: `PARAMETERS[k]`), which a scenario does not override.
+    pub(crate) host_set: u64,
     pub(crate) inputs: Inputs,
     /// Answer of fmi2GetBooleanStatus(fmi2Terminated).
     pub(crate) terminate_requested: bool,
@@ -54,6 +59,15 @@ pub(crate) fn check_clock(what: &str, t: f64, params: &VaultParams) -> Result<()
     })
 }
 
+/// With `pole.profile` = table, an error saying why the FMU has no table (the parameters' own check would
+/// only say that none is given).
+pub(crate) fn check_profile(p: &VaultParams, profile: &Result<ProfileTable, String>) -> Result<(), String> {
+    match (&p.pole_profile, profile) {
+        (ProfileSource::Table, Err(why)) => Err(format!("pole.profile = table needs resources/{PROFILE_FILE}: {why}")),
+        _ => Ok(()),
+    }
+}
+
 /// A vault error, with a parameter named by its FMI variable.
 pub(crate) fn describe(e: &VaultError) -> String {
     match e {
@@ -74,6 +88,8 @@ impl PoleVault {
             reference,
             profile,
             params,
+            apply_scenario: false,
+            host_set: 0,
             inputs: Inputs::default(),
             terminate_requested: false,
             step_start: (0.0, Vec::new()),
@@ -91,9 +107,30 @@ impl PoleVault {
         )
     }
 
-    /// The parameters.
+    /// The parameters as set (without a scenario's; see [`PoleVault::effective`]).
     pub fn params(&self) -> &VaultParams {
         &self.params
+    }
+
+    /// The parameters the vault is built with: those set, and with `vaulter.applyScenario` the scenario's of
+    /// the keyframe set for every parameter the importer did not set (the scenario read from the keyframe
+    /// file in the resources, by the vault's one parser).
+    pub fn effective(&self) -> Result<VaultParams, String> {
+        let mut p = self.params.clone();
+        if !self.apply_scenario {
+            return Ok(p);
+        }
+        let set = self.params.vaulter_reference;
+        for (name, value) in self.reference.get(set).scenario() {
+            let k = polevault::vault::PARAMETERS.iter().position(|i| i.name == name);
+            if k.is_some_and(|k| self.host_set & (1 << k) != 0) {
+                continue;
+            }
+            p.set_by_name(name, value).map_err(|e| {
+                format!("the scenario of vaulter.reference = {} ({name}={value}): {e}", set.item_name())
+            })?;
+        }
+        Ok(p)
     }
 
     /// The vault, from fmi2ExitInitializationMode on.
@@ -121,16 +158,6 @@ impl PoleVault {
         }
     }
 
-    /// With `pole.profile` = table, an error saying why the FMU has no table (the parameters' own check would
-    /// only say that none is given).
-    pub(crate) fn check_profile(&self) -> Result<(), String> {
-        match (&self.params.pole_profile, self.profile.as_ref()) {
-            (ProfileSource::Table, Err(why)) => {
-                Err(format!("pole.profile = table needs resources/{PROFILE_FILE}: {why}"))
-            }
-            _ => Ok(()),
-        }
-    }
 
     /// The keyframe sets of `vaulter.reference`, each from its file in the resources
     /// ([`ReferenceVaults::load`]), the built-in one with a warning when it cannot be read. A file that exists
@@ -149,13 +176,13 @@ impl PoleVault {
 
     /// The vault at the start of the experiment: with the built-in reference motion it starts from the
     /// reference take-off posture; with an external driver from the relative position on the inputs.
-    pub(crate) fn initial_vault(&self, start_time: f64) -> Result<Vault, VaultError> {
-        let reference: &ReferenceVault = self.reference.get(self.params.vaulter_reference);
-        let rel0 = match self.params.vaulter_motion_source {
+    pub(crate) fn initial_vault(&self, params: &VaultParams, start_time: f64) -> Result<Vault, VaultError> {
+        let reference: &ReferenceVault = self.reference.get(params.vaulter_reference);
+        let rel0 = match params.vaulter_motion_source {
             MotionSource::Reference => reference.takeoff_com(),
             MotionSource::External => self.inputs.at(start_time),
         };
-        Vault::new_at(self.params.clone(), reference.clone(), rel0, start_time)
+        Vault::new_at(params.clone(), reference.clone(), rel0, start_time)
     }
 }
 
@@ -226,15 +253,17 @@ impl CoSimModel for PoleVault {
     }
 
     fn initialize(&mut self, cx: &Context) -> Result<Vec<String>, ModelError> {
-        self.check_profile()?;
+        let params = self.effective()?;
+        check_profile(&params, &self.profile)?;
         // The time step may have changed since fmi2SetupExperiment.
-        self.params.validate().map_err(|e| describe(&e))?;
-        check_clock("startTime", cx.start_time, &self.params)?;
+        params.validate().map_err(|e| describe(&e))?;
+        check_clock("startTime", cx.start_time, &params)?;
         let vault = match self.preview.take() {
             Some(v) => v,
-            None => self.initial_vault(cx.start_time).map_err(|e| describe(&e))?,
+            None => self.initial_vault(&params, cx.start_time).map_err(|e| describe(&e))?,
         };
         self.vault = Some(vault);
+        self.params = params;
         self.terminate_requested = false;
         // A keyframe set made for a scenario of parameters: say where this instance departs from it (an
         // external driver does not use the keyframes).

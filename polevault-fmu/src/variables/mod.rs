@@ -45,6 +45,10 @@ pub enum Binding {
     },
     /// A calculated parameter.
     Calculated(fn(&Calculated) -> f64),
+    /// A calculated parameter that is a constant of the model (a rule of the sport, not of the pole).
+    Constant(f64),
+    /// `vaulter.applyScenario`: the FMU's own parameter (not the vault's).
+    ApplyScenario,
     /// An input.
     Input(InputSlot),
     /// A Real output.
@@ -71,10 +75,13 @@ pub fn start(v: &Variable) -> Option<Start> {
     match v.binding {
         Binding::Param { get, .. } if v.ty == VarType::Real => Some(Start::Real(get(&p))),
         Binding::Param { get, .. } => Some(Start::Integer(get(&p) as i32)),
+        Binding::ApplyScenario => Some(Start::Boolean(false)),
         Binding::Input(InputSlot::XRel) => Some(Start::Real(i.x_rel)),
         Binding::Input(InputSlot::YRel) => Some(Start::Real(i.y_rel)),
         Binding::Input(InputSlot::Release) => Some(Start::Boolean(i.release)),
-        Binding::Calculated(_) | Binding::OutReal { .. } | Binding::OutInt(_) | Binding::OutBool(_) => None,
+        Binding::Calculated(_) | Binding::Constant(_) | Binding::OutReal { .. } | Binding::OutInt(_) | Binding::OutBool(_) => {
+            None
+        }
     }
 }
 
@@ -149,7 +156,7 @@ mod tests {
                     ));
                     assert_eq!(v.initial, Some(Initial::Exact), "{}", v.name);
                     assert!(start(v).is_some());
-                    assert!(param_field(v).is_some());
+                    assert!(param_field(v).is_some() || matches!(v.binding, Binding::ApplyScenario));
                 }
                 Causality::CalculatedParameter => {
                     assert!(matches!(
@@ -158,7 +165,7 @@ mod tests {
                     ));
                     assert_eq!(v.initial, Some(Initial::Calculated));
                     assert!(start(v).is_none());
-                    assert!(matches!(v.binding, Binding::Calculated(_)));
+                    assert!(matches!(v.binding, Binding::Calculated(_) | Binding::Constant(_)));
                 }
                 Causality::Input => {
                     assert!(v.initial.is_none());
@@ -179,7 +186,8 @@ mod tests {
             let type_ok = matches!(
                 (v.ty, v.binding),
                 (_, Binding::Param { .. })
-                    | (VarType::Real, Binding::Calculated(_))
+                    | (VarType::Real, Binding::Calculated(_) | Binding::Constant(_))
+                    | (VarType::Boolean, Binding::ApplyScenario)
                     | (VarType::Real, Binding::OutReal { .. })
                     | (
                         VarType::Real,

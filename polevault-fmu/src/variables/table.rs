@@ -4,7 +4,7 @@
 //! parameters, inputs and outputs follow, one line each.
 
 use super::{Binding, Causality, Initial, InputSlot, VarType, Variability, Variable};
-use polevault::vault::{Outputs, ParamKind, ParamValue};
+use polevault::vault::{Outputs, ParamKind, ParamValue, VALID_X};
 
 /// The FMI type of a parameter kind.
 const fn param_type(kind: ParamKind) -> VarType {
@@ -161,10 +161,33 @@ pub static VARIABLES: &[Variable] = &[
         },
     }, )*
     // ---- calculated parameters ----
+    // ---- the FMU's own parameter ----
+    Variable {
+        name: "vaulter.applyScenario",
+        vr: 99,
+        ty: VarType::Boolean,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        unit: None,
+        display_unit: None,
+        min: None,
+        max: None,
+        description: "true: every parameter named on the '# scenario:' line of the vaulter.reference keyframe file (in resources/) that the importer does not set takes the scenario's value",
+        binding: Binding::ApplyScenario,
+    },
     calculated!(100, "pole.EI", bending_stiffness, "N.m2", "Bending stiffness EI of the pole at mid-length (modulus used, profile)"),
     calculated!(101, "pole.flexNumber", flex_number, "cm", "Flex number: mid-span deflection of the simulated flex test (flexTest.mass at mid-span, pinned supports flexTest.overhang from the ends)"),
     calculated!(102, "pole.bucklingLoad", buckling_load, "N", "Euler buckling load pi^2 EI / L^2 of the pinned-pinned pole (mid-length EI)"),
     calculated!(103, "pole.modulusUsed", modulus_used, "Pa", "Base Young's modulus the pole is built with: pole.E, or calibrated so that the flex number is pole.flexTarget"),
+    Variable {
+        binding: Binding::Constant(VALID_X.0),
+        ..calculated!(104, "vault.validXMin", modulus_used, "m", "Valid trial (vault.valid): the least distance behind the box at which the maximum height may lie (section 3)")
+    },
+    Variable {
+        binding: Binding::Constant(VALID_X.1),
+        ..calculated!(105, "vault.validXMax", modulus_used, "m", "Valid trial (vault.valid): the greatest distance behind the box at which the maximum height may lie (section 3)")
+    },
     // ---- inputs ----
     Variable {
         name: "input.xRel",
