@@ -22,17 +22,17 @@ pub const FORMAT_VERSION: u32 = STATE_VERSION;
 /// THE field order of the payload between the parameters and the vault, for writing and reading.
 fn fields(f: &mut impl Fields, s: &mut PoleVault) -> Result<(), String> {
     let i = &mut s.inputs;
-    f.f64("input.xRel", &mut i.x_rel)?;
-    f.f64("input.yRel", &mut i.y_rel)?;
-    f.f64("der(input.xRel)", &mut i.dx_rel)?;
-    f.f64("der(input.yRel)", &mut i.dy_rel)?;
+    f.f64("input.xRel", &mut i.value[0])?;
+    f.f64("input.yRel", &mut i.value[1])?;
+    f.f64("der(input.xRel)", &mut i.rate[0])?;
+    f.f64("der(input.yRel)", &mut i.rate[1])?;
     f.f64("input time", &mut i.t_set)?;
     f.bool("input.release", &mut i.release)?;
-    f.bool("der(input.xRel) given", &mut i.derivative_given[0])?;
-    f.bool("der(input.yRel) given", &mut i.derivative_given[1])?;
-    f.f64_array("second derivatives of input.xRel, input.yRel", &mut i.dd_rel)?;
-    f.bool("second derivative of input.xRel given", &mut i.second_given[0])?;
-    f.bool("second derivative of input.yRel given", &mut i.second_given[1])?;
+    f.bool("der(input.xRel) given", &mut i.rate_given[0])?;
+    f.bool("der(input.yRel) given", &mut i.rate_given[1])?;
+    f.f64_array("second derivatives of input.xRel, input.yRel", &mut i.acc)?;
+    f.bool("second derivative of input.xRel given", &mut i.acc_given[0])?;
+    f.bool("second derivative of input.yRel given", &mut i.acc_given[1])?;
     f.bool("terminated", &mut s.terminate_requested)?;
     f.bool("vaulter.applyScenario", &mut s.apply_scenario)?;
     f.u64("parameters set by the importer", &mut s.host_set)?;
@@ -125,12 +125,12 @@ pub fn load(fresh: &PoleVault, bytes: &[u8], cx: &Context) -> Result<PoleVault, 
 fn validate_times(m: &PoleVault, cx: &Context) -> Result<(), String> {
     let i = &m.inputs;
     for (name, v) in [
-        ("input.xRel", i.x_rel),
-        ("input.yRel", i.y_rel),
-        ("der(input.xRel)", i.dx_rel),
-        ("der(input.yRel)", i.dy_rel),
-        ("second derivative of input.xRel", i.dd_rel[0]),
-        ("second derivative of input.yRel", i.dd_rel[1]),
+        ("input.xRel", i.value[0]),
+        ("input.yRel", i.value[1]),
+        ("der(input.xRel)", i.rate[0]),
+        ("der(input.yRel)", i.rate[1]),
+        ("second derivative of input.xRel", i.acc[0]),
+        ("second derivative of input.yRel", i.acc[1]),
         ("input time", i.t_set),
         ("step start time", m.step_start.0),
     ] {

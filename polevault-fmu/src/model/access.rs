@@ -81,11 +81,11 @@ impl PoleVault {
                     Ok(())
                 }
                 Binding::Input(InputSlot::XRel) => {
-                    inputs.x_rel = *x;
+                    inputs.value[0] = *x;
                     Ok(())
                 }
                 Binding::Input(InputSlot::YRel) => {
-                    inputs.y_rel = *x;
+                    inputs.value[1] = *x;
                     Ok(())
                 }
                 Binding::Input(InputSlot::Release) => {
@@ -123,14 +123,11 @@ impl PoleVault {
             };
             inputs.advance_to(cx.time);
             if *o == 2 {
-                inputs.dd_rel[k] = *x;
-                inputs.second_given[k] = true;
-            } else if k == 0 {
-                inputs.dx_rel = *x;
-                inputs.derivative_given[0] = true;
+                inputs.acc[k] = *x;
+                inputs.acc_given[k] = true;
             } else {
-                inputs.dy_rel = *x;
-                inputs.derivative_given[1] = true;
+                inputs.rate[k] = *x;
+                inputs.rate_given[k] = true;
             }
         }
         self.inputs = inputs;
@@ -176,11 +173,8 @@ impl PoleVault {
         let mut ahead = vault.clone();
         let dt = self.params.solver_time_step;
         if self.params.vaulter_motion_source == MotionSource::External {
-            let mut i = self.inputs;
-            i.advance_to(t);
-            let [x, y] = i.at(t);
             ahead
-                .set_external(x, y, i.rates(), i.accelerations(), i.release)
+                .set_inputs(&self.inputs)
                 .map_err(|e| format!("the inputs do not allow a step to estimate the rates: {}", describe(&e)))?;
         }
         ahead

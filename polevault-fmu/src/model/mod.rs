@@ -12,11 +12,11 @@ use std::sync::Arc;
 use fmi2::{CoSimModel, Context, Description, ModelError, Start, StepError, StepLog, Variable};
 use polevault::engine::solid::ProfileTable;
 use polevault::vault::{
-    MotionSource, ProfileSource, ReferenceSet, ReferenceVault, ReferenceVaults, Vault, VaultError,
+    InputSample, MotionSource, ProfileSource, ReferenceSet, ReferenceVault, ReferenceVaults, Vault, VaultError,
     VaultParams,
 };
 
-use crate::variables::{self, Binding, Calculated, Inputs, VARIABLES};
+use crate::variables::{self, Binding, Calculated, VARIABLES};
 
 /// The file the reference vault is read from, inside the FMU's `resources/` folder.
 pub const REFERENCE_FILE: &str = ReferenceSet::Drucker2018.file_name();
@@ -36,7 +36,8 @@ pub struct PoleVault {
     pub(crate) apply_scenario: bool,
     /// The parameters the importer set (bit k: `PARAMETERS[k]`), which a scenario does not override.
     pub(crate) host_set: u64,
-    pub(crate) inputs: Inputs,
+    /// The driver's sample of input.xRel, input.yRel (with their derivatives) and input.release.
+    pub(crate) inputs: InputSample,
     /// Answer of fmi2GetBooleanStatus(fmi2Terminated).
     pub(crate) terminate_requested: bool,
     /// The time and the Real outputs ([`variables::real_outputs`] order) at the start of the last successful
@@ -90,7 +91,7 @@ impl PoleVault {
             params,
             apply_scenario: false,
             host_set: 0,
-            inputs: Inputs::default(),
+            inputs: variables::initial_inputs(),
             terminate_requested: false,
             step_start: (0.0, Vec::new()),
             vault: None,

@@ -1,5 +1,5 @@
 //! PoleVault's communication step: the step's end checked against the clock's resolution at the solver time
-//! step, the inputs' polynomial taken to the step's start and handed to the vault, the vault advanced (a
+//! step, the inputs' sample handed to the vault (which takes it to the step's start and predicts), the vault advanced (a
 //! failed advance leaves it as before: the step is discarded), the outputs at the step's start kept for the
 //! output derivatives.
 
@@ -23,17 +23,14 @@ impl PoleVault {
             .map_err(StepError::Refused)?;
         let time = cx.time;
         let external = self.params.vaulter_motion_source == MotionSource::External;
-        // The inputs' polynomial taken to the step's start: value, rate and second derivative there.
-        let mut i = self.inputs;
-        i.advance_to(time);
-        let [x_rel, y_rel] = i.at(time);
         let Some(vault) = self.vault.as_mut() else {
             return Err(StepError::Error("no vault (internal error)".into()));
         };
         let start_values = variables::real_output_values(vault.outputs());
         let result = (|| {
             if external {
-                vault.set_external(x_rel, y_rel, i.rates(), i.accelerations(), i.release)?;
+                // The driver's sample; the vault takes it to the step's start and predicts from it.
+                vault.set_inputs(&self.inputs)?;
             }
             vault.advance(t_end, &mut |kind, msg| {
                 let cat = kind_category(kind) as usize;

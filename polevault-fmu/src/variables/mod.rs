@@ -18,7 +18,7 @@ mod table;
 
 pub use declarations::{LogCategory, LOG_CATEGORIES, UNITS};
 pub use fmi2::{Causality, Initial, Start, VarType, Variability};
-pub use io::{Calculated, InputSlot, Inputs};
+pub use io::{initial_inputs, Calculated, InputSlot};
 pub use table::VARIABLES;
 
 use polevault::vault::{Outputs, VaultParams};
@@ -67,17 +67,17 @@ pub enum Binding {
 /// One scalar variable of PoleVault.fmu: the generic descriptor with PoleVault's [`Binding`].
 pub type Variable = fmi2::Variable<Binding>;
 
-/// The start value: parameters from [`VaultParams::default`], inputs from [`Inputs::default`]; `None` for
+/// The start value: parameters from [`VaultParams::default`], inputs from [`initial_inputs`]; `None` for
 /// calculated variables.
 pub fn start(v: &Variable) -> Option<Start> {
     let p = VaultParams::default();
-    let i = Inputs::default();
+    let i = initial_inputs();
     match v.binding {
         Binding::Param { get, .. } if v.ty == VarType::Real => Some(Start::Real(get(&p))),
         Binding::Param { get, .. } => Some(Start::Integer(get(&p) as i32)),
         Binding::ApplyScenario => Some(Start::Boolean(false)),
-        Binding::Input(InputSlot::XRel) => Some(Start::Real(i.x_rel)),
-        Binding::Input(InputSlot::YRel) => Some(Start::Real(i.y_rel)),
+        Binding::Input(InputSlot::XRel) => Some(Start::Real(i.value[0])),
+        Binding::Input(InputSlot::YRel) => Some(Start::Real(i.value[1])),
         Binding::Input(InputSlot::Release) => Some(Start::Boolean(i.release)),
         Binding::Calculated(_) | Binding::Constant(_) | Binding::OutReal { .. } | Binding::OutInt(_) | Binding::OutBool(_) => {
             None
