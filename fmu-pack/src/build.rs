@@ -454,19 +454,14 @@ pub struct DarwinLink {
     pub rust_lld: PathBuf,
     /// The SDK folder given to the linker as `-syslibroot` (through `SDKROOT`).
     pub sdk: PathBuf,
-    /// The `-install_name` of the dylib, `@rpath/<model identifier>.dylib`.
-    pub install_name: String,
 }
 
 impl DarwinLink {
-    /// `CARGO_TARGET_<TRIPLE>_RUSTFLAGS` of one darwin triple.
+    /// `CARGO_TARGET_<TRIPLE>_RUSTFLAGS` of one darwin triple: the same for both FMUs, so the dependencies
+    /// compile once (each FMU crate's build script adds its own `-install_name` to its cdylib's link line).
     pub fn rustflags(&self, root: &Path, triple: &str) -> String {
         let deps = target_dir(root).join(triple).join("release/deps");
-        format!(
-            "-C linker-flavor=ld64.lld -L native={} -C link-arg=-install_name -C link-arg={}",
-            deps.display(),
-            self.install_name
-        )
+        format!("-C linker-flavor=ld64.lld -L native={}", deps.display())
     }
 
     /// The environment of the cargo-zigbuild run for the darwin triples.
@@ -646,7 +641,6 @@ pub fn cross_libraries(
     let darwin = DarwinLink {
         rust_lld: rust_lld()?,
         sdk: darwin_sdk(root, tools)?,
-        install_name: format!("@rpath/{}.dylib", krate.model_identifier),
     };
     let mut cmd = Command::new(cargo());
     cmd.args(["zigbuild", "--release", "--lib", "-p", package]);
@@ -810,7 +804,6 @@ mod tests {
         let d = DarwinLink {
             rust_lld: "/rl/rust-lld".into(),
             sdk: "/sdk/MacOSX.sdk".into(),
-            install_name: "@rpath/PoleVault.dylib".into(),
         };
         let root = Path::new("/r");
         let env = d.env(root);
@@ -829,9 +822,9 @@ mod tests {
             flags.starts_with("-C linker-flavor=ld64.lld -L native="),
             "{flags}"
         );
+        // No install name here: that is each FMU crate's (its build script), so both FMUs share the flags.
         assert!(
-            flags.contains("x86_64-apple-darwin/release/deps")
-                && flags.ends_with("-C link-arg=-install_name -C link-arg=@rpath/PoleVault.dylib"),
+            flags.contains("x86_64-apple-darwin/release/deps") && !flags.contains("install_name"),
             "{flags}"
         );
         assert_eq!(env.len(), 5);
