@@ -7,5 +7,7 @@ source scripts/venv.sh
 export MPLBACKEND=Agg
 echo "==> cargo test --workspace --release"
 cargo test --workspace --release
-echo "==> pytest tests/python -q"
-python -m pytest tests/python -q
+# The heaviest Python tests (marked heavy in tests/python/conftest.py: the Dask cluster, sweeps, searches) run
+# in .ci/run.
+echo "==> pytest tests/python -q -m 'not heavy'"
+python -m pytest tests/python -q -m "not heavy"

@@ -100,3 +100,32 @@ def slaves(fmu_dir, model):
             s.free()
         except Exception:
             pass
+
+
+# The heaviest Python tests (a real Dask cluster, sweeps and searches of many vaults): `./test.sh` leaves them to
+# `.ci/run`, which runs them with `-m heavy` (`python -m pytest tests/python -m heavy`). Each is named here
+# (file and test, without parameters) so that the test files stay as they are.
+HEAVY = {
+    "test_cluster.py": "*",
+    "test_cosim.py": {"test_coupled_stiffness_sweep_trend"},
+    "test_best_pole.py": {
+        "test_command_line_searches_the_pole_for_the_real_time_scenario",
+        "test_optimiser_finds_best_valid_e_of_the_sweep_on_dask",
+        "test_command_line_searches_flex_number_and_taper",
+        "test_command_line_serial",
+        "test_script_wrapper_reports_when_no_speed_works",
+        "test_speed_for_height_gives_h_max_within_1_cm",
+        "test_the_pole_searched_by_its_flex_number_is_the_pole_searched_by_e",
+    },
+}
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "heavy: a slow test that .ci/run runs (./test.sh deselects it)")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        names = HEAVY.get(pathlib.Path(str(item.fspath)).name)
+        if names == "*" or (names and item.originalname in names):
+            item.add_marker(pytest.mark.heavy)
