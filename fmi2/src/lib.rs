@@ -34,15 +34,17 @@ mod uri;
 pub mod variable;
 
 pub use guid::{fnv1a64, guid_of, guid_of_text};
-pub use model::{CoSimModel, Context, Description, ModelError, StepError, StepLog, LOG_ERROR, LOG_WARNING};
+pub use model::{
+    CoSimModel, Context, Description, ModelError, StepError, StepLog, LOG_ERROR, LOG_WARNING,
+};
 pub use model_description::model_description_xml;
-pub use slave::{check_bounds, Slave, Snapshot, StateSlot};
+pub use slave::{check_bounds, Instantiate, Slave, Snapshot, StateSlot};
 pub use status::{
     masks, Arg, ArgError, Fail, Logger, MachineState, Res, Status, CO_SIMULATION, DO_STEP_STATUS,
     LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE, PENDING_STATUS, TERMINATED,
 };
 pub use uri::file_uri_to_path;
 pub use variable::{
-    by_name, by_vr, Causality, EnumItem, EnumType, Initial, ModelStructure, Start, UnitDef, VarType,
-    Variability, Variable,
+    by_name, by_vr, Causality, EnumItem, EnumType, Initial, ModelStructure, Start, UnitDef,
+    VarType, Variability, Variable,
 };

@@ -175,7 +175,8 @@ pub trait CoSimModel: Clone + Send + 'static {
     /// a warning: logged, and fmi2ExitInitializationMode answers fmi2Warning (the model is started all the same).
     fn initialize(&mut self, cx: &Context) -> Result<Vec<String>, ModelError>;
     /// One communication step from `cx.time` to `t_end`. On error the model is as before the call.
-    fn do_step(&mut self, cx: &Context, t_end: f64, log: &mut dyn StepLog) -> Result<(), StepError>;
+    fn do_step(&mut self, cx: &Context, t_end: f64, log: &mut dyn StepLog)
+        -> Result<(), StepError>;
     /// fmi2GetBooleanStatus(fmi2Terminated).
     fn terminated(&self) -> bool {
         false

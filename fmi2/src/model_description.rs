@@ -22,7 +22,11 @@ impl Xml {
         for (k, v) in attrs {
             e.push_attribute((*k, v.as_str()));
         }
-        let ev = if empty { Event::Empty(e) } else { Event::Start(e) };
+        let ev = if empty {
+            Event::Empty(e)
+        } else {
+            Event::Start(e)
+        };
         self.0.write_event(ev).expect("write to Vec");
     }
     fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
@@ -156,8 +160,14 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
             a("modelIdentifier", d.model_identifier),
             a("needsExecutionTool", "false"),
             a("canHandleVariableCommunicationStepSize", "true"),
-            a("canInterpolateInputs", bool_text(d.max_input_derivative_order > 0)),
-            a("maxOutputDerivativeOrder", d.max_output_derivative_order.to_string()),
+            a(
+                "canInterpolateInputs",
+                bool_text(d.max_input_derivative_order > 0),
+            ),
+            a(
+                "maxOutputDerivativeOrder",
+                d.max_output_derivative_order.to_string(),
+            ),
             a("canRunAsynchronuously", "false"),
             a("canBeInstantiatedOnlyOncePerProcess", "false"),
             a("canNotUseMemoryManagementFunctions", "true"),
@@ -182,7 +192,10 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
             x.empty("BaseUnit", &base);
         }
         for (name, factor) in u.display {
-            x.empty("DisplayUnit", &[a("name", *name), a("factor", real(*factor))]);
+            x.empty(
+                "DisplayUnit",
+                &[a("name", *name), a("factor", real(*factor))],
+            );
         }
         x.close("Unit");
     }
@@ -190,12 +203,19 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
     if !d.enumerations.is_empty() {
         x.open("TypeDefinitions", &[]);
         for (name, description, items) in d.enumerations {
-            x.open("SimpleType", &[a("name", *name), a("description", *description)]);
+            x.open(
+                "SimpleType",
+                &[a("name", *name), a("description", *description)],
+            );
             x.open("Enumeration", &[]);
             for (item, value, desc) in *items {
                 x.empty(
                     "Item",
-                    &[a("name", *item), a("value", value.to_string()), a("description", *desc)],
+                    &[
+                        a("name", *item),
+                        a("value", value.to_string()),
+                        a("description", *desc),
+                    ],
                 );
             }
             x.close("Enumeration");
@@ -211,23 +231,36 @@ pub fn model_description_xml<M: CoSimModel>(guid: &str) -> String {
     let [t0, t1, h] = d.default_experiment;
     x.empty(
         "DefaultExperiment",
-        &[a("startTime", real(t0)), a("stopTime", real(t1)), a("stepSize", real(h))],
+        &[
+            a("startTime", real(t0)),
+            a("stopTime", real(t1)),
+            a("stepSize", real(h)),
+        ],
     );
     x.open("ModelVariables", &[]);
     for (i, v) in vars.iter().enumerate() {
-        x.0.write_event(Event::Comment(BytesText::new(&format!(" index {} ", i + 1))))
-            .expect("write to Vec");
+        x.0.write_event(Event::Comment(BytesText::new(&format!(
+            " index {} ",
+            i + 1
+        ))))
+        .expect("write to Vec");
         scalar_variable::<M>(&mut x, v);
     }
     x.close("ModelVariables");
     let s = M::model_structure();
     x.open("ModelStructure", &[]);
-    for (section, list) in [("Outputs", &s.outputs), ("InitialUnknowns", &s.initial_unknowns)] {
+    for (section, list) in [
+        ("Outputs", &s.outputs),
+        ("InitialUnknowns", &s.initial_unknowns),
+    ] {
         x.open(section, &[]);
         for (i, deps) in list {
             x.empty(
                 "Unknown",
-                &[a("index", i.to_string()), a("dependencies", deps_text(deps))],
+                &[
+                    a("index", i.to_string()),
+                    a("dependencies", deps_text(deps)),
+                ],
             );
         }
         x.close(section);

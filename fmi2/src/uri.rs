@@ -42,7 +42,10 @@ mod tests {
             file_uri_to_path("file:///tmp/a%20b/resources").unwrap(),
             PathBuf::from("/tmp/a b/resources")
         );
-        assert_eq!(file_uri_to_path("file:/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
+        assert_eq!(
+            file_uri_to_path("file:/tmp/x").unwrap(),
+            PathBuf::from("/tmp/x")
+        );
         assert_eq!(
             file_uri_to_path("file://localhost/tmp/x/").unwrap(),
             PathBuf::from("/tmp/x/")

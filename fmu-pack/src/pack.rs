@@ -199,7 +199,12 @@ pub fn check_inputs(inputs: &Inputs) -> Result<(xml::Header, Vec<Checked>, Vec<E
     }
     entries.push((
         "documentation/index.html".into(),
-        doc::index_html(&model::doc_model::<polevault_fmu::PoleVault>(), &header, &binaries).into_bytes(),
+        doc::index_html(
+            &model::doc_model::<polevault_fmu::PoleVault>(),
+            &header,
+            &binaries,
+        )
+        .into_bytes(),
         0o644,
     ));
     for (name, bytes, _) in &entries {

@@ -258,7 +258,12 @@ pub(crate) mod tests {
     fn the_generated_model_description_validates() {
         let xml = crate::model::model_description_xml();
         let h = validate(&xml, crate::model::MODEL_IDENTIFIER, crate::model::GUID).unwrap();
-        assert_eq!(h.variables, crate::model::doc_model::<polevault_fmu::PoleVault>().variables.len());
+        assert_eq!(
+            h.variables,
+            crate::model::doc_model::<polevault_fmu::PoleVault>()
+                .variables
+                .len()
+        );
         assert!(h
             .co_simulation
             .iter()

@@ -39,7 +39,9 @@ fn fields(f: &mut impl Fields, s: &mut PoleVault) -> Result<(), String> {
     let mut has_start = !s.step_start.1.is_empty();
     f.bool("step start present", &mut has_start)?;
     if has_start {
-        s.step_start.1.resize(variables::real_outputs().count(), 0.0);
+        s.step_start
+            .1
+            .resize(variables::real_outputs().count(), 0.0);
         f.f64("step start time", &mut s.step_start.0)?;
         f.f64s("step start outputs", &mut s.step_start.1)?;
     } else {
@@ -91,7 +93,10 @@ pub fn load(fresh: &PoleVault, bytes: &[u8], cx: &Context) -> Result<PoleVault, 
     for info in PARAMETERS {
         let v = (info.get)(&m.params);
         if info.kind == ParamKind::Real && !v.is_finite() {
-            return Err(format!("parameter {} (vr {}): {v} is not finite", info.name, info.vr));
+            return Err(format!(
+                "parameter {} (vr {}): {v} is not finite",
+                info.name, info.vr
+            ));
         }
     }
     if has_vault {
@@ -105,7 +110,11 @@ pub fn load(fresh: &PoleVault, bytes: &[u8], cx: &Context) -> Result<PoleVault, 
         let v = Vault::read_body(&mut r, m.params.clone(), reference).map_err(|e| describe(&e))?;
         // The vault runs on the experiment's clock (to within the end of its last internal step).
         if (v.time() - cx.time).abs() > m.params.solver_time_step || v.time().is_nan() {
-            return Err(format!("vault time {} s is not the FMU time {} s", v.time(), cx.time));
+            return Err(format!(
+                "vault time {} s is not the FMU time {} s",
+                v.time(),
+                cx.time
+            ));
         }
         m.vault = Some(v);
     }
@@ -157,15 +166,40 @@ mod tests {
 
     /// A stepped instance, its snapshot serialized.
     fn sample() -> (Instance, Vec<u8>) {
-        let mut i = Instance::instantiate(Some("s"), CO_SIMULATION, Some(crate::GUID), None, false, None).unwrap();
+        let mut i = Instance::instantiate(
+            fmi2::Instantiate {
+                name: Some("s"),
+                fmu_type: CO_SIMULATION,
+                guid: Some(crate::GUID),
+                resource_location: None,
+                logging_on: false,
+            },
+            None,
+        )
+        .unwrap();
         let by = |n: &str| variables::by_name(n).unwrap().vr;
-        assert_eq!(i.set_real(Ok(&[by("pole.E")]), Ok(&[36.52e9])), fmi2::Status::Ok);
-        assert_eq!(i.set_integer(Ok(&[by("vaulter.motionSource")]), Ok(&[2])), fmi2::Status::Ok);
-        assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), fmi2::Status::Ok);
+        assert_eq!(
+            i.set_real(Ok(&[by("pole.E")]), Ok(&[36.52e9])),
+            fmi2::Status::Ok
+        );
+        assert_eq!(
+            i.set_integer(Ok(&[by("vaulter.motionSource")]), Ok(&[2])),
+            fmi2::Status::Ok
+        );
+        assert_eq!(
+            i.setup_experiment(false, 0.0, 0.0, true, 2.5),
+            fmi2::Status::Ok
+        );
         assert_eq!(i.enter_initialization_mode(), fmi2::Status::Ok);
         assert_eq!(i.exit_initialization_mode(), fmi2::Status::Ok);
-        assert_eq!(i.set_real_input_derivatives(Ok(&[by("input.yRel")]), Ok(&[1]), Ok(&[-1.5])), fmi2::Status::Ok);
-        assert_eq!(i.set_boolean(Ok(&[by("input.release")]), Ok(&[1])), fmi2::Status::Ok);
+        assert_eq!(
+            i.set_real_input_derivatives(Ok(&[by("input.yRel")]), Ok(&[1]), Ok(&[-1.5])),
+            fmi2::Status::Ok
+        );
+        assert_eq!(
+            i.set_boolean(Ok(&[by("input.release")]), Ok(&[1])),
+            fmi2::Status::Ok
+        );
         assert_eq!(i.do_step(0.0, 0.01, true), fmi2::Status::Ok);
         let b = i.serialize_snapshot();
         (i, b)
@@ -192,13 +226,22 @@ mod tests {
         let mut flipped = b.clone();
         let last = flipped.len() - 1;
         flipped[last] ^= 1;
-        assert!(i.deserialize_snapshot(&flipped).unwrap_err().contains("checksum"));
+        assert!(i
+            .deserialize_snapshot(&flipped)
+            .unwrap_err()
+            .contains("checksum"));
         let mut foreign = b.clone();
         foreign[20] ^= 0x20; // inside the GUID
-        assert!(i.deserialize_snapshot(&foreign).unwrap_err().contains("GUID"));
+        assert!(i
+            .deserialize_snapshot(&foreign)
+            .unwrap_err()
+            .contains("GUID"));
         let mut version = b.clone();
         version[8] = 99;
-        assert!(i.deserialize_snapshot(&version).unwrap_err().contains("version"));
+        assert!(i
+            .deserialize_snapshot(&version)
+            .unwrap_err()
+            .contains("version"));
         assert!(i.deserialize_snapshot(b"PVFMUST\0garbage").is_err());
     }
 }

@@ -29,11 +29,13 @@ impl Fmu {
     fn new(external: bool, params: &[(&str, f64)], rel0: Option<[f64; 2]>) -> Fmu {
         let rec = Rec::default();
         let mut i = Instance::instantiate(
-            Some("coupling"),
-            CO_SIMULATION,
-            Some(GUID),
-            None,
-            false,
+            fmi2::Instantiate {
+                name: Some("coupling"),
+                fmu_type: CO_SIMULATION,
+                guid: Some(GUID),
+                resource_location: None,
+                logging_on: false,
+            },
             Some(Box::new(rec.clone())),
         )
         .unwrap();
@@ -504,9 +506,15 @@ fn steps_below_the_solver_step_keep_the_solver_grid_and_restore_exactly() {
     assert_eq!(b.step(0.2, 0.4e-3), Status::Ok);
     let s = b.save();
     let mut n = 0;
-    assert_eq!(b.i.serialized_fmu_state_size(Ok(&s), Ok(&mut n)), Status::Ok);
+    assert_eq!(
+        b.i.serialized_fmu_state_size(Ok(&s), Ok(&mut n)),
+        Status::Ok
+    );
     let mut buf = vec![0u8; n];
-    assert_eq!(b.i.serialize_fmu_state(Ok(&s), n, Ok(Some(&mut buf))), Status::Ok);
+    assert_eq!(
+        b.i.serialize_fmu_state(Ok(&s), n, Ok(Some(&mut buf))),
+        Status::Ok
+    );
     let mut c = Fmu::new(true, &[], Some([-1.041, 0.310]));
     let mut sc = None;
     assert_eq!(

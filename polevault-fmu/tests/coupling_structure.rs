@@ -1,11 +1,11 @@
 //! `<ModelStructure>` checked against what the outputs actually depend on: an input set
 //! without a step changes no output; each calculated parameter moves with exactly the parameters it declares.
 
+use fmi2::{Logger, Status, CO_SIMULATION};
+use polevault::vault::{ParamKind, VaultParams, PARAMETERS};
 use polevault_fmu::description::{model_structure, CALCULATED_DEPENDENCIES};
 use polevault_fmu::variables::{Binding, Causality, VarType};
-use fmi2::{Logger, Status, CO_SIMULATION};
 use polevault_fmu::{by_name, Instance, GUID, VARIABLES};
-use polevault::vault::{ParamKind, VaultParams, PARAMETERS};
 
 struct Quiet;
 impl Logger for Quiet {
@@ -18,11 +18,13 @@ fn vr(name: &str) -> u32 {
 
 fn instance() -> Instance {
     Instance::instantiate(
-        Some("s"),
-        CO_SIMULATION,
-        Some(GUID),
-        None,
-        false,
+        fmi2::Instantiate {
+            name: Some("s"),
+            fmu_type: CO_SIMULATION,
+            guid: Some(GUID),
+            resource_location: None,
+            logging_on: false,
+        },
         Some(Box::new(Quiet)),
     )
     .unwrap()

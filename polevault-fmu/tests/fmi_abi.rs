@@ -1206,7 +1206,10 @@ fn panic_boundary() {
     let g = Fmu::new();
     // SAFETY: live component.
     unsafe {
-        assert_eq!(guard::<PoleVault>(g.c, "x", |_| Status::Warning), Status::Warning);
+        assert_eq!(
+            guard::<PoleVault>(g.c, "x", |_| Status::Warning),
+            Status::Warning
+        );
         let st = guard::<PoleVault>(g.c, "fmi2GetReal", |_| {
             std::panic::panic_any(String::from("owned"))
         });

@@ -24,8 +24,17 @@ impl Logger for Recorder {
 
 /// An instance logging to `rec`, without resources (the built-in reference vault).
 fn new(rec: &Recorder) -> Instance {
-    Instance::instantiate(Some("test"), CO_SIMULATION, Some(GUID), None, false, Some(Box::new(rec.clone())))
-        .expect("instantiate")
+    Instance::instantiate(
+        fmi2::Instantiate {
+            name: Some("test"),
+            fmu_type: CO_SIMULATION,
+            guid: Some(GUID),
+            resource_location: None,
+            logging_on: false,
+        },
+        Some(Box::new(rec.clone())),
+    )
+    .expect("instantiate")
 }
 
 #[test]
@@ -41,7 +50,10 @@ fn an_illegal_call_moves_to_error_and_names_the_allowed_states() {
     assert_eq!(i.exit_initialization_mode(), Status::Error);
     assert_eq!(i.machine_state(), MachineState::Error);
     let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
-    assert!(msg.contains("not allowed in state instantiated (allowed in: initializationMode)"), "{msg}");
+    assert!(
+        msg.contains("not allowed in state instantiated (allowed in: initializationMode)"),
+        "{msg}"
+    );
     assert_eq!(i.reset(), Status::Ok);
     assert_eq!(i.machine_state(), MachineState::Instantiated);
 }
@@ -50,9 +62,15 @@ fn an_illegal_call_moves_to_error_and_names_the_allowed_states() {
 fn a_start_time_the_clock_cannot_step_is_refused() {
     let rec = Recorder::default();
     let mut i = new(&rec);
-    assert_eq!(i.setup_experiment(false, 0.0, 1e13, false, 0.0), Status::Error);
+    assert_eq!(
+        i.setup_experiment(false, 0.0, 1e13, false, 0.0),
+        Status::Error
+    );
     let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
-    assert!(msg.starts_with("fmi2SetupExperiment: startTime = 1e13 s refused"), "{msg}");
+    assert!(
+        msg.starts_with("fmi2SetupExperiment: startTime = 1e13 s refused"),
+        "{msg}"
+    );
     assert_eq!(i.reset(), Status::Ok);
     assert_eq!(i.setup_experiment(false, 0.0, 1e3, false, 0.0), Status::Ok);
 }
@@ -66,7 +84,10 @@ fn unknown_categories_are_refused_and_errors_stay_on() {
     let bad = [Some("logEverything".to_string())];
     assert_eq!(i.set_debug_logging(true, Ok(&bad)), Status::Error);
     let msg = rec.0.lock().unwrap().last().unwrap().2.clone();
-    assert!(msg.contains("unknown log category \"logEverything\""), "{msg}");
+    assert!(
+        msg.contains("unknown log category \"logEverything\""),
+        "{msg}"
+    );
     assert!(msg.contains("logStatusError"), "{msg}");
 }
 
@@ -83,17 +104,25 @@ fn snapshots_round_trip_through_their_bytes() {
     let back = i.deserialize_snapshot(&bytes).unwrap();
     assert_eq!(i.serialize_of(&back), bytes);
     let mut x = [0.0];
-    assert_eq!(i.get_real(Ok(&[by_name("mass.x").unwrap().vr]), Ok(&mut x)), Status::Ok);
+    assert_eq!(
+        i.get_real(Ok(&[by_name("mass.x").unwrap().vr]), Ok(&mut x)),
+        Status::Ok
+    );
     assert_eq!(i.do_step(0.01, 0.01, true), Status::Ok);
     assert_eq!(i.set_fmu_state(Ok(&back)), Status::Ok);
     let mut y = [0.0];
-    assert_eq!(i.get_real(Ok(&[by_name("mass.x").unwrap().vr]), Ok(&mut y)), Status::Ok);
+    assert_eq!(
+        i.get_real(Ok(&[by_name("mass.x").unwrap().vr]), Ok(&mut y)),
+        Status::Ok
+    );
     assert_eq!(x[0].to_bits(), y[0].to_bits());
     let mut damaged = bytes.clone();
     *damaged.last_mut().unwrap() ^= 1;
-    assert!(i.deserialize_snapshot(&damaged).unwrap_err().contains("checksum"));
+    assert!(i
+        .deserialize_snapshot(&damaged)
+        .unwrap_err()
+        .contains("checksum"));
 }
-
 
 /// The file of the `vaulter.reference` = retimed keyframe set, inside the FMU's `resources/` folder.
 const RETIMED_REFERENCE_FILE: &str = ReferenceSet::Retimed.file_name();
@@ -123,8 +152,7 @@ fn write_keyframe_files(dir: &std::path::Path) {
 /// file (and the line) while the standard profile still runs; fmi2Reset keeps the table.
 #[test]
 fn pole_profile_table_is_read_from_the_resources() {
-    let dir =
-        std::env::temp_dir().join(format!("polevault fmi profile {}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("polevault fmi profile {}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // the keyframe files as shipped (so that no warning is logged)
     write_keyframe_files(&dir);
@@ -134,11 +162,13 @@ fn pole_profile_table_is_read_from_the_resources() {
     let instantiate = || {
         let rec = Recorder::default();
         let i = Instance::instantiate(
-            Some("p"),
-            CO_SIMULATION,
-            Some(GUID),
-            Some(&uri),
-            false,
+            fmi2::Instantiate {
+                name: Some("p"),
+                fmu_type: CO_SIMULATION,
+                guid: Some(GUID),
+                resource_location: Some(&uri),
+                logging_on: false,
+            },
             Some(Box::new(rec.clone())),
         );
         (i, rec)
@@ -230,7 +260,6 @@ fn pole_profile_table_is_read_from_the_resources() {
     }
 }
 
-
 #[test]
 fn missing_resources_warn_and_fall_back() {
     let rec = Recorder::default();
@@ -250,9 +279,7 @@ fn vaulter_reference_selects_the_keyframe_set() {
     let run = |set: i32| {
         let rec = Recorder::default();
         let mut i = new(&rec);
-        let vr = by_name("vaulter.reference")
-            .unwrap()
-            .vr;
+        let vr = by_name("vaulter.reference").unwrap().vr;
         assert_eq!(i.set_integer(Ok(&[vr]), Ok(&[set])), Status::Ok);
         assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 2.5), Status::Ok);
         assert_eq!(i.enter_initialization_mode(), Status::Ok);
@@ -377,11 +404,13 @@ fn retimed_file_is_read_from_the_resources() {
     let instantiate = || {
         let rec = Recorder::default();
         let i = Instance::instantiate(
-            Some("r"),
-            CO_SIMULATION,
-            Some(GUID),
-            Some(&uri),
-            false,
+            fmi2::Instantiate {
+                name: Some("r"),
+                fmu_type: CO_SIMULATION,
+                guid: Some(GUID),
+                resource_location: Some(&uri),
+                logging_on: false,
+            },
             Some(Box::new(rec.clone())),
         );
         let log = rec.0.lock().unwrap().clone();
@@ -422,11 +451,13 @@ fn reference_file_is_read_from_the_resource_uri() {
     let uri = format!("file://{}", dir.display().to_string().replace(' ', "%20"));
     let rec = Recorder::default();
     let i = Instance::instantiate(
-        Some("r"),
-        CO_SIMULATION,
-        Some(GUID),
-        Some(&uri),
-        false,
+        fmi2::Instantiate {
+            name: Some("r"),
+            fmu_type: CO_SIMULATION,
+            guid: Some(GUID),
+            resource_location: Some(&uri),
+            logging_on: false,
+        },
         Some(Box::new(rec.clone())),
     );
     let log = rec.0.lock().unwrap().clone();
@@ -439,8 +470,6 @@ fn reference_file_is_read_from_the_resource_uri() {
         assert!(log.is_empty(), "{log:?}");
     }
 }
-
-
 
 #[test]
 fn a_failed_set_changes_nothing() {
@@ -490,8 +519,6 @@ fn calculated_parameters_follow_the_parameters() {
     assert_eq!(i.get_real(Ok(&[100]), Ok(&mut ei2)), Status::Ok);
     assert!((ei2[0] / ei[0] - 2.0).abs() < 1e-12);
 }
-
-
 
 #[test]
 fn a_failed_step_is_discarded_and_recoverable() {
@@ -579,10 +606,28 @@ fn apply_scenario_takes_the_scenario_from_the_resources_unless_the_importer_sets
     let by = |n: &str| by_name(n).unwrap().vr;
     let run = |e: Option<f64>| {
         let rec = Recorder::default();
-        let mut i = Instance::instantiate(Some("s"), CO_SIMULATION, Some(GUID), Some(&uri), false, Some(Box::new(rec.clone())))
-            .unwrap();
-        assert_eq!(i.set_integer(Ok(&[by("vaulter.reference")]), Ok(&[ReferenceSet::RealTime as i32])), Status::Ok);
-        assert_eq!(i.set_boolean(Ok(&[by("vaulter.applyScenario")]), Ok(&[1])), Status::Ok);
+        let mut i = Instance::instantiate(
+            fmi2::Instantiate {
+                name: Some("s"),
+                fmu_type: CO_SIMULATION,
+                guid: Some(GUID),
+                resource_location: Some(&uri),
+                logging_on: false,
+            },
+            Some(Box::new(rec.clone())),
+        )
+        .unwrap();
+        assert_eq!(
+            i.set_integer(
+                Ok(&[by("vaulter.reference")]),
+                Ok(&[ReferenceSet::RealTime as i32])
+            ),
+            Status::Ok
+        );
+        assert_eq!(
+            i.set_boolean(Ok(&[by("vaulter.applyScenario")]), Ok(&[1])),
+            Status::Ok
+        );
         if let Some(e) = e {
             assert_eq!(i.set_real(Ok(&[by("pole.E")]), Ok(&[e])), Status::Ok);
         }
@@ -597,7 +642,8 @@ fn apply_scenario_takes_the_scenario_from_the_resources_unless_the_importer_sets
     };
     // The scenario as the vault reads it.
     let mut want = VaultParams::default();
-    want.apply_scenario(&ReferenceVault::builtin_set(ReferenceSet::RealTime)).unwrap();
+    want.apply_scenario(&ReferenceVault::builtin_set(ReferenceSet::RealTime))
+        .unwrap();
     let (x, st, log) = run(None);
     assert_eq!(x, [want.pole_length, want.pole_e, want.vaulter_max_power]);
     assert_eq!(st, Status::Ok, "{log:?}");
@@ -605,11 +651,19 @@ fn apply_scenario_takes_the_scenario_from_the_resources_unless_the_importer_sets
     let (x, st, log) = run(Some(30e9));
     assert_eq!(x, [want.pole_length, 30e9, want.vaulter_max_power]);
     assert_eq!(st, Status::Warning);
-    assert!(log.last().unwrap().2.contains("pole.E = 30000000000"), "{log:?}");
+    assert!(
+        log.last().unwrap().2.contains("pole.E = 30000000000"),
+        "{log:?}"
+    );
     assert!(!log.last().unwrap().2.contains("pole.length"), "{log:?}");
     // A scenario changed in the resources changes what the FMU applies.
-    let text = include_str!("../../resources/realtime_vault.csv").replace("pole.length=4.4", "pole.length=4.5");
-    assert_ne!(text, include_str!("../../resources/realtime_vault.csv"), "the shipped scenario names pole.length=4.4");
+    let text = include_str!("../../resources/realtime_vault.csv")
+        .replace("pole.length=4.4", "pole.length=4.5");
+    assert_ne!(
+        text,
+        include_str!("../../resources/realtime_vault.csv"),
+        "the shipped scenario names pole.length=4.4"
+    );
     std::fs::write(dir.join(ReferenceSet::RealTime.file_name()), text).unwrap();
     let (x, _, _) = run(None);
     std::fs::remove_dir_all(&dir).unwrap();

@@ -4,8 +4,8 @@
 //! pole, 10 ms communication steps as the FMU's default experiment).
 
 use fmi2::{StateSlot, Status, CO_SIMULATION};
-use polevault_fmu::{by_name, Instance, GUID};
 use polevault::vault::{Outputs, ReferenceVault, Vault, VaultError, VaultParams};
+use polevault_fmu::{by_name, Instance, GUID};
 
 /// The reference vault's h_max (`cargo run --release --example vault -- --json`: 7.65843888265318640e0).
 const REFERENCE_H_MAX: f64 = 7.658438882653186;
@@ -212,8 +212,17 @@ fn vr(name: &str) -> u32 {
 }
 
 fn fmu(params: &[(&str, f64)]) -> Instance {
-    let mut i =
-        Instance::instantiate(Some("limit"), CO_SIMULATION, Some(GUID), None, false, None).unwrap();
+    let mut i = Instance::instantiate(
+        fmi2::Instantiate {
+            name: Some("limit"),
+            fmu_type: CO_SIMULATION,
+            guid: Some(GUID),
+            resource_location: None,
+            logging_on: false,
+        },
+        None,
+    )
+    .unwrap();
     for (n, x) in params {
         assert_eq!(i.set_real(Ok(&[vr(n)]), Ok(&[*x])), Status::Ok);
     }
@@ -252,7 +261,10 @@ fn the_fmu_state_keeps_the_limiter_state() {
     let mut n = 0;
     assert_eq!(a.serialized_fmu_state_size(Ok(&s), Ok(&mut n)), Status::Ok);
     let mut buf = vec![0u8; n];
-    assert_eq!(a.serialize_fmu_state(Ok(&s), n, Ok(Some(&mut buf))), Status::Ok);
+    assert_eq!(
+        a.serialize_fmu_state(Ok(&s), n, Ok(Some(&mut buf))),
+        Status::Ok
+    );
     let at_save = watched(&mut a);
     assert!(
         f64::from_bits(at_save[1]) > 0.0,

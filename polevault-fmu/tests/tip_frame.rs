@@ -14,13 +14,33 @@ fn reals(i: &mut Instance, names: &[&str]) -> Vec<f64> {
 
 #[test]
 fn the_mass_is_where_the_tip_frame_puts_it_and_the_frame_moves_with_its_rates() {
-    let mut i = Instance::instantiate(Some("t"), CO_SIMULATION, Some(GUID), None, false, None).unwrap();
+    let mut i = Instance::instantiate(
+        fmi2::Instantiate {
+            name: Some("t"),
+            fmu_type: CO_SIMULATION,
+            guid: Some(GUID),
+            resource_location: None,
+            logging_on: false,
+        },
+        None,
+    )
+    .unwrap();
     assert_eq!(i.setup_experiment(false, 0.0, 0.0, true, 0.7), Status::Ok);
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     let names = [
-        "mass.x", "mass.y", "tip.x", "tip.y", "tip.angle", "vaulter.xRel", "vaulter.yRel", "tip.vx", "tip.vy",
-        "tip.angularVelocity", "tip.ax", "tip.angularAcceleration",
+        "mass.x",
+        "mass.y",
+        "tip.x",
+        "tip.y",
+        "tip.angle",
+        "vaulter.xRel",
+        "vaulter.yRel",
+        "tip.vx",
+        "tip.vy",
+        "tip.angularVelocity",
+        "tip.ax",
+        "tip.angularAcceleration",
     ];
     let h = 1e-3;
     let mut rows: Vec<Vec<f64>> = Vec::new();
@@ -38,13 +58,24 @@ fn the_mass_is_where_the_tip_frame_puts_it_and_the_frame_moves_with_its_rates() 
     // once the start's transient has decayed (from 0.1 s) and away from the switch (0.369 s).
     let w = 20;
     let mut worst_rate = 0.0f64;
-    for k in (100..640 - w).step_by(w).filter(|k| !(340..390).contains(k)) {
+    for k in (100..640 - w)
+        .step_by(w)
+        .filter(|k| !(340..390).contains(k))
+    {
         // (what, its rate, tolerance): the velocities to 2 %; the accelerations to 15 % (generalized-α's
         // physical accelerations integrate to the velocity change only to the method's order).
-        for (x, v, tol) in [(2, 7, 0.02), (3, 8, 0.02), (4, 9, 0.02), (7, 10, 0.15), (9, 11, 0.15)] {
+        for (x, v, tol) in [
+            (2, 7, 0.02),
+            (3, 8, 0.02),
+            (4, 9, 0.02),
+            (7, 10, 0.15),
+            (9, 11, 0.15),
+        ] {
             let change = rows[k + w][x] - rows[k][x];
             // trapezoidal sum of the rate
-            let sum: f64 = (k..k + w).map(|j| 0.5 * (rows[j][v] + rows[j + 1][v]) * h).sum();
+            let sum: f64 = (k..k + w)
+                .map(|j| 0.5 * (rows[j][v] + rows[j + 1][v]) * h)
+                .sum();
             let e = (sum - change).abs() / change.abs().max(1e-3) / tol;
             if e > 1.0 && std::env::var_os("TIP_DEBUG").is_some() {
                 println!("k {k} {} sum {sum:e} change {change:e}", names[v]);

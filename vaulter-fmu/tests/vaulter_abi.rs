@@ -6,11 +6,11 @@ use std::ffi::{c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
-use polevault::engine::Model;
 use fmi2::ffi::{
     fmi2CallbackFunctions, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status,
     fmi2String,
 };
+use polevault::engine::Model;
 use polevault::vault::{ReferenceSet, ReferenceVault, Vault, VaultParams};
 use vaulter_fmu::vr;
 use vaulter_fmu::*;
@@ -397,10 +397,7 @@ fn joint_angle_inputs_override_the_technique() {
     // Every continuous Real output has its first derivative: the ankle's against the next step's motion.
     let outs: Vec<u32> = VARIABLES
         .iter()
-        .filter(|v| {
-            v.causality == fmi2::Causality::Output
-                && v.ty == fmi2::VarType::Real
-        })
+        .filter(|v| v.causality == fmi2::Causality::Output && v.ty == fmi2::VarType::Real)
         .map(|v| v.vr)
         .collect();
     let mut ders = vec![f64::NAN; outs.len()];
@@ -455,7 +452,10 @@ fn protocol_errors_are_refused_and_named() {
     assert!(h.log().last().unwrap().1.contains("Illegal call sequence"));
     // A wrong GUID, or PoleVault's: NULL.
     let name = CString::new("x").unwrap();
-    let pv = CString::new(fmi2::guid_of(include_str!("../../modelDescription/modelDescription.xml"))).unwrap();
+    let pv = CString::new(fmi2::guid_of(include_str!(
+        "../../modelDescription/modelDescription.xml"
+    )))
+    .unwrap();
     // SAFETY: valid strings; NULL callbacks.
     assert!(
         unsafe { fmi2Instantiate(name.as_ptr(), 1, pv.as_ptr(), null(), null(), 0, 0) }.is_null()

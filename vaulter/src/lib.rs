@@ -51,7 +51,6 @@ pub const MODEL_IDENTIFIER: &str = "Vaulter";
 /// own value).
 pub const GUID: &str = fmi2::guid_const!("../modelDescription/modelDescription.xml");
 
-
 /// Vaulter.fmu's model state.
 #[derive(Clone, Debug)]
 pub struct Vaulter {
@@ -175,7 +174,13 @@ impl Vaulter {
     }
 
     /// The outputs from readings `r` a time `dt` after them, with the technique `t` (in its phase).
-    pub(crate) fn compute(&self, t: &Technique, r: &Readings, dt: f64, theta_rate: [f64; 6]) -> Out {
+    pub(crate) fn compute(
+        &self,
+        t: &Technique,
+        r: &Readings,
+        dt: f64,
+        theta_rate: [f64; 6],
+    ) -> Out {
         let p = &self.params;
         let mut out = Out {
             phase: t.phase() as i32,
@@ -322,8 +327,7 @@ mod tests {
     use fmi2::{CoSimModel, Context, StepLog};
 
     fn guid_of(text: &str) -> String {
-        String::from_utf8(fmi2::guid_of_text(text.as_bytes()).to_vec())
-            .unwrap()
+        String::from_utf8(fmi2::guid_of_text(text.as_bytes()).to_vec()).unwrap()
     }
 
     /// The committed file is the generated one. Regenerate it with
@@ -355,7 +359,10 @@ mod tests {
         for w in VARIABLES.windows(2) {
             assert!(w[0].vr < w[1].vr, "{}", w[1].name);
         }
-        assert_eq!(polevault::vault::enumerations::INTERPOLATION_ENUMERATION.0, "Interpolation");
+        assert_eq!(
+            polevault::vault::enumerations::INTERPOLATION_ENUMERATION.0,
+            "Interpolation"
+        );
         // Parameters named as PoleVault.fmu names them, with the same defaults.
         for name in [
             "control.switchAngle",
@@ -467,7 +474,10 @@ mod tests {
                 (got[0] - want[0]).abs() < 1e-12 && (got[1] - want[1]).abs() < 1e-12,
                 "{set:?}: {got:?} against {want:?}"
             );
-            assert_eq!(m.clone().get(var(vr::REFERENCE), &cx(0.0)).unwrap(), f64::from(set as i32));
+            assert_eq!(
+                m.clone().get(var(vr::REFERENCE), &cx(0.0)).unwrap(),
+                f64::from(set as i32)
+            );
         }
         let (a, b) = (paper.outputs().rel, retimed.outputs().rel);
         assert!(
@@ -497,7 +507,12 @@ mod tests {
         let mut m = Vaulter::builtin();
         m.set_one(var(vr::REFERENCE), 3.0).unwrap();
         assert_eq!(m.params.vaulter_reference, ReferenceSet::RealTime);
-        let w = m.clone().initialize(&cx(0.0)).unwrap().pop().expect("a warning");
+        let w = m
+            .clone()
+            .initialize(&cx(0.0))
+            .unwrap()
+            .pop()
+            .expect("a warning");
         assert!(
             w.contains("vaulter.reference = realTime")
                 && w.contains("control.releaseHeight = 1.1 (the set was made for 1.17)"),

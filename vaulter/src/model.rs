@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use fmi2::{
-    check_bounds, Context, CoSimModel, Description, ModelError, ModelStructure, Start, StepError,
+    check_bounds, CoSimModel, Context, Description, ModelError, ModelStructure, Start, StepError,
     StepLog, VarType,
 };
 use polevault::vault::{Phase, Readings, ReferenceVaults};
@@ -61,7 +61,13 @@ impl CoSimModel for Vaulter {
                 .binding
                 .depends_on
                 .iter()
-                .map(|r| VARIABLES.iter().position(|w| w.vr == *r).expect("in the table") + 1)
+                .map(|r| {
+                    VARIABLES
+                        .iter()
+                        .position(|w| w.vr == *r)
+                        .expect("in the table")
+                        + 1
+                })
                 .collect();
         }
         s
@@ -100,13 +106,21 @@ impl CoSimModel for Vaulter {
             vr::VY_REL => o.vrel[1],
             vr::RELEASE => f64::from(u8::from(o.release)),
             vr::PHASE => f64::from(o.phase),
-            r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => o.points[(r - vr::BODY_X1) as usize][0],
-            r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => o.points[(r - vr::BODY_Y1) as usize][1],
+            r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => {
+                o.points[(r - vr::BODY_X1) as usize][0]
+            }
+            r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => {
+                o.points[(r - vr::BODY_Y1) as usize][1]
+            }
             r => return Err(ModelError::var(r, "no value")),
         })
     }
 
-    fn set(&mut self, values: &[(&'static ModelVariable, f64)], _cx: &Context) -> Result<(), ModelError> {
+    fn set(
+        &mut self,
+        values: &[(&'static ModelVariable, f64)],
+        _cx: &Context,
+    ) -> Result<(), ModelError> {
         let mut m = self.clone();
         for (v, x) in values {
             check_bounds(v, *x)?;
@@ -154,8 +168,12 @@ impl CoSimModel for Vaulter {
                 vr::Y_REL => o.vrel[1],
                 vr::VX_REL => o.arel[0],
                 vr::VY_REL => o.arel[1],
-                r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => o.dpoints[(r - vr::BODY_X1) as usize][0],
-                r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => o.dpoints[(r - vr::BODY_Y1) as usize][1],
+                r if (vr::BODY_X1..vr::BODY_X1 + 7).contains(&r) => {
+                    o.dpoints[(r - vr::BODY_X1) as usize][0]
+                }
+                r if (vr::BODY_Y1..vr::BODY_Y1 + 7).contains(&r) => {
+                    o.dpoints[(r - vr::BODY_Y1) as usize][1]
+                }
                 r => return Err(ModelError::var(r, "has no output derivative")),
             };
         }
@@ -165,7 +183,12 @@ impl CoSimModel for Vaulter {
     fn initialize(&mut self, cx: &Context) -> Result<Vec<String>, ModelError> {
         let start_time = cx.start_time;
         let mut t = self.start_technique(start_time);
-        let r = t.sense(start_time, self.phi, self.hrel, self.der.map_or(0.0, |d| d[1]));
+        let r = t.sense(
+            start_time,
+            self.phi,
+            self.hrel,
+            self.der.map_or(0.0, |d| d[1]),
+        );
         self.out = self.compute(&t, &r, 0.0, [0.0; 6]);
         self.technique = Some(t);
         self.prev = Some((start_time, self.hrel, self.theta));
@@ -173,7 +196,11 @@ impl CoSimModel for Vaulter {
         // A keyframe set made for a scenario of parameters: say where this vaulter's own parameters depart
         // from it (the pole's and the losses' are PoleVault.fmu's).
         let set = self.params.vaulter_reference;
-        let own = ["control.switchAngle", "control.releaseHeight", "control.interpolation"];
+        let own = [
+            "control.switchAngle",
+            "control.releaseHeight",
+            "control.interpolation",
+        ];
         let differ: Vec<String> = self
             .params
             .scenario_differences(self.reference())
@@ -192,7 +219,12 @@ impl CoSimModel for Vaulter {
         )])
     }
 
-    fn do_step(&mut self, cx: &Context, t_end: f64, log: &mut dyn StepLog) -> Result<(), StepError> {
+    fn do_step(
+        &mut self,
+        cx: &Context,
+        t_end: f64,
+        log: &mut dyn StepLog,
+    ) -> Result<(), StepError> {
         let (t, h) = (cx.time, t_end - cx.time);
         let Some(mut tech) = self.technique else {
             return Err(StepError::Error("not initialized".into()));
@@ -216,7 +248,10 @@ impl CoSimModel for Vaulter {
                 );
             }
             if e.released && log.enabled(LOG_EVENTS) {
-                log.log(LOG_EVENTS, &format!("t = {tt:.4} s: release at h_m,rel = {:.4}", r.hrel));
+                log.log(
+                    LOG_EVENTS,
+                    &format!("t = {tt:.4} s: release at h_m,rel = {:.4}", r.hrel),
+                );
             }
             let hs = tech.event_step(&p, &r, rem);
             if tech.phase() == Phase::Flight || hs >= rem {

@@ -27,7 +27,11 @@ struct Raw {
 }
 
 /// An optional array: its presence, then its numbers (zeros when absent).
-fn optional<const N: usize>(f: &mut impl Fields, name: &'static str, v: &mut Option<[f64; N]>) -> Result<(), String> {
+fn optional<const N: usize>(
+    f: &mut impl Fields,
+    name: &'static str,
+    v: &mut Option<[f64; N]>,
+) -> Result<(), String> {
     let mut present = v.is_some();
     f.bool(name, &mut present)?;
     let mut a = v.unwrap_or([0.0; N]);
@@ -47,7 +51,11 @@ fn fields(f: &mut impl Fields, r: &mut Raw) -> Result<(), String> {
     f.f64("vaulter.hRel", &mut r.hrel)?;
     f.f64_array("vaulter.theta1..6", &mut r.theta)?;
     optional(f, "input derivatives", &mut r.der)?;
-    optional(f, "previous communication point (time, h_m,rel, theta1..6)", &mut r.prev)?;
+    optional(
+        f,
+        "previous communication point (time, h_m,rel, theta1..6)",
+        &mut r.prev,
+    )?;
     optional(f, "technique", &mut r.technique)?;
     let o = &mut r.out;
     f.f64_array("vaulter.xRel, vaulter.yRel", &mut o.rel)?;
@@ -77,7 +85,9 @@ pub(crate) fn save(m: &Vaulter, out: &mut Vec<u8>) {
         hrel: m.hrel,
         theta: m.theta,
         der: m.der,
-        prev: m.prev.map(|(t, h, th)| [t, h, th[0], th[1], th[2], th[3], th[4], th[5]]),
+        prev: m
+            .prev
+            .map(|(t, h, th)| [t, h, th[0], th[1], th[2], th[3], th[4], th[5]]),
         technique: m.technique.map(|t| t.to_array()),
         out: m.out,
         phase: f64::from(m.out.phase),
@@ -109,24 +119,40 @@ pub(crate) fn load(fresh: &Vaulter, bytes: &[u8]) -> Result<Vaulter, String> {
     for (k, x) in values {
         let var = VARIABLES.iter().find(|w| w.vr == k).expect("in the table");
         fmi2::check_bounds(var, x).map_err(|e| format!("{}: {e:?}", var.name))?;
-        m.set_one(var, x).map_err(|e| format!("{}: {e}", var.name))?;
+        m.set_one(var, x)
+            .map_err(|e| format!("{}: {e}", var.name))?;
     }
     m.use_joint_angles = r.use_joint_angles;
-    for (name, a) in [("input derivatives", r.der), ("previous communication point", r.prev)] {
+    for (name, a) in [
+        ("input derivatives", r.der),
+        ("previous communication point", r.prev),
+    ] {
         if let Some(x) = a.and_then(|a| a.into_iter().find(|x| !x.is_finite())) {
             return Err(format!("{name}: {x} is not finite"));
         }
     }
     m.der = r.der;
-    m.prev = r.prev.map(|a| (a[0], a[1], [a[2], a[3], a[4], a[5], a[6], a[7]]));
-    m.technique = r.technique.as_ref().map(Technique::from_array).transpose()?;
+    m.prev = r
+        .prev
+        .map(|a| (a[0], a[1], [a[2], a[3], a[4], a[5], a[6], a[7]]));
+    m.technique = r
+        .technique
+        .as_ref()
+        .map(Technique::from_array)
+        .transpose()?;
     let phase = r.phase;
     let valid = [1.0, 2.0, 3.0].contains(&phase) || (phase == 0.0 && m.technique.is_none());
     if !valid {
         return Err(format!("vault.phase {phase} is not a phase"));
     }
     let o = &r.out;
-    let numbers = o.rel.iter().chain(&o.vrel).chain(&o.arel).chain(o.points.iter().flatten()).chain(o.dpoints.iter().flatten());
+    let numbers = o
+        .rel
+        .iter()
+        .chain(&o.vrel)
+        .chain(&o.arel)
+        .chain(o.points.iter().flatten())
+        .chain(o.dpoints.iter().flatten());
     if let Some(x) = numbers.copied().find(|x| !x.is_finite()) {
         return Err(format!("outputs: {x} is not finite"));
     }

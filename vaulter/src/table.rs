@@ -6,8 +6,6 @@ use fmi2::{Causality, Description, Initial, UnitDef, VarType, Variability, Varia
 use crate::MODEL_IDENTIFIER;
 use polevault::vault::enumerations::{INTERPOLATION_ENUMERATION, REFERENCE_SET_ENUMERATION};
 
-
-
 /// Value references.
 pub mod vr {
     /// control.switchAngle
@@ -321,4 +319,3 @@ pub static DESCRIPTION: Description = Description {
     max_input_derivative_order: 1,
     max_output_derivative_order: 1,
 };
-

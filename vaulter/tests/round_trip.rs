@@ -5,7 +5,17 @@ use fmi2::{Causality, Status, VarType, CO_SIMULATION};
 use vaulter::{Instance, GUID, VARIABLES};
 
 fn fresh() -> Instance {
-    Instance::instantiate(Some("v"), CO_SIMULATION, Some(GUID), None, false, None).unwrap()
+    Instance::instantiate(
+        fmi2::Instantiate {
+            name: Some("v"),
+            fmu_type: CO_SIMULATION,
+            guid: Some(GUID),
+            resource_location: None,
+            logging_on: false,
+        },
+        None,
+    )
+    .unwrap()
 }
 
 /// Every parameter and input with its new value (as f64).
@@ -22,7 +32,13 @@ fn changed() -> Vec<(u32, VarType, f64)> {
                 },
                 VarType::Boolean => 1.0 - s,
                 // both enumerations have an item 2 and start elsewhere or at 2 (then 1)
-                VarType::Enumeration(_) | VarType::Integer => if s == 2.0 { 1.0 } else { 2.0 },
+                VarType::Enumeration(_) | VarType::Integer => {
+                    if s == 2.0 {
+                        1.0
+                    } else {
+                        2.0
+                    }
+                }
             };
             (v.vr, v.ty, x)
         })
@@ -54,7 +70,13 @@ fn read(i: &mut Instance, vars: &[(u32, VarType, f64)]) -> Vec<f64> {
 #[test]
 fn every_parameter_and_input_survives_a_serialized_state() {
     let vars = changed();
-    assert_eq!(vars.len(), VARIABLES.iter().filter(|v| v.causality != Causality::Output).count());
+    assert_eq!(
+        vars.len(),
+        VARIABLES
+            .iter()
+            .filter(|v| v.causality != Causality::Output)
+            .count()
+    );
     let mut i = fresh();
     for &(vr, ty, x) in &vars {
         let st = match ty {
@@ -78,7 +100,11 @@ fn every_parameter_and_input_survives_a_serialized_state() {
         assert_eq!(j.set_fmu_state(Ok(&snap)), Status::Ok);
         let got = read(&mut j, &vars);
         for ((vr, _, _), (a, b)) in vars.iter().zip(got.iter().zip(&want)) {
-            assert_eq!(a.to_bits(), b.to_bits(), "vr {vr} (initialized: {initialized})");
+            assert_eq!(
+                a.to_bits(),
+                b.to_bits(),
+                "vr {vr} (initialized: {initialized})"
+            );
         }
         assert_eq!(j.serialize_snapshot(), bytes);
     }

@@ -15,7 +15,6 @@ use crate::model::CoSimModel;
 use crate::slave::{Slave, Snapshot};
 use crate::status::Status;
 
-
 /// What a component pointer points to. `magic` comes first and is read through a raw pointer before anything
 /// else; the rest is reached through `&Component` only after the check and, for the mutable parts, through
 /// the lock.
@@ -76,10 +75,7 @@ pub(crate) enum Refused {
 /// # Safety
 /// `c` is NULL, or points to readable memory of at least `size_of::<u64>()` bytes (what fmi2Instantiate
 /// returned and did not free, by the contract; anything else is read only for its first 8 bytes).
-unsafe fn enter<'a, M: CoSimModel>(
-    c: fmi2Component,
-    func: &str,
-) -> Result<Locked<'a, M>, Refused> {
+unsafe fn enter<'a, M: CoSimModel>(c: fmi2Component, func: &str) -> Result<Locked<'a, M>, Refused> {
     let p = c as *const Component<M>;
     if p.is_null() || !p.is_aligned() {
         return Err(Refused::NotAComponent);
@@ -121,8 +117,6 @@ unsafe fn enter<'a, M: CoSimModel>(
         }
     }
 }
-
-
 
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
@@ -191,7 +185,11 @@ pub unsafe fn guard<M: CoSimModel>(
     f: impl FnOnce(&mut Slave<M>) -> fmi2Status,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { guard_call::<M>(c, func, |inner| f(&mut inner.slave).status().unwrap_or(Status::Error)) }
+    unsafe {
+        guard_call::<M>(c, func, |inner| {
+            f(&mut inner.slave).status().unwrap_or(Status::Error)
+        })
+    }
 }
 
 /// Live FMU states of the instance behind `c` as the handle table counts them (for tests), `None` for a

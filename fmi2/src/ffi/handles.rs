@@ -92,7 +92,10 @@ impl<S> StateTable<S> {
         }
         self.slots
             .try_reserve(1)
-            .and_then(|()| self.free.try_reserve(self.slots.len() + 1 - self.free.len()))
+            .and_then(|()| {
+                self.free
+                    .try_reserve(self.slots.len() + 1 - self.free.len())
+            })
             .map_err(|_| ArgError("out of memory for one more FMU state".to_owned()))?;
         self.slots.push(Slot {
             generation: 0,

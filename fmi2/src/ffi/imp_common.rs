@@ -13,7 +13,9 @@ use std::sync::Arc;
 
 use super::component::{free, guard_call, Component};
 use super::logger::{c_string, CLogger, SharedLogger};
-use super::memory::{c_str, echoed, get_chunked, lossy, pointer, put, slice, try_cstring, with_out};
+use super::memory::{
+    c_str, echoed, get_chunked, lossy, pointer, put, slice, try_cstring, with_out,
+};
 use super::*;
 use crate::model::CoSimModel;
 use crate::slave::{Slave, StateSlot};
@@ -40,8 +42,13 @@ pub unsafe fn fmi2Instantiate<M: CoSimModel>(
         // SAFETY: `functions` is NULL or points to the importer's callback struct (standard contract).
         let functions = unsafe { functions.as_ref() }?;
         // SAFETY: the strings are NULL or NUL-terminated (standard contract).
-        let (name, guid, resources) =
-            unsafe { (c_str(instanceName), c_str(fmuGUID), c_str(fmuResourceLocation)) };
+        let (name, guid, resources) = unsafe {
+            (
+                c_str(instanceName),
+                c_str(fmuGUID),
+                c_str(fmuResourceLocation),
+            )
+        };
         // Before there is an instance, errors of this layer go straight to the callback.
         let early_error = |msg: &str| {
             if let Some(logger) = functions.logger {
@@ -51,7 +58,11 @@ pub unsafe fn fmi2Instantiate<M: CoSimModel>(
                 unsafe {
                     logger(
                         functions.componentEnvironment,
-                        if instanceName.is_null() { empty.as_ptr() } else { instanceName },
+                        if instanceName.is_null() {
+                            empty.as_ptr()
+                        } else {
+                            instanceName
+                        },
                         fmi2Error,
                         c"logStatusError".as_ptr(),
                         msg.as_ptr(),
@@ -76,7 +87,9 @@ pub unsafe fn fmi2Instantiate<M: CoSimModel>(
         };
         let guid = guid.map(|g| echoed(g.to_bytes(), MAX_ECHOED_STRING));
         let resources = match resources.map(|r| r.to_bytes()) {
-            Some(r) if r.len() > MAX_RESOURCE_LOCATION => Some(Cow::Owned(echoed(r, MAX_ECHOED_STRING))),
+            Some(r) if r.len() > MAX_RESOURCE_LOCATION => {
+                Some(Cow::Owned(echoed(r, MAX_ECHOED_STRING)))
+            }
             Some(r) => match lossy(r) {
                 Ok(t) => Some(t),
                 Err(_) => {
@@ -94,12 +107,15 @@ pub unsafe fn fmi2Instantiate<M: CoSimModel>(
             })
         });
         let slave = Slave::<M>::instantiate(
-            name_text.as_deref(),
-            fmuType,
-            guid.as_deref(),
-            resources.as_deref(),
-            loggingOn != fmi2False,
-            log.clone().map(|l| Box::new(SharedLogger(l)) as Box<dyn Logger>),
+            crate::slave::Instantiate {
+                name: name_text.as_deref(),
+                fmu_type: fmuType,
+                guid: guid.as_deref(),
+                resource_location: resources.as_deref(),
+                logging_on: loggingOn != fmi2False,
+            },
+            log.clone()
+                .map(|l| Box::new(SharedLogger(l)) as Box<dyn Logger>),
         )?;
         let comp = Box::new(Component::new(slave, log));
         Some(Box::into_raw(comp) as fmi2Component)
@@ -130,7 +146,10 @@ pub unsafe fn fmi2SetDebugLogging<M: CoSimModel>(
                 return s.set_debug_logging(on, Err(ArgError::null("categories[]")));
             }
             if !categories.is_aligned() {
-                return s.set_debug_logging(on, Err(ArgError("argument categories[] is misaligned".into())));
+                return s.set_debug_logging(
+                    on,
+                    Err(ArgError("argument categories[] is misaligned".into())),
+                );
             }
             let mut cats: Vec<Option<String>> = Vec::new();
             if cats.try_reserve_exact(nCategories).is_err() {
@@ -172,12 +191,20 @@ pub unsafe fn fmi2SetupExperiment<M: CoSimModel>(
 
 pub unsafe fn fmi2EnterInitializationMode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: standard contract for `c`.
-    unsafe { guard_call::<M>(c, "fmi2EnterInitializationMode", |i| i.slave.enter_initialization_mode()) }
+    unsafe {
+        guard_call::<M>(c, "fmi2EnterInitializationMode", |i| {
+            i.slave.enter_initialization_mode()
+        })
+    }
 }
 
 pub unsafe fn fmi2ExitInitializationMode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     // SAFETY: standard contract for `c`.
-    unsafe { guard_call::<M>(c, "fmi2ExitInitializationMode", |i| i.slave.exit_initialization_mode()) }
+    unsafe {
+        guard_call::<M>(c, "fmi2ExitInitializationMode", |i| {
+            i.slave.exit_initialization_mode()
+        })
+    }
 }
 
 pub unsafe fn fmi2Terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
@@ -209,7 +236,9 @@ unsafe fn get_values<T: Copy + Default, M: CoSimModel>(
     // SAFETY: forwarded contract.
     unsafe {
         guard_call::<M>(c, func, |inner| {
-            get_chunked::<T, ()>(vr, None, nvr, value, write, |v, _, o| f(&mut inner.slave, v, o))
+            get_chunked::<T, ()>(vr, None, nvr, value, write, |v, _, o| {
+                f(&mut inner.slave, v, o)
+            })
         })
     }
 }
@@ -231,7 +260,17 @@ pub unsafe fn fmi2GetInteger<M: CoSimModel>(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: standard contract.
-    unsafe { get_values(c, "fmi2GetInteger", vr, nvr, value, true, Slave::<M>::get_integer) }
+    unsafe {
+        get_values(
+            c,
+            "fmi2GetInteger",
+            vr,
+            nvr,
+            value,
+            true,
+            Slave::<M>::get_integer,
+        )
+    }
 }
 
 pub unsafe fn fmi2GetBoolean<M: CoSimModel>(
@@ -241,7 +280,17 @@ pub unsafe fn fmi2GetBoolean<M: CoSimModel>(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: standard contract.
-    unsafe { get_values(c, "fmi2GetBoolean", vr, nvr, value, true, Slave::<M>::get_boolean) }
+    unsafe {
+        get_values(
+            c,
+            "fmi2GetBoolean",
+            vr,
+            nvr,
+            value,
+            true,
+            Slave::<M>::get_boolean,
+        )
+    }
 }
 
 pub unsafe fn fmi2GetString<M: CoSimModel>(
@@ -253,9 +302,15 @@ pub unsafe fn fmi2GetString<M: CoSimModel>(
     // SAFETY: standard contract. No model has String variables: nothing is ever written to `value` (a
     // zero-sized buffer stands for it).
     unsafe {
-        get_values::<(), M>(c, "fmi2GetString", vr, nvr, value.cast::<()>(), false, |s, v, o| {
-            s.get_string(v, o)
-        })
+        get_values::<(), M>(
+            c,
+            "fmi2GetString",
+            vr,
+            nvr,
+            value.cast::<()>(),
+            false,
+            |s, v, o| s.get_string(v, o),
+        )
     }
 }
 
@@ -321,12 +376,24 @@ pub unsafe fn fmi2SetString<M: CoSimModel>(
     value: *const fmi2String,
 ) -> fmi2Status {
     // SAFETY: standard contract (the strings are not read: no String variables).
-    unsafe { set_values(c, "fmi2SetString", vr, nvr, value, |s: &mut Slave<M>, v, x| s.set_string(v, x)) }
+    unsafe {
+        set_values(
+            c,
+            "fmi2SetString",
+            vr,
+            nvr,
+            value,
+            |s: &mut Slave<M>, v, x| s.set_string(v, x),
+        )
+    }
 }
 
 // ================================================================= FMU states
 
-pub unsafe fn fmi2GetFMUstate<M: CoSimModel>(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn fmi2GetFMUstate<M: CoSimModel>(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `FMUstate` is NULL or points to a writable, initialised handle.
     unsafe {
         guard_call::<M>(c, "fmi2GetFMUstate", |inner| {
@@ -339,7 +406,9 @@ pub unsafe fn fmi2GetFMUstate<M: CoSimModel>(c: fmi2Component, FMUstate: *mut fm
             if !h.is_null() {
                 // Overwrite an existing state (or refuse a handle that is none).
                 return match inner.states.lookup(h, "*FMUstate") {
-                    Ok(k) => inner.slave.get_fmu_state(Ok(StateSlot::Existing(inner.states.get_mut(k)))),
+                    Ok(k) => inner
+                        .slave
+                        .get_fmu_state(Ok(StateSlot::Existing(inner.states.get_mut(k)))),
                     Err(e) => inner.slave.get_fmu_state(Err(e)),
                 };
             }
@@ -357,17 +426,26 @@ pub unsafe fn fmi2GetFMUstate<M: CoSimModel>(c: fmi2Component, FMUstate: *mut fm
     }
 }
 
-pub unsafe fn fmi2SetFMUstate<M: CoSimModel>(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+pub unsafe fn fmi2SetFMUstate<M: CoSimModel>(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: standard contract for `c`; the handle is only looked up, never dereferenced.
     unsafe {
         guard_call::<M>(c, "fmi2SetFMUstate", |inner| {
-            let state = inner.states.lookup(FMUstate, "FMUstate").map(|k| inner.states.get(k));
+            let state = inner
+                .states
+                .lookup(FMUstate, "FMUstate")
+                .map(|k| inner.states.get(k));
             inner.slave.set_fmu_state(state)
         })
     }
 }
 
-pub unsafe fn fmi2FreeFMUstate<M: CoSimModel>(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn fmi2FreeFMUstate<M: CoSimModel>(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: standard contract: `c` is live, `FMUstate` is NULL or points to a writable, initialised handle.
     unsafe {
         guard_call::<M>(c, "fmi2FreeFMUstate", |inner| {
@@ -398,8 +476,13 @@ pub unsafe fn fmi2SerializedFMUstateSize<M: CoSimModel>(
     // SAFETY: standard contract: `c` is live, `size` is NULL or writable; the handle is only looked up.
     unsafe {
         guard_call::<M>(c, "fmi2SerializedFMUstateSize", |inner| {
-            let state = inner.states.lookup(FMUstate, "FMUstate").map(|k| inner.states.get(k));
-            with_out(size, "size", 0usize, |s| inner.slave.serialized_fmu_state_size(state, s))
+            let state = inner
+                .states
+                .lookup(FMUstate, "FMUstate")
+                .map(|k| inner.states.get(k));
+            with_out(size, "size", 0usize, |s| {
+                inner.slave.serialized_fmu_state_size(state, s)
+            })
         })
     }
 }
@@ -414,12 +497,19 @@ pub unsafe fn fmi2SerializeFMUstate<M: CoSimModel>(
     // uninitialised: they are only written, with `copy_nonoverlapping`, never read or borrowed).
     unsafe {
         guard_call::<M>(c, "fmi2SerializeFMUstate", |inner| {
-            let state = inner.states.lookup(FMUstate, "FMUstate").map(|k| inner.states.get(k));
+            let state = inner
+                .states
+                .lookup(FMUstate, "FMUstate")
+                .map(|k| inner.states.get(k));
             if size == 0 {
                 return inner.slave.serialize_fmu_state(state, 0, Ok(Some(&mut [])));
             }
             if serializedState.is_null() {
-                return inner.slave.serialize_fmu_state(state, size, Err(ArgError::null("serializedState[]")));
+                return inner.slave.serialize_fmu_state(
+                    state,
+                    size,
+                    Err(ArgError::null("serializedState[]")),
+                );
             }
             if size > MAX_SERIALIZED_STATE {
                 // Certainly the wrong size: refused by the size check without a copy.
@@ -427,11 +517,17 @@ pub unsafe fn fmi2SerializeFMUstate<M: CoSimModel>(
             }
             let mut buffer: Vec<u8> = Vec::new();
             if buffer.try_reserve_exact(size).is_err() {
-                let why = format!("out of memory: cannot allocate a copy of the {size}-byte serializedState[]");
-                return inner.slave.serialize_fmu_state(state, size, Err(ArgError(why)));
+                let why = format!(
+                    "out of memory: cannot allocate a copy of the {size}-byte serializedState[]"
+                );
+                return inner
+                    .slave
+                    .serialize_fmu_state(state, size, Err(ArgError(why)));
             }
             buffer.resize(size, 0);
-            let st = inner.slave.serialize_fmu_state(state, size, Ok(Some(&mut buffer)));
+            let st = inner
+                .slave
+                .serialize_fmu_state(state, size, Ok(Some(&mut buffer)));
             if st <= Status::Warning {
                 // SAFETY: the host's buffer has `size` writable bytes by the contract; ours has `size` bytes;
                 // they cannot overlap (ours is a fresh allocation).
@@ -481,6 +577,9 @@ pub unsafe fn fmi2GetDirectionalDerivative<M: CoSimModel>(
     _dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: standard contract for `c`; the arrays are not read.
-    unsafe { guard_call::<M>(c, "fmi2GetDirectionalDerivative", |i| i.slave.get_directional_derivative()) }
+    unsafe {
+        guard_call::<M>(c, "fmi2GetDirectionalDerivative", |i| {
+            i.slave.get_directional_derivative()
+        })
+    }
 }
-

@@ -6,7 +6,7 @@
 use std::ffi::c_int;
 
 use super::component::guard_call;
-use super::memory::{get_chunked, put, slice, pointer, with_out};
+use super::memory::{get_chunked, pointer, put, slice, with_out};
 use super::*;
 use crate::model::CoSimModel;
 use crate::status::Status;
@@ -40,7 +40,9 @@ pub unsafe fn fmi2GetRealOutputDerivatives<M: CoSimModel>(
     unsafe {
         guard_call::<M>(c, "fmi2GetRealOutputDerivatives", |inner| {
             get_chunked::<f64, c_int>(vr, Some((order, "order[]")), nvr, value, true, |v, o, x| {
-                inner.slave.get_real_output_derivatives(v, o.expect("order given"), x)
+                inner
+                    .slave
+                    .get_real_output_derivatives(v, o.expect("order given"), x)
             })
         })
     }

@@ -96,9 +96,23 @@ pub(crate) unsafe fn get_chunked<T: Copy + Default, E: Copy>(
     }
     // NULL arrays: the slave reports the first one, in its own order (the others are passed empty).
     if vr.is_null() || value.is_null() || extra.is_some_and(|(p, _)| p.is_null()) {
-        let v: Arg<&[u32]> = if vr.is_null() { Err(ArgError::null("vr[]")) } else { Ok(&[]) };
-        let e = extra.map(|(p, name)| if p.is_null() { Err(ArgError::null(name)) } else { Ok(&[][..]) });
-        let o: Arg<&mut [T]> = if value.is_null() { Err(ArgError::null("value[]")) } else { Ok(&mut []) };
+        let v: Arg<&[u32]> = if vr.is_null() {
+            Err(ArgError::null("vr[]"))
+        } else {
+            Ok(&[])
+        };
+        let e = extra.map(|(p, name)| {
+            if p.is_null() {
+                Err(ArgError::null(name))
+            } else {
+                Ok(&[][..])
+            }
+        });
+        let o: Arg<&mut [T]> = if value.is_null() {
+            Err(ArgError::null("value[]"))
+        } else {
+            Ok(&mut [])
+        };
         return f(v, e, o);
     }
     if !vr.is_aligned() || !value.is_aligned() || extra.is_some_and(|(p, _)| !p.is_aligned()) {
@@ -161,7 +175,11 @@ pub(crate) fn echoed(bytes: &[u8], max: usize) -> String {
     if bytes.len() <= max {
         String::from_utf8_lossy(bytes).into_owned()
     } else {
-        format!("{}… ({} bytes)", String::from_utf8_lossy(&bytes[..max]), bytes.len())
+        format!(
+            "{}… ({} bytes)",
+            String::from_utf8_lossy(&bytes[..max]),
+            bytes.len()
+        )
     }
 }
 

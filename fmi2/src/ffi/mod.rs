@@ -190,4 +190,3 @@ pub const MAX_RESOURCE_LOCATION: usize = 64 * 1024;
 /// A serialization buffer larger than this is refused as the wrong size without allocating a copy of it:
 /// serialized states are a few hundred kilobytes at most.
 pub const MAX_SERIALIZED_STATE: usize = 64 * 1024 * 1024;
-

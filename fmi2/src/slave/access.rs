@@ -30,12 +30,18 @@ pub fn check_bounds<B>(v: &Variable<B>, x: f64) -> Result<(), ModelError> {
     }
     if let Some(lo) = v.min {
         if x < lo {
-            return Err(ModelError::var(v.vr, format!("{x} is below the minimum {lo}")));
+            return Err(ModelError::var(
+                v.vr,
+                format!("{x} is below the minimum {lo}"),
+            ));
         }
     }
     if let Some(hi) = v.max {
         if x > hi {
-            return Err(ModelError::var(v.vr, format!("{x} is above the maximum {hi}")));
+            return Err(ModelError::var(
+                v.vr,
+                format!("{x} is above the maximum {hi}"),
+            ));
         }
     }
     Ok(())
@@ -118,7 +124,11 @@ impl<M: CoSimModel> Slave<M> {
                 v.label(),
                 self.s.machine.name()
             ))),
-            c => Err(Fail::error(format!("{} is a {} and cannot be set", v.label(), c.name()))),
+            c => Err(Fail::error(format!(
+                "{} is a {} and cannot be set",
+                v.label(),
+                c.name()
+            ))),
         }
     }
 
@@ -142,18 +152,29 @@ impl<M: CoSimModel> Slave<M> {
                 batch.push((v, x));
             }
             let cx = s.cx();
-            s.s.model.set(&batch, &cx).map_err(|e| Self::fail(e, None))?;
+            s.s.model
+                .set(&batch, &cx)
+                .map_err(|e| Self::fail(e, None))?;
             Ok(Status::Ok)
         })
     }
 
     /// A get or set of String variables: none of this crate's models has one, so every value reference is
     /// unknown or of another type (an error naming it).
-    fn no_strings(&mut self, func: &'static str, allowed: u32, vr: Arg<&[u32]>, n: Arg<usize>) -> Status {
+    fn no_strings(
+        &mut self,
+        func: &'static str,
+        allowed: u32,
+        vr: Arg<&[u32]>,
+        n: Arg<usize>,
+    ) -> Status {
         self.call(func, allowed, |_| {
             let (vr, n) = (vr?, n?);
             if vr.len() != n {
-                return Err(Fail::error(format!("{} value references but {n} values", vr.len())));
+                return Err(Fail::error(format!(
+                    "{} value references but {n} values",
+                    vr.len()
+                )));
             }
             for r in vr {
                 check_family(lookup::<M>(*r)?, "String")?;
@@ -172,11 +193,18 @@ impl<M: CoSimModel> Slave<M> {
     }
     /// fmi2GetBoolean (fmi2True = 1, fmi2False = 0).
     pub fn get_boolean(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [i32]>) -> Status {
-        self.get("fmi2GetBoolean", "Boolean", vr, values, |x| i32::from(x != 0.0))
+        self.get("fmi2GetBoolean", "Boolean", vr, values, |x| {
+            i32::from(x != 0.0)
+        })
     }
     /// fmi2GetString (the value type is opaque: no String variables).
     pub fn get_string<T>(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [T]>) -> Status {
-        self.no_strings("fmi2GetString", masks::GET_VALUES, vr, values.map(|v| v.len()))
+        self.no_strings(
+            "fmi2GetString",
+            masks::GET_VALUES,
+            vr,
+            values.map(|v| v.len()),
+        )
     }
     /// fmi2SetReal.
     pub fn set_real(&mut self, vr: Arg<&[u32]>, values: Arg<&[f64]>) -> Status {
@@ -184,15 +212,24 @@ impl<M: CoSimModel> Slave<M> {
     }
     /// fmi2SetInteger (Integer and Enumeration variables).
     pub fn set_integer(&mut self, vr: Arg<&[u32]>, values: Arg<&[i32]>) -> Status {
-        self.set("fmi2SetInteger", "Integer", vr, values, |x| Ok(f64::from(x)))
+        self.set("fmi2SetInteger", "Integer", vr, values, |x| {
+            Ok(f64::from(x))
+        })
     }
     /// fmi2SetBoolean (any non-zero value is fmi2True).
     pub fn set_boolean(&mut self, vr: Arg<&[u32]>, values: Arg<&[i32]>) -> Status {
-        self.set("fmi2SetBoolean", "Boolean", vr, values, |x| Ok(f64::from(u8::from(x != 0))))
+        self.set("fmi2SetBoolean", "Boolean", vr, values, |x| {
+            Ok(f64::from(u8::from(x != 0)))
+        })
     }
     /// fmi2SetString.
     pub fn set_string<T>(&mut self, vr: Arg<&[u32]>, values: Arg<&[T]>) -> Status {
-        self.no_strings("fmi2SetString", masks::SET_VALUES, vr, values.map(|v| v.len()))
+        self.no_strings(
+            "fmi2SetString",
+            masks::SET_VALUES,
+            vr,
+            values.map(|v| v.len()),
+        )
     }
 
     /// fmi2SetRealInputDerivatives: Real inputs, orders up to the description's
@@ -203,36 +240,45 @@ impl<M: CoSimModel> Slave<M> {
         order: Arg<&[i32]>,
         values: Arg<&[f64]>,
     ) -> Status {
-        self.call("fmi2SetRealInputDerivatives", masks::SET_REAL_INPUT_DERIVATIVES, |s| {
-            let (vr, order, values) = (vr?, order?, values?);
-            check_len(vr, order)?;
-            check_len(vr, values)?;
-            let max = M::description().max_input_derivative_order;
-            let mut batch = Vec::with_capacity(vr.len());
-            for ((r, o), x) in vr.iter().zip(order).zip(values) {
-                let v = lookup::<M>(*r)?;
-                let continuous = v.variability == Variability::Continuous;
-                if !(v.causality == Causality::Input && v.ty == VarType::Real && continuous) {
-                    return Err(Fail::error(format!(
-                        "{} is not a continuous Real input; only those take derivatives",
-                        v.label()
-                    )));
+        self.call(
+            "fmi2SetRealInputDerivatives",
+            masks::SET_REAL_INPUT_DERIVATIVES,
+            |s| {
+                let (vr, order, values) = (vr?, order?, values?);
+                check_len(vr, order)?;
+                check_len(vr, values)?;
+                let max = M::description().max_input_derivative_order;
+                let mut batch = Vec::with_capacity(vr.len());
+                for ((r, o), x) in vr.iter().zip(order).zip(values) {
+                    let v = lookup::<M>(*r)?;
+                    let continuous = v.variability == Variability::Continuous;
+                    if !(v.causality == Causality::Input && v.ty == VarType::Real && continuous) {
+                        return Err(Fail::error(format!(
+                            "{} is not a continuous Real input; only those take derivatives",
+                            v.label()
+                        )));
+                    }
+                    if !(1..=max).contains(o) {
+                        return Err(Fail::error(format!(
+                            "{}: derivative order {o} is not supported (orders 1 to {max})",
+                            v.label()
+                        )));
+                    }
+                    if !x.is_finite() {
+                        return Err(Fail::error(format!(
+                            "{}: derivative {x} is not finite",
+                            v.label()
+                        )));
+                    }
+                    batch.push((v, *o, *x));
                 }
-                if !(1..=max).contains(o) {
-                    return Err(Fail::error(format!(
-                        "{}: derivative order {o} is not supported (orders 1 to {max})",
-                        v.label()
-                    )));
-                }
-                if !x.is_finite() {
-                    return Err(Fail::error(format!("{}: derivative {x} is not finite", v.label())));
-                }
-                batch.push((v, *o, *x));
-            }
-            let cx = s.cx();
-            s.s.model.set_input_derivatives(&batch, &cx).map_err(|e| Self::fail(e, None))?;
-            Ok(Status::Ok)
-        })
+                let cx = s.cx();
+                s.s.model
+                    .set_input_derivatives(&batch, &cx)
+                    .map_err(|e| Self::fail(e, None))?;
+                Ok(Status::Ok)
+            },
+        )
     }
 
     /// fmi2GetRealOutputDerivatives: Real outputs, orders up to maxOutputDerivativeOrder.
@@ -272,10 +318,14 @@ impl<M: CoSimModel> Slave<M> {
 
     /// fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false).
     pub fn get_directional_derivative(&mut self) -> Status {
-        self.call("fmi2GetDirectionalDerivative", masks::GET_DIRECTIONAL_DERIVATIVE, |_| -> Res {
-            Err(Fail::error(
+        self.call(
+            "fmi2GetDirectionalDerivative",
+            masks::GET_DIRECTIONAL_DERIVATIVE,
+            |_| -> Res {
+                Err(Fail::error(
                 "directional derivatives are not provided (providesDirectionalDerivative = false)",
             ))
-        })
+            },
+        )
     }
 }

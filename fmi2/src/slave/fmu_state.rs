@@ -65,13 +65,17 @@ struct Cursor<'a> {
 
 impl<'a> Cursor<'a> {
     fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
-        let end = self.pos.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or_else(|| {
-            format!(
-                "truncated: {what} needs {n} bytes at offset {}, {} left",
-                self.pos,
-                self.bytes.len() - self.pos
-            )
-        })?;
+        let end = self
+            .pos
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or_else(|| {
+                format!(
+                    "truncated: {what} needs {n} bytes at offset {}, {} left",
+                    self.pos,
+                    self.bytes.len() - self.pos
+                )
+            })?;
         let s = &self.bytes[self.pos..end];
         self.pos = end;
         Ok(s)
@@ -119,7 +123,10 @@ pub(crate) fn serialize<M: CoSimModel>(snap: &Snapshot<M>) -> Vec<u8> {
 pub(crate) fn deserialize<M: CoSimModel>(fresh: &M, bytes: &[u8]) -> Result<Snapshot<M>, String> {
     let mut r = Cursor { bytes, pos: 0 };
     if r.take(8, "magic")? != M::STATE_MAGIC {
-        return Err(format!("not a {} FMU state (wrong magic)", M::description().model_name));
+        return Err(format!(
+            "not a {} FMU state (wrong magic)",
+            M::description().model_name
+        ));
     }
     let version = r.u32("format version")?;
     if version != M::STATE_VERSION {
@@ -141,12 +148,18 @@ pub(crate) fn deserialize<M: CoSimModel>(fresh: &M, bytes: &[u8]) -> Result<Snap
     let checksum = r.u64("checksum")?;
     let payload = r.take(plen, "payload")?;
     if r.pos != bytes.len() {
-        return Err(format!("{} bytes after the end of the state", bytes.len() - r.pos));
+        return Err(format!(
+            "{} bytes after the end of the state",
+            bytes.len() - r.pos
+        ));
     }
     if fnv1a64(payload) != checksum {
         return Err("checksum mismatch: the state is corrupted".into());
     }
-    let mut r = Cursor { bytes: payload, pos: 0 };
+    let mut r = Cursor {
+        bytes: payload,
+        pos: 0,
+    };
     let m = r.u8("state-machine state")?;
     let machine = MachineState::from_u8(m)
         .filter(|s| {
@@ -254,7 +267,11 @@ impl<M: CoSimModel> Slave<M> {
     }
 
     /// fmi2SerializedFMUstateSize.
-    pub fn serialized_fmu_state_size(&mut self, state: Arg<&Snapshot<M>>, size: Arg<&mut usize>) -> Status {
+    pub fn serialized_fmu_state_size(
+        &mut self,
+        state: Arg<&Snapshot<M>>,
+        size: Arg<&mut usize>,
+    ) -> Status {
         self.call("fmi2SerializedFMUstateSize", masks::FMU_STATE, |_| {
             let state = state?;
             let size = size?;

@@ -21,6 +21,34 @@ use crate::status::{
 };
 use crate::uri::file_uri_to_path;
 
+/// The arguments of fmi2Instantiate as the C boundary read them (`None` for NULL strings).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Instantiate<'a> {
+    /// instanceName.
+    pub name: Option<&'a str>,
+    /// fmuType (fmi2ModelExchange 0, fmi2CoSimulation 1; any other int is refused).
+    pub fmu_type: i32,
+    /// fmuGUID.
+    pub guid: Option<&'a str>,
+    /// fmuResourceLocation (a `file:` URI).
+    pub resource_location: Option<&'a str>,
+    /// loggingOn.
+    pub logging_on: bool,
+}
+
+impl<'a> Instantiate<'a> {
+    /// A Co-Simulation instance named `name` of the FMU with `guid`, without resources or debug logging.
+    pub fn co_simulation(name: &'a str, guid: &'a str) -> Self {
+        Instantiate {
+            name: Some(name),
+            fmu_type: CO_SIMULATION,
+            guid: Some(guid),
+            resource_location: None,
+            logging_on: false,
+        }
+    }
+}
+
 /// Where messages go: the logger, filtered by category.
 pub(crate) struct Sink<'a> {
     pub(crate) logger: Option<&'a dyn Logger>,
@@ -88,7 +116,12 @@ impl<M: CoSimModel> Slave<M> {
     }
 
     /// The state machine: runs `f` if `func` is allowed now; logs a failure and moves to `error` for errors.
-    pub fn call(&mut self, func: &'static str, allowed: u32, f: impl FnOnce(&mut Self) -> Res) -> Status {
+    pub fn call(
+        &mut self,
+        func: &'static str,
+        allowed: u32,
+        f: impl FnOnce(&mut Self) -> Res,
+    ) -> Status {
         let st = self.s.machine;
         if st == MachineState::Fatal {
             self.log_status(
@@ -140,20 +173,24 @@ impl<M: CoSimModel> Slave<M> {
     }
 
     /// fmi2Instantiate. Errors are logged and give `None` (the C side returns NULL).
-    pub fn instantiate(
-        name: Option<&str>,
-        fmu_type: i32,
-        guid: Option<&str>,
-        resource_location: Option<&str>,
-        logging_on: bool,
-        logger: Option<Box<dyn Logger>>,
-    ) -> Option<Self> {
+    pub fn instantiate(args: Instantiate<'_>, logger: Option<Box<dyn Logger>>) -> Option<Self> {
+        let Instantiate {
+            name,
+            fmu_type,
+            guid,
+            resource_location,
+            logging_on,
+        } = args;
         let mut enabled = vec![logging_on; Self::categories().len()];
         enabled[LOG_ERROR] = true;
         enabled[LOG_WARNING] = true;
         let fail = |msg: String| {
             if let Some(l) = &logger {
-                l.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {msg}"));
+                l.log(
+                    Status::Error,
+                    "logStatusError",
+                    &format!("fmi2Instantiate: {msg}"),
+                );
             }
         };
         if name.is_none_or(str::is_empty) {
@@ -163,11 +200,16 @@ impl<M: CoSimModel> Slave<M> {
         match fmu_type {
             CO_SIMULATION => {}
             MODEL_EXCHANGE => {
-                fail("fmuType fmi2ModelExchange is not supported: this FMU is Co-Simulation only".into());
+                fail(
+                    "fmuType fmi2ModelExchange is not supported: this FMU is Co-Simulation only"
+                        .into(),
+                );
                 return None;
             }
             t => {
-                fail(format!("fmuType {t} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+                fail(format!(
+                    "fmuType {t} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ));
                 return None;
             }
         }
@@ -255,7 +297,14 @@ impl<M: CoSimModel> Slave<M> {
     }
 
     /// fmi2SetupExperiment (the solver's own tolerance is the model's; the master's is not imposed on it).
-    pub fn setup_experiment(&mut self, td: bool, tol: f64, start: f64, sd: bool, stop: f64) -> Status {
+    pub fn setup_experiment(
+        &mut self,
+        td: bool,
+        tol: f64,
+        start: f64,
+        sd: bool,
+        stop: f64,
+    ) -> Status {
         self.call("fmi2SetupExperiment", masks::SETUP_EXPERIMENT, |s| {
             if !start.is_finite() {
                 return Err(Fail::error(format!("startTime {start} is not finite")));
@@ -266,7 +315,9 @@ impl<M: CoSimModel> Slave<M> {
                 )));
             }
             if td && !(tol.is_finite() && tol > 0.0) {
-                return Err(Fail::error(format!("tolerance {tol} is not finite and > 0")));
+                return Err(Fail::error(format!(
+                    "tolerance {tol} is not finite and > 0"
+                )));
             }
             let stop = sd.then_some(stop);
             s.s.model
@@ -282,33 +333,40 @@ impl<M: CoSimModel> Slave<M> {
 
     /// fmi2EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self) -> Status {
-        self.call("fmi2EnterInitializationMode", masks::ENTER_INITIALIZATION_MODE, |s| {
-            s.s.machine = MachineState::InitializationMode;
-            Ok(Status::Ok)
-        })
+        self.call(
+            "fmi2EnterInitializationMode",
+            masks::ENTER_INITIALIZATION_MODE,
+            |s| {
+                s.s.machine = MachineState::InitializationMode;
+                Ok(Status::Ok)
+            },
+        )
     }
 
     /// fmi2ExitInitializationMode: the model checks its parameters and starts; its warnings are logged and
     /// answered with fmi2Warning.
     pub fn exit_initialization_mode(&mut self) -> Status {
-        self.call("fmi2ExitInitializationMode", masks::EXIT_INITIALIZATION_MODE, |s| {
-            s.s.time = s.s.start_time;
-            let cx = s.cx();
-            let warnings = s
-                .s
-                .model
-                .initialize(&cx)
-                .map_err(|e| Fail::error(access::model_message::<M>(e, None)))?;
-            s.s.last_successful_time = s.s.start_time;
-            s.s.machine = MachineState::StepComplete;
-            if warnings.is_empty() {
-                return Ok(Status::Ok);
-            }
-            for w in &warnings {
-                s.log_status(Status::Warning, &format!("fmi2ExitInitializationMode: {w}"));
-            }
-            Ok(Status::Warning)
-        })
+        self.call(
+            "fmi2ExitInitializationMode",
+            masks::EXIT_INITIALIZATION_MODE,
+            |s| {
+                s.s.time = s.s.start_time;
+                let cx = s.cx();
+                let warnings =
+                    s.s.model
+                        .initialize(&cx)
+                        .map_err(|e| Fail::error(access::model_message::<M>(e, None)))?;
+                s.s.last_successful_time = s.s.start_time;
+                s.s.machine = MachineState::StepComplete;
+                if warnings.is_empty() {
+                    return Ok(Status::Ok);
+                }
+                for w in &warnings {
+                    s.log_status(Status::Warning, &format!("fmi2ExitInitializationMode: {w}"));
+                }
+                Ok(Status::Warning)
+            },
+        )
     }
 
     /// fmi2Terminate.

@@ -18,7 +18,8 @@ impl StepLog for Log<'_> {
     }
     fn log(&mut self, category: usize, message: &str) {
         if self.0.is_enabled(category) {
-            self.0.emit(Status::Ok, category, &format!("fmi2DoStep: {message}"));
+            self.0
+                .emit(Status::Ok, category, &format!("fmi2DoStep: {message}"));
         }
     }
 }
@@ -28,7 +29,9 @@ fn status_kind(func: &str, kind: i32, wanted: i32) -> Res {
         return Err(Fail::error(format!("{kind} is not an fmi2StatusKind")));
     }
     if kind != wanted {
-        return Err(Fail::discard(format!("status kind {kind} is not available through {func}")));
+        return Err(Fail::discard(format!(
+            "status kind {kind} is not available through {func}"
+        )));
     }
     Ok(Status::Ok)
 }
@@ -87,7 +90,9 @@ impl<M: CoSimModel> Slave<M> {
     /// fmi2CancelStep: there is never an asynchronous step to cancel (canRunAsynchronuously = false).
     pub fn cancel_step(&mut self) -> Status {
         self.call("fmi2CancelStep", masks::CANCEL_STEP, |_| {
-            Err(Fail::error("no asynchronous step (canRunAsynchronuously = false)"))
+            Err(Fail::error(
+                "no asynchronous step (canRunAsynchronuously = false)",
+            ))
         })
     }
 

@@ -116,8 +116,12 @@ fn run() -> Result<(), Error> {
     }
     entries.push((
         "documentation/index.html".into(),
-        fmu_pack::doc::index_html(&fmu_pack::model::doc_model::<vaulter::Vaulter>(), &header, &checked)
-            .into_bytes(),
+        fmu_pack::doc::index_html(
+            &fmu_pack::model::doc_model::<vaulter::Vaulter>(),
+            &header,
+            &checked,
+        )
+        .into_bytes(),
         0o644,
     ));
     let dir = build::target_dir(&root).join("fmu");

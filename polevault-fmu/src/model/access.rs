@@ -33,7 +33,9 @@ impl PoleVault {
             }
             let params = self.effective()?;
             check_profile(&params, &self.profile)?;
-            let v = self.initial_vault(&params, cx.start_time).map_err(|e| describe(&e))?;
+            let v = self
+                .initial_vault(&params, cx.start_time)
+                .map_err(|e| describe(&e))?;
             self.preview = Some(v);
         }
         match (&self.vault, &self.preview) {
@@ -66,13 +68,19 @@ impl PoleVault {
         let mut params = self.params.clone();
         let (mut apply, mut host_set) = (self.apply_scenario, self.host_set);
         let mut inputs = self.inputs;
-        if values.iter().any(|(v, _)| matches!(v.binding, Binding::Input(_))) {
+        if values
+            .iter()
+            .any(|(v, _)| matches!(v.binding, Binding::Input(_)))
+        {
             inputs.advance_to(cx.time);
         }
         for (v, x) in values {
             let r = match v.binding {
                 Binding::Param { set, .. } => {
-                    let k = PARAMETERS.iter().position(|i| i.name == v.name).expect("a parameter of the list");
+                    let k = PARAMETERS
+                        .iter()
+                        .position(|i| i.name == v.name)
+                        .expect("a parameter of the list");
                     host_set |= 1 << k;
                     set(&mut params, *x)
                 }
@@ -98,7 +106,10 @@ impl PoleVault {
         }
         // The preview vault depends on the parameters and, with an external driver, on the inputs (its
         // starting posture).
-        if params != self.params || inputs != self.inputs || (apply, host_set) != (self.apply_scenario, self.host_set) {
+        if params != self.params
+            || inputs != self.inputs
+            || (apply, host_set) != (self.apply_scenario, self.host_set)
+        {
             self.preview = None;
         }
         self.params = params;
@@ -162,20 +173,30 @@ impl PoleVault {
     /// forward over one solver step before the first.
     fn output_rates(&self, cx: &Context) -> Result<Vec<f64>, String> {
         let Some(vault) = self.vault.as_ref() else {
-            return Err("no vault (output derivatives are available after fmi2ExitInitializationMode)".into());
+            return Err(
+                "no vault (output derivatives are available after fmi2ExitInitializationMode)"
+                    .into(),
+            );
         };
         let now = variables::real_output_values(vault.outputs());
         let (t0, then) = &self.step_start;
         let t = cx.time;
         if !then.is_empty() && t > *t0 {
-            return Ok(now.iter().zip(then).map(|(a, b)| (a - b) / (t - t0)).collect());
+            return Ok(now
+                .iter()
+                .zip(then)
+                .map(|(a, b)| (a - b) / (t - t0))
+                .collect());
         }
         let mut ahead = vault.clone();
         let dt = self.params.solver_time_step;
         if self.params.vaulter_motion_source == MotionSource::External {
-            ahead
-                .set_inputs(&self.inputs)
-                .map_err(|e| format!("the inputs do not allow a step to estimate the rates: {}", describe(&e)))?;
+            ahead.set_inputs(&self.inputs).map_err(|e| {
+                format!(
+                    "the inputs do not allow a step to estimate the rates: {}",
+                    describe(&e)
+                )
+            })?;
         }
         ahead
             .advance(ahead.time() + dt, &mut |_, _| {})

@@ -12,8 +12,8 @@ use std::sync::Arc;
 use fmi2::{CoSimModel, Context, Description, ModelError, Start, StepError, StepLog, Variable};
 use polevault::engine::solid::ProfileTable;
 use polevault::vault::{
-    InputSample, MotionSource, ProfileSource, ReferenceSet, ReferenceVault, ReferenceVaults, Vault, VaultError,
-    VaultParams,
+    InputSample, MotionSource, ProfileSource, ReferenceSet, ReferenceVault, ReferenceVaults, Vault,
+    VaultError, VaultParams,
 };
 
 use crate::variables::{self, Binding, Calculated, VARIABLES};
@@ -62,9 +62,14 @@ pub(crate) fn check_clock(what: &str, t: f64, params: &VaultParams) -> Result<()
 
 /// With `pole.profile` = table, an error saying why the FMU has no table (the parameters' own check would
 /// only say that none is given).
-pub(crate) fn check_profile(p: &VaultParams, profile: &Result<ProfileTable, String>) -> Result<(), String> {
+pub(crate) fn check_profile(
+    p: &VaultParams,
+    profile: &Result<ProfileTable, String>,
+) -> Result<(), String> {
     match (&p.pole_profile, profile) {
-        (ProfileSource::Table, Err(why)) => Err(format!("pole.profile = table needs resources/{PROFILE_FILE}: {why}")),
+        (ProfileSource::Table, Err(why)) => Err(format!(
+            "pole.profile = table needs resources/{PROFILE_FILE}: {why}"
+        )),
         _ => Ok(()),
     }
 }
@@ -123,12 +128,17 @@ impl PoleVault {
         }
         let set = self.params.vaulter_reference;
         for (name, value) in self.reference.get(set).scenario() {
-            let k = polevault::vault::PARAMETERS.iter().position(|i| i.name == name);
+            let k = polevault::vault::PARAMETERS
+                .iter()
+                .position(|i| i.name == name);
             if k.is_some_and(|k| self.host_set & (1 << k) != 0) {
                 continue;
             }
             p.set_by_name(name, value).map_err(|e| {
-                format!("the scenario of vaulter.reference = {} ({name}={value}): {e}", set.item_name())
+                format!(
+                    "the scenario of vaulter.reference = {} ({name}={value}): {e}",
+                    set.item_name()
+                )
             })?;
         }
         Ok(p)
@@ -159,11 +169,12 @@ impl PoleVault {
         }
     }
 
-
     /// The keyframe sets of `vaulter.reference`, each from its file in the resources
     /// ([`ReferenceVaults::load`]), the built-in one with a warning when it cannot be read. A file that exists
     /// but does not parse is an error.
-    fn load_references(resources: &Result<PathBuf, String>) -> Result<(ReferenceVaults, Vec<String>), String> {
+    fn load_references(
+        resources: &Result<PathBuf, String>,
+    ) -> Result<(ReferenceVaults, Vec<String>), String> {
         match resources {
             Ok(dir) => ReferenceVaults::load(dir).map_err(|e| e.to_string()),
             Err(why) => Ok((
@@ -177,7 +188,11 @@ impl PoleVault {
 
     /// The vault at the start of the experiment: with the built-in reference motion it starts from the
     /// reference take-off posture; with an external driver from the relative position on the inputs.
-    pub(crate) fn initial_vault(&self, params: &VaultParams, start_time: f64) -> Result<Vault, VaultError> {
+    pub(crate) fn initial_vault(
+        &self,
+        params: &VaultParams,
+        start_time: f64,
+    ) -> Result<Vault, VaultError> {
         let reference: &ReferenceVault = self.reference.get(params.vaulter_reference);
         let rel0 = match params.vaulter_motion_source {
             MotionSource::Reference => reference.takeoff_com(),
@@ -215,7 +230,10 @@ impl CoSimModel for PoleVault {
     fn instantiate(resources: Result<PathBuf, String>) -> Result<(Self, Vec<String>), ModelError> {
         let (reference, warnings) = Self::load_references(&resources)?;
         let profile = Self::load_profile(&resources);
-        Ok((Self::fresh(Arc::new(reference), Arc::new(profile)), warnings))
+        Ok((
+            Self::fresh(Arc::new(reference), Arc::new(profile)),
+            warnings,
+        ))
     }
 
     fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ModelError> {
@@ -232,7 +250,11 @@ impl CoSimModel for PoleVault {
         self.read(v, cx).map_err(ModelError::Message)
     }
 
-    fn set(&mut self, values: &[(&'static Variable<Binding>, f64)], cx: &Context) -> Result<(), ModelError> {
+    fn set(
+        &mut self,
+        values: &[(&'static Variable<Binding>, f64)],
+        cx: &Context,
+    ) -> Result<(), ModelError> {
         self.write(values, cx)
     }
 
@@ -261,7 +283,9 @@ impl CoSimModel for PoleVault {
         check_clock("startTime", cx.start_time, &params)?;
         let vault = match self.preview.take() {
             Some(v) => v,
-            None => self.initial_vault(&params, cx.start_time).map_err(|e| describe(&e))?,
+            None => self
+                .initial_vault(&params, cx.start_time)
+                .map_err(|e| describe(&e))?,
         };
         self.vault = Some(vault);
         self.params = params;
@@ -285,7 +309,12 @@ impl CoSimModel for PoleVault {
         )])
     }
 
-    fn do_step(&mut self, cx: &Context, t_end: f64, log: &mut dyn StepLog) -> Result<(), StepError> {
+    fn do_step(
+        &mut self,
+        cx: &Context,
+        t_end: f64,
+        log: &mut dyn StepLog,
+    ) -> Result<(), StepError> {
         self.step(cx, t_end, log)
     }
 

@@ -18,9 +18,18 @@ pub(crate) fn kind_category(kind: LogKind) -> LogCategory {
 }
 
 impl PoleVault {
-    pub(super) fn step(&mut self, cx: &Context, t_end: f64, log: &mut dyn StepLog) -> Result<(), StepError> {
-        check_clock("the step's end currentCommunicationPoint + communicationStepSize", t_end, &self.params)
-            .map_err(StepError::Refused)?;
+    pub(super) fn step(
+        &mut self,
+        cx: &Context,
+        t_end: f64,
+        log: &mut dyn StepLog,
+    ) -> Result<(), StepError> {
+        check_clock(
+            "the step's end currentCommunicationPoint + communicationStepSize",
+            t_end,
+            &self.params,
+        )
+        .map_err(StepError::Refused)?;
         let time = cx.time;
         let external = self.params.vaulter_motion_source == MotionSource::External;
         let Some(vault) = self.vault.as_mut() else {

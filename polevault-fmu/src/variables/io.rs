@@ -46,7 +46,10 @@ pub enum InputSlot {
 /// holding (the vault's [`InputSample`], the one input model: the FMU hands over samples and derivatives, the
 /// vault predicts).
 pub fn initial_inputs() -> InputSample {
-    InputSample::at_rest(polevault::vault::ReferenceVault::builtin().takeoff_com(), 0.0)
+    InputSample::at_rest(
+        polevault::vault::ReferenceVault::builtin().takeoff_com(),
+        0.0,
+    )
 }
 
 #[cfg(test)]

@@ -79,9 +79,11 @@ pub fn start(v: &Variable) -> Option<Start> {
         Binding::Input(InputSlot::XRel) => Some(Start::Real(i.value[0])),
         Binding::Input(InputSlot::YRel) => Some(Start::Real(i.value[1])),
         Binding::Input(InputSlot::Release) => Some(Start::Boolean(i.release)),
-        Binding::Calculated(_) | Binding::Constant(_) | Binding::OutReal { .. } | Binding::OutInt(_) | Binding::OutBool(_) => {
-            None
-        }
+        Binding::Calculated(_)
+        | Binding::Constant(_)
+        | Binding::OutReal { .. }
+        | Binding::OutInt(_)
+        | Binding::OutBool(_) => None,
     }
 }
 
@@ -107,7 +109,9 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
 /// and accelerations of the mass and of the tip frame.
 pub fn output_derivative(vr: u32, out: &Outputs) -> Option<f64> {
     match by_vr(vr)?.binding {
-        Binding::OutReal { rate: Some(rate), .. } => Some(rate(out)),
+        Binding::OutReal {
+            rate: Some(rate), ..
+        } => Some(rate(out)),
         _ => None,
     }
 }
@@ -156,7 +160,9 @@ mod tests {
                     ));
                     assert_eq!(v.initial, Some(Initial::Exact), "{}", v.name);
                     assert!(start(v).is_some());
-                    assert!(param_field(v).is_some() || matches!(v.binding, Binding::ApplyScenario));
+                    assert!(
+                        param_field(v).is_some() || matches!(v.binding, Binding::ApplyScenario)
+                    );
                 }
                 Causality::CalculatedParameter => {
                     assert!(matches!(
@@ -165,7 +171,10 @@ mod tests {
                     ));
                     assert_eq!(v.initial, Some(Initial::Calculated));
                     assert!(start(v).is_none());
-                    assert!(matches!(v.binding, Binding::Calculated(_) | Binding::Constant(_)));
+                    assert!(matches!(
+                        v.binding,
+                        Binding::Calculated(_) | Binding::Constant(_)
+                    ));
                 }
                 Causality::Input => {
                     assert!(v.initial.is_none());

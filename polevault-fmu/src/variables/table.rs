@@ -44,10 +44,30 @@ macro_rules! calculated {
 
 macro_rules! out {
     ($vr:expr, $name:expr, Real, $variability:ident, $unit:expr, $display:expr, $field:ident, $desc:expr) => {
-        out!($vr, $name, Real, $variability, $unit, $display, $field, None, $desc)
+        out!(
+            $vr,
+            $name,
+            Real,
+            $variability,
+            $unit,
+            $display,
+            $field,
+            None,
+            $desc
+        )
     };
     ($vr:expr, $name:expr, Real, $variability:ident, $unit:expr, $display:expr, $field:ident => $rate:ident, $desc:expr) => {
-        out!($vr, $name, Real, $variability, $unit, $display, $field, Some(|o: &Outputs| o.$rate), $desc)
+        out!(
+            $vr,
+            $name,
+            Real,
+            $variability,
+            $unit,
+            $display,
+            $field,
+            Some(|o: &Outputs| o.$rate),
+            $desc
+        )
     };
     ($vr:expr, $name:expr, Real, $variability:ident, $unit:expr, $display:expr, $field:ident, $rate:expr, $desc:expr) => {
         Variable {
@@ -62,7 +82,10 @@ macro_rules! out {
             min: None,
             max: None,
             description: $desc,
-            binding: Binding::OutReal { get: |o| o.$field, rate: $rate },
+            binding: Binding::OutReal {
+                get: |o| o.$field,
+                rate: $rate,
+            },
         }
     };
     ($vr:expr, $name:expr, Integer, $field:ident, $desc:expr) => {
@@ -119,7 +142,10 @@ macro_rules! shape {
                 $n,
                 " of 11, equally spaced along the pole from the box (1) to the tip (11)"
             ),
-            binding: Binding::OutReal { get: |o| o.$field[$i], rate: None },
+            binding: Binding::OutReal {
+                get: |o| o.$field[$i],
+                rate: None,
+            },
         }
     };
 }
