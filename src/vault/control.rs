@@ -14,8 +14,8 @@
 
 use super::input::External;
 use super::limiter::{Limiter, CATCH_UP_TIME};
-use super::params::{MotionSource, VaultParams};
-use super::reference::{Interpolation, ReferenceVault};
+use super::params::{Interpolation, MotionSource, VaultParams};
+use super::reference::ReferenceVault;
 use super::sensor::Sensor;
 
 /// Smallest h_m,rel range over which the second part of the reference vault is laid (see

@@ -50,13 +50,13 @@ pub use losses::BOX_FRICTION_RATE;
 pub use outputs::{Outputs, N_SHAPE_STATIONS, VALID_X};
 pub use crate::for_each_parameter;
 pub use params::{
-    field_name_of, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel, PoleVelocity,
-    ProfileSource, Range, ReferenceSet, StiffnessFrom, VaultParams, FLEX_TEST_GRAVITY,
-    FLEX_TEST_MASS, PARAMETERS,
+    field_name_of, Interpolation, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel,
+    PoleVelocity, ProfileSource, Range, ReferenceSet, StiffnessFrom, VaultParams, MAX_PRE_BEND,
+    PARAMETERS,
 };
 pub use presim::PoleProfile;
-pub use profile::MAX_PRE_BEND;
-pub use reference::{Interpolation, Keyframe, ReferenceVault, ReferenceVaults};
+pub use profile::{FLEX_TEST_GRAVITY, FLEX_TEST_MASS};
+pub use reference::{Keyframe, ReferenceVault, ReferenceVaults};
 pub use sensor::SENSOR_TIME_CONSTANT;
 pub use sim::{LogKind, Vault, BLOCK_STEPS};
 pub use state::STATE_VERSION;

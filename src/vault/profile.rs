@@ -1,6 +1,7 @@
 //! The pole as it is built: its profile along the length (linear taper of the outer
 //! radius and of the wall, a raised-cosine stiffness multiplier for a stiffer middle, a pre-bend), the
-//! simulated flex test of that pole, and the calibration of the modulus from a flex number.
+//! continuum pole's mesh and material, the simulated flex test of that pole, and the calibration of the
+//! modulus from a flex number.
 //!
 //! # Profile
 //! At the arc-length fraction u = s/L from the base (0) to the tip (1):
@@ -38,15 +39,14 @@
 //! found so that the flex number is `pole.flexTarget`: the deflection is nearly ∝ 1/E, so a secant on
 //! (ln E, ln f) from E = pole.E converges in a few flex tests, to 1e-10 relative (1e-9 cm).
 
-use super::{ProfileSource, StiffnessFrom, VaultError, VaultParams, FLEX_TEST_GRAVITY};
+use super::error::VaultError;
+use super::params::{PoleModel, ProfileSource, StiffnessFrom, VaultParams};
 use crate::engine::solid::TubeProfile;
 use crate::engine::{
     Constraint, CorotBeam, Dof, Model, NewtonSettings, NodeKind, Statics, TubeSection,
 };
 use std::f64::consts::PI;
 
-/// Largest pre-bend sag as a fraction of the length.
-pub const MAX_PRE_BEND: f64 = 0.2;
 /// Relative tolerance of the calibrated flex number.
 const CALIBRATION_REL_TOL: f64 = 1e-10;
 /// Flex tests a calibration may take.
@@ -121,7 +121,7 @@ impl VaultParams {
     /// the tube's exact area and second moment: equal to the beam's to rounding).
     pub fn bending_stiffness_used(&self) -> Result<f64, VaultError> {
         let e = self.pole_modulus()?;
-        if self.pole_model == super::PoleModel::Continuum {
+        if self.pole_model == PoleModel::Continuum {
             let (m, nodes) = crate::engine::Model::continuum_pole(
                 0.0,
                 self.tube_mesh(),
@@ -166,7 +166,7 @@ impl VaultParams {
     /// With `pole.model = continuum` the same test on the solid tube
     /// ([`flex_number_continuum`](Self::flex_number_continuum)).
     pub fn flex_number_for(&self, e: f64) -> Result<f64, VaultError> {
-        if self.pole_model == super::PoleModel::Continuum {
+        if self.pole_model == PoleModel::Continuum {
             return self.flex_number_continuum(e);
         }
         let l = self.pole_length;
@@ -335,6 +335,86 @@ pub(crate) fn add_pole(
 /// The equally spaced stations of a pole of `n` elements (exactly add_beam's).
 pub(crate) fn stations(n: usize) -> Vec<f64> {
     (0..=n).map(|i| i as f64 / n as f64).collect()
+}
+
+/// Mass hung at mid-span in the flex test (section 2.2: 22.7 kg, 50 lb): the default of `flexTest.mass`.
+pub const FLEX_TEST_MASS: f64 = 22.7;
+/// The gravity the flex test mass is weighed with.
+pub const FLEX_TEST_GRAVITY: f64 = 9.81;
+
+impl VaultParams {
+    /// The continuum pole's mesh (the engine's default grading and exact section, the mesh counts of
+    /// `pole.nCirc`, `pole.nWall`, `pole.nAxial`).
+    pub fn tube_mesh(&self) -> crate::engine::solid::TubeMeshParams {
+        crate::engine::solid::TubeMeshParams {
+            length: self.pole_length,
+            r_out: self.pole_radius,
+            wall: self.pole_thickness,
+            n_circ: self.pole_n_circ,
+            n_wall: self.pole_n_wall,
+            n_axial: self.pole_n_axial,
+            profile: self.tube_profile(),
+            ..crate::engine::solid::TubeMeshParams::paper()
+        }
+    }
+
+    /// The continuum pole's material, density scaled by `density_factor`.
+    pub fn continuum_material(&self, density_factor: f64) -> crate::engine::ContinuumMaterial {
+        crate::engine::ContinuumMaterial {
+            e: self.pole_e,
+            nu: self.pole_poisson,
+            rho: self.pole_density * density_factor,
+        }
+    }
+
+    /// The flex test on the continuum pole with modulus `e` (see [`flex_number`](Self::flex_number)): base node
+    /// pinned, tip node on a roller, the load spread over the mid-span section
+    /// ([`ContinuumPole::section_loads`](crate::engine::ContinuumPole::section_loads)), the deflection that of
+    /// the mid-span section's centroid.
+    pub(crate) fn flex_number_continuum(&self, e: f64) -> Result<f64, VaultError> {
+        let err = |e: crate::engine::SolverError| VaultError::Solver {
+            time: 0.0,
+            context: "flex test",
+            source: e,
+        };
+        let l = self.pole_length;
+        let (mut m, nodes) = Model::continuum_pole(
+            0.0,
+            self.tube_mesh(),
+            crate::engine::ContinuumMaterial {
+                e,
+                ..self.continuum_material(1.0)
+            },
+            [0.0, 0.0],
+            0.0,
+        )
+        .map_err(err)?;
+        m.pin(nodes.base);
+        m.add_constraint(Constraint::fix(m.dof_of(nodes.tip, Dof::Y), 0.0));
+        let pole = m.continuum_poles()[nodes.pole].clone();
+        let loads = pole.section_loads(0.5 * l, [0.0, -self.flex_test_mass * FLEX_TEST_GRAVITY]);
+        m.loads.extend(loads);
+        let settings = NewtonSettings {
+            tol: 1e-10,
+            max_iter: 40,
+            max_cuts: 0,
+            length_scale: l,
+        };
+        let mut st = Statics::new(&m, settings).map_err(err)?;
+        let mut q = m.reference_q();
+        let mut lam = vec![0.0; m.n_lagrange()];
+        const STEPS: usize = 4;
+        for k in 1..=STEPS {
+            st.solve(&m, &mut q, &mut lam, k as f64 / STEPS as f64)
+                .map_err(err)?;
+        }
+        if self.pole_pre_bend == 0.0 {
+            return Ok(-pole.centreline(&q, 3)[1][1] * 100.0);
+        }
+        // The pre-bent pole lies with its bend along the load: the deflection from its unloaded mid-span.
+        let q0 = m.reference_q();
+        Ok(-(pole.centreline(&q, 3)[1][1] - pole.centreline(&q0, 3)[1][1]) * 100.0)
+    }
 }
 
 #[cfg(test)]

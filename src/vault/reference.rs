@@ -21,7 +21,8 @@
 //! cannot choose `pole.profile = table`: it has no table to give); `vaulter.reference` itself cannot be one.
 
 use super::body::{self, Posture};
-use super::{ReferenceSet, VaultError, VaultParams, PARAMETERS};
+use super::error::VaultError;
+use super::params::{Interpolation, ReferenceSet, StiffnessFrom, VaultParams, PARAMETERS};
 
 /// The comment that lists the parameters a keyframe set was made for: `# scenario: name=value name=value ...`.
 pub const SCENARIO_DIRECTIVE: &str = "scenario:";
@@ -198,16 +199,6 @@ fn parse_optional(field: &str, line: usize, col: usize) -> Result<Option<f64>, V
 }
 
 /// Linear interpolation in a table with strictly increasing keys, clamped outside it.
-/// How the COM tables are interpolated between keyframes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Interpolation {
-    /// Straight lines between keyframes, as in the paper. The prescribed relative velocity jumps at every
-    /// keyframe; each jump is an impulse that the pole absorbs as high-frequency vibration.
-    Linear = 1,
-    /// C¹ monotone cubic (Fritsch–Carlson) through the same keyframes: no velocity jumps, no overshoot.
-    MonotoneCubic = 2,
-}
-
 fn interpolate(table: &[(f64, [f64; 2])], key: f64, mode: Interpolation) -> [f64; 2] {
     let (first, last) = (table[0], table[table.len() - 1]);
     if key.is_nan() || key <= first.0 {
@@ -519,7 +510,7 @@ impl VaultParams {
                 let made = (info.get)(&want);
                 // With the stiffness from a flex number pole.E is only the calibration's first guess: the
                 // modulus the pole is built with is the one to compare.
-                if name == "pole.E" && self.pole_stiffness_from == super::StiffnessFrom::FlexNumber {
+                if name == "pole.E" && self.pole_stiffness_from == StiffnessFrom::FlexNumber {
                     return match self.pole_modulus() {
                         Ok(e) if ((e - made) / made).abs() <= 1e-6 => None,
                         Ok(e) => Some(format!(
