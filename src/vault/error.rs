@@ -56,6 +56,15 @@ impl fmt::Display for VaultError {
     }
 }
 
+/// The [`VaultError::Solver`] of a solver failure at `time` in `context` (for `map_err`).
+pub(crate) fn solver_err(context: &'static str, time: f64) -> impl Fn(SolverError) -> VaultError {
+    move |source| VaultError::Solver {
+        time,
+        context,
+        source,
+    }
+}
+
 impl std::error::Error for VaultError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {

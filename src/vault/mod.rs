@@ -4,7 +4,8 @@
 //! Where each job lives (each file imports only files below it in this list):
 //! - `error`, `clock`, `serial`: [`VaultError`], the time resolution a clock must have, the little-endian
 //!   writer and checked reader shared by vault and FMU states.
-//! - [`params`](VaultParams): THE parameter list (one declaration per parameter) and its validation.
+//! - [`params`](VaultParams): THE parameter list (one declaration per parameter) and its validation (a
+//!   folder: `value`, `enums`, `list`, `checks`).
 //! - `body`, `reference`: the 6-segment vaulter of Table 1 and the reference vault (keyframe tables).
 //! - `profile`, `rig`, `losses`, `presim`: the pole as built, the engine model, the losses, the
 //!   pre-simulation of section 2.4.
@@ -15,8 +16,10 @@
 //!   step; `events`: location of the switch and the release inside a step; `technique`: the law stand-alone.
 //! - `outputs`: the [`Outputs`] a vault reports and the running metrics.
 //! - `snapshot`: THE rollback (engine checkpoint and the vault's records).
-//! - `state`: the serialized state (one field list for writing and reading) and its version.
-//! - `sim`: the [`Vault`] — construction, THE time grid and the stepping loop that drives the engine.
+//! - `state`: the serialized state (one field list for writing and reading) and its version, over the
+//!   vault's parts (it knows no [`Vault`]).
+//! - `sim`: the [`Vault`], all of its `impl` — construction, THE time grid, the stepping loop that drives the
+//!   engine, and its serialized form (through `state`).
 
 mod body;
 mod clock;

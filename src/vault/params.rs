@@ -39,7 +39,8 @@ mod value;
 
 pub use checks::MAX_PRE_BEND;
 pub use enums::{
-    Interpolation, MotionSource, PoleModel, PoleVelocity, ProfileSource, ReferenceSet, StiffnessFrom,
+    Interpolation, MotionSource, PoleModel, PoleVelocity, ProfileSource, ReferenceSet,
+    StiffnessFrom,
 };
 pub use list::{field_name_of, ParamInfo, VaultParams, PARAMETERS};
 pub use value::{ParamKind, ParamValue, Range};

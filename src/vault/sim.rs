@@ -14,7 +14,7 @@
 
 use super::clock::check_time_resolution;
 use super::control::{Control, Phase, TargetQuery, EVENT_SNAP};
-use super::error::VaultError;
+use super::error::{solver_err, VaultError};
 use super::events::event_step;
 use super::input::{check_relative_position, External, InputSample};
 use super::limiter::{LimitSearch, Limiter, Next, Trial};
@@ -24,7 +24,9 @@ use super::presim::{apply_profile, presimulate, PoleProfile};
 use super::reference::ReferenceVault;
 use super::rig::{set_connector_target, settings, Rig};
 use super::sensor::{pole_angle, Sensor, TrackingFilter};
+use super::serial::{Reader, Writer};
 use super::snapshot::{Records, Snapshot};
+use super::state::{self, Body};
 use crate::engine::{
     Checkpoint, Dof, Dynamics, Energies, GenAlpha, Model, SolverError, State, StepStats,
 };
@@ -63,14 +65,6 @@ pub struct Vault {
     pub(crate) anchor: Option<Box<Snapshot>>,
     /// The snapshot at the start of a call (its buffers kept for the next call).
     pub(crate) spare: Option<Box<Snapshot>>,
-}
-
-pub(crate) fn solver_err(context: &'static str, time: f64) -> impl Fn(SolverError) -> VaultError {
-    move |source| VaultError::Solver {
-        time,
-        context,
-        source,
-    }
 }
 
 impl Vault {
@@ -721,6 +715,84 @@ impl Vault {
             dhrel: z.dhrel,
         }
     }
+
+    /// Self-contained binary form of the whole state: version, parameters, body (not the reference vault).
+    pub fn serialize(&self, out: &mut Vec<u8>) {
+        let mut w = Writer(std::mem::take(out));
+        state::write_header(&mut w, &self.params);
+        self.write_body(&mut w);
+        *out = w.0;
+    }
+
+    /// Inverse of [`serialize`](Self::serialize); `reference` is the reference vault the state was run with.
+    pub fn deserialize(bytes: &[u8], reference: ReferenceVault) -> Result<Self, VaultError> {
+        let mut r = Reader::new(bytes);
+        let p = state::read_header(&mut r)?;
+        let v = Self::read_body(&mut r, p, reference)?;
+        r.finish("the vault state").map_err(VaultError::State)?;
+        Ok(v)
+    }
+
+    /// Appends the body (everything but the parameters) to `w`: the parts, the grid origin, the anchor.
+    pub fn write_body(&self, w: &mut Writer) {
+        let (d, rig, p) = (&self.dynamics, &self.rig, self.profile.clone());
+        Body::of(d, rig, self.ext, self.control, self.filter, self.metrics, p).write(w);
+        w.f64(self.grid_origin);
+        match &self.anchor {
+            Some(a) => {
+                // The anchor as a vault body of its own (no anchor in it).
+                w.bool(true);
+                let mut g = self.clone();
+                g.anchor = None;
+                g.restore_snapshot(a);
+                g.write_body(w);
+            }
+            None => w.bool(false),
+        }
+    }
+
+    /// Reads a body written by [`write_body`](Self::write_body) for the parameters `p`, validating both.
+    pub fn read_body(
+        r: &mut Reader,
+        p: VaultParams,
+        reference: ReferenceVault,
+    ) -> Result<Self, VaultError> {
+        let (rig, dynamics, rec, profile) = state::read_parts(r, &p, reference.takeoff_com())?;
+        let state_err = VaultError::State;
+        let grid_origin = r.f64("grid origin").map_err(state_err)?;
+        if !grid_origin.is_finite() {
+            let msg = format!("grid origin: {grid_origin} is not finite");
+            return Err(VaultError::State(msg));
+        }
+        let (ext, control, filter, metrics, out) =
+            (rec.ext, rec.control, rec.filter, rec.metrics, rec.out);
+        let mut v = Self {
+            params: p,
+            reference,
+            rig,
+            dynamics,
+            ext,
+            control,
+            filter,
+            metrics,
+            profile,
+            out,
+            grid_origin,
+            anchor: None,
+            spare: None,
+        };
+        if r.bool("grid vault present").map_err(state_err)? {
+            let g = Self::read_body(r, v.params.clone(), v.reference.clone())?;
+            if g.anchor.is_some() || g.time() > v.time() {
+                let msg = "grid vault: nested, or after the vault's time";
+                return Err(VaultError::State(msg.into()));
+            }
+            v.anchor = Some(g.save_into(None));
+        }
+        // The running metrics are restored, so recomputing the outputs from the configuration changes none.
+        v.update_outputs();
+        Ok(v)
+    }
 }
 
 #[cfg(test)]
@@ -797,5 +869,79 @@ mod tests {
             "{}",
             v.outputs().e_residual
         );
+    }
+
+    // The serialized state (state.rs).
+
+    fn advanced(p: VaultParams) -> Vault {
+        let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
+        v.advance(0.05, &mut |_, _| {}).unwrap();
+        v
+    }
+
+    #[test]
+    fn round_trip_is_bit_identical() {
+        let v = advanced(VaultParams::default());
+        let mut b = vec![];
+        v.serialize(&mut b);
+        let mut w = Vault::deserialize(&b, ReferenceVault::builtin()).unwrap();
+        let mut b2 = vec![];
+        w.serialize(&mut b2);
+        assert_eq!(b, b2);
+        assert_eq!(w.outputs(), v.outputs());
+        let mut v = v;
+        v.advance(0.1, &mut |_, _| {}).unwrap();
+        w.advance(0.1, &mut |_, _| {}).unwrap();
+        assert_eq!(w.outputs(), v.outputs());
+    }
+
+    #[test]
+    fn a_state_is_validated_like_its_parameters() {
+        let v = advanced(VaultParams::default());
+        let mut w = Writer::default();
+        v.write_body(&mut w);
+        for (dt, name) in [(1e-20, "solver.timeStep"), (1e300, "solver.timeStep")] {
+            let p = VaultParams {
+                solver_time_step: dt,
+                ..VaultParams::default()
+            };
+            let e =
+                Vault::read_body(&mut Reader::new(&w.0), p, ReferenceVault::builtin()).unwrap_err();
+            assert!(e.to_string().contains(name), "{e}");
+        }
+    }
+
+    #[test]
+    fn damaged_bodies_are_refused_naming_the_field() {
+        let v = advanced(VaultParams::default());
+        let mut w = Writer::default();
+        v.write_body(&mut w);
+        let read = |bytes: &[u8]| {
+            Vault::read_body(
+                &mut Reader::new(bytes),
+                VaultParams::default(),
+                ReferenceVault::builtin(),
+            )
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
+        };
+        // The time first: NaN, then a time the clock cannot step.
+        let mut b = w.0.clone();
+        b[..8].copy_from_slice(&f64::NAN.to_le_bytes());
+        assert!(read(&b).contains("time"), "{}", read(&b));
+        b[..8].copy_from_slice(&1e13f64.to_le_bytes());
+        assert!(read(&b).contains("solver.timeStep"), "{}", read(&b));
+        // The first position: NaN.
+        let mut b = w.0.clone();
+        b[16..24].copy_from_slice(&f64::NAN.to_le_bytes());
+        assert!(read(&b).contains("q"), "{}", read(&b));
+        assert!(read(&w.0[..100]).contains("truncated"));
+        // An external-input record out of order: a negative sampling interval.
+        let mut bad = advanced(VaultParams::default());
+        bad.ext.span = -0.01;
+        let mut wb = Writer::default();
+        bad.write_body(&mut wb);
+        assert!(read(&wb.0).contains("not in order"), "{}", read(&wb.0));
     }
 }

@@ -1,5 +1,8 @@
-//! The serialized state of a vault: self-contained ([`Vault::serialize`]: version, parameters, then the body)
-//! or as the body alone inside an FMU state, which carries the parameters once for itself and the vault.
+//! The serialized state of a vault: self-contained ([`Vault::serialize`]: the [`header`](write_header) of
+//! version and parameters, then the body) or as the body alone inside an FMU state, which carries the
+//! parameters once for itself and the vault. This file knows the vault's parts, not the [`Vault`]: its
+//! `impl Vault` (in `sim`) writes the parts with [`Body::of`] and [`Body::write`] and reads them back with
+//! [`read_parts`], then the time grid (its origin and anchor) itself.
 //!
 //! The body is written and read by ONE function, [`body`], over a [`Fields`] implementation (the writer or
 //! the reader), so the two directions share one field order. A state read back is validated like a fresh
@@ -8,21 +11,23 @@
 
 use super::clock::check_time_resolution;
 use super::control::{Control, Phase};
+use super::error::VaultError;
 use super::input::External;
 use super::outputs::{Metrics, Outputs};
+use super::params::{PoleVelocity, VaultParams};
 use super::presim::PoleProfile;
 use super::rig::{settings, Rig};
 use super::sensor::TrackingFilter;
 use super::serial::{Fields, Reader, Writer};
-use super::{ReferenceVault, Vault, VaultError, VaultParams};
+use super::snapshot::Records;
 use crate::engine::{Dynamics, Energies, GenAlpha, State, StepStats};
 
 /// THE version of the serialized layouts, of vault states and of FMU states (which embed a vault's body);
 /// bump it whenever either changes.
 pub const STATE_VERSION: u32 = 11;
 
-/// Everything a vault state holds besides the parameters and the reference vault.
-struct Body {
+/// Everything a vault state holds besides the parameters, the reference vault and the time grid.
+pub(super) struct Body {
     state: State,
     energy: [f64; 8],
     stats: [u64; 3],
@@ -105,12 +110,22 @@ fn body(f: &mut impl Fields, b: &mut Body, n_nodes: usize) -> Result<(), String>
 }
 
 impl Body {
-    fn of(v: &Vault) -> Self {
-        let e = v.dynamics.energies();
-        let t = v.dynamics.stats();
-        let (connector_rel, connector_active) = v.rig.connector();
+    /// The body of a vault of engine `dynamics` on `rig`, records `ext`, `control`, `filter`, `metrics` and
+    /// pre-simulated `profile`.
+    pub(super) fn of(
+        dynamics: &Dynamics,
+        rig: &Rig,
+        ext: External,
+        control: Control,
+        filter: TrackingFilter,
+        metrics: Metrics,
+        profile: Option<PoleProfile>,
+    ) -> Self {
+        let e = dynamics.energies();
+        let t = dynamics.stats();
+        let (connector_rel, connector_active) = rig.connector();
         Self {
-            state: v.dynamics.state().clone(),
+            state: dynamics.state().clone(),
             energy: [
                 e.kinetic_beams,
                 e.kinetic_masses,
@@ -124,12 +139,17 @@ impl Body {
             stats: [t.steps as u64, t.iterations as u64, t.cuts as u64],
             connector_rel,
             connector_active,
-            ext: v.ext,
-            control: v.control,
-            filter: v.filter,
-            metrics: v.metrics,
-            profile: v.profile.clone(),
+            ext,
+            control,
+            filter,
+            metrics,
+            profile,
         }
+    }
+
+    /// Appends the body to `w`.
+    pub(super) fn write(mut self, w: &mut Writer) {
+        body(w, &mut self, 0).expect("writing cannot fail");
     }
 
     /// An empty body sized for `rig`, to read into.
@@ -241,8 +261,7 @@ impl Body {
                 c.release_time, c.phase
             ));
         }
-        if self.profile.is_some() != (p.pole_initial_velocity == super::PoleVelocity::Presimulated)
-        {
+        if self.profile.is_some() != (p.pole_initial_velocity == PoleVelocity::Presimulated) {
             return Err(
                 "pre-simulated profile present / absent against pole.initialVelocity".into(),
             );
@@ -251,197 +270,77 @@ impl Body {
     }
 }
 
-impl Vault {
-    /// Self-contained binary form of the whole state: version, parameters, body (not the reference vault).
-    pub fn serialize(&self, out: &mut Vec<u8>) {
-        let mut w = Writer(std::mem::take(out));
-        w.u32(STATE_VERSION);
-        self.params.write(&mut w);
-        self.write_body(&mut w);
-        *out = w.0;
-    }
-
-    /// Inverse of [`serialize`](Self::serialize); `reference` is the reference vault the state was run with.
-    pub fn deserialize(bytes: &[u8], reference: ReferenceVault) -> Result<Self, VaultError> {
-        let mut r = Reader::new(bytes);
-        let version = r.u32("version").map_err(VaultError::State)?;
-        if version != STATE_VERSION {
-            return Err(VaultError::State(format!(
-                "state version {version}, this build reads {STATE_VERSION}"
-            )));
-        }
-        let p = VaultParams::read(&mut r).map_err(VaultError::State)?;
-        let v = Self::read_body(&mut r, p, reference)?;
-        r.finish("the vault state").map_err(VaultError::State)?;
-        Ok(v)
-    }
-
-    /// Appends the body (everything but the parameters) to `w`.
-    pub fn write_body(&self, w: &mut Writer) {
-        let mut b = Body::of(self);
-        body(w, &mut b, 0).expect("writing cannot fail");
-        w.f64(self.grid_origin);
-        match &self.anchor {
-            Some(a) => {
-                // The anchor as a vault body of its own (no anchor in it).
-                w.bool(true);
-                let mut g = self.clone();
-                g.anchor = None;
-                g.restore_snapshot(a);
-                g.write_body(w);
-            }
-            None => w.bool(false),
-        }
-    }
-
-    /// Reads a body written by [`write_body`](Self::write_body) for the parameters `p`, validating both.
-    pub fn read_body(
-        r: &mut Reader,
-        p: VaultParams,
-        reference: ReferenceVault,
-    ) -> Result<Self, VaultError> {
-        p.validate()?;
-        let state_err = VaultError::State;
-        let mut rig = Rig::new(&p, p.pole_modulus()?, 1.0, reference.takeoff_com())
-            .map_err(|e| VaultError::State(e.to_string()))?;
-        let mut b = Body::sized(&rig);
-        body(r, &mut b, p.pole_n_elements + 1).map_err(state_err)?;
-        b.validate(&p).map_err(state_err)?;
-        rig.set_connector(b.connector_rel, b.connector_active);
-        let e = b.energy;
-        let energy = Energies {
-            kinetic_beams: e[0],
-            kinetic_masses: e[1],
-            strain: e[2],
-            potential: e[3],
-            work_constraints: e[4],
-            initial: e[5],
-            work_damping: e[6],
-            work_friction: e[7],
-        };
-        let count = |v: u64| {
-            usize::try_from(v).map_err(|_| VaultError::State(format!("stats: {v} is too large")))
-        };
-        let total = StepStats {
-            steps: count(b.stats[0])?,
-            iterations: count(b.stats[1])?,
-            cuts: count(b.stats[2])?,
-        };
-        let dynamics = Dynamics::config(GenAlpha::new(p.solver_rho_inf), settings(&p))
-            .resume(&rig.model, b.state, energy, total)
-            .map_err(|e| VaultError::State(e.to_string()))?;
-        let mut dynamics = dynamics;
-        dynamics.set_dissipation(super::losses::dissipation(&p, &rig.model));
-        let mut v = Self {
-            params: p,
-            reference,
-            rig,
-            dynamics,
-            ext: b.ext,
-            control: b.control,
-            filter: b.filter,
-            metrics: b.metrics,
-            profile: b.profile,
-            out: Outputs::default(),
-            grid_origin: 0.0,
-            anchor: None,
-            spare: None,
-        };
-        v.grid_origin = r.f64("grid origin").map_err(state_err)?;
-        if !v.grid_origin.is_finite() {
-            return Err(VaultError::State(format!(
-                "grid origin: {} is not finite",
-                v.grid_origin
-            )));
-        }
-        if r.bool("grid vault present").map_err(state_err)? {
-            let g = Self::read_body(r, v.params.clone(), v.reference.clone())?;
-            if g.anchor.is_some() || g.time() > v.time() {
-                return Err(VaultError::State(
-                    "grid vault: nested, or after the vault's time".into(),
-                ));
-            }
-            v.anchor = Some(g.save_into(None));
-        }
-        // The running metrics are restored, so recomputing the outputs from the configuration changes none.
-        v.update_outputs();
-        Ok(v)
-    }
+/// Appends the header of a self-contained state: [`STATE_VERSION`], the parameters `p`.
+pub(super) fn write_header(w: &mut Writer, p: &VaultParams) {
+    w.u32(STATE_VERSION);
+    p.write(w);
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn advanced(p: VaultParams) -> Vault {
-        let mut v = Vault::new(p, ReferenceVault::builtin()).unwrap();
-        v.advance(0.05, &mut |_, _| {}).unwrap();
-        v
+/// Reads the header written by [`write_header`]: the version must be [`STATE_VERSION`]; the parameters.
+pub(super) fn read_header(r: &mut Reader) -> Result<VaultParams, VaultError> {
+    let version = r.u32("version").map_err(VaultError::State)?;
+    if version != STATE_VERSION {
+        return Err(VaultError::State(format!(
+            "state version {version}, this build reads {STATE_VERSION}"
+        )));
     }
+    VaultParams::read(r).map_err(VaultError::State)
+}
 
-    #[test]
-    fn round_trip_is_bit_identical() {
-        let v = advanced(VaultParams::default());
-        let mut b = vec![];
-        v.serialize(&mut b);
-        let mut w = Vault::deserialize(&b, ReferenceVault::builtin()).unwrap();
-        let mut b2 = vec![];
-        w.serialize(&mut b2);
-        assert_eq!(b, b2);
-        assert_eq!(w.outputs(), v.outputs());
-        let mut v = v;
-        v.advance(0.1, &mut |_, _| {}).unwrap();
-        w.advance(0.1, &mut |_, _| {}).unwrap();
-        assert_eq!(w.outputs(), v.outputs());
-    }
-
-    #[test]
-    fn a_state_is_validated_like_its_parameters() {
-        let v = advanced(VaultParams::default());
-        let mut w = Writer::default();
-        v.write_body(&mut w);
-        for (dt, name) in [(1e-20, "solver.timeStep"), (1e300, "solver.timeStep")] {
-            let p = VaultParams {
-                solver_time_step: dt,
-                ..VaultParams::default()
-            };
-            let e =
-                Vault::read_body(&mut Reader::new(&w.0), p, ReferenceVault::builtin()).unwrap_err();
-            assert!(e.to_string().contains(name), "{e}");
-        }
-    }
-
-    #[test]
-    fn damaged_bodies_are_refused_naming_the_field() {
-        let v = advanced(VaultParams::default());
-        let mut w = Writer::default();
-        v.write_body(&mut w);
-        let read = |bytes: &[u8]| {
-            Vault::read_body(
-                &mut Reader::new(bytes),
-                VaultParams::default(),
-                ReferenceVault::builtin(),
-            )
-            .map(|_| ())
-            .unwrap_err()
-            .to_string()
-        };
-        // The time first: NaN, then a time the clock cannot step.
-        let mut b = w.0.clone();
-        b[..8].copy_from_slice(&f64::NAN.to_le_bytes());
-        assert!(read(&b).contains("time"), "{}", read(&b));
-        b[..8].copy_from_slice(&1e13f64.to_le_bytes());
-        assert!(read(&b).contains("solver.timeStep"), "{}", read(&b));
-        // The first position: NaN.
-        let mut b = w.0.clone();
-        b[16..24].copy_from_slice(&f64::NAN.to_le_bytes());
-        assert!(read(&b).contains("q"), "{}", read(&b));
-        assert!(read(&w.0[..100]).contains("truncated"));
-        // An external-input record out of order: a negative sampling interval.
-        let mut bad = advanced(VaultParams::default());
-        bad.ext.span = -0.01;
-        let mut wb = Writer::default();
-        bad.write_body(&mut wb);
-        assert!(read(&wb.0).contains("not in order"), "{}", read(&wb.0));
-    }
+/// Reads a body written by [`Body::write`] for the parameters `p` (the take-off COM `takeoff_com` of the
+/// reference vault), validating both: the rig, the engine resumed on it, the records (their outputs not yet
+/// computed) and the pre-simulated profile.
+pub(super) fn read_parts(
+    r: &mut Reader,
+    p: &VaultParams,
+    takeoff_com: [f64; 2],
+) -> Result<(Rig, Dynamics, Records, Option<PoleProfile>), VaultError> {
+    p.validate()?;
+    let state_err = VaultError::State;
+    let mut rig = Rig::new(p, p.pole_modulus()?, 1.0, takeoff_com)
+        .map_err(|e| VaultError::State(e.to_string()))?;
+    let mut b = Body::sized(&rig);
+    body(r, &mut b, p.pole_n_elements + 1).map_err(state_err)?;
+    b.validate(p).map_err(state_err)?;
+    rig.set_connector(b.connector_rel, b.connector_active);
+    let e = b.energy;
+    let energy = Energies {
+        kinetic_beams: e[0],
+        kinetic_masses: e[1],
+        strain: e[2],
+        potential: e[3],
+        work_constraints: e[4],
+        initial: e[5],
+        work_damping: e[6],
+        work_friction: e[7],
+    };
+    let count = |v: u64| {
+        usize::try_from(v).map_err(|_| VaultError::State(format!("stats: {v} is too large")))
+    };
+    let total = StepStats {
+        steps: count(b.stats[0])?,
+        iterations: count(b.stats[1])?,
+        cuts: count(b.stats[2])?,
+    };
+    let Body {
+        state,
+        ext,
+        control,
+        filter,
+        metrics,
+        profile,
+        ..
+    } = b;
+    let mut dynamics = Dynamics::config(GenAlpha::new(p.solver_rho_inf), settings(p))
+        .resume(&rig.model, state, energy, total)
+        .map_err(|e| VaultError::State(e.to_string()))?;
+    dynamics.set_dissipation(super::losses::dissipation(p, &rig.model));
+    let records = Records {
+        ext,
+        control,
+        filter,
+        metrics,
+        out: Outputs::default(),
+    };
+    Ok((rig, dynamics, records, profile))
 }

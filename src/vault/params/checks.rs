@@ -48,9 +48,7 @@ impl VaultParams {
                 name: "pole.preBend",
                 msg: format!(
                     "a sag of {} m is more than {} of the pole length {} m",
-                    self.pole_pre_bend,
-                    MAX_PRE_BEND,
-                    self.pole_length
+                    self.pole_pre_bend, MAX_PRE_BEND, self.pole_length
                 ),
             });
         }
