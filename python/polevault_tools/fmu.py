@@ -236,61 +236,157 @@ def headline(run: Run) -> dict:
     return out
 
 
-#: The keyframe file of each item of vaulter.reference, in the FMU's resources/ (ReferenceSet::file_name in Rust;
-#: tests/python/test_simulate.py checks it against the FMU's enumeration and resources).
-REFERENCE_FILES = {
-    "drucker2018": "reference_vault.csv",
-    "retimed": "retimed_vault.csv",
-    "realTime": "realtime_vault.csv",
-}
-SCENARIO_DIRECTIVE = "scenario:"
+#: The keyframe set of the reference vault (an Enumeration of type ReferenceSet) and the switch with which the FMU
+#: applies that set's scenario (the '# scenario:' line of its keyframe file in the FMU's resources/, read by the
+#: FMU's own parser) to every parameter the importer does not set.
+REFERENCE = "vaulter.reference"
+APPLY_SCENARIO = "vaulter.applyScenario"
+#: The valid-trial band of vault.valid: calculated parameters of the FMU (m behind the box).
+VALID_X_NAMES = ("vault.validXMin", "vault.validXMax")
 
 
-def scenario(fmu_dir: str, reference: str) -> dict:
-    """The parameters the keyframe set `reference` (an item of vaulter.reference) was made for: its file's
-    `# scenario: name=value ...` lines, as start values typed by the model description (Real: float, Integer:
-    int, Enumeration: the item's value, Boolean: bool), with vaulter.reference itself, so that the dict is the
-    whole scenario."""
-    import xml.etree.ElementTree as ET
+def reference_sets(model: Model) -> dict[str, int]:
+    """The keyframe sets of vaulter.reference, item name -> value, in the order of the model description's
+    enumeration (its declared type, ReferenceSet)."""
+    t = model.variable(REFERENCE).declaredType
+    return {i.name: int(i.value) for i in t.items}
 
-    if reference not in REFERENCE_FILES:
-        raise KeyError(f"{reference!r} is not an item of vaulter.reference ({', '.join(REFERENCE_FILES)})")
-    md = ET.parse(os.path.join(fmu_dir, "modelDescription.xml")).getroot()
-    enums = {t.get("name"): {i.get("name"): int(i.get("value")) for i in t.iter("Item")}
-             for t in md.iter("SimpleType")}
-    variables = {v.get("name"): v for v in md.iter("ScalarVariable")}
 
-    def typed(name: str, text: str):
-        v = variables.get(name)
-        if v is None:
-            raise ValueError(f"scenario of {reference}: {name} is not a variable of this FMU")
-        t = next(iter(v))
-        if t.tag == "Enumeration":
-            items = enums[t.get("declaredType")]
-            if text in items:
-                return items[text]
-            return int(text)
-        if t.tag == "Integer":
-            return int(text)
-        if t.tag == "Boolean":
-            return text.lower() in ("true", "1")
-        return float(text)
+def reference_files(model: Model) -> dict[str, str]:
+    """The keyframe file of each item of vaulter.reference, as its description in the model description names it
+    ("resources/<file>: ..."): item name -> file name in the FMU's resources/."""
+    out = {}
+    for i in model.variable(REFERENCE).declaredType.items:
+        m = re.match(r"resources/([^\s:]+):", i.description or "")
+        if m is None:
+            raise ValueError(f"item {i.name} of {REFERENCE}: its description names no file in resources/ "
+                             f"({i.description!r})")
+        out[i.name] = m.group(1)
+    return out
 
-    values = {"vaulter.reference": typed("vaulter.reference", reference)}
-    path = os.path.join(fmu_dir, "resources", REFERENCE_FILES[reference])
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            t = line.strip()
-            if not t.startswith("#"):
-                continue
-            body = t[1:].strip()
-            if body.startswith(SCENARIO_DIRECTIVE):
-                for item in body[len(SCENARIO_DIRECTIVE):].split():
-                    name, sep, value = item.partition("=")
-                    if not sep:
-                        raise ValueError(f"{path}: scenario item {item!r} is not name=value")
-                    values[name] = typed(name, value)
-    return values
+
+def reference_value(model: Model, reference: str) -> int:
+    """The enumeration value of the keyframe set `reference` (KeyError naming the sets otherwise)."""
+    sets = reference_sets(model)
+    if reference not in sets:
+        raise KeyError(f"{reference!r} is not an item of {REFERENCE} ({', '.join(sets)})")
+    return sets[reference]
+
+
+def scenario_start_values(model: Model, reference: str) -> dict:
+    """The start values that run the keyframe set `reference` with its scenario: vaulter.reference = the set and
+    vaulter.applyScenario = true (the FMU then gives every parameter of the set's scenario line that is not set
+    otherwise the scenario's value)."""
+    if APPLY_SCENARIO not in model:
+        raise KeyError(f"the FMU has no parameter {APPLY_SCENARIO}: it predates the scenarios applied by the FMU; "
+                       "rebuild it (cargo run --release -p fmu-pack)")
+    return {REFERENCE: reference_value(model, reference), APPLY_SCENARIO: True}
+
+
+# One log for every instance that only reads values back: fmpy's logger proxy is process-wide and calls the last
+# callbacks registered, so those must outlive the instance (see cosim._FmpyLog).
+_READ_LOG: LogCapture | None = None
+
+
+def read_parameters(fmu_dir: str, model: Model | None = None, start_values: dict | None = None,
+                    names: list[str] | None = None) -> dict:
+    """The values the FMU gives back in initialization mode, after `start_values` were set, for the parameters and
+    calculated parameters `names` (default: every parameter): Real as float, Integer and Enumeration as int,
+    Boolean as bool. One instance through fmpy's FMU2Slave, freed before returning; raises RuntimeError with what
+    the FMU logged when a call fails."""
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.simulation import apply_start_values
+
+    global _READ_LOG
+    model = model or Model.read(fmu_dir)
+    if names is None:
+        names = [v.name for v in model.of_causality("parameter")]
+    variables = [model.variable(n) for n in names]
+    if _READ_LOG is None:
+        _READ_LOG = LogCapture()
+    log = _READ_LOG
+    log.clear()
+    fmu = FMU2Slave(guid=model.md.guid, unzipDirectory=fmu_dir,
+                    modelIdentifier=model.md.coSimulation.modelIdentifier, instanceName="read-back")
+    out: dict = {}
+    try:
+        fmu.instantiate(callbacks=log.callbacks)
+        try:
+            fmu.setupExperiment(startTime=0.0)
+            rest = apply_start_values(fmu, model.md, dict(start_values or {}))
+            if rest:
+                raise KeyError(f"not variables of the FMU: {sorted(rest)}")
+            fmu.enterInitializationMode()
+            by_type: dict[str, list] = {}
+            for v in variables:
+                by_type.setdefault(v.type, []).append(v)
+            for t, vs in by_type.items():
+                vrs = [v.valueReference for v in vs]
+                if t == "Real":
+                    values = [float(x) for x in fmu.getReal(vrs)]
+                elif t in ("Integer", "Enumeration"):
+                    values = [int(x) for x in fmu.getInteger(vrs)]
+                elif t == "Boolean":
+                    values = [bool(x) for x in fmu.getBoolean(vrs)]
+                else:
+                    raise TypeError(f"{vs[0].name}: {t} values are not read back")
+                out.update(zip((v.name for v in vs), values))
+        finally:
+            fmu.freeInstance()
+    except Exception as e:
+        said = " | ".join(str(r) for r in log.records if r.status >= 1)
+        raise RuntimeError(f"{type(e).__name__}: {e}" + (f" | {said}" if said else "")) from e
+    return {n: out[n] for n in names}
+
+
+def _same(a, b) -> bool:
+    return a == b or (isinstance(a, float) and isinstance(b, float) and np.isnan(a) and np.isnan(b))
+
+
+_scenarios: dict[tuple[str, str], dict] = {}
+
+
+def scenario(fmu_dir: str, reference: str, model: Model | None = None) -> dict:
+    """The parameters the keyframe set `reference` (an item of vaulter.reference) was made for, as the FMU applies
+    them: vaulter.reference (its enumeration value), then every parameter whose value read back from an instance
+    with vaulter.reference = the set and vaulter.applyScenario = true differs from an instance with only
+    vaulter.reference = the set, in model-description order (Real: float, Integer and Enumeration: int, Boolean:
+    bool). The scenario comes from the FMU alone (its keyframe file in the resources, its parser); a scenario value
+    equal to the parameter's default changes nothing and is not listed. Memoised per extracted FMU."""
+    key = (os.path.realpath(fmu_dir), reference)
+    if key not in _scenarios:
+        model = model or Model.read(fmu_dir)
+        on = scenario_start_values(model, reference)
+        plain = read_parameters(fmu_dir, model, {REFERENCE: on[REFERENCE]})
+        applied = read_parameters(fmu_dir, model, on)
+        values = {REFERENCE: on[REFERENCE]}
+        values.update({k: v for k, v in applied.items()
+                       if k not in (REFERENCE, APPLY_SCENARIO) and not _same(v, plain[k])})
+        _scenarios[key] = values
+    return dict(_scenarios[key])
+
+
+_bands: dict[str, tuple[float, float]] = {}
+
+
+def valid_band(fmu_dir: str, model: Model | None = None) -> tuple[float, float]:
+    """(vault.validXMin, vault.validXMax): the valid trial's band of x at h_max behind the box, m, read from the FMU
+    (calculated parameters) once per extracted FMU."""
+    key = os.path.realpath(fmu_dir)
+    if key not in _bands:
+        model = model or Model.read(fmu_dir)
+        missing = [n for n in VALID_X_NAMES if n not in model]
+        if missing:
+            raise KeyError(f"the FMU has no {' or '.join(missing)}: it predates the valid band as calculated "
+                           "parameters; rebuild it (cargo run --release -p fmu-pack)")
+        values = read_parameters(fmu_dir, model, names=list(VALID_X_NAMES))
+        _bands[key] = (values[VALID_X_NAMES[0]], values[VALID_X_NAMES[1]])
+    return _bands[key]
+
+
+def band_text(band: tuple[float, float]) -> str:
+    """The band as the tools print it: "[0, 0.8] m"."""
+    return f"[{band[0]:g}, {band[1]:g}] m"
 
 
 def fmu_message(exc: BaseException) -> str:
