@@ -10,9 +10,11 @@ wall time) and writes to results/ (or --out):
 Usage: polevault-reference target/fmu/PoleVault.fmu [--out results] [--scenario SET] [--set NAME=VALUE ...]
 (or python scripts/run_reference.py ...)
 
---scenario SET runs the keyframe set SET of vaulter.reference with the parameters it was made for (the
-'# scenario:' line of its file in the FMU's resources/; realTime: the vault in the timing of real vaults);
---set values override them.
+--scenario SET runs the keyframe set SET of vaulter.reference (an item of its enumeration in the FMU's model
+description) with the parameters it was made for: it sets vaulter.reference = SET and vaulter.applyScenario =
+true, and the FMU applies the '# scenario:' line of the set's keyframe file in its resources/ (realTime: the vault
+in the timing of real vaults); --set values override them. The scenario printed is what the FMU applies, read
+back from it.
 """
 
 from __future__ import annotations
@@ -61,7 +63,8 @@ def _release_index(result, model) -> int | None:
 
 
 def plot_vault(result, model, path: str, n_instants: int = 9) -> None:
-    """Fig. 7: pole shapes and the mass at a sequence of instants from take-off to release, and the trajectory."""
+    """Fig. 7: pole shapes and the mass at a sequence of instants from take-off to release, and the trajectory;
+    the valid band from the run's vault.validXMin/Max (calculated parameters of the FMU)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -93,7 +96,9 @@ def plot_vault(result, model, path: str, n_instants: int = 9) -> None:
     xh = _col(result, model, "vault.xAtHMax")
     if hmax is not None and xh is not None:
         ax.plot(xh[-1], hmax[-1], "r*", ms=14, label=f"h_max = {hmax[-1]:.2f} m at x = {xh[-1]:.2f} m")
-    ax.axvspan(0.0, 0.8, color="g", alpha=0.08, label="valid: 0 ≤ x ≤ 0.8 m")
+    lo, hi = (_col(result, model, n) for n in pf.VALID_X_NAMES)
+    if lo is not None and hi is not None:
+        ax.axvspan(lo[-1], hi[-1], color="g", alpha=0.08, label=f"valid: {lo[-1]:g} ≤ x ≤ {hi[-1]:g} m")
     ax.plot([0], [0], "ks", ms=8)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (m)")
@@ -194,21 +199,36 @@ def main(argv=None) -> int:
     ap.add_argument("fmu", help="path of PoleVault.fmu")
     ap.add_argument("--out", default="results", help="output folder (default results)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a parameter value")
-    ap.add_argument("--scenario", metavar="SET", choices=sorted(pf.REFERENCE_FILES),
-                    help="vaulter.reference = SET with the parameters of its scenario (realTime)")
+    ap.add_argument("--scenario", metavar="SET",
+                    help="vaulter.reference = SET with the parameters of its scenario, applied by the FMU "
+                         "(vaulter.applyScenario; SET an item of vaulter.reference: realTime)")
     ap.add_argument("--stop-time", type=float, help="stop time (default: the FMU's default experiment)")
     ap.add_argument("--output-interval", type=float, help="output interval (default: the FMU's default experiment)")
     a = ap.parse_args(argv)
 
     fmu_dir = pf.extract(a.fmu)
-    start_values = pf.scenario(fmu_dir, a.scenario) if a.scenario else {}
+    model = pf.Model.read(fmu_dir)
+    sets = {}
     for s in a.set:
         if "=" not in s:
             ap.error(f"--set {s}: expected NAME=VALUE")
         k, v = s.split("=", 1)
-        start_values[k.strip()] = v.strip()
+        sets[k.strip()] = v.strip()
+    start_values = {}
+    shown = {}
+    if a.scenario:
+        if a.scenario not in pf.reference_sets(model):
+            ap.error(f"--scenario {a.scenario}: not a keyframe set of {pf.REFERENCE} "
+                     f"({', '.join(pf.reference_sets(model))})")
+        try:
+            start_values = pf.scenario_start_values(model, a.scenario)
+            shown = pf.scenario(fmu_dir, a.scenario, model)
+        except (KeyError, RuntimeError) as e:
+            print(f"error: --scenario {a.scenario}: {e}", file=sys.stderr)
+            return 2
+    start_values.update(sets)
+    shown.update(sets)
 
-    model = pf.Model.read(fmu_dir)
     try:
         run = pf.simulate(
             fmu_dir,
@@ -224,7 +244,7 @@ def main(argv=None) -> int:
     os.makedirs(a.out, exist_ok=True)
     h = summarize(run, model)
     if a.scenario:
-        print(f"scenario {a.scenario}: " + " ".join(f"{k}={v}" for k, v in start_values.items()))
+        print(f"scenario {a.scenario}: " + " ".join(f"{k}={v}" for k, v in shown.items()))
     print_headline(h, run.stop_time)
     write_history(run.result, os.path.join(a.out, "history.csv"))
     plot_vault(run.result, model, os.path.join(a.out, "fig7_vault.png"))
