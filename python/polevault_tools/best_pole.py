@@ -8,10 +8,11 @@ FMU calibrates pole.E to pole.flexTarget with pole.stiffnessFrom = flexNumber), 
 the butt; the wall follows pole.thicknessTipRatio, fixed by --set). It reports the optimum's flex number and the
 modulus the FMU used (pole.modulusUsed).
 
-An invalid trial (vault.valid false: the maximum height not reached 0 to 0.8 m behind the box) must not win, but a
-yes/no flag gives an optimiser nothing to follow. The search maximises the penalised objective
+An invalid trial (vault.valid false: the maximum height not reached within the FMU's valid band, vault.validXMin
+to vault.validXMax = 0 to 0.8 m behind the box) must not win, but a yes/no flag gives an optimiser nothing to
+follow. The search maximises the penalised objective
 
-    J = vault.hMax - K * d,    d = distance of vault.xAtHMax from the interval [0, 0.8] m    (K = --penalty, 10)
+    J = vault.hMax - K * d,    d = distance of vault.xAtHMax from the valid band [0, 0.8] m    (K = --penalty, 10)
 
 which is continuous in the pole's parameters (a kink where a trial turns invalid), equals h_max on valid trials
 and falls by K metres per metre outside. A failed simulation scores FAILED (-10 m). The answer is the best
@@ -25,7 +26,7 @@ from the best scan point with one scan step per variable) otherwise. A tqdm bar 
 
 Speed for a pole (--speed-for H): for the given pole (--set pole.E=..., pole.length) and vaulter mass and angle,
 the take-off speed v0 at which a VALID trial reaches h_max = H. A scan of v0 over --v-range finds the valid
-stretches (their edges refined by brentq on the distance of x at h_max from [0, 0.8] m), then
+stretches (their edges refined by brentq on the distance of x at h_max from the valid band), then
 scipy.optimize.brentq solves h_max(v0) - H = 0 between neighbouring valid trials. It reports the lowest such speed,
 or says why no speed in the range works.
 
@@ -35,6 +36,11 @@ Examples:
     polevault-best-pole target/fmu/PoleVault.fmu --stiffness flex --flex-range 12:20 --taper-range 0.8:1.0
     polevault-best-pole target/fmu/PoleVault.fmu --scenario realTime --stiffness flex --flex-range 15:24
     polevault-best-pole target/fmu/PoleVault.fmu --speed-for 7.3 --set pole.E=35e9
+
+--scenario SET sets vaulter.reference = SET and vaulter.applyScenario = true: the FMU applies the set's scenario
+to every parameter not set otherwise. The search's own values win over it; a scenario parameter the search takes
+over without setting it (pole.E when the flex number is searched) is held at the FMU's start value. Which
+parameters the scenario sets is read back from the FMU.
 
 Exit code: 0 when a valid optimum (or speed) was found, 1 when none was, 2 for bad arguments or no cluster.
 """
@@ -53,23 +59,23 @@ import numpy as np
 from . import fmu as pf
 from . import sweep
 
-VALID_X = (0.0, 0.8)  # m behind the box: the FMU's valid trial (vault.valid)
-PENALTY = 10.0  # m of objective per m of x at h_max outside VALID_X
+PENALTY = 10.0  # m of objective per m of x at h_max outside the valid band
 FAILED = -10.0  # objective of a failed simulation
 
 
-def x_distance(x: float) -> float:
-    """Distance of x at h_max from the valid interval [0, 0.8] m (0 inside, nan stays nan)."""
-    lo, hi = VALID_X
+def x_distance(x: float, band: tuple[float, float]) -> float:
+    """Distance of x at h_max from the valid band (lo, hi) (0 inside, nan stays nan)."""
+    lo, hi = band
     return max(lo - x, 0.0, x - hi)
 
 
-def objective(row: dict, penalty: float = PENALTY) -> float:
-    """The penalised objective J = h_max - K * distance(x at h_max, [0, 0.8] m); FAILED for a failed run."""
+def objective(row: dict, band: tuple[float, float], penalty: float = PENALTY) -> float:
+    """The penalised objective J = h_max - K * distance(x at h_max, band); FAILED for a failed run. `band` is the
+    FMU's (pf.valid_band)."""
     h, x = row.get("vault.hMax"), row.get("vault.xAtHMax")
     if row.get("status") != "ok" or h is None or x is None or not (math.isfinite(h) and math.isfinite(x)):
         return FAILED
-    return float(h) - penalty * x_distance(float(x))
+    return float(h) - penalty * x_distance(float(x), band)
 
 
 def is_valid(row: dict) -> bool:
@@ -99,7 +105,8 @@ class Evaluation:
 @dataclass
 class Evaluator:
     """Runs cases of the FMU (batches in parallel on a Dask client, or serially in this process) with the fixed
-    parameters `fixed`, caches them by their values and keeps every evaluation in `history`."""
+    parameters `fixed`, caches them by their values and keeps every evaluation in `history`. The valid band is
+    the FMU's (vault.validXMin/Max, read once)."""
 
     fmu_path: str
     fixed: dict = field(default_factory=dict)
@@ -108,6 +115,11 @@ class Evaluator:
     bar: object = None
     history: list = field(default_factory=list)
     _cache: dict = field(default_factory=dict)
+    band: tuple = None  # (vault.validXMin, vault.validXMax) of the FMU, m
+
+    def __post_init__(self):
+        if self.band is None:
+            self.band = pf.valid_band(pf.extract(self.fmu_path))
 
     def _key(self, case: dict) -> tuple:
         return tuple(sorted((k, float(v)) for k, v in case.items()))
@@ -123,7 +135,7 @@ class Evaluator:
                 progress=False,
             )
             for c, row in zip(unique, r.rows):
-                ev = Evaluation(case=c, row=row, objective=objective(row, self.penalty), phase=phase)
+                ev = Evaluation(case=c, row=row, objective=objective(row, self.band, self.penalty), phase=phase)
                 self._cache[self._key(c)] = ev
                 self.history.append(ev)
                 if self.bar is not None:
@@ -186,6 +198,7 @@ class PoleResult:
     wall_time: float = 0.0
     modulus: float | None = None  # pole.modulusUsed of the best pole, Pa
     searched: list = field(default_factory=list)  # the Var of each searched name
+    band: tuple = (math.nan, math.nan)  # the FMU's valid band, m
 
 
 def pole_figures(fmu_path: str, case: dict) -> tuple[float, float]:
@@ -267,7 +280,7 @@ def search_pole(
         fn, modulus = pole_figures(ev.fmu_path, best.case)
     return PoleResult(
         best, list(ev.history), fn, [v.name for v in variables], [(v.lo, v.hi) for v in variables], res,
-        time.perf_counter() - t0, modulus, list(variables),
+        time.perf_counter() - t0, modulus, list(variables), ev.band,
     )
 
 
@@ -297,11 +310,11 @@ def speed_for_height(
     vs = np.linspace(v_range[0], v_range[1], n_scan)
     scan = ev.batch([{name: float(v)} for v in vs], "scan")
 
-    def dist(v):  # signed: > 0 invalid, < 0 valid (inside [0, 0.8] by that margin)
+    def dist(v):  # signed: > 0 invalid, < 0 valid (inside the band by that margin)
         e = ev({name: float(v)}, "edge")
         if e.row.get("status") != "ok":
             return 1.0
-        lo, hi = VALID_X
+        lo, hi = ev.band
         return max(lo - e.x, e.x - hi)
 
     # refine the edges of the valid stretches: one point just inside each edge
@@ -344,7 +357,7 @@ def speed_for_height(
     if not valid:
         msg = (
             f"no take-off speed in [{lo}, {hi}] m/s gives a valid trial with this pole (x at h_max is never "
-            f"within [0, 0.8] m behind the box); try another pole or a wider --v-range"
+            f"within {pf.band_text(ev.band)} behind the box); try another pole or a wider --v-range"
         )
     else:
         hs = [e.h for e in valid]
@@ -391,7 +404,7 @@ def plot_pole(result: PoleResult, path: str, title: str = "") -> None:
             ax.plot([eb], [b.h], "*", color="gold", mec="k", ms=16,
                     label=f"optimum {eb:.3f} {var.unit}, {b.h:.3f} m")
             ax2.axvline(eb, color="gold", lw=1)
-        ax2.axhspan(*VALID_X, color="C2", alpha=0.15, label="valid: x at h_max in [0, 0.8] m")
+        ax2.axhspan(*result.band, color="C2", alpha=0.15, label=f"valid: x at h_max in {pf.band_text(result.band)}")
         hs = [e.h for e in hist if math.isfinite(e.h)]
         if hs:  # J falls steeply outside the valid stretch: show the heights, J where it matters
             ax.set_ylim(min(hs) - 1.0, max(hs) + 0.3)
@@ -400,7 +413,8 @@ def plot_pole(result: PoleResult, path: str, title: str = "") -> None:
         ax2.set_xlabel(var.label())
         ax2.set_ylabel("vault.xAtHMax (m)")
         ax2.legend(fontsize=7)
-        ax.set_title(title or "best pole: penalised objective J = h_max - K dist(x, [0, 0.8] m)", fontsize=9)
+        ax.set_title(title or f"best pole: penalised objective J = h_max - K dist(x, {pf.band_text(result.band)})",
+                     fontsize=9)
     else:
         va, vb = searched[0], searched[1]
         others = searched[2:]
@@ -482,9 +496,10 @@ def main(argv=None) -> int:
     ap.add_argument("--speed", type=float, help="vaulter.takeoffSpeed, m/s (default: the FMU's)")
     ap.add_argument("--angle", type=float, help="vaulter.takeoffAngle in DEGREES (default: the FMU's)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="any other fixed parameter")
-    ap.add_argument("--scenario", metavar="SET", choices=sorted(pf.REFERENCE_FILES),
-                    help="vaulter.reference = SET with the parameters of its scenario (realTime: the vault in the "
-                         "timing of real vaults); the searched parameters are left out of it, --set overrides it")
+    ap.add_argument("--scenario", metavar="SET",
+                    help="vaulter.reference = SET with the parameters of its scenario, applied by the FMU (SET an item "
+                         "of vaulter.reference; realTime: the vault in the timing of real vaults); the searched "
+                         "parameters are left out of it, --set overrides it")
     ap.add_argument("--stiffness", choices=["E", "flex"], default="E",
                     help="search the stiffness as pole.E (E, the default) or as the flex number pole.flexTarget (flex)")
     ap.add_argument("--e-range", type=_range, default=(30.0, 45.0), metavar="LO:HI", help="E in GPa (30:45)")
@@ -496,7 +511,7 @@ def main(argv=None) -> int:
     ap.add_argument("--taper-range", type=_range, metavar="LO:HI",
                     help="also search the taper pole.radiusTipRatio (tip radius / butt radius, at most 1)")
     ap.add_argument("--taper-scan", type=int, default=3, help="scan points of the taper (3)")
-    ap.add_argument("--penalty", type=float, default=PENALTY, help=f"K, m per m outside [0, 0.8] m ({PENALTY})")
+    ap.add_argument("--penalty", type=float, default=PENALTY, help=f"K, m per m outside the valid band ({PENALTY})")
     ap.add_argument("--maxfev", type=int, default=40, help="refinement evaluations at most (40)")
     ap.add_argument("--speed-for", type=float, metavar="H", help="instead: the take-off speed for a valid h_max = H m")
     ap.add_argument("--v-range", type=_range, default=(6.0, 10.0), metavar="LO:HI", help="take-off speeds (6:10)")
@@ -512,10 +527,22 @@ def main(argv=None) -> int:
         fixed = sweep.parse_sets(a.set)
     except ValueError as e:
         ap.error(str(e))
+    try:
+        fmu_dir = pf.extract(a.fmu)
+        model = pf.Model.read(fmu_dir)
+    except (KeyError, ValueError, OSError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    shown = dict(fixed)  # the fixed values the vaults are built with, for the report (with the scenario's)
+    held = {}  # scenario parameters the search takes over without setting them: at the FMU's start value
     if a.scenario:
+        if a.scenario not in pf.reference_sets(model):
+            ap.error(f"--scenario {a.scenario}: not a keyframe set of {pf.REFERENCE} "
+                     f"({', '.join(pf.reference_sets(model))})")
         try:
-            scen = pf.scenario(pf.extract(a.fmu), a.scenario)
-        except (KeyError, OSError, ValueError) as e:
+            on = pf.scenario_start_values(model, a.scenario)
+            scen = pf.scenario(fmu_dir, a.scenario, model)
+        except (KeyError, OSError, RuntimeError) as e:
             print(f"error: --scenario {a.scenario}: {e}", file=sys.stderr)
             return 2
         # the stiffness and whatever else is searched come from the search, not from the scenario (with
@@ -527,15 +554,17 @@ def main(argv=None) -> int:
                 searched_names.add("pole.length")
             if a.taper_range:
                 searched_names.add("pole.radiusTipRatio")
-        fixed = {**{k: v for k, v in scen.items() if k not in searched_names}, **fixed}
+        held = {k: _start(model, k) for k in scen if k in searched_names}
+        fixed = {**on, **fixed}
+        shown = {**{k: v for k, v in scen.items() if k not in searched_names}, **fixed}
     if a.mass is not None:
-        fixed["vaulter.mass"] = a.mass
+        fixed["vaulter.mass"] = shown["vaulter.mass"] = a.mass
     if a.angle is not None:
-        fixed["vaulter.takeoffAngle"] = math.radians(a.angle)
+        fixed["vaulter.takeoffAngle"] = shown["vaulter.takeoffAngle"] = math.radians(a.angle)
     if a.speed is not None:
         if a.speed_for is not None:
             ap.error("--speed and --speed-for: the speed is what --speed-for finds")
-        fixed["vaulter.takeoffSpeed"] = a.speed
+        fixed["vaulter.takeoffSpeed"] = shown["vaulter.takeoffSpeed"] = a.speed
     searched = None
     if a.speed_for is None:
         if a.stiffness == "flex":
@@ -558,10 +587,14 @@ def main(argv=None) -> int:
                 ap.error(f"{v.name} is searched, so it cannot also be fixed by --set")
             if v.n_scan < 2:
                 ap.error(f"scan points of {v.name}: at least 2, not {v.n_scan}")
+    # the search's own values win over the scenario's; what it takes over without setting it stays at the start
+    for v in searched or []:
+        held.pop(v.name, None)
+    fixed.update({k: v for k, v in held.items() if k not in fixed})
     try:
-        model = pf.Model.read(a.fmu)
         sweep.check_parameters(model, [fixed])
-    except (KeyError, ValueError, OSError) as e:
+        band = pf.valid_band(fmu_dir, model)
+    except (KeyError, ValueError, OSError, RuntimeError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
 
@@ -589,21 +622,21 @@ def main(argv=None) -> int:
         else:
             n = a.v_scan + 40
         bar = tqdm(total=n, desc="vaults", unit="vault", file=sys.stderr, disable=True if a.no_progress else None)
-        ev = Evaluator(a.fmu, fixed, client=client, penalty=a.penalty, bar=bar)
+        ev = Evaluator(a.fmu, fixed, client=client, penalty=a.penalty, bar=bar, band=band)
         where = "in this process" if a.serial else (f"on {a.scheduler}" if a.scheduler else "on a LocalCluster")
         if a.speed_for is None:
             r = search_pole(ev, maxfev=a.maxfev, variables=searched)
             bar.close()
             png = a.png or "results/best_pole.png"
             _mkdir_for(png)
-            mass = fixed.get("vaulter.mass", _start(model, "vaulter.mass"))
-            speed = fixed.get("vaulter.takeoffSpeed", _start(model, "vaulter.takeoffSpeed"))
-            angle = math.degrees(fixed.get("vaulter.takeoffAngle", _start(model, "vaulter.takeoffAngle")))
+            mass = shown.get("vaulter.mass", _start(model, "vaulter.mass"))
+            speed = shown.get("vaulter.takeoffSpeed", _start(model, "vaulter.takeoffSpeed"))
+            angle = math.degrees(shown.get("vaulter.takeoffAngle", _start(model, "vaulter.takeoffAngle")))
             scen = f" ({a.scenario} scenario)" if a.scenario else ""
             plot_pole(r, png, f"best pole for a {mass:g} kg vaulter taking off at {speed:g} m/s, {angle:.4g} deg"
-                              f"{scen}: J = h_max - K dist(x, [0, 0.8] m)")
+                              f"{scen}: J = h_max - K dist(x, {pf.band_text(band)})")
             print(f"{len(r.history)} vaults {where} in {r.wall_time:.1f} s; objective J = h_max - {a.penalty} m/m x "
-                  f"distance of x at h_max from [0, 0.8] m; figure {png}")
+                  f"distance of x at h_max from {pf.band_text(band)}; figure {png}")
             if r.best is None:
                 print("no valid trial: no pole in the range lets this vaulter clear validly")
                 return 1
@@ -611,8 +644,8 @@ def main(argv=None) -> int:
             values = ", ".join(
                 f"{v.name} = {v.shown(b.case[v.name]):.4f}{' ' + v.unit if v.unit else ''}" for v in searched
             )
-            length = b.case.get("pole.length", fixed.get("pole.length", _start(model, "pole.length")))
-            taper = b.case.get("pole.radiusTipRatio", fixed.get("pole.radiusTipRatio",
+            length = b.case.get("pole.length", shown.get("pole.length", _start(model, "pole.length")))
+            taper = b.case.get("pole.radiusTipRatio", shown.get("pole.radiusTipRatio",
                                                                 _start(model, "pole.radiusTipRatio")))
             print(f"best pole: {values}")
             print(f"  pole.E used {r.modulus / 1e9:.4f} GPa, length {length:.4f} m, radius tip ratio {taper:.4f}, "

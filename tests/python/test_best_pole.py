@@ -10,6 +10,7 @@ import sys
 import pytest
 
 from polevault_tools import best_pole, sweep
+from polevault_tools import fmu as pf
 
 GRID_E = [e * 1e9 for e in range(30, 46)]  # 30, 31, ..., 45 GPa: the 16-point sweep
 
@@ -22,11 +23,18 @@ def grid_rows(fmu_path):
 
 
 def test_penalised_objective_is_h_max_on_valid_trials_and_falls_outside():
+    band = (0.0, 0.8)
     ok = {"status": "ok", "vault.hMax": 7.0, "vault.valid": True}
-    assert best_pole.objective({**ok, "vault.xAtHMax": 0.4}) == 7.0
-    assert best_pole.objective({**ok, "vault.xAtHMax": -0.1}) == pytest.approx(7.0 - 1.0)
-    assert best_pole.objective({**ok, "vault.xAtHMax": 1.0}) == pytest.approx(7.0 - 2.0)
-    assert best_pole.objective({"status": "failed", "vault.hMax": math.nan}) == best_pole.FAILED
+    assert best_pole.objective({**ok, "vault.xAtHMax": 0.4}, band) == 7.0
+    assert best_pole.objective({**ok, "vault.xAtHMax": -0.1}, band) == pytest.approx(7.0 - 1.0)
+    assert best_pole.objective({**ok, "vault.xAtHMax": 1.0}, band) == pytest.approx(7.0 - 2.0)
+    assert best_pole.objective({"status": "failed", "vault.hMax": math.nan}, band) == best_pole.FAILED
+
+
+def test_the_evaluator_takes_the_valid_band_from_the_fmu(fmu_path):
+    # vault.validXMin/Max, calculated parameters of the FMU (section 3 of the paper: 0 to 0.8 m behind the box)
+    assert pf.valid_band(pf.extract(fmu_path)) == (0.0, 0.8)
+    assert best_pole.Evaluator(fmu_path).band == (0.0, 0.8)
 
 
 def test_optimiser_finds_best_valid_e_of_the_sweep_on_dask(fmu_path, grid_rows):
@@ -44,7 +52,8 @@ def test_optimiser_finds_best_valid_e_of_the_sweep_on_dask(fmu_path, grid_rows):
     # the optimiser's E within one grid step (1 GPa) of the best valid grid point, and no lower h_max
     assert abs(e_opt - best_grid["pole.E"]) <= 1e9 + 1e-3, (e_opt, best_grid["pole.E"])
     assert res.best.h >= best_grid["vault.hMax"] - 1e-9
-    assert 0.0 <= res.best.x <= 0.8
+    lo, hi = pf.valid_band(pf.extract(fmu_path))
+    assert lo <= res.best.x <= hi
     assert res.flex_number is not None and math.isfinite(res.flex_number) and res.flex_number > 0
     # every winner candidate the optimiser reports is valid; invalid trials were evaluated but did not win
     assert any(not e.valid for e in res.history)
