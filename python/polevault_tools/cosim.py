@@ -54,8 +54,9 @@ NS = {
 # Connector types of the SSD and the FMI 2 types they may stand for.
 _FMI_TYPES = {"Real": {"Real"}, "Integer": {"Integer"}, "Boolean": {"Boolean"}, "String": {"String"}}
 
-# The frame angle from the connector needs the relative position away from the hands (m).
-_MIN_REL_FOR_ANGLE = 0.2
+# Outputs and calculated parameters of the FMUs that every run records (per component whose FMU has them) besides
+# the SSD's connectors: the drawing's tip frame and valid band. Their values are the FMU's, never reconstructed.
+RECORDED = ("tip.angle", "vault.validXMin", "vault.validXMax")
 
 
 def repo_root() -> pathlib.Path:
@@ -376,8 +377,8 @@ def _libcosim_log(path) -> tuple[list[str], list[str]]:
 def run_libcosim(ssp, step_size: float | None = None, stop_time: float | None = None,
                  params: dict | None = None, record: list[str] | None = None, log_level: str = "WARNING") -> Result:
     """Runs an .ssp in libcosim (`CosimExecution.from_ssp_file`), stepping one communication step at a time and
-    reading every connector of the SSD (or `record`, "Component.variable") after each step with a last-value
-    observer. `params` ("Component.variable" -> value) are set as initial values on top of the SSD's bindings. The
+    reading every connector of the SSD and the RECORDED variables of the FMUs that have them (or `record`,
+    "Component.variable") after each step with a last-value observer. `params` ("Component.variable" -> value) are set as initial values on top of the SSD's bindings. The
     step is the SSD's osp:FixedStepAlgorithm unless `step_size` is given; stop the SSD's stopTime unless given."""
     from libcosimpy import CosimLogging
 
@@ -445,7 +446,12 @@ def _run_libcosim(ssp, sd, step_size, step, n, params, record) -> Result:
         }[t]()
         if not ok:
             raise CosimError(f"libcosim refused the initial value {key} = {value}: {get_last_error_message()}")
-    names = record or [f"{c.name}.{k.name}" for c in sd.components for k in c.connectors]
+    if record:
+        names = list(record)
+    else:
+        names = [f"{c.name}.{k.name}" for c in sd.components for k in c.connectors]
+        names += [f"{c.name}.{x}" for c in sd.components for x in RECORDED
+                  if f"{c.name}.{x}" in variables and f"{c.name}.{x}" not in names]
     missing = [k for k in names if k not in variables]
     if missing:
         raise KeyError(f"not variables of the libcosim execution: {missing}")
@@ -541,6 +547,28 @@ def fmpy_log() -> _FmpyLog:
 
 
 @contextlib.contextmanager
+def _recording(out: dict[str, list]):
+    """Inside this context each component's do_step in fmpy's simulate_ssp also reads the RECORDED variables its
+    FMU has (and that are not its connectors, which simulate_ssp records itself) into out["Component.variable"]."""
+    from fmpy.ssp import simulation as sim
+
+    orig_step = sim.do_step
+
+    def do_step(component, time, step_size):
+        orig_step(component, time, step_size)
+        connectors = {k.name for k in component.connectors}
+        for x in RECORDED:
+            if x in component.variables and x not in connectors:
+                out.setdefault(f"{component.name}.{x}", []).append(sim.get_value(component, x))
+
+    sim.do_step = do_step
+    try:
+        yield
+    finally:
+        sim.do_step = orig_step
+
+
+@contextlib.contextmanager
 def _seeded_inputs(sd: SystemDescription):
     """fmpy's simulate_ssp starts every connector at 0.0, so an FMU's first doStep sees 0 on each connected input.
     Inside this context its first step instead takes every connected input from its source's value after
@@ -578,7 +606,8 @@ def run_fmpy(ssp, step_size: float | None = None, stop_time: float | None = None
              seed_inputs: bool | None = None) -> Result:
     """Runs an .ssp with fmpy.ssp.simulation.simulate_ssp: the SSD's bindings (+ `params`) as the parameter set,
     the DefaultExperiment's stop and step unless given; `seed_inputs` (default: when the SSD has connections), see
-    `_seeded_inputs`. Every connector is recorded; the time column is corrected to the end of each step."""
+    `_seeded_inputs`. Every connector is recorded, and the RECORDED variables of the FMUs that have them; the time
+    column is corrected to the end of each step."""
     from fmpy.ssp.simulation import simulate_ssp
 
     sd = SystemDescription.read(ssp)
@@ -593,8 +622,9 @@ def run_fmpy(ssp, step_size: float | None = None, stop_time: float | None = None
     log = fmpy_log()
     t0 = _time.perf_counter()
     ctx = _seeded_inputs(sd) if seed_inputs else contextlib.nullcontext()
+    extra: dict[str, list] = {}
     try:
-        with ctx:
+        with ctx, _recording(extra):
             # simulate_ssp steps while time < stop, adding up the step: half a step short gives exactly n steps
             r = simulate_ssp(str(ssp), start_time=sd.start_time, stop_time=sd.start_time + (n - 0.5) * step,
                              step_size=step, parameter_set=pset)
@@ -605,6 +635,7 @@ def run_fmpy(ssp, step_size: float | None = None, stop_time: float | None = None
     if len(r) != n:
         raise CosimError(f"fmpy simulate_ssp made {len(r)} steps, expected {n}")
     values = {k: np.asarray(r[k]) for k in r.dtype.names if k != "time"}
+    values.update({k: np.asarray(x) for k, x in extra.items() if k not in values and len(x) == n})
     return Result("fmpy", sd.name, step, np.asarray(r["time"]) + step, values, wall)
 
 
@@ -617,28 +648,26 @@ def run(ssp, engine: str = "libcosim", **kwargs) -> Result:
 
 
 # --- drawing -----------------------------------------------------------------------------------------------------
+def _recorded(res: Result, name: str, what: str) -> np.ndarray:
+    try:
+        return res.values[name]
+    except KeyError:
+        comp, var = name.split(".", 1)
+        raise CosimError(f"{what}: the run has no {name}: the FMU of component {comp} has no variable {var} (an FMU "
+                         f"built before it had one); rebuild it with `cargo run --release -p fmu-pack`") from None
+
+
 def tip_frame_angle(res: Result, pv: str = "PoleVault") -> np.ndarray:
-    """The world angle ψ of the tip frame's x2 axis at every sample. PoleVault holds the mass at
-    p_m = p_tip + R(ψ) r with r = (vaulter.xRel, vaulter.yRel) (docs/model.md "Constraints"; ψ = π − φ0 + θ_tip),
-    so ψ = atan2(p_m − p_tip) − atan2(r) exactly wherever |r| is not small; after the release
-    r is measured in the frame of the pole as it was left, which the same formula gives. Where |r| < 0.2 m (the
-    COM passes the hands in the rock-back) the angle of the pole's last chord (stations 10–11) is used, shifted by
-    the difference between the two interpolated from the neighbouring samples."""
-    v = res.values
-    dx = v[f"{pv}.mass.x"] - v[f"{pv}.tip.x"]
-    dy = v[f"{pv}.mass.y"] - v[f"{pv}.tip.y"]
-    rx, ry = v[f"{pv}.vaulter.xRel"], v[f"{pv}.vaulter.yRel"]
-    chord = np.arctan2(v[f"{pv}.pole.shape.y[11]"] - v[f"{pv}.pole.shape.y[10]"],
-                       v[f"{pv}.pole.shape.x[11]"] - v[f"{pv}.pole.shape.x[10]"])
-    exact = np.arctan2(dy, dx) - np.arctan2(ry, rx)
-    ok = np.hypot(rx, ry) >= _MIN_REL_FOR_ANGLE
-    corr = np.angle(np.exp(1j * (exact - chord)))  # wrapped to (−π, π]
-    if ok.any():
-        idx = np.arange(len(chord))
-        corr = np.interp(idx, idx[ok], corr[ok])
-    else:
-        corr = np.zeros_like(chord)
-    return chord + corr
+    """The world angle ψ of the tip frame x2-y2 at every sample: PoleVault.fmu's output tip.angle (the pole's
+    tangent at the upper tip, the frame of input.xRel/yRel and vaulter.xRel/yRel). CosimError if the run has none
+    (an FMU from before the tip-frame outputs)."""
+    return np.asarray(_recorded(res, f"{pv}.tip.angle", "the tip frame's angle"), dtype=float)
+
+
+def valid_band(res: Result, pv: str = "PoleVault") -> tuple[float, float]:
+    """PoleVault.fmu's valid band (vault.validXMin, vault.validXMax), m behind the box, as the run recorded it."""
+    lo, hi = (_recorded(res, f"{pv}.{n}", "the valid band") for n in ("vault.validXMin", "vault.validXMax"))
+    return float(lo[-1]), float(hi[-1])
 
 
 # Vaulter.fmu's body points body.x/y[1..7] (tip frame, hands at the origin): hands, elbow, shoulder, crown, hip,
@@ -708,7 +737,8 @@ def draw(res: Result, png, every: float = 0.09, pv: str = "PoleVault", vaulter: 
     ax.axhline(hl["h_max"], color="r", lw=0.6)
     ax.annotate(f"h_max {hl['h_max']:.3f} m at x {hl['x_at_h_max']:.2f} m", (hl["x_at_h_max"], hl["h_max"]),
                 textcoords="offset points", xytext=(5, 5), color="r")
-    ax.axvspan(0.0, 0.8, color="g", alpha=0.08, label="valid: 0 ≤ x ≤ 0.8 m")
+    lo, hi = valid_band(res, pv)
+    ax.axvspan(lo, hi, color="g", alpha=0.08, label=f"valid: {lo:g} ≤ x ≤ {hi:g} m")
     ax.plot([0], [0], "ks")
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
@@ -823,7 +853,11 @@ def main(argv=None) -> int:
         print(f"wrote {args.csv}")
     if args.png:
         os.makedirs(os.path.dirname(args.png) or ".", exist_ok=True)
-        draw(res, args.png)
+        try:
+            draw(res, args.png)
+        except CosimError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 1
         print(f"wrote {args.png}")
     return 0
 

@@ -1,6 +1,7 @@
 """Fig. 8 of Drücker et al. (2018): the pole's Young's modulus swept from 30 to 45 GPa (16 values) through
 PoleVault.fmu on Dask; h_max and its x-position against the bending stiffness EI. Valid trials
-(0 <= x <= 0.8 m at h_max) are green squares, failed ones red triangles.
+(x at h_max within the FMU's valid band vault.validXMin..vault.validXMax, 0 to 0.8 m) are green squares, failed
+ones red triangles.
 
 Writes results/fig8.csv and results/fig8.png and prints the best valid trial.
 
@@ -16,6 +17,7 @@ import os
 import sys
 import time
 
+from . import fmu as pf
 from . import sweep
 
 E = "pole.E"
@@ -34,7 +36,8 @@ def best_valid(rows: list[dict]) -> dict | None:
     return max(valid, key=lambda r: r[H_MAX]) if valid else None
 
 
-def plot(rows: list[dict], path: str) -> None:
+def plot(rows: list[dict], path: str, band: tuple[float, float]) -> None:
+    """The figure; `band` is the FMU's valid band (pf.valid_band)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -52,7 +55,7 @@ def plot(rows: list[dict], path: str) -> None:
     errors = [r for r in rows if r.get("status") != "ok"]
     for r in errors:
         a1.axvline(r.get(EI) or float("nan"), color="grey", ls=":", lw=1)
-    a2.axhspan(0.0, 0.8, color="green", alpha=0.08, label="valid: 0 ≤ x ≤ 0.8 m")
+    a2.axhspan(*band, color="green", alpha=0.08, label=f"valid: {band[0]:g} ≤ x ≤ {band[1]:g} m")
     a2.axhline(0.0, color="k", lw=0.8)
     a1.set_ylabel("h_max (m)")
     a2.set_ylabel("x at h_max (m)")
@@ -98,7 +101,7 @@ def main(argv=None) -> int:
     )
     wall = time.perf_counter() - t0
     rows = result.rows
-    plot(rows, png_path)
+    plot(rows, png_path, pf.valid_band(pf.extract(a.fmu)))
 
     print(
         f"Stiffness study: {len(rows)} values of {E} in {wall:.2f} s wall: {result.startup:.2f} s cluster "

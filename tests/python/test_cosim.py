@@ -228,16 +228,61 @@ def test_plain_simulate_ssp_starts_inputs_at_zero(tmp_path, fmu_path):
                for t in log.problems()), log.problems()
 
 
-def test_tip_frame_angle_is_the_connector_frame(polevault_ssp):
-    """ψ from the connector (p_m − p_tip = R(ψ) r) agrees with the pole's last chord to within the chord's
-    curvature error, and starts at π − φ0 (the straight pole at 30°)."""
-    res = cosim.run_libcosim(polevault_ssp, stop_time=0.7)
+def reconstructed_tip_frame_angle(res, pv: str = "PoleVault") -> np.ndarray:
+    """ψ as the tools reconstructed it before PoleVault.fmu had the output tip.angle: the FMU holds the mass at
+    p_m = p_tip + R(ψ) r with r = (vaulter.xRel, vaulter.yRel), so ψ = atan2(p_m − p_tip) − atan2(r) where |r| ≥ 0.2 m;
+    elsewhere the angle of the pole's last chord (stations 10–11), shifted by the difference between the two
+    interpolated from the neighbouring samples."""
+    v = res.values
+    dx = v[f"{pv}.mass.x"] - v[f"{pv}.tip.x"]
+    dy = v[f"{pv}.mass.y"] - v[f"{pv}.tip.y"]
+    rx, ry = v[f"{pv}.vaulter.xRel"], v[f"{pv}.vaulter.yRel"]
+    chord = np.arctan2(v[f"{pv}.pole.shape.y[11]"] - v[f"{pv}.pole.shape.y[10]"],
+                       v[f"{pv}.pole.shape.x[11]"] - v[f"{pv}.pole.shape.x[10]"])
+    exact = np.arctan2(dy, dx) - np.arctan2(ry, rx)
+    ok = np.hypot(rx, ry) >= 0.2
+    corr = np.angle(np.exp(1j * (exact - chord)))
+    if ok.any():
+        idx = np.arange(len(chord))
+        corr = np.interp(idx, idx[ok], corr[ok])
+    return chord + corr
+
+
+def angle_diff(a, b) -> np.ndarray:
+    return np.abs(np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b)))))
+
+
+# Measured 2026-12-24 (plain and coupled, libcosim and fmpy, 1 ms, 0-2.5 s): tip.angle equals the reconstruction
+# within 8.9e-16 rad at every sample, before and after the release (|r| < 0.2 m never occurs in these runs).
+PSI_TOL = 1e-12
+
+
+def test_tip_frame_angle_is_the_fmus_output_and_the_connector_frame(polevault_ssp):
+    """ψ is PoleVault.fmu's tip.angle (recorded although the SSD has no connector for it): it equals the
+    reconstruction from the connector (p_m − p_tip = R(ψ) r), agrees with the pole's last chord to within the
+    chord's curvature error, and starts at π − φ0 (the straight pole at 30°); the valid band comes from the FMU."""
+    res = cosim.run_libcosim(polevault_ssp)
+    assert "tip.angle" not in [k.name for k in cosim.SystemDescription.read(polevault_ssp).component("PoleVault").connectors]
     psi = cosim.tip_frame_angle(res)
+    assert np.array_equal(psi, res.values["PoleVault.tip.angle"])
+    d = angle_diff(psi, reconstructed_tip_frame_angle(res))
+    print(f"plain: max |tip.angle - reconstruction| {d.max():.3g} rad")
+    assert d.max() < PSI_TOL
     v = res.values
     chord = np.arctan2(v["PoleVault.pole.shape.y[11]"] - v["PoleVault.pole.shape.y[10]"],
                        v["PoleVault.pole.shape.x[11]"] - v["PoleVault.pole.shape.x[10]"])
+    on = ~v["PoleVault.vault.released"]
     assert abs(psi[0] - (np.pi - np.radians(30))) < 0.05
-    assert np.max(np.abs(np.angle(np.exp(1j * (psi - chord))))) < np.radians(15)
+    assert np.max(angle_diff(psi, chord)[on & (res.time <= 0.7)]) < np.radians(15)
+    assert cosim.valid_band(res) == (0.0, 0.8)
+
+
+def test_an_fmu_without_tip_angle_is_a_clear_error():
+    res = cosim.Result("libcosim", "old", 1e-3, np.array([1e-3]), {"PoleVault.tip.x": np.zeros(1)}, 0.0)
+    with pytest.raises(cosim.CosimError, match=r"no PoleVault.tip.angle.*no variable tip.angle.*rebuild"):
+        cosim.tip_frame_angle(res)
+    with pytest.raises(cosim.CosimError, match=r"no PoleVault.vault.validXMin"):
+        cosim.valid_band(res)
 
 
 def test_script_draws_the_one_fmu_system(tmp_path, fmu_path):
@@ -308,12 +353,15 @@ def test_coupled_stiffness_sweep_trend(engine, vault_ssps, builtin_sweep):
 
 
 def test_coupled_drawing_frame(vault_ssps, tmp_path):
-    """The drawing's transform: the Vaulter's prescribed mass centre, taken from the tip frame to the world with tip.x/y
-    and ψ, is where PoleVault holds the mass (while connected; apart by the one step the prescription is behind), and
+    """The drawing's transform: ψ (tip.angle) equals the reconstruction from the connector on the coupled run too;
+    the Vaulter's prescribed mass centre, taken from the tip frame to the world with tip.x/y and ψ, is where PoleVault holds the mass (while connected; apart by the one step the prescription is behind), and
     the drawn body's Table 1 mass centre is near it; the script draws the coupled vault."""
     res = cosim.run_libcosim(vault_ssps["libcosim"])
     v = res.values
     on = ~v["PoleVault.vault.released"]
+    dpsi = angle_diff(cosim.tip_frame_angle(res), reconstructed_tip_frame_angle(res))
+    print(f"coupled: max |tip.angle - reconstruction| {dpsi.max():.3g} rad")
+    assert dpsi.max() < PSI_TOL
     wx, wy = cosim.to_world(res, v["Vaulter.vaulter.xRel"], v["Vaulter.vaulter.yRel"])
     d = np.hypot(wx - v["PoleVault.mass.x"], wy - v["PoleVault.mass.y"])[on]
     masses = np.array([3.52, 4.48, 6.48, 39.8, 16.0, 9.76])  # Table 1, src/vault/body.rs
