@@ -71,6 +71,54 @@ def test_run_reference_prints_the_headline_and_writes_results(fmu_path, tmp_path
         _png_ok(out / png)
 
 
+def _with_scenario_line(fmu_path, out, old: str, new: str) -> str:
+    """A copy of the FMU whose resources/realtime_vault.csv has `old` replaced by `new` on its '# scenario:' line."""
+    import zipfile
+
+    name = "resources/" + pf.reference_files(pf.Model.read(fmu_path))["realTime"]
+    with zipfile.ZipFile(fmu_path) as z, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as w:
+        for info in z.infolist():
+            data = z.read(info)
+            if info.filename == name:
+                lines = data.decode("utf-8").splitlines(keepends=True)
+                i = next(i for i, ln in enumerate(lines) if ln.lstrip("# ").startswith("scenario:"))
+                assert old in lines[i], lines[i]
+                lines[i] = lines[i].replace(old, new)
+                data = "".join(lines).encode("utf-8")
+            w.writestr(info, data)
+    return str(out)
+
+
+def _headline_number(text: str, label: str) -> float:
+    return float(next(ln for ln in text.splitlines() if ln.strip().startswith(label)).split()[len(label.split())])
+
+
+def test_run_reference_scenario_is_the_fmus_scenario_line(fmu_path, fmu_dir, model, tmp_path):
+    """--scenario realTime applies the '# scenario:' line of the keyframe file in the FMU's resources (through
+    vaulter.applyScenario, parsed by the FMU): with the line changed in a copy of the FMU (pole.length=4.4 -> 4.5)
+    the tool prints the changed scenario and runs the vault of the changed one."""
+    text = _run("run_reference.py", fmu_path, "--out", str(tmp_path / "a"), "--scenario", "realTime")
+    line = next(ln for ln in text.splitlines() if ln.startswith("scenario realTime: "))
+    assert line.split(": ", 1)[1].split() == ["vaulter.reference=3", "pole.length=4.4", "pole.E=33000000000.0",
+                                             "control.releaseHeight=1.17", "vaulter.plantLoss=0.18",
+                                             "vaulter.maxPower=1500.0"], line
+    h = _headline_number(text, "h_max")
+    assert h == pytest.approx(5.638, abs=0.01)  # tests/python/test_simulate.py, the Rust API's 5.638 m
+
+    mine = _with_scenario_line(fmu_path, tmp_path / "PoleVault.fmu", "pole.length=4.4", "pole.length=4.5")
+    text2 = _run("run_reference.py", mine, "--out", str(tmp_path / "b"), "--scenario", "realTime")
+    line2 = next(ln for ln in text2.splitlines() if ln.startswith("scenario realTime: "))
+    assert "pole.length=4.5" in line2.split() and "pole.length=4.4" not in line2, line2
+    assert line2.replace("pole.length=4.5", "pole.length=4.4") == line
+    h2 = _headline_number(text2, "h_max")
+    # the vault of the changed line: the shipped FMU with its scenario and pole.length = 4.5 set by the importer
+    want = pf.simulate(fmu_dir, model=model, output=["vault.hMax"],
+                       start_values={**pf.scenario_start_values(model, "realTime"), "pole.length": 4.5})
+    assert h2 == pytest.approx(want.final("vault.hMax"), abs=1e-4)
+    print(f"h_max with the shipped line {h:.4f} m, with pole.length=4.5 {h2:.4f} m")
+    assert abs(h2 - h) > 1e-3
+
+
 E = "pole.E"
 RESULTS = [*pf.HEADLINE, "pole.EI"]
 

@@ -124,25 +124,47 @@ def test_a_profile_table_put_into_the_extracted_fmu_is_used(fmu_dir, model, tmp_
     assert "pole_profile.csv" in msg and "line 2: 4 fields expected" in msg, msg
 
 
-def test_every_keyframe_set_has_its_file_in_the_resources(fmu_dir):
+def test_every_keyframe_set_has_its_file_in_the_resources(fmu_dir, model):
     import xml.etree.ElementTree as ET
 
     root = ET.parse(f"{fmu_dir}/modelDescription.xml").getroot()
     t = [s for s in root.iter("SimpleType") if s.get("name") == "ReferenceSet"][0]
     items = [i.get("name") for i in t.iter("Item")]
-    assert items == list(pf.REFERENCE_FILES)
-    for item, file in pf.REFERENCE_FILES.items():
+    assert list(pf.reference_sets(model)) == items == ["drucker2018", "retimed", "realTime"]
+    files = pf.reference_files(model)  # from the items' descriptions
+    assert list(files) == items
+    for item, file in files.items():
         assert (ROOT / "resources" / file).is_file() and __import__("os").path.isfile(f"{fmu_dir}/resources/{file}")
 
 
+def shipped_scenario_line(path) -> dict:
+    """The test's oracle: the name=value items of the '# scenario:' line of a shipped keyframe file, as floats."""
+    for line in open(path, encoding="utf-8"):
+        body = line.strip().lstrip("#").strip()
+        if body.startswith("scenario:"):
+            return {k: float(v) for k, v in (item.split("=", 1) for item in body[len("scenario:"):].split())}
+    return {}
+
+
 def test_the_real_time_scenario_through_fmpy_runs_in_the_timing_of_real_vaults(fmu_dir, model):
+    # the scenario as the FMU applies it (vaulter.applyScenario), read back from it: the shipped file's line
     sv = pf.scenario(fmu_dir, "realTime")
     assert sv == {"vaulter.reference": 3, "pole.length": 4.4, "pole.E": 33e9, "vaulter.plantLoss": 0.18,
                   "vaulter.maxPower": 1500.0, "control.releaseHeight": 1.17}
+    line = shipped_scenario_line(f"{fmu_dir}/resources/{pf.reference_files(model)['realTime']}")
+    assert {k: v for k, v in sv.items() if k != "vaulter.reference"} == line
     assert pf.scenario(fmu_dir, "drucker2018") == {"vaulter.reference": 1}
+    assert pf.scenario(fmu_dir, "retimed") == {"vaulter.reference": 2}
+    with pytest.raises(KeyError, match="drucker2018, retimed, realTime"):
+        pf.scenario(fmu_dir, "nonsense")
+    start = pf.scenario_start_values(model, "realTime")
+    assert start == {"vaulter.reference": 3, "vaulter.applyScenario": True}
+    # the importer's own settings win over the scenario's
+    mine = pf.read_parameters(fmu_dir, model, {**start, "pole.length": 4.6}, names=["pole.length", "pole.E"])
+    assert mine == {"pole.length": 4.6, "pole.E": 33e9}
     names = ["vault.releaseTime", "pole.timeMaxChordShortening", "vault.releaseVy", "energy.connectorWork",
              "vault.valid", "vault.hMax"]
-    run = pf.simulate(fmu_dir, model=model, start_values=sv, output=names)
+    run = pf.simulate(fmu_dir, model=model, start_values=start, output=names)
     # measured through the Rust API (tests/realtime_vault.rs) at 1 ms: 1.269 s, 0.486 s, 3.10 m/s, 1273 J, 5.638 m;
     # the FMU's default experiment steps 10 ms on the same 1 ms solver grid
     assert 1.2 <= run.final("vault.releaseTime") <= 1.4

@@ -36,14 +36,16 @@ def test_coupled_vault_reproduces_the_builtin_vault(fmu_path, vaulter_fmu):
     assert abs(released_at - release_time) <= 0.5e-3 + 1e-9, (released_at, release_time)
 
 
-def test_vaulter_fmu_ships_every_keyframe_set_and_instantiates_without_a_warning(vaulter_fmu):
+def test_vaulter_fmu_ships_every_keyframe_set_and_instantiates_without_a_warning(vaulter_fmu, fmu_path):
     import zipfile
 
     from polevault_tools import fmu as pf
     from helpers import Slave
 
     names = zipfile.ZipFile(vaulter_fmu).namelist()
-    for file in pf.REFERENCE_FILES.values():
+    files = pf.reference_files(pf.Model.read(vaulter_fmu))  # the items of its vaulter.reference
+    assert list(files) == list(pf.reference_files(pf.Model.read(pf.extract(fmu_path)))), files
+    for file in files.values():
         assert f"resources/{file}" in names, names
     fmu_dir = pf.extract(vaulter_fmu)
     model = pf.Model.read(fmu_dir)
