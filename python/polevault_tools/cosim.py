@@ -24,6 +24,10 @@ vault as a system"):
   each step while the values are those after it. `run_fmpy` passes the SSD's bindings as the parameter set
   (Booleans as 1.0/0.0), the DefaultExperiment's stop and step, and, for coupled systems, seeds the connectors
   with the sources' values after initialisation (`seed_inputs`) as an FMI master does; the stepping loop is fmpy's.
+
+Besides the SSD's connectors both runners record RECORDED (PoleVault.fmu's tip.angle and its valid band
+vault.validXMin/Max) of every component whose FMU has them: the drawing takes the tip frame's angle ψ and the band
+from the FMU, not from the SSD or a reconstruction.
 """
 
 from __future__ import annotations
