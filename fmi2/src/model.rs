@@ -138,7 +138,7 @@ pub trait CoSimModel: Clone + Send + 'static {
     /// The model structure; by default every output depends on no input directly and every initial unknown
     /// (outputs and calculated parameters) on every parameter and input.
     fn model_structure() -> ModelStructure {
-        crate::model_description::default_structure(Self::variables())
+        crate::variable::default_structure(Self::variables())
     }
 
     /// The model at fmi2Instantiate; `resources` is the instance's resource directory, or why there is none

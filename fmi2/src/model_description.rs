@@ -7,7 +7,7 @@ use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
 
 use crate::model::CoSimModel;
-use crate::variable::{Causality, Initial, ModelStructure, Start, VarType, Variable};
+use crate::variable::{Start, VarType, Variable};
 
 /// A real number as xs:double, shortest form that reads back to the same bits.
 fn real(x: f64) -> String {
@@ -89,40 +89,6 @@ fn scalar_variable<M: CoSimModel>(x: &mut Xml, v: &Variable<M::Binding>) {
     }
     x.empty(elem, &t);
     x.close("ScalarVariable");
-}
-
-/// The default model structure of a table: every output without direct input dependencies (inputs act
-/// through fmi2DoStep), every output and calculated parameter an initial unknown of every parameter and input.
-pub fn default_structure<B>(vars: &[Variable<B>]) -> ModelStructure {
-    let knowns: Vec<usize> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, w)| matches!(w.causality, Causality::Input | Causality::Parameter))
-        .map(|(k, _)| k + 1)
-        .collect();
-    let mut s = ModelStructure {
-        outputs: Vec::new(),
-        initial_unknowns: Vec::new(),
-    };
-    for (i, v) in vars.iter().enumerate() {
-        if v.causality == Causality::Output {
-            s.outputs.push((i + 1, Vec::new()));
-        }
-        let calculated = v.causality == Causality::CalculatedParameter
-            || (v.causality == Causality::Output && v.initial == Some(Initial::Calculated));
-        if calculated {
-            s.initial_unknowns.push((i + 1, knowns.clone()));
-        }
-    }
-    s
-}
-
-/// The 1-based ModelVariables index of the variable named `name` (a table without it is a programming error).
-pub fn index_of<B>(vars: &[Variable<B>], name: &str) -> usize {
-    vars.iter()
-        .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        + 1
 }
 
 fn deps_text(deps: &[usize]) -> String {

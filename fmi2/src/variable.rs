@@ -211,3 +211,38 @@ pub fn by_vr<B>(table: &'static [Variable<B>], vr: u32) -> Option<&'static Varia
 pub fn by_name<B>(table: &'static [Variable<B>], name: &str) -> Option<&'static Variable<B>> {
     table.iter().find(|v| v.name == name)
 }
+
+/// The default model structure of a table: every output without direct input dependencies (inputs act
+/// through fmi2DoStep), every output and calculated parameter an initial unknown of every parameter and input.
+pub fn default_structure<B>(vars: &[Variable<B>]) -> ModelStructure {
+    let knowns: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, w)| matches!(w.causality, Causality::Input | Causality::Parameter))
+        .map(|(k, _)| k + 1)
+        .collect();
+    let mut s = ModelStructure {
+        outputs: Vec::new(),
+        initial_unknowns: Vec::new(),
+    };
+    for (i, v) in vars.iter().enumerate() {
+        if v.causality == Causality::Output {
+            s.outputs.push((i + 1, Vec::new()));
+        }
+        let calculated = v.causality == Causality::CalculatedParameter
+            || (v.causality == Causality::Output && v.initial == Some(Initial::Calculated));
+        if calculated {
+            s.initial_unknowns.push((i + 1, knowns.clone()));
+        }
+    }
+    s
+}
+
+/// The 1-based ModelVariables index of the variable named `name` (a table without it is a programming error).
+pub fn index_of<B>(vars: &[Variable<B>], name: &str) -> usize {
+    vars.iter()
+        .position(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        + 1
+}
+

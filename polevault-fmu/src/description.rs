@@ -6,7 +6,6 @@
 use fmi2::{Description, ModelStructure};
 use polevault::vault::enumerations::ENUMERATIONS;
 
-use crate::model::PoleVault;
 use crate::variables::{
     Causality, Initial, LOG_CATEGORIES, MODEL_IDENTIFIER, MODEL_NAME, UNITS, VARIABLES,
 };
@@ -120,15 +119,6 @@ pub fn guid() -> &'static str {
     GUID
 }
 
-/// The model description of this FMU.
-pub fn model_description_xml() -> String {
-    xml_with_guid(guid())
-}
-
-fn xml_with_guid(guid: &str) -> String {
-    fmi2::model_description_xml::<PoleVault>(guid)
-}
-
 /// PoleVault.fmu's header of modelDescription.xml.
 pub static DESCRIPTION: Description = Description {
     model_name: MODEL_NAME,
@@ -161,96 +151,3 @@ static LOG_CATEGORY_NAMES: [(&str, &str); LOG_CATEGORIES.len()] = {
     }
     out
 };
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use fmi2::guid_of;
-
-    /// The committed file is the generated one. Regenerate it with
-    /// `POLEVAULT_WRITE_MODEL_DESCRIPTION=1 cargo test -p polevault-fmu --lib committed_model_description`.
-    #[test]
-    fn committed_model_description_is_generated() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../modelDescription/modelDescription.xml"
-        );
-        let xml = model_description_xml();
-        if std::env::var_os("POLEVAULT_WRITE_MODEL_DESCRIPTION").is_some() {
-            // With the GUID of the new text (the build after this one compiles it in).
-            let fresh = xml_with_guid("");
-            std::fs::write(path, xml_with_guid(&guid_of(&fresh))).unwrap();
-        }
-        let committed = std::fs::read_to_string(path).unwrap_or_default();
-        assert!(
-            committed == xml,
-            "modelDescription/modelDescription.xml differs from model_description_xml(); regenerate it with \
-             POLEVAULT_WRITE_MODEL_DESCRIPTION=1 cargo test -p polevault-fmu --lib committed_model_description"
-        );
-    }
-
-    #[test]
-    fn the_guid_is_the_hash_of_the_description() {
-        let g = GUID;
-        assert_eq!(g.len(), 38);
-        assert!(
-            g.starts_with('{') && g.ends_with('}') && g.as_bytes()[15] == b'8',
-            "{g}"
-        );
-        // The compiled-in GUID is the hash of the generated text without its GUID: the table and the GUID
-        // cannot disagree (a changed table fails this and the byte-for-byte check until regenerated).
-        assert_eq!(guid_of(&xml_with_guid("")), g);
-        assert_eq!(
-            guid_of(&model_description_xml()),
-            g,
-            "the GUID's own value is left out"
-        );
-        let changed = xml_with_guid("").replace("pole.length", "pole.lengths");
-        assert_ne!(guid_of(&changed), g);
-        assert_ne!(guid_of("a"), guid_of("b"));
-    }
-
-    #[test]
-    fn parses_back_with_the_table() {
-        use quick_xml::events::Event;
-        use quick_xml::Reader;
-        let xml = model_description_xml();
-        let mut r = Reader::from_str(&xml);
-        let mut names = Vec::new();
-        let mut outputs = 0;
-        let mut in_outputs = false;
-        loop {
-            match r.read_event().unwrap() {
-                Event::Eof => break,
-                Event::Start(e) | Event::Empty(e) => {
-                    let n = e.name();
-                    if n.as_ref() == b"ScalarVariable" {
-                        let name = e
-                            .try_get_attribute("name")
-                            .unwrap()
-                            .unwrap()
-                            .unescape_value()
-                            .unwrap()
-                            .into_owned();
-                        names.push(name);
-                    } else if n.as_ref() == b"Outputs" {
-                        in_outputs = true;
-                    } else if n.as_ref() == b"Unknown" && in_outputs {
-                        outputs += 1;
-                    }
-                }
-                Event::End(e) if e.name().as_ref() == b"Outputs" => in_outputs = false,
-                _ => {}
-            }
-        }
-        let table: Vec<_> = VARIABLES.iter().map(|v| v.name.to_owned()).collect();
-        assert_eq!(names, table);
-        assert_eq!(
-            outputs,
-            VARIABLES
-                .iter()
-                .filter(|v| v.causality == Causality::Output)
-                .count()
-        );
-    }
-}

@@ -18,10 +18,9 @@ pub mod model;
 mod state;
 pub mod variables;
 
-pub use description::{
-    guid, model_description_xml, DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, GUID,
-};
-pub use model::{Instance, PoleVault, PROFILE_FILE, REFERENCE_FILE};
+pub use description::{guid, DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, GUID};
+pub use model::cosim::{model_description_xml, model_description_xml_with_guid, Instance};
+pub use model::{PoleVault, PROFILE_FILE, REFERENCE_FILE};
 pub use state::FORMAT_VERSION;
 pub use variables::{by_name, by_vr, Variable, MODEL_IDENTIFIER, VARIABLES};
 

@@ -161,7 +161,7 @@ fn validate_times(m: &PoleVault, cx: &Context) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Instance;
+    use crate::Instance;
     use fmi2::CO_SIMULATION;
 
     /// A stepped instance, its snapshot serialized.

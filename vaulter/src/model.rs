@@ -54,7 +54,7 @@ impl CoSimModel for Vaulter {
         })
     }
     fn model_structure() -> ModelStructure {
-        let mut s = fmi2::model_description::default_structure(VARIABLES);
+        let mut s = fmi2::default_structure(VARIABLES);
         for (index, deps) in &mut s.outputs {
             let v = &VARIABLES[*index - 1];
             *deps = v
