@@ -4,8 +4,8 @@ test of the coupling by a plain master (the SSP system is systems/vault.ssd).
 
     python vaulter/examples/couple_fmpy.py target/fmu/PoleVault.fmu target/fmu/Vaulter.fmu [step=1e-3]
 
-Measured (docs/coupling.md): coupled h_max 7.6581 m against the built-in 7.6583 m at 1 ms (-0.2 mm); 0.5 ms
-+1.4 mm, 2 ms -1.8 mm; 5 ms +5.8 cm (the release falls on the communication point 0.715 s instead of 0.7132 s).
+Measured (docs/coupling.md): coupled h_max 7.6581 m against the built-in 7.6584 m at 1 ms (-0.3 mm); 0.5 ms
+-0.4 mm, 2 ms -1.8 mm; 5 ms +5.8 cm (the release falls on the communication point 0.715 s instead of 0.7132 s).
 """
 import sys
 from fmpy import read_model_description, extract
