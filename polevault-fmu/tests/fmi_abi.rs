@@ -7,7 +7,7 @@ use std::sync::Mutex;
 
 use fmi2::ffi::*;
 use polevault_fmu::*;
-// fmi2Status is a C int at the ABI (issue 9); its constants carry the names of the Rust enum.
+// fmi2Status is a C int at the ABI; its constants carry the names of the Rust enum.
 use fmi2::ffi::fmi2Status as Status;
 use polevault_fmu::{by_name, GUID, VARIABLES};
 
@@ -1556,7 +1556,7 @@ fn within_a_second<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send +
 }
 
 /// A start time at which t + Δt cannot be stepped is refused by fmi2SetupExperiment, naming it; the DoStep
-/// that follows returns an error at once (issue 9: these calls used to never return).
+/// that follows returns an error at once (these calls once never returned).
 #[test]
 fn start_times_the_clock_cannot_step_are_refused() {
     for t0 in [1e13, 2f64.powi(44), 1e14, 1e300] {

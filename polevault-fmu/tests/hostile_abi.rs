@@ -1,4 +1,4 @@
-//! The hostile suite of issue 9, over the exported C functions: what a buggy or malicious host can send.
+//! The hostile suite, over the exported C functions: what a buggy or malicious host can send.
 //!
 //! - `abi_*`: the boundary itself without stepping the solver (fast; the subset run under Miri and valgrind):
 //!   outputs into uninitialised memory, FMU-state handles (stale, foreign, garbage), the per-instance lock,
@@ -7,7 +7,7 @@
 //! - `mutated_serialized_states`: structural mutations of serialized states, checksum recomputed, each case
 //!   under a watchdog.
 //! - `two_hundred_live_instances`, `two_threads_during_a_step`, `a_callback_reentering_the_fmu_is_refused`.
-//! - `timing_*`: the calls of issue 9 that never returned, under a watchdog.
+//! - `timing_*`: the calls that once never returned, under a watchdog.
 //! - `fallible_allocation_under_a_memory_limit`: a child process with RLIMIT_AS.
 //!
 //! Sizes: HOSTILE_FUZZ_CALLS (default 20000), HOSTILE_MUTATIONS (default 3000), HOSTILE_SLOWDOWN (time-limit
@@ -1369,7 +1369,7 @@ fn mutated_serialized_states() {
     assert!(c.stepped > 0, "some mutated states still run: {c:?}");
 }
 
-// ================================================================================== timing (issue 9 item 1)
+// ================================================================================== timing
 
 /// `f` returns within `limit` (1 s in the issue) and what it returns satisfies `check`.
 fn returns_within<T: Send + 'static + std::fmt::Debug>(

@@ -1,4 +1,4 @@
-//! Issue 9: 10,000 instantiate/free cycles leave the resident memory where it was (growth under 1 MB). Alone
+//! 10,000 instantiate/free cycles leave the resident memory where it was (growth under 1 MB). Alone
 //! in its test binary so that no other test's allocations move the figure.
 
 #[path = "hostile/harness.rs"]

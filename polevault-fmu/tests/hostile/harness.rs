@@ -1,4 +1,4 @@
-//! Shared by the hostile suites (issue 9): an instance driven through the exported C functions, a recording
+//! Shared by the hostile suites: an instance driven through the exported C functions, a recording
 //! logger, a seeded generator, a watchdog and the serialized-state layout of `src/fmi/state.rs`.
 #![allow(dead_code)]
 
