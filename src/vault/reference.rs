@@ -44,6 +44,20 @@ impl ReferenceSet {
         }
     }
 
+    /// The warning of an FMU whose parameters depart from this set's scenario: `who` ("this instance", "this
+    /// vaulter") and the departures of [`VaultParams::scenario_differences`]; `None` when there are none.
+    pub fn scenario_warning(self, who: &str, differ: &[String]) -> Option<String> {
+        (!differ.is_empty()).then(|| {
+            format!(
+                "vaulter.reference = {} was made for its scenario of parameters (resources/{}); {who} differs: \
+                 {}. Its timing is measured for the scenario only",
+                self.item_name(),
+                self.file_name(),
+                differ.join(", ")
+            )
+        })
+    }
+
     /// The text of the file built into the crate.
     fn builtin_text(self) -> &'static str {
         match self {

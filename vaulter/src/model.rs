@@ -207,16 +207,7 @@ impl CoSimModel for Vaulter {
             .into_iter()
             .filter(|d| own.iter().any(|n| d.starts_with(&format!("{n} "))))
             .collect();
-        if differ.is_empty() {
-            return Ok(Vec::new());
-        }
-        Ok(vec![format!(
-            "vaulter.reference = {} was made for its scenario of parameters (resources/{}); this vaulter \
-             differs: {}. Its timing is measured for the scenario only",
-            set.item_name(),
-            set.file_name(),
-            differ.join(", ")
-        )])
+        Ok(set.scenario_warning("this vaulter", &differ).into_iter().collect())
     }
 
     fn do_step(

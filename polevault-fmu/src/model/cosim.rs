@@ -116,16 +116,7 @@ impl CoSimModel for PoleVault {
             return Ok(Vec::new());
         }
         let differ = self.params.scenario_differences(self.reference.get(set));
-        if differ.is_empty() {
-            return Ok(Vec::new());
-        }
-        Ok(vec![format!(
-            "vaulter.reference = {} was made for its scenario of parameters (resources/{}); this instance \
-             differs: {}. Its timing is measured for the scenario only",
-            set.item_name(),
-            set.file_name(),
-            differ.join(", ")
-        )])
+        Ok(set.scenario_warning("this instance", &differ).into_iter().collect())
     }
 
     fn do_step(
