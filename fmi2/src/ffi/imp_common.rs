@@ -419,6 +419,7 @@ pub unsafe fn fmi2GetFMUstate<M: CoSimModel>(
             let mut new = None;
             let st = inner.slave.get_fmu_state(Ok(StateSlot::New(&mut new)));
             if let (true, Some(snap)) = (st <= Status::Warning, new) {
+                // SAFETY: `p` is non-NULL, aligned (checked) and writable for one handle by the contract.
                 put(p, inner.states.fill(slot, snap));
             }
             st
@@ -453,6 +454,8 @@ pub unsafe fn fmi2FreeFMUstate<M: CoSimModel>(
                 Ok(p) => p,
                 Err(e) => return inner.slave.free_fmu_state(Err(e)),
             };
+            // SAFETY: `p` is non-NULL and aligned (checked), and the host's handle there is initialised by the
+            // contract; a handle is only compared and decoded, never dereferenced.
             let h = ptr::read(p);
             if h.is_null() {
                 return inner.slave.free_fmu_state(Ok(()));
@@ -461,6 +464,7 @@ pub unsafe fn fmi2FreeFMUstate<M: CoSimModel>(
             let st = inner.slave.free_fmu_state(slot.clone().map(|_| ()));
             if let (true, Ok(k)) = (st <= Status::Warning, slot) {
                 inner.states.release(k);
+                // SAFETY: `p` is non-NULL, aligned (checked) and writable for one handle by the contract.
                 put(p, ptr::null_mut());
             }
             st
@@ -560,6 +564,7 @@ pub unsafe fn fmi2DeSerializeFMUstate<M: CoSimModel>(
             let mut new = None;
             let st = inner.slave.deserialize_fmu_state(bytes, Ok(&mut new));
             if let (true, Some(snap)) = (st <= Status::Warning, new) {
+                // SAFETY: `p` is non-NULL, aligned (checked) and writable for one handle by the contract.
                 put(p, inner.states.fill(slot, snap));
             }
             st

@@ -84,6 +84,7 @@ pub unsafe fn fmi2GetStatus<M: CoSimModel>(
             let ok = arg.is_ok();
             let st = inner.slave.get_status(s, arg);
             if st <= Status::Warning && ok {
+                // SAFETY: `value` is non-NULL, aligned (checked) and writable for one status by the contract.
                 put(value, local.into());
             }
             st
