@@ -45,6 +45,6 @@ pub use status::{
 };
 pub use uri::file_uri_to_path;
 pub use variable::{
-    by_name, by_vr, default_structure, index_of, Causality, EnumItem, EnumType, Initial, ModelStructure, Start, UnitDef,
-    VarType, Variability, Variable,
+    by_name, by_vr, default_structure, index_of, Causality, EnumItem, EnumType, Initial,
+    ModelStructure, Start, UnitDef, VarType, Variability, Variable,
 };

@@ -245,4 +245,3 @@ pub fn index_of<B>(vars: &[Variable<B>], name: &str) -> usize {
         .unwrap_or_else(|| panic!("no variable {name}"))
         + 1
 }
-

@@ -4,7 +4,6 @@
 use fmi2::{guid_of, Causality};
 use polevault_fmu::{model_description_xml, model_description_xml_with_guid, GUID, VARIABLES};
 
-
 /// The committed file is the generated one. Regenerate it with
 /// `POLEVAULT_WRITE_MODEL_DESCRIPTION=1 cargo test --release -p polevault-fmu --test model_description`.
 #[test]

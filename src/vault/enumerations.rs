@@ -3,11 +3,16 @@
 //! of the Rust enums and the names those of the parameter list.
 
 use super::{
-    Interpolation, MotionSource, PoleModel, PoleVelocity, ProfileSource, ReferenceSet, StiffnessFrom,
+    Interpolation, MotionSource, PoleModel, PoleVelocity, ProfileSource, ReferenceSet,
+    StiffnessFrom,
 };
 
 /// An enumeration type: its name, description and items (name, value, description).
-pub type EnumerationType = (&'static str, &'static str, &'static [(&'static str, i32, &'static str)]);
+pub type EnumerationType = (
+    &'static str,
+    &'static str,
+    &'static [(&'static str, i32, &'static str)],
+);
 
 /// The Interpolation enumeration (how the reference tables are interpolated), also declared by Vaulter.fmu.
 pub const INTERPOLATION_ENUMERATION: EnumerationType = (
@@ -135,4 +140,3 @@ pub const ENUMERATIONS: &[EnumerationType] = &[
         ],
     ),
 ];
-

@@ -43,6 +43,7 @@ mod snapshot;
 mod state;
 mod technique;
 
+pub use crate::for_each_parameter;
 pub use body::{com, segment_endpoints, segment_positions, total_mass, Posture, Segment, SEGMENTS};
 pub use clock::check_time_resolution;
 pub use clock::{time_resolution, TIME_RESOLUTION};
@@ -51,7 +52,6 @@ pub use error::VaultError;
 pub use input::{InputSample, INPUT_TRANSITION_TIME};
 pub use losses::BOX_FRICTION_RATE;
 pub use outputs::{Outputs, N_SHAPE_STATIONS, VALID_X};
-pub use crate::for_each_parameter;
 pub use params::{
     field_name_of, Interpolation, MotionSource, ParamInfo, ParamKind, ParamValue, PoleModel,
     PoleVelocity, ProfileSource, Range, ReferenceSet, StiffnessFrom, VaultParams, MAX_PRE_BEND,

@@ -207,7 +207,10 @@ impl CoSimModel for Vaulter {
             .into_iter()
             .filter(|d| own.iter().any(|n| d.starts_with(&format!("{n} "))))
             .collect();
-        Ok(set.scenario_warning("this vaulter", &differ).into_iter().collect())
+        Ok(set
+            .scenario_warning("this vaulter", &differ)
+            .into_iter()
+            .collect())
     }
 
     fn do_step(

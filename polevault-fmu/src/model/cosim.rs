@@ -116,7 +116,10 @@ impl CoSimModel for PoleVault {
             return Ok(Vec::new());
         }
         let differ = self.params.scenario_differences(self.reference.get(set));
-        Ok(set.scenario_warning("this instance", &differ).into_iter().collect())
+        Ok(set
+            .scenario_warning("this instance", &differ)
+            .into_iter()
+            .collect())
     }
 
     fn do_step(
