@@ -66,13 +66,7 @@ pub const INITIAL_INPUTS: &[&str] = &["input.xRel", "input.yRel"];
 /// fmi2ExitInitializationMode, whose initial state (pole, mass, the pre-simulated pole velocity, the
 /// connector) is computed from every parameter, and from the starting posture on [`INITIAL_INPUTS`].
 pub fn model_structure() -> ModelStructure {
-    let index = |name: &str| -> usize {
-        VARIABLES
-            .iter()
-            .position(|v| v.name == name)
-            .unwrap_or_else(|| panic!("no variable {name}"))
-            + 1
-    };
+    let index = |name: &str| fmi2::index_of(VARIABLES, name);
     let parameters: Vec<usize> = VARIABLES
         .iter()
         .enumerate()
